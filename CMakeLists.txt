@@ -1,0 +1,72 @@
+cmake_minimum_required(VERSION 3.25)
+project(granbeam VERSION 0.1.0 LANGUAGES C CXX)
+
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+add_compile_options(-Wall -Wextra)
+# No -ffast-math: results must be IEEE-reproducible; contraction into FMA is fixed per binary.
+set(CMAKE_CXX_FLAGS_RELEASE "-O3 -DNDEBUG")
+
+# --- dependencies: Debian 12 packages only (see `make deps`) ---
+find_package(OpenMP REQUIRED COMPONENTS CXX)
+find_package(HDF5 REQUIRED COMPONENTS C)
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(fmt REQUIRED)
+find_package(spdlog REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(TOMLPP REQUIRED IMPORTED_TARGET tomlplusplus)
+find_package(GTest REQUIRED)
+
+# Version baked in at build time for provenance.
+execute_process(COMMAND git describe --always --dirty --tags
+                WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}
+                OUTPUT_VARIABLE GRANBEAM_GIT_DESCRIBE OUTPUT_STRIP_TRAILING_WHITESPACE
+                ERROR_QUIET)
+if(NOT GRANBEAM_GIT_DESCRIBE)
+  set(GRANBEAM_GIT_DESCRIBE "unknown")
+endif()
+
+# --- the engine library ---
+file(GLOB_RECURSE GRANBEAM_SIM_SOURCES CONFIGURE_DEPENDS
+     ${CMAKE_SOURCE_DIR}/sim/core/*.cpp ${CMAKE_SOURCE_DIR}/sim/contact/*.cpp
+     ${CMAKE_SOURCE_DIR}/sim/neighbors/*.cpp ${CMAKE_SOURCE_DIR}/sim/boundaries/*.cpp
+     ${CMAKE_SOURCE_DIR}/sim/integrate/*.cpp ${CMAKE_SOURCE_DIR}/sim/effects/*.cpp
+     ${CMAKE_SOURCE_DIR}/sim/membrane/*.cpp ${CMAKE_SOURCE_DIR}/sim/io/*.cpp)
+add_library(granbeam_sim STATIC ${GRANBEAM_SIM_SOURCES})
+target_include_directories(granbeam_sim PUBLIC ${CMAKE_SOURCE_DIR} ${HDF5_INCLUDE_DIRS})
+target_compile_definitions(granbeam_sim PUBLIC GRANBEAM_GIT_DESCRIBE="${GRANBEAM_GIT_DESCRIBE}"
+                           GRANBEAM_VERSION="${PROJECT_VERSION}")
+target_link_libraries(granbeam_sim PUBLIC OpenMP::OpenMP_CXX ${HDF5_C_LIBRARIES} Eigen3::Eigen
+                      fmt::fmt spdlog::spdlog PkgConfig::TOMLPP)
+
+# --- executables ---
+add_executable(granbeam-run sim/apps/granbeam_run.cpp)
+target_link_libraries(granbeam-run PRIVATE granbeam_sim CLI11::CLI11)
+
+# --- tests ---
+enable_testing()
+include(GoogleTest)
+function(granbeam_test_suite name label)
+  file(GLOB srcs CONFIGURE_DEPENDS ${ARGN})
+  if(NOT srcs)
+    return()
+  endif()
+  add_executable(${name} ${srcs})
+  target_link_libraries(${name} PRIVATE granbeam_sim GTest::gtest GTest::gtest_main)
+  target_compile_definitions(${name} PRIVATE GRANBEAM_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
+                             GRANBEAM_BIN_DIR="${CMAKE_BINARY_DIR}/bin")
+  gtest_discover_tests(${name} PROPERTIES LABELS ${label} DISCOVERY_TIMEOUT 60)
+endfunction()
+granbeam_test_suite(granbeam_unit_tests unit ${CMAKE_SOURCE_DIR}/tests/unit/*.cpp)
+granbeam_test_suite(granbeam_validation_tests validation ${CMAKE_SOURCE_DIR}/tests/validation/*.cpp)
+if(TARGET granbeam_validation_tests)
+  add_dependencies(granbeam_validation_tests granbeam-run)
+endif()

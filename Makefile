@@ -1,0 +1,58 @@
+# granbeam: build, test and (later) the experiment DAG.
+# `make` reproduces every figure and table of the default profile; `make test` runs the test suite.
+SHELL := /bin/bash
+.DELETE_ON_ERROR:
+.SUFFIXES:
+
+BUILD_DIR ?= build
+BUILD_TYPE ?= Release
+JOBS ?= $(shell nproc)
+BIN := $(BUILD_DIR)/bin
+
+# Debian 12 packages the project needs (build, tests, figures).
+DEB_PACKAGES := g++ cmake make pkg-config libeigen3-dev libhdf5-dev hdf5-tools libtomlplusplus-dev \
+  libfmt-dev libspdlog-dev libgtest-dev libgmock-dev libcli11-dev voro++-dev libomp-dev gnuplot-nox
+
+.PHONY: all deps build test test-unit test-validation bench clean format
+all: build
+
+# Idempotent: asks apt only for packages dpkg does not already report as installed.
+deps:
+	@missing=""; for p in $(DEB_PACKAGES); do \
+	  dpkg-query -W -f='$${Status}' $$p 2>/dev/null | grep -q 'install ok installed' || missing="$$missing $$p"; \
+	done; \
+	if [ -n "$$missing" ]; then \
+	  echo "make deps: installing$$missing"; \
+	  SUDO=""; [ "$$(id -u)" -ne 0 ] && SUDO=sudo; \
+	  $$SUDO apt-get update -qq && DEBIAN_FRONTEND=noninteractive $$SUDO apt-get install -y -qq --no-install-recommends $$missing; \
+	else echo "make deps: all Debian packages present"; fi
+
+$(BUILD_DIR)/CMakeCache.txt: CMakeLists.txt | deps
+	cmake -S . -B $(BUILD_DIR) -DCMAKE_BUILD_TYPE=$(BUILD_TYPE)
+
+build: deps $(BUILD_DIR)/CMakeCache.txt
+	cmake --build $(BUILD_DIR) -j $(JOBS)
+
+test: build
+	cd $(BUILD_DIR) && ctest --output-on-failure -j $(JOBS) $(CTEST_ARGS)
+
+test-unit: build
+	cd $(BUILD_DIR) && ctest --output-on-failure -L unit
+
+test-validation: build
+	cd $(BUILD_DIR) && ctest --output-on-failure -L validation
+
+# Peer scene (10,000 dense frictional spheres) at 1 and 2 threads.
+BENCH_STEPS ?= 20000
+bench: build
+	@for t in 1 2; do \
+	  echo "== granbeam-run, $$t thread(s), bench.timed_steps=$(BENCH_STEPS)"; \
+	  $(BIN)/granbeam-run --config experiments/bench/dense_packing_10k.toml --out $(BUILD_DIR)/bench_$$t.h5 \
+	    --threads $$t --set bench.timed_steps=$(BENCH_STEPS) | grep -E 'particle-steps/s|dt ='; \
+	done
+
+format:
+	clang-format -i $$(git ls-files '*.cpp' '*.hpp')
+
+clean:
+	rm -rf $(BUILD_DIR)

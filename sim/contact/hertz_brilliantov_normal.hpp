@@ -1,0 +1,25 @@
+#pragma once
+// Normal law: Hertz with Brilliantov / Kuwabara-Kono damping (physics.md, "Normal force").
+//   F_n = max(0, rho_H (xi^{3/2} + (3/2) A xi^{1/2} xi_dot)),  rho_H = (4/3) E* sqrt(R_eff)
+// xi_dot > 0 while approaching, so damping opposes approach (the paper's minus sign is a slip).
+#include <cmath>
+
+#include "sim/contact/materials.hpp"
+
+namespace granbeam {
+
+struct HertzBrilliantovNormal {
+  static constexpr const char* kName = "hertz_brilliantov";
+
+  static double force(const ContactParameters& p, double sqrt_reff, double xi, double sqrt_xi,
+                      double xi_dot) {
+    const double f = p.hertz_factor * sqrt_reff * sqrt_xi * (xi + 1.5 * p.dissipation_A * xi_dot);
+    return f > 0.0 ? f : 0.0;
+  }
+  // Elastic potential of the Hertz spring, (2/5) rho_H xi^{5/2}.
+  static double elastic_energy(const ContactParameters& p, double sqrt_reff, double xi) {
+    return 0.4 * p.hertz_factor * sqrt_reff * xi * xi * std::sqrt(xi);
+  }
+};
+
+}  // namespace granbeam

@@ -1,0 +1,259 @@
+#include "sim/core/config.hpp"
+
+#include <cmath>
+#include <fstream>
+#include <functional>
+#include <sstream>
+
+#include <fmt/format.h>
+
+#include "sim/core/error.hpp"
+
+namespace granbeam {
+
+namespace {
+
+std::vector<std::string> split_dotted(const std::string& key) {
+  std::vector<std::string> parts;
+  std::string cur;
+  for (char c : key) {
+    if (c == '.') {
+      parts.push_back(cur);
+      cur.clear();
+    } else {
+      cur += c;
+    }
+  }
+  parts.push_back(cur);
+  return parts;
+}
+
+bool is_index(const std::string& s) {
+  return !s.empty() && s.find_first_not_of("0123456789") == std::string::npos;
+}
+
+}  // namespace
+
+std::string ConfigTable::key_path(const std::string& key) const {
+  return path_.empty() ? key : path_ + "." + key;
+}
+
+void ConfigTable::fail(const std::string& key, const std::string& what) const {
+  throw InputError(fmt::format("{}: key '{}': {}", source_, key_path(key), what));
+}
+
+const toml::node* ConfigTable::get(const std::string& key) const {
+  const toml::node* n = t_->get(key);
+  if (n) used_->insert(key_path(key));
+  return n;
+}
+
+bool ConfigTable::has(const std::string& key) const { return t_->contains(key); }
+
+bool ConfigTable::is_array(const std::string& key) const {
+  const toml::node* n = t_->get(key);
+  return n && n->is_array();
+}
+
+double ConfigTable::number(const std::string& key, double lo, double hi, const char* unit) const {
+  const toml::node* n = get(key);
+  if (!n) fail(key, fmt::format("missing (a number in {})", unit));
+  double v;
+  if (auto f = n->value<double>(); f && (n->is_floating_point() || n->is_integer())) v = *f;
+  else fail(key, fmt::format("expected a number in {}", unit));
+  if (!std::isfinite(v) || v < lo || v > hi)
+    fail(key, fmt::format("value {} {} is outside the plausible range [{}, {}] {}", v, unit, lo,
+                          hi, unit));
+  return v;
+}
+
+double ConfigTable::number(const std::string& key, double fallback, double lo, double hi,
+                           const char* unit) const {
+  return has(key) ? number(key, lo, hi, unit) : fallback;
+}
+
+std::int64_t ConfigTable::integer(const std::string& key, std::int64_t fallback, std::int64_t lo,
+                                  std::int64_t hi) const {
+  const toml::node* n = get(key);
+  if (!n) return fallback;
+  if (!n->is_integer()) fail(key, "expected an integer");
+  const std::int64_t v = *n->value<std::int64_t>();
+  if (v < lo || v > hi) fail(key, fmt::format("value {} is outside [{}, {}]", v, lo, hi));
+  return v;
+}
+
+bool ConfigTable::boolean(const std::string& key, bool fallback) const {
+  const toml::node* n = get(key);
+  if (!n) return fallback;
+  if (!n->is_boolean()) fail(key, "expected true or false");
+  return *n->value<bool>();
+}
+
+std::string ConfigTable::string(const std::string& key, const std::string& fallback) const {
+  const toml::node* n = get(key);
+  if (!n) return fallback;
+  if (!n->is_string()) fail(key, "expected a string");
+  return *n->value<std::string>();
+}
+
+std::string ConfigTable::string(const std::string& key) const {
+  if (!has(key)) fail(key, "missing (a string)");
+  return string(key, "");
+}
+
+std::vector<double> ConfigTable::numbers(const std::string& key, std::size_t count) const {
+  const toml::node* n = get(key);
+  if (!n) fail(key, fmt::format("missing (an array of {} numbers)", count));
+  const toml::array* a = n->as_array();
+  if (!a || a->size() != count) fail(key, fmt::format("expected an array of {} numbers", count));
+  std::vector<double> out;
+  for (const toml::node& e : *a) {
+    auto v = e.value<double>();
+    if (!v || !(e.is_floating_point() || e.is_integer()) || !std::isfinite(*v))
+      fail(key, fmt::format("expected an array of {} finite numbers", count));
+    out.push_back(*v);
+  }
+  return out;
+}
+
+std::vector<std::string> ConfigTable::strings(const std::string& key) const {
+  const toml::node* n = get(key);
+  const toml::array* a = n ? n->as_array() : nullptr;
+  if (!a) fail(key, "expected an array of strings");
+  std::vector<std::string> out;
+  for (const toml::node& e : *a) {
+    if (!e.is_string()) fail(key, "expected an array of strings");
+    out.push_back(*e.value<std::string>());
+  }
+  return out;
+}
+
+Vec3 ConfigTable::vec3(const std::string& key) const {
+  const auto v = numbers(key, 3);
+  return {v[0], v[1], v[2]};
+}
+
+Vec3 ConfigTable::vec3(const std::string& key, const Vec3& fallback) const {
+  return has(key) ? vec3(key) : fallback;
+}
+
+std::optional<double> ConfigTable::number_or_auto(const std::string& key, double lo, double hi,
+                                                  const char* unit) const {
+  if (!has(key)) return std::nullopt;
+  const toml::node* n = t_->get(key);
+  if (n->is_string()) {
+    if (string(key, "") != "auto") fail(key, fmt::format("expected \"auto\" or a number in {}", unit));
+    return std::nullopt;
+  }
+  return number(key, lo, hi, unit);
+}
+
+std::optional<ConfigTable> ConfigTable::table(const std::string& key) const {
+  const toml::node* n = get(key);
+  if (!n) return std::nullopt;
+  const toml::table* t = n->as_table();
+  if (!t) fail(key, "expected a table");
+  return ConfigTable(t, key_path(key), source_, used_);
+}
+
+std::vector<ConfigTable> ConfigTable::table_array(const std::string& key) const {
+  std::vector<ConfigTable> out;
+  const toml::node* n = get(key);
+  if (!n) return out;
+  const toml::array* a = n->as_array();
+  if (!a) fail(key, "expected an array of tables ([[" + key_path(key) + "]])");
+  for (std::size_t i = 0; i < a->size(); ++i) {
+    const toml::table* t = (*a)[i].as_table();
+    if (!t) fail(key, "expected an array of tables ([[" + key_path(key) + "]])");
+    out.emplace_back(t, key_path(key) + "." + std::to_string(i), source_, used_);
+    used_->insert(out.back().path());
+  }
+  return out;
+}
+
+std::vector<std::string> ConfigTable::keys() const {
+  std::vector<std::string> out;
+  for (const auto& [k, v] : *t_) out.emplace_back(k.str());
+  return out;
+}
+
+Config Config::from_file(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw InputError(fmt::format("{}: cannot open config file", path));
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return from_string(ss.str(), path);
+}
+
+Config Config::from_string(const std::string& text, const std::string& source) {
+  Config c;
+  c.source_ = source;
+  try {
+    c.table_ = toml::parse(text, source);
+  } catch (const toml::parse_error& e) {
+    throw InputError(fmt::format("{}:{}:{}: TOML syntax error: {}", source,
+                                 e.source().begin.line, e.source().begin.column,
+                                 e.description()));
+  }
+  return c;
+}
+
+void Config::set(const std::string& assignment) {
+  const auto eq = assignment.find('=');
+  if (eq == std::string::npos || eq == 0)
+    throw InputError(fmt::format("--set '{}': expected KEY=VALUE", assignment));
+  const std::string key = assignment.substr(0, eq);
+  const std::string value = assignment.substr(eq + 1);
+  toml::table holder;
+  try {
+    holder = toml::parse("v = " + value);
+  } catch (const toml::parse_error&) {
+    holder.insert_or_assign("v", value);  // a bare word is a string
+  }
+  const auto parts = split_dotted(key);
+  toml::node* cur = &table_;
+  for (std::size_t i = 0; i + 1 < parts.size(); ++i) {
+    if (toml::table* t = cur->as_table()) {
+      if (!t->contains(parts[i])) t->insert(parts[i], toml::table{});
+      cur = t->get(parts[i]);
+    } else if (toml::array* a = cur->as_array(); a && is_index(parts[i])) {
+      const std::size_t idx = std::stoul(parts[i]);
+      if (idx >= a->size())
+        throw InputError(fmt::format("--set {}: index {} out of range in {}", key, idx, source_));
+      cur = a->get(idx);
+    } else {
+      throw InputError(fmt::format("--set {}: '{}' is not a table in {}", key, parts[i], source_));
+    }
+  }
+  toml::table* t = cur->as_table();
+  if (!t) throw InputError(fmt::format("--set {}: parent is not a table in {}", key, source_));
+  t->insert_or_assign(parts.back(), *holder.get("v"));
+}
+
+ConfigTable Config::root() { return ConfigTable(&table_, "", source_, &used_); }
+
+void Config::check_unknown() const {
+  // Walk every leaf; a key is known when it, or a table containing it was asked for as a leaf.
+  std::function<void(const toml::node&, const std::string&)> walk = [&](const toml::node& n,
+                                                                          const std::string& p) {
+    if (const toml::table* t = n.as_table()) {
+      if (!p.empty() && !used_.count(p))
+        throw InputError(fmt::format("{}: unknown key '{}'", source_, p));
+      for (const auto& [k, v] : *t) walk(v, p.empty() ? std::string(k.str()) : p + "." + std::string(k.str()));
+    } else if (const toml::array* a = n.as_array(); a && !a->empty() && a->front().is_table()) {
+      if (!used_.count(p)) throw InputError(fmt::format("{}: unknown key '{}'", source_, p));
+      for (std::size_t i = 0; i < a->size(); ++i) walk((*a)[i], p + "." + std::to_string(i));
+    } else if (!used_.count(p)) {
+      throw InputError(fmt::format("{}: unknown key '{}'", source_, p));
+    }
+  };
+  walk(table_, "");
+}
+
+std::string Config::text() const {
+  std::ostringstream os;
+  os << table_;
+  return os.str();
+}
+
+}  // namespace granbeam

@@ -1,0 +1,80 @@
+#pragma once
+// Checked access to a TOML config: every key read is recorded, so unknown keys (typos) are
+// reported with their full dotted name and the file; values are range-checked with units.
+#include <cstdint>
+#include <optional>
+#include <set>
+#include <string>
+#include <vector>
+
+#include <toml++/toml.h>
+
+#include "sim/core/vec3.hpp"
+
+namespace granbeam {
+
+class ConfigTable {
+ public:
+  ConfigTable(const toml::table* t, std::string path, std::string source,
+              std::set<std::string>* used)
+      : t_(t), path_(std::move(path)), source_(std::move(source)), used_(used) {}
+
+  bool has(const std::string& key) const;
+  bool is_array(const std::string& key) const;
+  const std::string& path() const { return path_; }
+  const std::string& source() const { return source_; }
+  std::string key_path(const std::string& key) const;
+
+  // Numbers accept TOML integers and floats; [lo, hi] is the plausible range in SI units.
+  double number(const std::string& key, double fallback, double lo, double hi,
+                const char* unit) const;
+  double number(const std::string& key, double lo, double hi, const char* unit) const;  // required
+  std::int64_t integer(const std::string& key, std::int64_t fallback, std::int64_t lo,
+                       std::int64_t hi) const;
+  bool boolean(const std::string& key, bool fallback) const;
+  std::string string(const std::string& key, const std::string& fallback) const;
+  std::string string(const std::string& key) const;  // required
+  Vec3 vec3(const std::string& key, const Vec3& fallback) const;
+  Vec3 vec3(const std::string& key) const;  // required
+  std::vector<double> numbers(const std::string& key, std::size_t count) const;  // required
+  std::vector<std::string> strings(const std::string& key) const;                 // required
+  // "auto" or a number: returns nullopt for "auto".
+  std::optional<double> number_or_auto(const std::string& key, double lo, double hi,
+                                       const char* unit) const;
+
+  std::optional<ConfigTable> table(const std::string& key) const;
+  std::vector<ConfigTable> table_array(const std::string& key) const;
+  // Names of the sub-tables (e.g. the materials).
+  std::vector<std::string> keys() const;
+  [[noreturn]] void fail(const std::string& key, const std::string& what) const;
+
+ private:
+  const toml::node* get(const std::string& key) const;
+  const toml::table* t_;
+  std::string path_, source_;
+  std::set<std::string>* used_;
+};
+
+class Config {
+ public:
+  // Parses a file (errors name the file and line).
+  static Config from_file(const std::string& path);
+  static Config from_string(const std::string& text, const std::string& source);
+
+  // Applies `KEY=VALUE` (dotted key, TOML value; bare words become strings).
+  void set(const std::string& assignment);
+  ConfigTable root();
+  // Throws InputError naming the first key that no reader asked for.
+  void check_unknown() const;
+  // The resolved TOML text (overrides applied).
+  std::string text() const;
+  const std::string& source() const { return source_; }
+  const toml::table& table() const { return table_; }
+
+ private:
+  toml::table table_;
+  std::string source_;
+  std::set<std::string> used_;
+};
+
+}  // namespace granbeam

@@ -1,0 +1,277 @@
+#include "sim/core/scene.hpp"
+
+#include <filesystem>
+#include <limits>
+
+#include <fmt/format.h>
+
+#include "sim/boundaries/wall_contacts.hpp"
+#include "sim/contact/hertz_brilliantov_normal.hpp"
+#include "sim/contact/particle_contacts.hpp"
+#include "sim/contact/tangential_laws.hpp"
+#include "sim/core/error.hpp"
+#include "sim/core/placement.hpp"
+#include "sim/core/rng.hpp"
+#include "sim/effects/background_damping.hpp"
+#include "sim/effects/gravity.hpp"
+#include "sim/effects/radius_growth.hpp"
+#include "sim/io/lammps_data.hpp"
+
+namespace granbeam {
+
+namespace {
+
+Material read_material(const ConfigTable& t, const std::string& name) {
+  Material m;
+  m.name = name;
+  m.density = t.number("density", 1.0, 1.0e5, "kg/m^3");
+  m.youngs_modulus = t.number("youngs_modulus", 1.0e3, 1.0e13, "Pa");
+  m.poisson_ratio = t.number("poisson_ratio", -0.99, 0.4999, "-");
+  m.dissipation_A = t.number("dissipation_A", 0.0, 0.0, 1.0e-2, "s");
+  m.friction = t.number("friction", 0.0, 0.0, 10.0, "-");
+  m.tangential_damping = t.number("tangential_damping", 0.0, 0.0, 10.0, "-");
+  return m;
+}
+
+int material_index(const MaterialTable& table, const ConfigTable& t, const std::string& key) {
+  const std::string name = t.string(key);
+  const int i = table.index_of(name);
+  if (i < 0) t.fail(key, fmt::format("unknown material '{}' (define [materials.{}])", name, name));
+  return i;
+}
+
+Vec3 unit_vector(const ConfigTable& t, const std::string& key) {
+  const Vec3 v = t.vec3(key);
+  const double n = norm(v);
+  if (!(n > 0.0)) t.fail(key, "must be a non-zero vector");
+  return v * (1.0 / n);
+}
+
+void read_particles(const ConfigTable& t, const MaterialTable& mats, ParticleArrays& p, Rng& rng,
+                    const std::string& base_dir) {
+  // An explicit particle, a generator, or both in the same table (TOML nests [particles.random]
+  // into the last [[particles]] element).
+  if (t.has("position")) {
+    const int m = material_index(mats, t, "material");
+    const double r = t.number("radius", 1.0e-7, 1.0, "m");
+    p.add(t.vec3("position"), t.vec3("velocity", {}), t.vec3("angular_velocity", {}), r,
+          mats.material(m).density, m);
+  }
+  if (auto g = t.table("random")) {
+    RandomPlacement spec;
+    spec.count = static_cast<std::size_t>(g->integer("count", 0, 0, 100000000));
+    if (spec.count == 0) g->fail("count", "missing or zero (number of particles)");
+    spec.box_min = g->vec3("box_min");
+    spec.box_max = g->vec3("box_max");
+    const auto r = g->numbers("radius", 2);
+    if (!(r[0] > 0.0 && r[1] >= r[0] && r[1] < 1.0))
+      g->fail("radius", "expected [r_min, r_max] in m with 0 < r_min <= r_max < 1");
+    spec.radius_min = r[0];
+    spec.radius_max = r[1];
+    spec.material = material_index(mats, *g, "material");
+    spec.density = mats.material(spec.material).density;
+    spec.velocity = g->vec3("velocity", {});
+    spec.random_speed = g->number("random_speed", 0.0, 0.0, 1.0e3, "m/s");
+    place_random(p, spec, rng, g->path() + " in " + g->source());
+  }
+  if (auto g = t.table("lammps_data")) {
+    std::filesystem::path file = g->string("file");
+    if (file.is_relative()) file = std::filesystem::path(base_dir) / file;
+    const int m = material_index(mats, *g, "material");
+    const LammpsData data = read_lammps_data(file.string());
+    for (const LammpsSphere& s : data.atoms)
+      p.add(s.position, s.velocity, s.angular_velocity, 0.5 * s.diameter, mats.material(m).density,
+            m);
+  }
+}
+
+template <class Tangential>
+void add_contact_effects(EffectList& effects, State& state, const MaterialTable& mats,
+                         ContactTimeStepPolicy policy, bool between_particles,
+                         std::vector<PlaneSpec> planes, std::vector<CylinderSpec> cylinders,
+                         double skin) {
+  using Normal = HertzBrilliantovNormal;
+  if (between_particles)
+    effects.push_back(std::make_unique<ParticleContacts<Normal, Tangential>>(mats, policy));
+  if (!planes.empty()) {
+    if constexpr (Tangential::kHasHistory) state.plane_history.resize(planes.size());
+    effects.push_back(std::make_unique<WallContacts<PlaneSpec, Normal, Tangential>>(
+        std::move(planes), mats, skin, policy));
+  }
+  if (!cylinders.empty()) {
+    if constexpr (Tangential::kHasHistory) state.cylinder_history.resize(cylinders.size());
+    effects.push_back(std::make_unique<WallContacts<CylinderSpec, Normal, Tangential>>(
+        std::move(cylinders), mats, skin, policy));
+  }
+}
+
+}  // namespace
+
+Scene build_scene(Config& config, const std::string& base_dir) {
+  Scene scene;
+  scene.source = config.source();
+  ConfigTable root = config.root();
+
+  // [run]
+  auto run = root.table("run");
+  if (!run) throw InputError(fmt::format("{}: missing table [run]", config.source()));
+  RunSettings& rs = scene.run;
+  rs.duration = run->number("duration", 0.0, 0.0, 1.0e6, "s");
+  rs.dt = run->number_or_auto("dt", 1.0e-12, 1.0, "s");
+  rs.dt_override = run->boolean("dt_override", false);
+  rs.output_interval = run->number("output_interval", 0.0, 0.0, 1.0e6, "s");
+  rs.seed = static_cast<std::uint64_t>(run->integer("seed", 1, 0, std::numeric_limits<std::int64_t>::max()));
+  rs.output_forces = run->boolean("output_forces", false);
+  ContactTimeStepPolicy policy;
+  policy.auto_fraction = run->number("dt_factor", 0.02, 1.0e-6, 1.0, "-");
+  policy.limit_fraction = run->number("dt_limit_factor", 0.1, 1.0e-6, 1.0, "-");
+  if (policy.auto_fraction > policy.limit_fraction)
+    run->fail("dt_factor", fmt::format("{} exceeds run.dt_limit_factor = {}", policy.auto_fraction,
+                                       policy.limit_fraction));
+  if (auto b = root.table("bench")) {
+    rs.bench = true;
+    rs.bench_warmup_steps = b->integer("warmup_steps", 1000, 0, 1000000000);
+    rs.bench_timed_steps = b->integer("timed_steps", 20000, 1, 1000000000);
+  }
+  if (!rs.bench && !(rs.duration > 0.0))
+    run->fail("duration", "missing or zero (simulated time in s)");
+
+  // [materials.NAME] and [[interactions]]
+  std::vector<Material> materials;
+  if (auto mt = root.table("materials"))
+    for (const std::string& name : mt->keys()) materials.push_back(read_material(*mt->table(name), name));
+  if (materials.empty()) throw InputError(fmt::format("{}: no [materials.NAME] defined", config.source()));
+
+  auto contacts = root.table("effects") ? root.table("effects")->table("contacts") : std::nullopt;
+  const double kt_prefactor =
+      contacts ? contacts->number("tangential_stiffness_factor", 2.0, 0.0, 100.0, "-") : 2.0;
+  std::vector<InteractionOverride> overrides;
+  {
+    MaterialTable names(materials, kt_prefactor);
+    for (const ConfigTable& it : root.table_array("interactions")) {
+      const auto pair = it.strings("materials");
+      if (pair.size() != 2) it.fail("materials", "expected two material names");
+      InteractionOverride o;
+      o.a = names.index_of(pair[0]);
+      o.b = names.index_of(pair[1]);
+      if (o.a < 0 || o.b < 0) it.fail("materials", "unknown material name");
+      o.friction = it.number("friction", -1.0, 0.0, 10.0, "-");
+      o.dissipation_A = it.number("dissipation_A", -1.0, 0.0, 1.0e-2, "s");
+      o.tangential_damping = it.number("tangential_damping", -1.0, 0.0, 10.0, "-");
+      overrides.push_back(o);
+    }
+  }
+  scene.materials = MaterialTable(materials, kt_prefactor, overrides);
+  const MaterialTable& mats = scene.materials;
+
+  // Particles
+  State state;
+  Rng rng(rs.seed);
+  if (root.is_array("particles")) {
+    for (const ConfigTable& t : root.table_array("particles"))
+      read_particles(t, mats, state.particles, rng, base_dir);
+  } else if (auto t = root.table("particles")) {
+    // `particles` as a plain table: [particles.random] and/or [particles.lammps_data].
+    read_particles(*t, mats, state.particles, rng, base_dir);
+  }
+  if (state.particles.size() == 0) throw InputError(fmt::format("{}: the scene has no particles", config.source()));
+
+  // Walls
+  std::vector<PlaneSpec> planes;
+  std::vector<CylinderSpec> cylinders;
+  if (auto w = root.table("walls")) {
+    for (const ConfigTable& t : w->table_array("plane")) {
+      PlaneSpec sp;
+      sp.label = t.string("label", fmt::format("plane_{}", planes.size()));
+      sp.material = material_index(mats, t, "material");
+      PlaneState ps;
+      ps.point = t.vec3("point");
+      ps.normal = unit_vector(t, "normal");
+      ps.velocity = t.vec3("velocity", {});
+      sp.motion = ps.velocity == Vec3{} ? WallMotion::Fixed : WallMotion::Prescribed;
+      if (auto servo = t.table("servo")) {
+        if (t.has("velocity")) t.fail("servo", "a servo plane cannot also have a prescribed velocity");
+        sp.motion = WallMotion::Servo;
+        sp.servo_target_force = servo->number("target_force", 0.0, 1.0e9, "N");
+        sp.servo_gain = servo->number("gain", 0.0, 1.0e6, "m/(s N)");
+        sp.servo_max_speed = servo->number("max_speed", 0.0, 1.0e3, "m/s");
+      }
+      planes.push_back(sp);
+      state.planes.push_back(ps);
+    }
+    for (const ConfigTable& t : w->table_array("cylinder")) {
+      CylinderSpec sp;
+      sp.label = t.string("label", fmt::format("cylinder_{}", cylinders.size()));
+      sp.material = material_index(mats, t, "material");
+      sp.radius = t.number("radius", 1.0e-6, 1.0e3, "m");
+      sp.length = t.number("length", 0.0, 0.0, 1.0e3, "m");
+      sp.inside = t.string("side", "outside") == "inside";
+      if (t.has("side") && t.string("side", "") != "inside" && t.string("side", "") != "outside")
+        t.fail("side", "expected \"inside\" or \"outside\"");
+      CylinderState cs;
+      cs.point = t.vec3("point");
+      cs.axis = unit_vector(t, "axis");
+      cs.velocity = t.vec3("velocity", {});
+      cylinders.push_back(sp);
+      state.cylinders.push_back(cs);
+    }
+  }
+
+  // Neighbour skin: default a fifth of the mean radius.
+  double r_mean = 0.0;
+  for (double r : state.particles.radius) r_mean += r;
+  r_mean /= static_cast<double>(state.particles.size());
+  const double skin = run->number("neighbor_skin", 0.2 * r_mean, 0.0, 1.0, "m");
+
+  // Effects: exactly those the scene lists.
+  EffectList effects;
+  if (auto eff = root.table("effects")) {
+    if (contacts) {
+      const std::string normal = contacts->string("normal", "hertz_brilliantov");
+      if (normal != HertzBrilliantovNormal::kName)
+        contacts->fail("normal", fmt::format("unknown normal law '{}' (available: hertz_brilliantov)", normal));
+      const std::string tangential = contacts->string("tangential", "kruggel_emden");
+      policy.reference_speed = contacts->number("reference_speed", 1.0, 1.0e-6, 1.0e3, "m/s");
+      const bool pairs = contacts->boolean("between_particles", true);
+      if (tangential == KruggelEmdenTangential::kName)
+        add_contact_effects<KruggelEmdenTangential>(effects, state, mats, policy, pairs, planes, cylinders, skin);
+      else if (tangential == NoTangential::kName)
+        add_contact_effects<NoTangential>(effects, state, mats, policy, pairs, planes, cylinders, skin);
+      else
+        contacts->fail("tangential", fmt::format("unknown tangential law '{}' (available: kruggel_emden, none)", tangential));
+    } else if (!planes.empty() || !cylinders.empty()) {
+      throw InputError(fmt::format("{}: walls need [effects.contacts] to choose the contact law", config.source()));
+    }
+    if (auto g = eff->table("gravity"))
+      effects.push_back(std::make_unique<Gravity>(g->vec3("acceleration", {0.0, 0.0, -9.81})));
+    if (auto d = eff->table("background_damping"))
+      effects.push_back(std::make_unique<BackgroundDamping>(d->number("rate", 0.0, 1.0e9, "1/s")));
+    if (auto g = eff->table("radius_growth")) {
+      std::vector<double> dens;
+      for (const Material& m : mats.materials()) dens.push_back(m.density);
+      effects.push_back(std::make_unique<RadiusGrowth>(g->number("rate", -1.0e6, 1.0e6, "1/s"), dens));
+    }
+  }
+  for (const auto& e : effects) scene.effect_names.push_back(e->name());
+
+  config.check_unknown();
+  scene.resolved_toml = config.text();
+  scene.simulation = std::make_unique<Simulation>(std::move(state), std::move(effects), skin);
+  return scene;
+}
+
+Scene load_scene_text(const std::string& text, const std::string& source,
+                      const std::vector<std::string>& overrides, const std::string& base_dir) {
+  Config c = Config::from_string(text, source);
+  for (const std::string& o : overrides) c.set(o);
+  return build_scene(c, base_dir);
+}
+
+Scene load_scene_file(const std::string& path, const std::vector<std::string>& overrides) {
+  Config c = Config::from_file(path);
+  for (const std::string& o : overrides) c.set(o);
+  std::string base = std::filesystem::path(path).parent_path().string();
+  return build_scene(c, base.empty() ? "." : base);
+}
+
+}  // namespace granbeam

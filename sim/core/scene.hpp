@@ -1,0 +1,44 @@
+#pragma once
+// A scene file (docs/scene-format.md) turned into a ready-to-run Simulation: materials,
+// particles, walls and exactly the effects the scene lists.
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "sim/contact/materials.hpp"
+#include "sim/core/config.hpp"
+#include "sim/core/simulation.hpp"
+
+namespace granbeam {
+
+struct RunSettings {
+  double duration = 0.0;            // s
+  std::optional<double> dt;         // s; nullopt = automatic
+  bool dt_override = false;
+  double output_interval = 0.0;     // s; 0 = first and last frame only
+  std::uint64_t seed = 1;
+  bool output_forces = false;       // also write force and torque frames
+  bool bench = false;               // [bench]: warm-up then timed steps instead of duration
+  std::int64_t bench_warmup_steps = 0;
+  std::int64_t bench_timed_steps = 0;
+};
+
+struct Scene {
+  std::string source;          // file the scene came from
+  std::string resolved_toml;   // the config with overrides applied
+  RunSettings run;
+  MaterialTable materials;
+  std::vector<std::string> effect_names;
+  std::unique_ptr<Simulation> simulation;
+};
+
+// Builds a scene; `overrides` are `KEY=VALUE` strings applied before checking. Relative file
+// paths inside the scene are resolved against base_dir (default: the scene file's folder).
+Scene load_scene_file(const std::string& path, const std::vector<std::string>& overrides = {});
+Scene load_scene_text(const std::string& text, const std::string& source,
+                      const std::vector<std::string>& overrides = {},
+                      const std::string& base_dir = ".");
+Scene build_scene(Config& config, const std::string& base_dir);
+
+}  // namespace granbeam

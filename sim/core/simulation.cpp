@@ -1,0 +1,102 @@
+#include "sim/core/simulation.hpp"
+
+#include <algorithm>
+
+#include "sim/integrate/velocity_verlet.hpp"
+
+namespace granbeam {
+
+Simulation::Simulation(State state, EffectList effects, double skin)
+    : state_(std::move(state)), effects_(std::move(effects)) {
+  ws_.neighbors = NeighborList(skin);
+  ws_.has_neighbors = std::any_of(effects_.begin(), effects_.end(),
+                                  [](const auto& e) { return e->needs_pair_list(); });
+}
+
+std::vector<StabilityLimit> Simulation::stability_limits() const {
+  std::vector<StabilityLimit> all;
+  for (const auto& e : effects_) {
+    auto l = e->stability_limits(state_);
+    all.insert(all.end(), l.begin(), l.end());
+  }
+  return all;
+}
+
+void Simulation::initialize(std::optional<double> user_dt, bool dt_override) {
+  dt_choice_ = choose_time_step(stability_limits(), user_dt, dt_override);
+  state_.dt = dt_choice_.dt;
+  rebuild_if_needed(true);
+  compute_forces();
+}
+
+void Simulation::initialize_from_checkpoint(double dt) {
+  dt_choice_ = TimeStepChoice{dt, {}, false};
+  state_.dt = dt;
+  rebuild_if_needed(true);
+}
+
+void Simulation::rebuild_if_needed(bool force) {
+  double travel = 0.0;
+  for (const auto& e : effects_) travel = std::max(travel, e->boundary_travel(state_));
+  if (!force) {
+    // Without a pair list the wall lists still follow particle motion and wall travel.
+    const bool stale = ws_.neighbors.needs_rebuild(state_.particles, travel);
+    if (!stale) return;
+  }
+  if (ws_.has_neighbors) ws_.neighbors.build(state_.particles);
+  else ws_.neighbors.build_reference_only(state_.particles);
+  for (const auto& e : effects_) e->on_rebuild(state_, ws_);
+}
+
+void Simulation::compute_forces() {
+  ParticleArrays& p = state_.particles;
+  std::fill(p.force.begin(), p.force.end(), Vec3{});
+  std::fill(p.torque.begin(), p.torque.end(), Vec3{});
+  for (const auto& e : effects_) e->add_forces(state_, ws_);
+}
+
+void Simulation::step() {
+  const double dt = state_.dt;
+  ParticleArrays& p = state_.particles;
+  half_kick(p, dt);
+  drift(p, dt);
+  for (const auto& e : effects_) e->advance(state_, dt);
+  rebuild_if_needed(false);
+  compute_forces();
+  half_kick(p, dt);
+  state_.time += dt;
+  ++state_.step;
+}
+
+double Simulation::kinetic_energy() const {
+  const ParticleArrays& p = state_.particles;
+  double e = 0.0;
+  for (std::size_t i = 0; i < p.size(); ++i)
+    e += 0.5 * p.mass[i] * norm2(p.velocity[i]) +
+         0.5 * norm2(p.angular_velocity[i]) / p.inv_inertia[i];
+  return e;
+}
+
+double Simulation::potential_energy() const {
+  double e = 0.0;
+  for (const auto& ef : effects_) e += ef->potential_energy(state_, ws_);
+  return e;
+}
+
+std::vector<Observable> Simulation::observables() const {
+  std::vector<Observable> out{{"kinetic_energy", "J", {kinetic_energy()}}};
+  for (const auto& e : effects_) {
+    auto o = e->observables(state_);
+    out.insert(out.end(), o.begin(), o.end());
+  }
+  return out;
+}
+
+std::size_t Simulation::tangential_history_bytes() const {
+  std::size_t b = state_.pair_history.bytes();
+  for (const auto& h : state_.plane_history) b += h.bytes();
+  for (const auto& h : state_.cylinder_history) b += h.bytes();
+  return b;
+}
+
+}  // namespace granbeam

@@ -1,0 +1,47 @@
+#pragma once
+// The step loop: velocity Verlet around the scene's effects, with displacement-triggered
+// neighbour rebuilds. Owns the state, the effects and the derived workspace.
+#include <optional>
+
+#include "sim/core/effect.hpp"
+#include "sim/integrate/time_step.hpp"
+
+namespace granbeam {
+
+class Simulation {
+ public:
+  Simulation(State state, EffectList effects, double skin);
+
+  // Picks dt (auto or the user's, checked against every effect's limit), builds the lists and
+  // computes the forces of the initial state.
+  void initialize(std::optional<double> user_dt, bool dt_override);
+  // Uses forces already present in the state (exact restart) instead of recomputing them.
+  void initialize_from_checkpoint(double dt);
+  void step();
+
+  const State& state() const { return state_; }
+  State& state() { return state_; }
+  const EffectList& effects() const { return effects_; }
+  const Workspace& workspace() const { return ws_; }
+  const TimeStepChoice& time_step() const { return dt_choice_; }
+  std::vector<StabilityLimit> stability_limits() const;
+
+  double kinetic_energy() const;
+  double potential_energy() const;
+  std::vector<Observable> observables() const;
+  // Bytes held for per-contact history (0 for a frictionless scene).
+  std::size_t tangential_history_bytes() const;
+  std::size_t neighbor_builds() const { return ws_.neighbors.build_count(); }
+  void set_threads(int n) { ws_.threads = n; }
+
+ private:
+  void rebuild_if_needed(bool force);
+  void compute_forces();
+
+  State state_;
+  EffectList effects_;
+  Workspace ws_;
+  TimeStepChoice dt_choice_;
+};
+
+}  // namespace granbeam

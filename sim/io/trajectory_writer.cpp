@@ -1,0 +1,170 @@
+#include "sim/io/trajectory_writer.hpp"
+
+#include <unistd.h>
+
+#include <cstdio>
+#include <filesystem>
+
+#include <fmt/format.h>
+
+#include "sim/core/error.hpp"
+
+namespace granbeam {
+
+namespace {
+
+// Creates every missing group of a slash-separated path below parent; returns the last one.
+h5::Id ensure_groups(hid_t parent, const std::string& path) {
+  h5::Id cur(H5Gopen2(parent, ".", H5P_DEFAULT));
+  std::size_t start = 0;
+  while (true) {
+    const std::size_t slash = path.find('/', start);
+    if (slash == std::string::npos) break;
+    const std::string name = path.substr(start, slash - start);
+    h5::Id next(H5Lexists(cur, name.c_str(), H5P_DEFAULT) > 0
+                    ? H5Gopen2(cur, name.c_str(), H5P_DEFAULT)
+                    : H5Gcreate2(cur, name.c_str(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT));
+    cur = std::move(next);
+    start = slash + 1;
+  }
+  return cur;
+}
+
+std::string leaf(const std::string& path) {
+  const std::size_t slash = path.rfind('/');
+  return slash == std::string::npos ? path : path.substr(slash + 1);
+}
+
+}  // namespace
+
+TrajectoryWriter::TrajectoryWriter(const std::string& path, const Simulation& sim,
+                                   OutputOptions options)
+    : path_(path), options_(std::move(options)) {
+  const auto dir = std::filesystem::path(path).parent_path();
+  if (!dir.empty() && !std::filesystem::is_directory(dir))
+    throw InputError(fmt::format("{}: output folder '{}' does not exist", path, dir.string()));
+  tmp_path_ = fmt::format("{}.tmp.{}", path, static_cast<long long>(getpid()));
+  H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);  // errors become exceptions with our message
+  file_ = h5::Id(H5Fcreate(tmp_path_.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT));
+  if (!file_.valid()) throw InputError(fmt::format("{}: cannot create output file", tmp_path_));
+
+  {  // /h5md
+    h5::Id h5md = h5::create_group(file_, "h5md");
+    h5::write_int_array_attribute(h5md, "version", {1, 1});
+    h5::Id author = h5::create_group(h5md, "author");
+    h5::write_string_attribute(author, "name", "granbeam user");
+    h5::Id creator = h5::create_group(h5md, "creator");
+    h5::write_string_attribute(creator, "name", "granbeam");
+    h5::write_string_attribute(creator, "version", GRANBEAM_GIT_DESCRIBE);
+  }
+  h5::Id particles = h5::create_group(file_, "particles");
+  grains_ = h5::create_group(particles, "grains");
+  {
+    h5::Id box = h5::create_group(grains_, "box");
+    h5::write_int_attribute(box, "dimension", 3);
+    h5::write_string_attribute(box, "boundary", "none none none");
+  }
+  const ParticleArrays& p = sim.state().particles;
+  const hsize_t n = p.size();
+  position_ = h5::TimeSeries(grains_, "position", {n, 3}, "m");
+  velocity_ = h5::TimeSeries(grains_, "velocity", {n, 3}, "m s-1");
+  angular_velocity_ = h5::TimeSeries(grains_, "angular_velocity", {n, 3}, "rad s-1");
+  if (options_.forces) {
+    force_ = h5::TimeSeries(grains_, "force", {n, 3}, "N");
+    torque_ = h5::TimeSeries(grains_, "torque", {n, 3}, "N m");
+  }
+  if (options_.radius_changes) radius_ = h5::TimeSeries(grains_, "radius", {n}, "m");
+  else h5::write_doubles(grains_, "radius", {n}, p.radius.data(), "m");
+  h5::write_uint32s(grains_, "id", {n}, p.id.data());
+  h5::write_ints(grains_, "species", {n}, p.material.data());
+  observables_ = h5::create_group(file_, "observables");
+
+  h5::Id params = h5::create_group(file_, "parameters");
+  h5::write_string_dataset(params, "config_toml", options_.resolved_config);
+  h5::write_string_attribute(params, "config_source", options_.config_source);
+  h5::write_string_attribute(params, "stage", options_.stage);
+  std::string effects;
+  for (const auto& e : options_.effects) effects += (effects.empty() ? "" : " ") + e;
+  h5::write_string_attribute(params, "effects", effects);
+  h5::write_double_attribute(params, "dt", sim.state().dt);
+  const auto& choice = sim.time_step();
+  h5::write_string_attribute(params, "dt_limited_by",
+                             choice.limiting.effect + ": " + choice.limiting.reason);
+  h5::write_string_attribute(params, "dt_mode", choice.automatic ? "auto" : "user");
+}
+
+TrajectoryWriter::~TrajectoryWriter() {
+  if (!finished_) {
+    file_.reset();
+    std::remove(tmp_path_.c_str());
+  }
+}
+
+void TrajectoryWriter::write_frame(const Simulation& sim) {
+  const State& s = sim.state();
+  const ParticleArrays& p = s.particles;
+  auto vec_frame = [&](h5::TimeSeries& ts, const std::vector<Vec3>& v) {
+    ts.append(s.step, s.time, reinterpret_cast<const double*>(v.data()));
+  };
+  static_assert(sizeof(Vec3) == 3 * sizeof(double));
+  vec_frame(position_, p.position);
+  vec_frame(velocity_, p.velocity);
+  vec_frame(angular_velocity_, p.angular_velocity);
+  if (options_.forces) {
+    vec_frame(force_, p.force);
+    vec_frame(torque_, p.torque);
+  }
+  if (options_.radius_changes) radius_.append(s.step, s.time, p.radius.data());
+  for (const Observable& o : sim.observables()) {
+    auto it = observable_series_.find(o.name);
+    if (it == observable_series_.end()) {
+      h5::Id parent = ensure_groups(observables_, o.name);
+      std::vector<hsize_t> shape;
+      if (o.value.size() > 1) shape.push_back(o.value.size());
+      it = observable_series_.emplace(o.name, h5::TimeSeries(parent, leaf(o.name), shape, o.unit))
+               .first;
+    }
+    it->second.append(s.step, s.time, o.value.data());
+  }
+  ++frames_;
+}
+
+void TrajectoryWriter::finish(const Provenance& pv) {
+  {
+    h5::Id params(H5Gopen2(file_, "parameters", H5P_DEFAULT));
+    h5::Id g = h5::create_group(params, "provenance");
+    h5::write_string_attribute(g, "git_describe", pv.git_describe);
+    h5::write_string_attribute(g, "version", pv.version);
+    h5::write_string_attribute(g, "config_sha256", pv.config_sha256);
+    h5::write_string_attribute(g, "compiler", pv.compiler);
+    h5::write_string_attribute(g, "hdf5_version", pv.hdf5_version);
+    h5::write_string_attribute(g, "eigen_version", pv.eigen_version);
+    h5::write_string_attribute(g, "command_line", pv.command_line);
+    h5::write_string_attribute(g, "host", pv.host);
+    h5::write_string_attribute(g, "slurm_job_id", pv.slurm_job_id);
+    h5::write_string_attribute(g, "start_time", pv.start_time);
+    h5::write_string_attribute(g, "end_time", pv.end_time);
+    h5::write_int_attribute(g, "threads", pv.threads);
+    h5::write_double_attribute(g, "wall_time", pv.wall_time);
+    h5::write_double_attribute(g, "cpu_time", pv.cpu_time);
+    h5::write_int_attribute(g, "steps", pv.steps);
+    h5::write_double_attribute(g, "particle_steps_per_second", pv.particle_steps_per_second);
+  }
+  observable_series_.clear();
+  position_ = {};
+  velocity_ = {};
+  angular_velocity_ = {};
+  radius_ = {};
+  force_ = {};
+  torque_ = {};
+  grains_.reset();
+  observables_.reset();
+  h5::check(H5Fflush(file_, H5F_SCOPE_GLOBAL), "flush " + tmp_path_);
+  file_.reset();
+  std::error_code ec;
+  std::filesystem::rename(tmp_path_, path_, ec);
+  if (ec) throw InputError(fmt::format("{}: cannot rename from {}: {}", path_, tmp_path_, ec.message()));
+  finished_ = true;
+}
+
+}  // namespace granbeam

@@ -1,0 +1,51 @@
+#pragma once
+// Writes a run as H5MD 1.1: /h5md, /particles/grains/{position,velocity,angular_velocity,...}
+// (step/time/value, value [frames][N][3], SI units, particles in id order), /observables
+// (kinetic energy, wall forces, ...) and /parameters (resolved config, provenance).
+// The file is written under a temporary name and renamed by finish(): an interrupted run never
+// leaves a file under the final name.
+#include <map>
+#include <string>
+#include <vector>
+
+#include "sim/core/simulation.hpp"
+#include "sim/io/hdf5_util.hpp"
+#include "sim/io/provenance.hpp"
+
+namespace granbeam {
+
+struct OutputOptions {
+  std::string stage = "run";
+  std::string resolved_config;   // TOML text
+  std::string config_source;     // file name
+  std::vector<std::string> effects;
+  bool radius_changes = false;   // radius as a time series instead of a fixed dataset
+  bool forces = false;           // force and torque frames
+};
+
+class TrajectoryWriter {
+ public:
+  TrajectoryWriter(const std::string& path, const Simulation& sim, OutputOptions options);
+  ~TrajectoryWriter();
+  TrajectoryWriter(const TrajectoryWriter&) = delete;
+  TrajectoryWriter& operator=(const TrajectoryWriter&) = delete;
+
+  void write_frame(const Simulation& sim);
+  long long frames() const { return frames_; }
+  // Writes provenance, closes and renames the temporary file to the final path.
+  void finish(const Provenance& provenance);
+
+  const std::string& temporary_path() const { return tmp_path_; }
+
+ private:
+  std::string path_, tmp_path_;
+  OutputOptions options_;
+  h5::Id file_, grains_, observables_;
+  h5::TimeSeries position_, velocity_, angular_velocity_, radius_, force_, torque_;
+  std::map<std::string, h5::TimeSeries> observable_series_;
+  std::vector<double> scratch_;
+  long long frames_ = 0;
+  bool finished_ = false;
+};
+
+}  // namespace granbeam
