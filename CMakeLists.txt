@@ -63,7 +63,11 @@ function(granbeam_test_suite name label)
   target_link_libraries(${name} PRIVATE granbeam_sim GTest::gtest GTest::gtest_main)
   target_compile_definitions(${name} PRIVATE GRANBEAM_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
                              GRANBEAM_BIN_DIR="${CMAKE_BINARY_DIR}/bin")
-  gtest_discover_tests(${name} PROPERTIES LABELS ${label} DISCOVERY_TIMEOUT 60)
+  # One OpenMP thread per test process unless a test asks for more: ctest -j runs processes side by
+  # side, and spinning OpenMP teams on an oversubscribed machine slow everything down.
+  gtest_discover_tests(${name} PROPERTIES LABELS "${label}"
+                       ENVIRONMENT "OMP_NUM_THREADS=1;OMP_WAIT_POLICY=passive"
+                       DISCOVERY_TIMEOUT 60)
 endfunction()
 granbeam_test_suite(granbeam_unit_tests unit ${CMAKE_SOURCE_DIR}/tests/unit/*.cpp)
 granbeam_test_suite(granbeam_validation_tests validation ${CMAKE_SOURCE_DIR}/tests/validation/*.cpp)

@@ -1,6 +1,9 @@
 #pragma once
-// Shared helpers for the test suites: build a scene from inline TOML and run it.
+// Shared helpers for the test suites: build scenes from the validation files or inline TOML.
+#include <fmt/format.h>
+
 #include <string>
+#include <vector>
 
 #include "sim/core/scene.hpp"
 
@@ -10,9 +13,21 @@ inline Scene scene_from(const std::string& toml, const std::vector<std::string>&
   return load_scene_text(toml, "test.toml", sets, GRANBEAM_SOURCE_DIR);
 }
 
+inline std::string validation_scene(const std::string& name) {
+  return std::string(GRANBEAM_SOURCE_DIR) + "/experiments/validation/" + name;
+}
+
+inline Scene load_validation(const std::string& name, const std::vector<std::string>& sets = {}) {
+  return load_scene_file(validation_scene(name), sets);
+}
+
 inline Simulation& start(Scene& s) {
   s.simulation->initialize(s.run.dt, s.run.dt_override);
   return *s.simulation;
+}
+
+inline std::string vec(double x, double y, double z) {
+  return fmt::format("[{:.17g}, {:.17g}, {:.17g}]", x, y, z);
 }
 
 }  // namespace granbeam::test_support

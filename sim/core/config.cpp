@@ -233,7 +233,7 @@ void Config::set(const std::string& assignment) {
 ConfigTable Config::root() { return ConfigTable(&table_, "", source_, &used_); }
 
 void Config::check_unknown() const {
-  // Walk every leaf; a key is known when it, or a table containing it was asked for as a leaf.
+  // Walk every table and leaf: each must have been asked for by some reader.
   std::function<void(const toml::node&, const std::string&)> walk = [&](const toml::node& n,
                                                                           const std::string& p) {
     if (const toml::table* t = n.as_table()) {

@@ -2,6 +2,7 @@
 
 #include <filesystem>
 #include <limits>
+#include <set>
 
 #include <fmt/format.h>
 
@@ -24,12 +25,13 @@ namespace {
 Material read_material(const ConfigTable& t, const std::string& name) {
   Material m;
   m.name = name;
-  m.density = t.number("density", 1.0, 1.0e5, "kg/m^3");
-  m.youngs_modulus = t.number("youngs_modulus", 1.0e3, 1.0e13, "Pa");
-  m.poisson_ratio = t.number("poisson_ratio", -0.99, 0.4999, "-");
-  m.dissipation_A = t.number("dissipation_A", 0.0, 0.0, 1.0e-2, "s");
-  m.friction = t.number("friction", 0.0, 0.0, 10.0, "-");
-  m.tangential_damping = t.number("tangential_damping", 0.0, 0.0, 10.0, "-");
+  // Defaults are the paper's grain (physics.md, "Particles"); see Material.
+  m.density = t.number("density", m.density, 1.0, 1.0e5, "kg/m^3");
+  m.youngs_modulus = t.number("youngs_modulus", m.youngs_modulus, 1.0e3, 1.0e13, "Pa");
+  m.poisson_ratio = t.number("poisson_ratio", m.poisson_ratio, -0.99, 0.4999, "-");
+  m.dissipation_A = t.number("dissipation_A", m.dissipation_A, 0.0, 1.0e-2, "s");
+  m.friction = t.number("friction", m.friction, 0.0, 10.0, "-");
+  m.tangential_damping = t.number("tangential_damping", m.tangential_damping, 0.0, 10.0, "-");
   return m;
 }
 
@@ -205,9 +207,11 @@ Scene build_scene(Config& config, const std::string& base_dir) {
       sp.material = material_index(mats, t, "material");
       sp.radius = t.number("radius", 1.0e-6, 1.0e3, "m");
       sp.length = t.number("length", 0.0, 0.0, 1.0e3, "m");
-      sp.inside = t.string("side", "outside") == "inside";
-      if (t.has("side") && t.string("side", "") != "inside" && t.string("side", "") != "outside")
-        t.fail("side", "expected \"inside\" or \"outside\"");
+      const std::string side = t.string("side", "outside");
+      if (side != "inside" && side != "outside") t.fail("side", "expected \"inside\" or \"outside\"");
+      sp.inside = side == "inside";
+      if (sp.inside && sp.length > 0.0)
+        t.fail("length", "a container cylinder (side = \"inside\") is always infinite");
       CylinderState cs;
       cs.point = t.vec3("point");
       cs.axis = unit_vector(t, "axis");
@@ -215,6 +219,16 @@ Scene build_scene(Config& config, const std::string& base_dir) {
       cylinders.push_back(sp);
       state.cylinders.push_back(cs);
     }
+  }
+
+  {
+    std::set<std::string> labels;
+    for (const auto& sp : planes)
+      if (!labels.insert(sp.label).second || sp.label.find('/') != std::string::npos)
+        throw InputError(fmt::format("{}: wall label '{}' is repeated or contains '/'", config.source(), sp.label));
+    for (const auto& sp : cylinders)
+      if (!labels.insert(sp.label).second || sp.label.find('/') != std::string::npos)
+        throw InputError(fmt::format("{}: wall label '{}' is repeated or contains '/'", config.source(), sp.label));
   }
 
   // Neighbour skin: default a fifth of the mean radius.
@@ -225,6 +239,9 @@ Scene build_scene(Config& config, const std::string& base_dir) {
 
   // Effects: exactly those the scene lists.
   EffectList effects;
+  if (!contacts && (!planes.empty() || !cylinders.empty()))
+    throw InputError(fmt::format("{}: walls need [effects.contacts] to choose the contact law",
+                                 config.source()));
   if (auto eff = root.table("effects")) {
     if (contacts) {
       const std::string normal = contacts->string("normal", "hertz_brilliantov");
@@ -233,14 +250,17 @@ Scene build_scene(Config& config, const std::string& base_dir) {
       const std::string tangential = contacts->string("tangential", "kruggel_emden");
       policy.reference_speed = contacts->number("reference_speed", 1.0, 1.0e-6, 1.0e3, "m/s");
       const bool pairs = contacts->boolean("between_particles", true);
-      if (tangential == KruggelEmdenTangential::kName)
+      // mu = 0 for every pair means no tangential force at all: run the frictionless loop and
+      // allocate no spring history (physics.md, "Tangential force").
+      bool any_friction = false;
+      for (int a = 0; a < mats.size(); ++a)
+        for (int b = 0; b < mats.size(); ++b) any_friction |= mats.pair(a, b).friction > 0.0;
+      if (tangential == KruggelEmdenTangential::kName && any_friction)
         add_contact_effects<KruggelEmdenTangential>(effects, state, mats, policy, pairs, planes, cylinders, skin);
-      else if (tangential == NoTangential::kName)
+      else if (tangential == NoTangential::kName || tangential == KruggelEmdenTangential::kName)
         add_contact_effects<NoTangential>(effects, state, mats, policy, pairs, planes, cylinders, skin);
       else
         contacts->fail("tangential", fmt::format("unknown tangential law '{}' (available: kruggel_emden, none)", tangential));
-    } else if (!planes.empty() || !cylinders.empty()) {
-      throw InputError(fmt::format("{}: walls need [effects.contacts] to choose the contact law", config.source()));
     }
     if (auto g = eff->table("gravity"))
       effects.push_back(std::make_unique<Gravity>(g->vec3("acceleration", {0.0, 0.0, -9.81})));
@@ -249,7 +269,7 @@ Scene build_scene(Config& config, const std::string& base_dir) {
     if (auto g = eff->table("radius_growth")) {
       std::vector<double> dens;
       for (const Material& m : mats.materials()) dens.push_back(m.density);
-      effects.push_back(std::make_unique<RadiusGrowth>(g->number("rate", -1.0e6, 1.0e6, "1/s"), dens));
+      effects.push_back(std::make_unique<RadiusGrowth>(g->number("rate", 0.0, 1.0e6, "1/s"), dens));
     }
   }
   for (const auto& e : effects) scene.effect_names.push_back(e->name());

@@ -2,6 +2,8 @@
 // Lubachevsky-Stillinger growth: every step R_i <- R_i (1 + g dt), masses at fixed density.
 #include <vector>
 
+#include <fmt/format.h>
+
 #include "sim/contact/materials.hpp"
 #include "sim/core/effect.hpp"
 
@@ -19,6 +21,12 @@ class RadiusGrowth final : public Effect {
       p.set_radius(i, p.radius[i] * factor, density_[p.material[i]]);
   }
   double rate() const { return rate_; }
+  // Keep the radius change per step below 1% so overlaps grow smoothly.
+  std::vector<StabilityLimit> stability_limits(const State&) const override {
+    if (rate_ <= 0.0) return {};
+    return {{name(), fmt::format("growth rate g = {:.4g} 1/s (g dt <= 0.01)", rate_), 0.01 / rate_,
+             0.01 / rate_}};
+  }
 
  private:
   double rate_;

@@ -1,5 +1,6 @@
 #include "sim/io/hdf5_util.hpp"
 
+#include <algorithm>
 #include <stdexcept>
 
 namespace granbeam::h5 {
@@ -45,6 +46,20 @@ void write_string_attribute(hid_t obj, const std::string& name, const std::strin
   Id attr(check(H5Acreate2(obj, name.c_str(), type, space, H5P_DEFAULT, H5P_DEFAULT),
                 "create attribute " + name));
   check(H5Awrite(attr, type, value.c_str()), "write attribute " + name);
+}
+
+void write_string_array_attribute(hid_t obj, const std::string& name,
+                                  const std::vector<std::string>& values) {
+  std::size_t len = 1;
+  for (const auto& v : values) len = std::max(len, v.size() + 1);
+  std::vector<char> buf(len * values.size(), '\0');
+  for (std::size_t i = 0; i < values.size(); ++i) values[i].copy(buf.data() + i * len, values[i].size());
+  Id type = string_type(len);
+  const hsize_t n = values.size();
+  Id space(H5Screate_simple(1, &n, nullptr));
+  Id attr(check(H5Acreate2(obj, name.c_str(), type, space, H5P_DEFAULT, H5P_DEFAULT),
+                "create attribute " + name));
+  check(H5Awrite(attr, type, buf.data()), "write attribute " + name);
 }
 
 void write_double_attribute(hid_t obj, const std::string& name, double value) {

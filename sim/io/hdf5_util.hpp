@@ -38,6 +38,8 @@ hid_t check(hid_t status, const std::string& what);
 
 Id create_group(hid_t parent, const std::string& name);
 void write_string_attribute(hid_t obj, const std::string& name, const std::string& value);
+void write_string_array_attribute(hid_t obj, const std::string& name,
+                                  const std::vector<std::string>& values);
 void write_double_attribute(hid_t obj, const std::string& name, double value);
 void write_int_attribute(hid_t obj, const std::string& name, long long value);
 void write_int_array_attribute(hid_t obj, const std::string& name, const std::vector<int>& v);

@@ -62,7 +62,7 @@ TrajectoryWriter::TrajectoryWriter(const std::string& path, const Simulation& si
   {
     h5::Id box = h5::create_group(grains_, "box");
     h5::write_int_attribute(box, "dimension", 3);
-    h5::write_string_attribute(box, "boundary", "none none none");
+    h5::write_string_array_attribute(box, "boundary", {"none", "none", "none"});
   }
   const ParticleArrays& p = sim.state().particles;
   const hsize_t n = p.size();
@@ -89,7 +89,9 @@ TrajectoryWriter::TrajectoryWriter(const std::string& path, const Simulation& si
   h5::write_double_attribute(params, "dt", sim.state().dt);
   const auto& choice = sim.time_step();
   h5::write_string_attribute(params, "dt_limited_by",
-                             choice.limiting.effect + ": " + choice.limiting.reason);
+                             choice.limiting.effect.empty()
+                                 ? std::string("none")
+                                 : choice.limiting.effect + ": " + choice.limiting.reason);
   h5::write_string_attribute(params, "dt_mode", choice.automatic ? "auto" : "user");
 }
 

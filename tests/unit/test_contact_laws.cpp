@@ -1,0 +1,94 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "sim/contact/hertz_brilliantov_normal.hpp"
+#include "sim/contact/materials.hpp"
+#include "sim/contact/tangential_laws.hpp"
+#include "sim/contact/time_scales.hpp"
+
+using namespace granbeam;
+
+namespace {
+Material grain() {
+  Material m;
+  m.name = "grain";
+  return m;  // defaults: rho 2000, E 1e8, nu 0.245, A 7e-6, mu 0.3, gamma 0.3
+}
+}  // namespace
+
+TEST(Materials, EqualMaterials_ReduceToThePapersHertzAndTangentialStiffness) {
+  const MaterialTable t({grain()}, 2.0);
+  const ContactParameters& p = t.pair(0, 0);
+  const double E = 1e8, nu = 0.245, R = 1.25e-3, xi = 1e-5;
+  // rho_H = 2 E sqrt(R_eff) / (3 (1 - nu^2)) for equal materials (physics.md).
+  EXPECT_NEAR(p.hertz_factor * std::sqrt(R), 2 * E * std::sqrt(R) / (3 * (1 - nu * nu)), 1e-6);
+  // k_t = 8 E / (2 (1+nu)(2-nu)) sqrt(R_eff xi), the paper's value.
+  EXPECT_NEAR(p.tangential_factor * std::sqrt(R * xi),
+              8 * E / (2 * (1 + nu) * (2 - nu)) * std::sqrt(R * xi), 1e-9);
+}
+
+TEST(Materials, UnlikeMaterials_MixEffectiveModulusAndOverridesApply) {
+  Material steel = grain();
+  steel.name = "steel";
+  steel.youngs_modulus = 2e11;
+  steel.poisson_ratio = 0.3;
+  steel.friction = 0.5;
+  InteractionOverride o;
+  o.a = 0, o.b = 1, o.friction = 1.2;
+  const MaterialTable t({grain(), steel}, 2.0, {o});
+  const double e_star = 1.0 / ((1 - 0.245 * 0.245) / 1e8 + (1 - 0.09) / 2e11);
+  EXPECT_NEAR(t.pair(0, 1).effective_modulus, e_star, 1e-6 * e_star);
+  EXPECT_DOUBLE_EQ(t.pair(0, 1).hertz_factor, t.pair(1, 0).hertz_factor);
+  EXPECT_DOUBLE_EQ(t.pair(0, 1).friction, 1.2);
+  EXPECT_DOUBLE_EQ(t.pair(1, 0).friction, 1.2);
+  EXPECT_DOUBLE_EQ(t.pair(1, 1).friction, 0.5);
+}
+
+TEST(HertzBrilliantov, Force_IsHertzPlusDampingAndNeverAttractive) {
+  const MaterialTable t({grain()}, 2.0);
+  const ContactParameters& p = t.pair(0, 0);
+  const double sr = std::sqrt(1.25e-3), xi = 2e-5;
+  const double elastic = p.hertz_factor * sr * std::pow(xi, 1.5);
+  EXPECT_NEAR(HertzBrilliantovNormal::force(p, sr, xi, std::sqrt(xi), 0.0), elastic, 1e-12 * elastic);
+  const double approaching = HertzBrilliantovNormal::force(p, sr, xi, std::sqrt(xi), 0.5);
+  EXPECT_NEAR(approaching, elastic + p.hertz_factor * sr * 1.5 * 7e-6 * std::sqrt(xi) * 0.5,
+              1e-12 * approaching);
+  // Fast separation: damping would pull; the force is clamped at zero.
+  EXPECT_EQ(HertzBrilliantovNormal::force(p, sr, xi, std::sqrt(xi), -100.0), 0.0);
+}
+
+TEST(KruggelEmden, CoulombCap_LimitsForceAndResetsSpringToElasticPart) {
+  const MaterialTable t({grain()}, 2.0);
+  const ContactParameters& p = t.pair(0, 0);
+  const double sr = std::sqrt(1.25e-3), xi = 1e-5, sx = std::sqrt(xi);
+  const Vec3 n{0, 0, 1}, vt{1.0, 0, 0};
+  Vec3 spring{};
+  const double fn = 0.01;
+  const Vec3 ft = KruggelEmdenTangential::force(p, sr, sx, 1e-4, fn, n, vt, 1e-6, spring);
+  EXPECT_NEAR(norm(ft), 0.3 * fn, 1e-15);
+  EXPECT_LT(ft.x, 0.0);  // opposes the sliding
+  const double kt = p.tangential_factor * sr * sx;
+  EXPECT_NEAR(spring.x, -ft.x / (2.0 / 3.0 * kt), 1e-18);
+}
+
+TEST(KruggelEmden, SpringRotation_KeepsLengthAndLiesInTheNewTangentPlane) {
+  const MaterialTable t({grain()}, 2.0);
+  ContactParameters p = t.pair(0, 0);
+  p.friction = 1e9;  // no slip
+  Vec3 spring{1e-6, 0, 0};
+  const Vec3 n = normalized(Vec3{0.1, 0, 1});
+  KruggelEmdenTangential::force(p, 0.03, 0.003, 1e-4, 1.0, n, {}, 1e-6, spring);
+  EXPECT_NEAR(norm(spring), 1e-6, 1e-18);
+  EXPECT_NEAR(dot(spring, n), 0.0, 1e-20);
+}
+
+TEST(TimeScales, RayleighAndHertzTimes_MatchPhysicsMdValues) {
+  // t_c = 1.64e-4 s for two R = 2.5 mm spheres at 2 m/s (physics.md).
+  const double m = 2000 * 4.0 / 3.0 * M_PI * std::pow(2.5e-3, 3);
+  const double e_star = 1e8 / (2 * (1 - 0.245 * 0.245));
+  EXPECT_NEAR(hertz_contact_time(m / 2, 1.25e-3, e_star, 2.0), 1.64e-4, 0.005e-4);
+  const double g = 1e8 / (2 * 1.245);
+  EXPECT_NEAR(rayleigh_time(2.5e-3, grain()),
+              M_PI * 2.5e-3 * std::sqrt(2000 / g) / (0.1631 * 0.245 + 0.8766), 1e-15);
+}
