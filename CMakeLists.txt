@@ -54,7 +54,7 @@ target_link_libraries(granbeam-run PRIVATE granbeam_sim CLI11::CLI11)
 # --- tests ---
 enable_testing()
 include(GoogleTest)
-function(granbeam_test_suite name label)
+function(granbeam_test_suite name label extra_property extra_value)
   file(GLOB srcs CONFIGURE_DEPENDS ${ARGN})
   if(NOT srcs)
     return()
@@ -67,10 +67,16 @@ function(granbeam_test_suite name label)
   # side, and spinning OpenMP teams on an oversubscribed machine slow everything down.
   gtest_discover_tests(${name} PROPERTIES LABELS "${label}"
                        ENVIRONMENT "OMP_NUM_THREADS=1;OMP_WAIT_POLICY=passive"
+                       ${extra_property} ${extra_value}
                        DISCOVERY_TIMEOUT 60)
 endfunction()
-granbeam_test_suite(granbeam_unit_tests unit ${CMAKE_SOURCE_DIR}/tests/unit/*.cpp)
-granbeam_test_suite(granbeam_validation_tests validation ${CMAKE_SOURCE_DIR}/tests/validation/*.cpp)
+granbeam_test_suite(granbeam_unit_tests unit TIMEOUT 600 ${CMAKE_SOURCE_DIR}/tests/unit/*.cpp)
+file(GLOB GRANBEAM_VALIDATION_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/tests/validation/test_*.cpp)
+list(FILTER GRANBEAM_VALIDATION_SOURCES EXCLUDE REGEX "test_threads_")
+granbeam_test_suite(granbeam_validation_tests validation TIMEOUT 1200 ${GRANBEAM_VALIDATION_SOURCES})
+# Tests that run OpenMP teams of several threads: never side by side with other tests.
+granbeam_test_suite(granbeam_threads_tests validation RUN_SERIAL TRUE
+                    ${CMAKE_SOURCE_DIR}/tests/validation/test_threads_*.cpp)
 if(TARGET granbeam_validation_tests)
   add_dependencies(granbeam_validation_tests granbeam-run)
 endif()

@@ -51,7 +51,7 @@ TEST(GranbeamRun, EveryValidationScene_RunsAndWritesH5mdFrames) {
     std::string log;
     // 200 steps of each scene, three frames.
     ASSERT_EQ(run("--config " + entry.path().string() + " --out " + out.string() +
-                      " --threads 2 --set run.duration=2e-7 --set run.dt=1e-9 "
+                      " --threads 1 --set run.duration=2e-7 --set run.dt=1e-9 "
                       "--set run.output_interval=1e-7",
                   &log),
               0)
