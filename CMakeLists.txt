@@ -50,6 +50,8 @@ target_link_libraries(granbeam_sim PUBLIC OpenMP::OpenMP_CXX ${HDF5_C_LIBRARIES}
 # --- executables ---
 add_executable(granbeam-run sim/apps/granbeam_run.cpp)
 target_link_libraries(granbeam-run PRIVATE granbeam_sim CLI11::CLI11)
+add_executable(granbeam-inspect sim/apps/granbeam_inspect.cpp)
+target_link_libraries(granbeam-inspect PRIVATE granbeam_sim CLI11::CLI11)
 
 # --- tests ---
 enable_testing()
@@ -78,5 +80,5 @@ granbeam_test_suite(granbeam_validation_tests validation TIMEOUT 1200 ${GRANBEAM
 granbeam_test_suite(granbeam_threads_tests validation RUN_SERIAL TRUE
                     ${CMAKE_SOURCE_DIR}/tests/validation/test_threads_*.cpp)
 if(TARGET granbeam_validation_tests)
-  add_dependencies(granbeam_validation_tests granbeam-run)
+  add_dependencies(granbeam_validation_tests granbeam-run granbeam-inspect)
 endif()

@@ -148,6 +148,21 @@ std::optional<double> ConfigTable::number_or_auto(const std::string& key, double
   return number(key, lo, hi, unit);
 }
 
+void ConfigTable::skip(const std::string& key) const {
+  const toml::node* n = get(key);
+  if (!n) return;
+  std::function<void(const toml::node&, const std::string&)> mark = [&](const toml::node& x,
+                                                                         const std::string& p) {
+    used_->insert(p);
+    if (const toml::table* t = x.as_table()) {
+      for (const auto& [k, v] : *t) mark(v, p + "." + std::string(k.str()));
+    } else if (const toml::array* a = x.as_array()) {
+      for (std::size_t i = 0; i < a->size(); ++i) mark((*a)[i], p + "." + std::to_string(i));
+    }
+  };
+  mark(*n, key_path(key));
+}
+
 std::optional<ConfigTable> ConfigTable::table(const std::string& key) const {
   const toml::node* n = get(key);
   if (!n) return std::nullopt;

@@ -42,6 +42,9 @@ class ConfigTable {
   std::optional<double> number_or_auto(const std::string& key, double lo, double hi,
                                        const char* unit) const;
 
+  // Marks a key and everything below it as read (keys whose values come from elsewhere,
+  // e.g. particles restored from a checkpoint).
+  void skip(const std::string& key) const;
   std::optional<ConfigTable> table(const std::string& key) const;
   std::vector<ConfigTable> table_array(const std::string& key) const;
   // Names of the sub-tables (e.g. the materials).

@@ -109,7 +109,7 @@ void add_contact_effects(EffectList& effects, State& state, const MaterialTable&
 
 }  // namespace
 
-Scene build_scene(Config& config, const std::string& base_dir) {
+Scene build_scene(Config& config, const std::string& base_dir, const State* restored) {
   Scene scene;
   scene.source = config.source();
   ConfigTable root = config.root();
@@ -124,6 +124,8 @@ Scene build_scene(Config& config, const std::string& base_dir) {
   rs.output_interval = run->number("output_interval", 0.0, 0.0, 1.0e6, "s");
   rs.seed = static_cast<std::uint64_t>(run->integer("seed", 1, 0, std::numeric_limits<std::int64_t>::max()));
   rs.output_forces = run->boolean("output_forces", false);
+  rs.watchdog_interval = run->integer("watchdog_interval", 1000, 1, 1000000000);
+  rs.max_speed = run->number("max_speed", 100.0, 1.0e-6, 1.0e6, "m/s");
   ContactTimeStepPolicy policy;
   policy.auto_fraction = run->number("dt_factor", 0.02, 1.0e-6, 1.0, "-");
   policy.limit_fraction = run->number("dt_limit_factor", 0.1, 1.0e-6, 1.0, "-");
@@ -169,18 +171,31 @@ Scene build_scene(Config& config, const std::string& base_dir) {
   // Particles
   State state;
   Rng rng(rs.seed);
-  if (root.is_array("particles")) {
+  if (restored) {
+    root.skip("particles");
+    state = *restored;
+  } else if (root.is_array("particles")) {
     for (const ConfigTable& t : root.table_array("particles"))
       read_particles(t, mats, state.particles, rng, base_dir);
   } else if (auto t = root.table("particles")) {
     // `particles` as a plain table: [particles.random] and/or [particles.lammps_data].
     read_particles(*t, mats, state.particles, rng, base_dir);
   }
+  if (!restored) state.rng_state = rng.raw_state();
+  for (std::size_t i = 0; i < state.particles.size(); ++i)
+    if (state.particles.material[i] >= mats.size())
+      throw InputError(fmt::format("{}: particle {} refers to material {} but the config defines {}",
+                                   config.source(), i, state.particles.material[i], mats.size()));
   if (state.particles.size() == 0) throw InputError(fmt::format("{}: the scene has no particles", config.source()));
 
-  // Walls
+  // Walls (a restored state keeps its wall positions, velocities and forces)
   std::vector<PlaneSpec> planes;
   std::vector<CylinderSpec> cylinders;
+  const std::vector<PlaneState> restored_planes = restored ? restored->planes : std::vector<PlaneState>{};
+  const std::vector<CylinderState> restored_cylinders =
+      restored ? restored->cylinders : std::vector<CylinderState>{};
+  state.planes.clear();
+  state.cylinders.clear();
   if (auto w = root.table("walls")) {
     for (const ConfigTable& t : w->table_array("plane")) {
       PlaneSpec sp;
@@ -221,6 +236,15 @@ Scene build_scene(Config& config, const std::string& base_dir) {
     }
   }
 
+  if (restored && (state.planes.size() != restored_planes.size() ||
+                   state.cylinders.size() != restored_cylinders.size()))
+    throw InputError(fmt::format("{}: the checkpoint has {} planes and {} cylinders, the config {} and {}",
+                                 config.source(), restored_planes.size(), restored_cylinders.size(),
+                                 state.planes.size(), state.cylinders.size()));
+  if (restored) {
+    state.planes = restored_planes;
+    state.cylinders = restored_cylinders;
+  }
   {
     std::set<std::string> labels;
     for (const auto& sp : planes)
@@ -281,10 +305,11 @@ Scene build_scene(Config& config, const std::string& base_dir) {
 }
 
 Scene load_scene_text(const std::string& text, const std::string& source,
-                      const std::vector<std::string>& overrides, const std::string& base_dir) {
+                      const std::vector<std::string>& overrides, const std::string& base_dir,
+                      const State* restored) {
   Config c = Config::from_string(text, source);
   for (const std::string& o : overrides) c.set(o);
-  return build_scene(c, base_dir);
+  return build_scene(c, base_dir, restored);
 }
 
 Scene load_scene_file(const std::string& path, const std::vector<std::string>& overrides) {

@@ -22,6 +22,8 @@ struct RunSettings {
   bool bench = false;               // [bench]: warm-up then timed steps instead of duration
   std::int64_t bench_warmup_steps = 0;
   std::int64_t bench_timed_steps = 0;
+  std::int64_t watchdog_interval = 1000;  // steps between stability checks
+  double max_speed = 100.0;               // m/s, the watchdog's limit on any grain's speed
 };
 
 struct Scene {
@@ -35,10 +37,12 @@ struct Scene {
 
 // Builds a scene; `overrides` are `KEY=VALUE` strings applied before checking. Relative file
 // paths inside the scene are resolved against base_dir (default: the scene file's folder).
+// With `restored`, particles, walls' states, contact history, time, step and RNG come from it
+// (exact restart) instead of being generated; the config must describe the same walls.
 Scene load_scene_file(const std::string& path, const std::vector<std::string>& overrides = {});
 Scene load_scene_text(const std::string& text, const std::string& source,
                       const std::vector<std::string>& overrides = {},
-                      const std::string& base_dir = ".");
-Scene build_scene(Config& config, const std::string& base_dir);
+                      const std::string& base_dir = ".", const State* restored = nullptr);
+Scene build_scene(Config& config, const std::string& base_dir, const State* restored = nullptr);
 
 }  // namespace granbeam

@@ -31,6 +31,9 @@ void Simulation::initialize(std::optional<double> user_dt, bool dt_override) {
 
 void Simulation::initialize_from_checkpoint(double dt) {
   dt_choice_ = TimeStepChoice{dt, {}, false};
+  for (const StabilityLimit& l : stability_limits())
+    if (dt_choice_.limiting.effect.empty() || l.dt_max < dt_choice_.limiting.dt_max)
+      dt_choice_.limiting = l;
   state_.dt = dt;
   rebuild_if_needed(true);
 }

@@ -1,6 +1,7 @@
 #pragma once
 // The mutable state of a run: everything that changes in time and everything exact restart needs.
 // Read-only parameters live in the effects and the MaterialTable (the model).
+#include <array>
 #include <cstdint>
 #include <vector>
 
@@ -37,6 +38,30 @@ struct CylinderState {
   Vec3 travel;
 };
 
+// The membrane: a closed triangulated skin of mass points joined by edge springs
+// (physics.md, "Membrane"). Plain arrays, all empty for a scene without [membrane].
+struct MembraneState {
+  std::vector<Vec3> position;             // m, per vertex
+  std::vector<Vec3> velocity;             // m/s
+  std::vector<Vec3> force;                // N, total from all effects at the current step
+  std::vector<double> mass;               // kg, consistent lumped mass
+  std::vector<double> inv_mass;           // 1/kg; 0 for a fixed vertex
+  std::vector<std::uint32_t> fixed;       // 1 = translation fixed (support), 0 = free
+  std::vector<std::uint32_t> triangles;   // 3 vertex indices per triangle, outward orientation
+  std::vector<std::uint32_t> edges;       // 2 vertex indices per edge (lower index first)
+  std::vector<double> rest_length;        // m, per edge
+  std::vector<double> stiffness;          // N/m, per edge: k_e = E_m t (A_1 + A_2) / |e|^2
+  // Grain-membrane tangential springs, one per live contact, ordered by particle id; a contact
+  // is identified by the particle id and its contact point, so it survives triangle changes.
+  std::vector<std::uint32_t> contact_particle;
+  std::vector<std::uint32_t> contact_triangle;  // triangle that owned the contact last step
+  std::vector<Vec3> contact_point;              // m
+  std::vector<Vec3> contact_spring;             // m
+  std::size_t size() const { return position.size(); }
+  std::size_t triangle_count() const { return triangles.size() / 3; }
+  std::size_t edge_count() const { return edges.size() / 2; }
+};
+
 struct State {
   ParticleArrays particles;
   std::vector<PlaneState> planes;
@@ -44,9 +69,11 @@ struct State {
   ContactHistory pair_history;                    // empty unless the tangential law has history
   std::vector<ContactHistory> plane_history;      // one per plane (empty without friction)
   std::vector<ContactHistory> cylinder_history;   // one per cylinder
+  MembraneState membrane;                         // empty without [membrane]
   double time = 0.0;        // s
   std::int64_t step = 0;
   double dt = 0.0;          // s
+  std::array<std::uint64_t, 4> rng_state{};  // the scene's random stream after set-up
 };
 
 }  // namespace granbeam

@@ -118,6 +118,172 @@ void write_uint32s(hid_t parent, const std::string& name, const std::vector<hsiz
   write_array(parent, name, shape, H5T_STD_U32LE, H5T_NATIVE_UINT, data, "");
 }
 
+namespace {
+
+Id checked_create_plist(const std::vector<hsize_t>& shape, std::size_t elem_size) {
+  Id plist(H5Pcreate(H5P_DATASET_CREATE));
+  hsize_t total = 1;
+  for (hsize_t d : shape) total *= d;
+  if (shape.empty() || total == 0) return plist;
+  // Chunks of about 1 MiB along the first axis.
+  std::vector<hsize_t> chunk = shape;
+  hsize_t row = elem_size;
+  for (std::size_t i = 1; i < shape.size(); ++i) row *= shape[i];
+  chunk[0] = std::max<hsize_t>(1, std::min<hsize_t>(shape[0], (1u << 20) / std::max<hsize_t>(row, 1)));
+  H5Pset_chunk(plist, static_cast<int>(chunk.size()), chunk.data());
+  H5Pset_fletcher32(plist);
+  H5Pset_shuffle(plist);
+  H5Pset_deflate(plist, 1);
+  return plist;
+}
+
+void write_checked(hid_t parent, const std::string& name, const std::vector<hsize_t>& shape,
+                   hid_t file_type, hid_t mem_type, std::size_t elem, const void* data,
+                   const std::string& unit) {
+  Id space(shape.empty() ? H5Screate(H5S_SCALAR)
+                         : H5Screate_simple(static_cast<int>(shape.size()), shape.data(), nullptr));
+  Id plist = checked_create_plist(shape, elem);
+  Id ds(check(H5Dcreate2(parent, name.c_str(), file_type, space, H5P_DEFAULT, plist, H5P_DEFAULT),
+              "create dataset " + name));
+  hsize_t total = 1;
+  for (hsize_t d : shape) total *= d;
+  if (total > 0) check(H5Dwrite(ds, mem_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data), "write " + name);
+  if (!unit.empty()) write_string_attribute(ds, "unit", unit);
+}
+
+template <class T>
+std::vector<T> read_array(hid_t parent, const std::string& name,
+                          const std::vector<hsize_t>& expect, hid_t mem_type) {
+  const std::vector<hsize_t> shape = dataset_shape(parent, name);
+  bool ok = shape.size() == expect.size();
+  for (std::size_t i = 0; ok && i < shape.size(); ++i) ok = expect[i] == 0 || expect[i] == shape[i];
+  if (!ok) throw std::runtime_error("dataset " + name + " has an unexpected shape");
+  hsize_t total = 1;
+  for (hsize_t d : shape) total *= d;
+  std::vector<T> out(total);
+  if (total == 0) return out;
+  Id ds(H5Dopen2(parent, name.c_str(), H5P_DEFAULT));
+  if (H5Dread(ds, mem_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, out.data()) < 0)
+    throw std::runtime_error("dataset " + name + " is unreadable (corrupt: checksum or format)");
+  return out;
+}
+
+}  // namespace
+
+void write_doubles_checked(hid_t parent, const std::string& name,
+                           const std::vector<hsize_t>& shape, const double* data,
+                           const std::string& unit) {
+  write_checked(parent, name, shape, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, 8, data, unit);
+}
+void write_u64s_checked(hid_t parent, const std::string& name, const std::vector<hsize_t>& shape,
+                        const unsigned long long* data) {
+  write_checked(parent, name, shape, H5T_STD_U64LE, H5T_NATIVE_ULLONG, 8, data, "");
+}
+void write_i32s_checked(hid_t parent, const std::string& name, const std::vector<hsize_t>& shape,
+                        const int* data) {
+  write_checked(parent, name, shape, H5T_STD_I32LE, H5T_NATIVE_INT, 4, data, "");
+}
+void write_u32s_checked(hid_t parent, const std::string& name, const std::vector<hsize_t>& shape,
+                        const unsigned* data) {
+  write_checked(parent, name, shape, H5T_STD_U32LE, H5T_NATIVE_UINT, 4, data, "");
+}
+
+bool exists(hid_t parent, const std::string& path) {
+  std::size_t pos = 0;
+  while (true) {
+    const std::size_t slash = path.find('/', pos + 1);
+    const std::string prefix = path.substr(0, slash);
+    if (!prefix.empty() && prefix != "/" && H5Lexists(parent, prefix.c_str(), H5P_DEFAULT) <= 0)
+      return false;
+    if (slash == std::string::npos) return true;
+    pos = slash;
+  }
+}
+
+std::vector<hsize_t> dataset_shape(hid_t parent, const std::string& name) {
+  if (!exists(parent, name)) throw std::runtime_error("dataset " + name + " is missing");
+  Id ds(H5Dopen2(parent, name.c_str(), H5P_DEFAULT));
+  if (!ds.valid()) throw std::runtime_error("dataset " + name + " cannot be opened");
+  Id sp(H5Dget_space(ds));
+  const int nd = H5Sget_simple_extent_ndims(sp);
+  if (nd < 0) throw std::runtime_error("dataset " + name + " has no valid shape");
+  std::vector<hsize_t> d(static_cast<std::size_t>(nd));
+  H5Sget_simple_extent_dims(sp, d.data(), nullptr);
+  return d;
+}
+
+std::vector<double> read_doubles(hid_t parent, const std::string& name,
+                                 const std::vector<hsize_t>& expect) {
+  return read_array<double>(parent, name, expect, H5T_NATIVE_DOUBLE);
+}
+std::vector<unsigned long long> read_u64s(hid_t parent, const std::string& name,
+                                          const std::vector<hsize_t>& expect) {
+  return read_array<unsigned long long>(parent, name, expect, H5T_NATIVE_ULLONG);
+}
+std::vector<int> read_i32s(hid_t parent, const std::string& name,
+                           const std::vector<hsize_t>& expect) {
+  return read_array<int>(parent, name, expect, H5T_NATIVE_INT);
+}
+std::vector<unsigned> read_u32s(hid_t parent, const std::string& name,
+                                const std::vector<hsize_t>& expect) {
+  return read_array<unsigned>(parent, name, expect, H5T_NATIVE_UINT);
+}
+
+std::string read_string_dataset(hid_t parent, const std::string& name) {
+  if (!exists(parent, name)) throw std::runtime_error("dataset " + name + " is missing");
+  Id ds(H5Dopen2(parent, name.c_str(), H5P_DEFAULT));
+  Id type(H5Dget_type(ds));
+  if (!ds.valid() || H5Tget_class(type) != H5T_STRING || H5Tis_variable_str(type) > 0)
+    throw std::runtime_error("dataset " + name + " is not a fixed-length string");
+  std::string out(H5Tget_size(type), '\0');
+  if (H5Dread(ds, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, out.data()) < 0)
+    throw std::runtime_error("dataset " + name + " is unreadable");
+  out.resize(out.find('\0') == std::string::npos ? out.size() : out.find('\0'));
+  return out;
+}
+
+bool has_attribute(hid_t obj, const std::string& name) {
+  return H5Aexists(obj, name.c_str()) > 0;
+}
+
+std::string read_string_attribute(hid_t obj, const std::string& name) {
+  if (!has_attribute(obj, name)) throw std::runtime_error("attribute " + name + " is missing");
+  Id attr(H5Aopen(obj, name.c_str(), H5P_DEFAULT));
+  Id type(H5Aget_type(attr));
+  if (H5Tget_class(type) != H5T_STRING || H5Tis_variable_str(type) > 0)
+    throw std::runtime_error("attribute " + name + " is not a fixed-length string");
+  Id space(H5Aget_space(attr));
+  if (H5Sget_simple_extent_npoints(space) != 1)
+    throw std::runtime_error("attribute " + name + " is not a single string");
+  std::string out(H5Tget_size(type), '\0');
+  if (H5Aread(attr, type, out.data()) < 0) throw std::runtime_error("attribute " + name + " is unreadable");
+  out.resize(out.find('\0') == std::string::npos ? out.size() : out.find('\0'));
+  return out;
+}
+
+double read_double_attribute(hid_t obj, const std::string& name) {
+  if (!has_attribute(obj, name)) throw std::runtime_error("attribute " + name + " is missing");
+  Id attr(H5Aopen(obj, name.c_str(), H5P_DEFAULT));
+  double v = 0.0;
+  if (H5Aread(attr, H5T_NATIVE_DOUBLE, &v) < 0) throw std::runtime_error("attribute " + name + " is unreadable");
+  return v;
+}
+
+long long read_int_attribute(hid_t obj, const std::string& name) {
+  if (!has_attribute(obj, name)) throw std::runtime_error("attribute " + name + " is missing");
+  Id attr(H5Aopen(obj, name.c_str(), H5P_DEFAULT));
+  long long v = 0;
+  if (H5Aread(attr, H5T_NATIVE_LLONG, &v) < 0) throw std::runtime_error("attribute " + name + " is unreadable");
+  return v;
+}
+
+Id file_access_plist() {
+  Id fapl(H5Pcreate(H5P_FILE_ACCESS));
+  // v1.10+ format: superblock, object headers and B-trees carry checksums.
+  H5Pset_libver_bounds(fapl, H5F_LIBVER_V110, H5F_LIBVER_LATEST);
+  return fapl;
+}
+
 TimeSeries::TimeSeries(hid_t parent, const std::string& name, std::vector<hsize_t> frame_shape,
                        const std::string& unit)
     : frame_shape_(std::move(frame_shape)) {
@@ -135,6 +301,9 @@ TimeSeries::TimeSeries(hid_t parent, const std::string& name, std::vector<hsize_
     Id space(H5Screate_simple(static_cast<int>(dims.size()), dims.data(), max.data()));
     Id plist(H5Pcreate(H5P_DATASET_CREATE));
     H5Pset_chunk(plist, static_cast<int>(chunk.size()), chunk.data());
+    H5Pset_fletcher32(plist);
+    H5Pset_shuffle(plist);
+    H5Pset_deflate(plist, 1);
     return Id(check(H5Dcreate2(group_, ds_name, type, space, H5P_DEFAULT, plist, H5P_DEFAULT),
                     "create dataset " + name + "/" + ds_name));
   };

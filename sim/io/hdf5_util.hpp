@@ -52,6 +52,39 @@ void write_ints(hid_t parent, const std::string& name, const std::vector<hsize_t
 void write_uint32s(hid_t parent, const std::string& name, const std::vector<hsize_t>& shape,
                    const unsigned* data);
 
+// Chunked, shuffled, deflated and Fletcher-32 checksummed dataset (corruption is detected on
+// read). Empty datasets are stored contiguous.
+void write_doubles_checked(hid_t parent, const std::string& name,
+                           const std::vector<hsize_t>& shape, const double* data,
+                           const std::string& unit = "");
+void write_u64s_checked(hid_t parent, const std::string& name, const std::vector<hsize_t>& shape,
+                        const unsigned long long* data);
+void write_i32s_checked(hid_t parent, const std::string& name, const std::vector<hsize_t>& shape,
+                        const int* data);
+void write_u32s_checked(hid_t parent, const std::string& name, const std::vector<hsize_t>& shape,
+                        const unsigned* data);
+
+// Readers: throw std::runtime_error naming the object when it is missing, of another shape or
+// unreadable (checksum failure). `expect` entries of 0 accept any extent.
+std::vector<hsize_t> dataset_shape(hid_t parent, const std::string& name);
+std::vector<double> read_doubles(hid_t parent, const std::string& name,
+                                 const std::vector<hsize_t>& expect);
+std::vector<unsigned long long> read_u64s(hid_t parent, const std::string& name,
+                                          const std::vector<hsize_t>& expect);
+std::vector<int> read_i32s(hid_t parent, const std::string& name,
+                           const std::vector<hsize_t>& expect);
+std::vector<unsigned> read_u32s(hid_t parent, const std::string& name,
+                                const std::vector<hsize_t>& expect);
+std::string read_string_dataset(hid_t parent, const std::string& name);
+std::string read_string_attribute(hid_t obj, const std::string& name);
+double read_double_attribute(hid_t obj, const std::string& name);
+long long read_int_attribute(hid_t obj, const std::string& name);
+bool has_attribute(hid_t obj, const std::string& name);
+bool exists(hid_t parent, const std::string& path);  // every link on the path exists
+
+// File access with the newest format (metadata checksums), errors not printed.
+Id file_access_plist();
+
 // An H5MD time-dependent element: group with extendable step, time and value datasets.
 class TimeSeries {
  public:

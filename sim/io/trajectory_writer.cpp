@@ -1,5 +1,6 @@
 #include "sim/io/trajectory_writer.hpp"
 
+#include <fcntl.h>
 #include <unistd.h>
 
 #include <cstdio>
@@ -8,6 +9,7 @@
 #include <fmt/format.h>
 
 #include "sim/core/error.hpp"
+#include "sim/io/xdmf.hpp"
 
 namespace granbeam {
 
@@ -45,7 +47,8 @@ TrajectoryWriter::TrajectoryWriter(const std::string& path, const Simulation& si
     throw InputError(fmt::format("{}: output folder '{}' does not exist", path, dir.string()));
   tmp_path_ = fmt::format("{}.tmp.{}", path, static_cast<long long>(getpid()));
   H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);  // errors become exceptions with our message
-  file_ = h5::Id(H5Fcreate(tmp_path_.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT));
+  h5::Id fapl = h5::file_access_plist();
+  file_ = h5::Id(H5Fcreate(tmp_path_.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, fapl));
   if (!file_.valid()) throw InputError(fmt::format("{}: cannot create output file", tmp_path_));
 
   {  // /h5md
@@ -66,6 +69,7 @@ TrajectoryWriter::TrajectoryWriter(const std::string& path, const Simulation& si
   }
   const ParticleArrays& p = sim.state().particles;
   const hsize_t n = p.size();
+  particle_count_ = n;
   position_ = h5::TimeSeries(grains_, "position", {n, 3}, "m");
   velocity_ = h5::TimeSeries(grains_, "velocity", {n, 3}, "m s-1");
   angular_velocity_ = h5::TimeSeries(grains_, "angular_velocity", {n, 3}, "rad s-1");
@@ -128,10 +132,14 @@ void TrajectoryWriter::write_frame(const Simulation& sim) {
     }
     it->second.append(s.step, s.time, o.value.data());
   }
+  frame_times_.push_back(s.time);
   ++frames_;
 }
 
-void TrajectoryWriter::finish(const Provenance& pv) {
+std::string TrajectoryWriter::finish(const State& state, const CheckpointMeta& meta,
+                                     const Provenance& pv, const std::string& final_path) {
+  const std::string target = final_path.empty() ? path_ : final_path;
+  write_checkpoint(file_, state, meta);
   {
     h5::Id params(H5Gopen2(file_, "parameters", H5P_DEFAULT));
     h5::Id g = h5::create_group(params, "provenance");
@@ -163,10 +171,23 @@ void TrajectoryWriter::finish(const Provenance& pv) {
   observables_.reset();
   h5::check(H5Fflush(file_, H5F_SCOPE_GLOBAL), "flush " + tmp_path_);
   file_.reset();
+  // Durable before visible: fsync the data, then rename over the final name.
+  if (const int fd = ::open(tmp_path_.c_str(), O_RDONLY); fd >= 0) {
+    ::fsync(fd);
+    ::close(fd);
+  }
   std::error_code ec;
-  std::filesystem::rename(tmp_path_, path_, ec);
-  if (ec) throw InputError(fmt::format("{}: cannot rename from {}: {}", path_, tmp_path_, ec.message()));
+  std::filesystem::rename(tmp_path_, target, ec);
+  if (ec) throw std::runtime_error(fmt::format("{}: cannot rename from {}: {}", target, tmp_path_, ec.message()));
   finished_ = true;
+  XdmfLayout layout;
+  layout.h5_file = std::filesystem::path(target).filename().string();
+  layout.particle_count = particle_count_;
+  layout.times = frame_times_;
+  layout.radius_changes = options_.radius_changes;
+  layout.forces = options_.forces;
+  write_xdmf_sidecar(target + ".xdmf", layout);
+  return target;
 }
 
 }  // namespace granbeam

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "sim/core/simulation.hpp"
+#include "sim/io/checkpoint.hpp"
 #include "sim/io/hdf5_util.hpp"
 #include "sim/io/provenance.hpp"
 
@@ -32,8 +33,11 @@ class TrajectoryWriter {
 
   void write_frame(const Simulation& sim);
   long long frames() const { return frames_; }
-  // Writes provenance, closes and renames the temporary file to the final path.
-  void finish(const Provenance& provenance);
+  // Writes the checkpoint of `state` (normally the final state) and the provenance, closes the
+  // file, renames it to final_path (default: the path given at construction) and writes the
+  // ParaView sidecar final_path.xdmf. Returns the path written.
+  std::string finish(const State& state, const CheckpointMeta& meta, const Provenance& provenance,
+                     const std::string& final_path = "");
 
   const std::string& temporary_path() const { return tmp_path_; }
 
@@ -43,7 +47,8 @@ class TrajectoryWriter {
   h5::Id file_, grains_, observables_;
   h5::TimeSeries position_, velocity_, angular_velocity_, radius_, force_, torque_;
   std::map<std::string, h5::TimeSeries> observable_series_;
-  std::vector<double> scratch_;
+  std::vector<double> frame_times_;
+  std::size_t particle_count_ = 0;
   long long frames_ = 0;
   bool finished_ = false;
 };

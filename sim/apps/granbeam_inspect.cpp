@@ -1,0 +1,220 @@
+// granbeam-inspect: a readable (or --json) summary of any granbeam HDF5 file.
+#include <hdf5.h>
+
+#include <cmath>
+#include <cstdio>
+#include <map>
+#include <numbers>
+#include <sstream>
+
+#include <CLI/CLI.hpp>
+#include <fmt/format.h>
+#include <toml++/toml.h>
+
+#include "sim/core/error.hpp"
+#include "sim/io/checkpoint.hpp"
+#include "sim/io/hdf5_util.hpp"
+#include "sim/neighbors/neighbor_list.hpp"
+
+using namespace granbeam;
+
+namespace {
+
+std::string json_escape(const std::string& s) {
+  std::string o = "\"";
+  for (char c : s) {
+    switch (c) {
+      case '"': o += "\\\""; break;
+      case '\\': o += "\\\\"; break;
+      case '\n': o += "\\n"; break;
+      case '\t': o += "\\t"; break;
+      default:
+        if (static_cast<unsigned char>(c) < 0x20) o += fmt::format("\\u{:04x}", c);
+        else o += c;
+    }
+  }
+  return o + "\"";
+}
+
+std::string json_number(double v) { return std::isfinite(v) ? fmt::format("{:.17g}", v) : "null"; }
+
+struct DatasetInfo {
+  std::string path;
+  std::vector<hsize_t> shape;
+};
+
+herr_t visit(hid_t obj, const char* name, const H5O_info_t* info, void* data) {
+  if (info->type != H5O_TYPE_DATASET) return 0;
+  auto* out = static_cast<std::vector<DatasetInfo>*>(data);
+  DatasetInfo d{std::string("/") + name, {}};
+  try {
+    d.shape = h5::dataset_shape(obj, name);
+  } catch (const std::exception&) {
+  }
+  out->push_back(d);
+  return 0;
+}
+
+int inspect(int argc, char** argv) {
+  CLI::App app{"granbeam-inspect: summary of a granbeam checkpoint or output file"};
+  std::string path;
+  bool json = false;
+  app.add_option("file", path, "HDF5 file written by a granbeam executable")->required();
+  app.add_flag("--json", json, "print one JSON object (keys in docs/checkpoint-format.md)");
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e) == 0 ? 0 : 2;
+  }
+  const LoadedCheckpoint cp = read_checkpoint(path);
+  const State& s = cp.state;
+  const ParticleArrays& p = s.particles;
+  const std::size_t n = p.size();
+
+  // Kinetic energy, grain volume, coordination (particle-particle contacts with overlap > 0).
+  double ke = 0.0, v_grains = 0.0;
+  for (std::size_t i = 0; i < n; ++i) {
+    ke += 0.5 * p.mass[i] * norm2(p.velocity[i]) + 0.5 * norm2(p.angular_velocity[i]) / p.inv_inertia[i];
+    v_grains += 4.0 / 3.0 * std::numbers::pi * std::pow(p.radius[i], 3);
+  }
+  NeighborList nl(0.0);
+  nl.build(p);
+  std::size_t contacts = 0;
+  for (std::size_t k = 0; k < nl.pair_count(); ++k) {
+    const auto i = nl.owner()[k], j = nl.partner()[k];
+    if (norm(p.position[i] - p.position[j]) < p.radius[i] + p.radius[j]) ++contacts;
+  }
+  const double z = n ? 2.0 * static_cast<double>(contacts) / static_cast<double>(n) : 0.0;
+  // Volume fraction inside an axis-aligned box of planes, when the walls form one.
+  double phi = std::nan("");
+  {
+    double lo[3] = {0, 0, 0}, hi[3] = {0, 0, 0};
+    bool has_lo[3] = {false, false, false}, has_hi[3] = {false, false, false};
+    for (const PlaneState& w : s.planes)
+      for (int a = 0; a < 3; ++a) {
+        if (std::abs(w.normal[a]) > 1.0 - 1e-12) {
+          if (w.normal[a] > 0) lo[a] = w.point[a], has_lo[a] = true;
+          else hi[a] = w.point[a], has_hi[a] = true;
+        }
+      }
+    if (has_lo[0] && has_lo[1] && has_lo[2] && has_hi[0] && has_hi[1] && has_hi[2])
+      phi = v_grains / ((hi[0] - lo[0]) * (hi[1] - lo[1]) * (hi[2] - lo[2]));
+  }
+  // Attributes of /parameters and its provenance.
+  h5::Id file(open_granbeam_file(path));
+  std::map<std::string, std::string> prov;
+  std::string effects, dt_limited_by;
+  {
+    h5::Id params(H5Gopen2(file, "/parameters", H5P_DEFAULT));
+    if (h5::has_attribute(params, "effects")) effects = h5::read_string_attribute(params, "effects");
+    if (h5::has_attribute(params, "dt_limited_by"))
+      dt_limited_by = h5::read_string_attribute(params, "dt_limited_by");
+    if (h5::exists(file, "/parameters/provenance")) {
+      h5::Id g(H5Gopen2(file, "/parameters/provenance", H5P_DEFAULT));
+      for (const char* k : {"git_describe", "version", "config_sha256", "compiler", "hdf5_version",
+                            "eigen_version", "command_line", "host", "slurm_job_id", "start_time",
+                            "end_time"})
+        if (h5::has_attribute(g, k)) prov[k] = h5::read_string_attribute(g, k);
+      for (const char* k : {"wall_time", "cpu_time", "particle_steps_per_second"})
+        if (h5::has_attribute(g, k)) prov[k] = json_number(h5::read_double_attribute(g, k));
+      for (const char* k : {"threads", "steps"})
+        if (h5::has_attribute(g, k)) prov[k] = std::to_string(h5::read_int_attribute(g, k));
+    }
+  }
+  std::vector<std::string> materials;
+  try {
+    const toml::table t = toml::parse(cp.config_toml);
+    if (const toml::table* m = t["materials"].as_table())
+      for (const auto& [k, v] : *m) materials.emplace_back(k.str());
+  } catch (const std::exception&) {
+  }
+  std::vector<DatasetInfo> datasets;
+  H5Ovisit(file, H5_INDEX_NAME, H5_ITER_INC, visit, &datasets);
+  std::istringstream es(effects);
+  std::vector<std::string> effect_list;
+  for (std::string e; es >> e;) effect_list.push_back(e);
+
+  auto is_numeric = [](const std::string& k) {
+    return k == "wall_time" || k == "cpu_time" || k == "particle_steps_per_second" ||
+           k == "threads" || k == "steps";
+  };
+  if (json) {
+    std::string o = "{";
+    auto kv = [&](const std::string& k, const std::string& v) {
+      o += (o.size() > 1 ? "," : "") + json_escape(k) + ":" + v;
+    };
+    auto list = [&](const std::vector<std::string>& v) {
+      std::string r = "[";
+      for (std::size_t i = 0; i < v.size(); ++i) r += (i ? "," : "") + json_escape(v[i]);
+      return r + "]";
+    };
+    kv("file", json_escape(path));
+    kv("stage", json_escape(cp.meta.stage));
+    kv("status", json_escape(cp.meta.status));
+    kv("note", json_escape(cp.meta.note));
+    kv("time", json_number(s.time));
+    kv("step", std::to_string(s.step));
+    kv("dt", json_number(s.dt));
+    kv("dt_limited_by", json_escape(dt_limited_by));
+    kv("particle_count", std::to_string(n));
+    kv("membrane_vertex_count", "0");
+    kv("plane_count", std::to_string(s.planes.size()));
+    kv("cylinder_count", std::to_string(s.cylinders.size()));
+    kv("volume_fraction", json_number(phi));
+    kv("coordination_number", json_number(z));
+    kv("kinetic_energy", json_number(ke));
+    kv("effects", list(effect_list));
+    kv("materials", list(materials));
+    std::string pj = "{";
+    for (const auto& [k, v] : prov)
+      pj += (pj.size() > 1 ? "," : "") + json_escape(k) + ":" + (is_numeric(k) ? v : json_escape(v));
+    kv("provenance", pj + "}");
+    std::string dj = "[";
+    for (std::size_t i = 0; i < datasets.size(); ++i) {
+      std::string shape = "[";
+      for (std::size_t d = 0; d < datasets[i].shape.size(); ++d)
+        shape += (d ? "," : "") + std::to_string(datasets[i].shape[d]);
+      dj += (i ? "," : "") + fmt::format("{{\"path\":{},\"shape\":{}]}}", json_escape(datasets[i].path), shape);
+    }
+    kv("datasets", dj + "]");
+    std::printf("%s}\n", o.c_str());
+    return 0;
+  }
+  std::printf("%s\n", path.c_str());
+  std::printf("  stage          %s (%s)%s\n", cp.meta.stage.c_str(), cp.meta.status.c_str(),
+              cp.meta.note.empty() ? "" : (" - " + cp.meta.note).c_str());
+  std::printf("  time / step    %.9g s / %lld   (dt = %.6g s; %s)\n", s.time,
+              static_cast<long long>(s.step), s.dt, dt_limited_by.c_str());
+  std::printf("  particles      %zu (membrane vertices: 0), planes %zu, cylinders %zu\n", n,
+              s.planes.size(), s.cylinders.size());
+  if (std::isfinite(phi)) std::printf("  volume frac.   %.6f (box of planes)\n", phi);
+  std::printf("  coordination   z = %.4f (%zu particle contacts)\n", z, contacts);
+  std::printf("  kinetic energy %.6g J\n", ke);
+  std::printf("  effects        %s\n", effects.c_str());
+  std::string mats;
+  for (const auto& m : materials) mats += (mats.empty() ? "" : ", ") + m;
+  std::printf("  materials      %s\n", mats.c_str());
+  std::printf("  provenance\n");
+  for (const auto& [k, v] : prov) std::printf("    %-26s %s\n", k.c_str(), v.c_str());
+  std::printf("  datasets\n");
+  for (const auto& d : datasets) {
+    std::string shape;
+    for (std::size_t i = 0; i < d.shape.size(); ++i) shape += (i ? " x " : "") + std::to_string(d.shape[i]);
+    std::printf("    %-52s [%s]\n", d.path.c_str(), shape.c_str());
+  }
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  try {
+    return inspect(argc, argv);
+  } catch (const InputError& e) {
+    std::fprintf(stderr, "granbeam-inspect: error: %s\n", e.what());
+    return 2;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "granbeam-inspect: error: %s\n", e.what());
+    return 1;
+  }
+}

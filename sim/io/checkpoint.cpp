@@ -1,0 +1,216 @@
+#include "sim/io/checkpoint.hpp"
+
+#include <filesystem>
+
+#include <fmt/format.h>
+
+#include "sim/core/error.hpp"
+#include "sim/io/hdf5_util.hpp"
+
+namespace granbeam {
+
+namespace {
+
+const double* flat(const std::vector<Vec3>& v) { return reinterpret_cast<const double*>(v.data()); }
+
+std::vector<Vec3> to_vec3(const std::vector<double>& d) {
+  std::vector<Vec3> out(d.size() / 3);
+  for (std::size_t i = 0; i < out.size(); ++i) out[i] = {d[3 * i], d[3 * i + 1], d[3 * i + 2]};
+  return out;
+}
+
+void write_history(hid_t parent, const std::string& name, const ContactHistory& h) {
+  // Only live springs; keys identify the contact by stable ids (see pair_key).
+  std::vector<unsigned long long> keys;
+  std::vector<Vec3> springs;
+  for (std::size_t k = 0; k < h.size(); ++k)
+    if (h.spring[k] != Vec3{}) keys.push_back(h.key[k]), springs.push_back(h.spring[k]);
+  h5::Id g = h5::create_group(parent, name);
+  h5::write_u64s_checked(g, "key", {keys.size()}, keys.data());
+  h5::write_doubles_checked(g, "spring", {springs.size(), 3}, flat(springs), "m");
+}
+
+ContactHistory read_history(hid_t parent, const std::string& name) {
+  ContactHistory h;
+  const auto keys = h5::read_u64s(parent, name + "/key", {0});
+  const auto springs = to_vec3(h5::read_doubles(parent, name + "/spring", {keys.size(), 3}));
+  h.key.assign(keys.begin(), keys.end());
+  h.spring = springs;
+  return h;
+}
+
+template <class W>
+void write_walls(hid_t parent, const std::string& name, const std::vector<W>& walls, bool plane) {
+  h5::Id g = h5::create_group(parent, name);
+  std::vector<Vec3> a, b, v, f, t;
+  for (const W& w : walls) {
+    a.push_back(w.point);
+    if constexpr (requires { w.normal; }) b.push_back(w.normal);
+    else b.push_back(w.axis);
+    v.push_back(w.velocity), f.push_back(w.force), t.push_back(w.travel);
+  }
+  const hsize_t n = walls.size();
+  h5::write_doubles_checked(g, "point", {n, 3}, flat(a), "m");
+  h5::write_doubles_checked(g, plane ? "normal" : "axis", {n, 3}, flat(b));
+  h5::write_doubles_checked(g, "velocity", {n, 3}, flat(v), "m s-1");
+  h5::write_doubles_checked(g, "force", {n, 3}, flat(f), "N");
+  h5::write_doubles_checked(g, "travel", {n, 3}, flat(t), "m");
+}
+
+template <class W>
+std::vector<W> read_walls(hid_t parent, const std::string& name, bool plane) {
+  const auto n = h5::dataset_shape(parent, name + "/point");
+  if (n.size() != 2) throw std::runtime_error(name + "/point has an unexpected shape");
+  const auto a = to_vec3(h5::read_doubles(parent, name + "/point", {n[0], 3}));
+  const auto b = to_vec3(h5::read_doubles(parent, name + (plane ? "/normal" : "/axis"), {n[0], 3}));
+  const auto v = to_vec3(h5::read_doubles(parent, name + "/velocity", {n[0], 3}));
+  const auto f = to_vec3(h5::read_doubles(parent, name + "/force", {n[0], 3}));
+  const auto t = to_vec3(h5::read_doubles(parent, name + "/travel", {n[0], 3}));
+  std::vector<W> out(n[0]);
+  for (std::size_t i = 0; i < out.size(); ++i) {
+    out[i].point = a[i];
+    if constexpr (requires { out[i].normal; }) out[i].normal = b[i];
+    else out[i].axis = b[i];
+    out[i].velocity = v[i], out[i].force = f[i], out[i].travel = t[i];
+  }
+  return out;
+}
+
+}  // namespace
+
+void write_checkpoint(hid_t file, const State& s, const CheckpointMeta& meta) {
+  h5::Id cp = h5::create_group(file, "checkpoint");
+  h5::write_int_attribute(cp, "schema_version", kCheckpointSchemaVersion);
+  h5::write_string_attribute(cp, "stage", meta.stage);
+  h5::write_string_attribute(cp, "status", meta.status);
+  h5::write_string_attribute(cp, "note", meta.note);
+  h5::write_int_attribute(cp, "step", s.step);
+  h5::write_double_attribute(cp, "time", s.time);
+  h5::write_double_attribute(cp, "dt", s.dt);
+  const ParticleArrays& p = s.particles;
+  const hsize_t n = p.size();
+  h5::write_int_attribute(cp, "particle_count", static_cast<long long>(n));
+  {
+    h5::Id g = h5::create_group(cp, "particles");
+    h5::write_doubles_checked(g, "position", {n, 3}, flat(p.position), "m");
+    h5::write_doubles_checked(g, "velocity", {n, 3}, flat(p.velocity), "m s-1");
+    h5::write_doubles_checked(g, "angular_velocity", {n, 3}, flat(p.angular_velocity), "rad s-1");
+    h5::write_doubles_checked(g, "force", {n, 3}, flat(p.force), "N");
+    h5::write_doubles_checked(g, "torque", {n, 3}, flat(p.torque), "N m");
+    h5::write_doubles_checked(g, "radius", {n}, p.radius.data(), "m");
+    h5::write_doubles_checked(g, "mass", {n}, p.mass.data(), "kg");
+    h5::write_doubles_checked(g, "inv_mass", {n}, p.inv_mass.data(), "kg-1");
+    h5::write_doubles_checked(g, "inv_inertia", {n}, p.inv_inertia.data(), "kg-1 m-2");
+    h5::write_u32s_checked(g, "id", {n}, p.id.data());
+    h5::write_i32s_checked(g, "material", {n}, p.material.data());
+  }
+  {
+    h5::Id g = h5::create_group(cp, "contacts");
+    write_history(g, "pairs", s.pair_history);
+    h5::Id pl = h5::create_group(g, "planes");
+    for (std::size_t w = 0; w < s.plane_history.size(); ++w)
+      write_history(pl, std::to_string(w), s.plane_history[w]);
+    h5::Id cy = h5::create_group(g, "cylinders");
+    for (std::size_t w = 0; w < s.cylinder_history.size(); ++w)
+      write_history(cy, std::to_string(w), s.cylinder_history[w]);
+  }
+  {
+    h5::Id g = h5::create_group(cp, "walls");
+    write_walls(g, "planes", s.planes, true);
+    write_walls(g, "cylinders", s.cylinders, false);
+  }
+  const std::array<unsigned long long, 4> rng{s.rng_state[0], s.rng_state[1], s.rng_state[2],
+                                              s.rng_state[3]};
+  h5::write_u64s_checked(cp, "rng_state", {4}, rng.data());
+}
+
+hid_t open_granbeam_file(const std::string& path) {
+  H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
+  if (!std::filesystem::exists(path)) throw InputError(fmt::format("{}: file does not exist", path));
+  if (H5Fis_hdf5(path.c_str()) <= 0)
+    throw InputError(fmt::format("{}: not a readable HDF5 file (truncated or corrupt?)", path));
+  h5::Id fapl = h5::file_access_plist();
+  const hid_t f = H5Fopen(path.c_str(), H5F_ACC_RDONLY, fapl);
+  if (f < 0) throw InputError(fmt::format("{}: cannot open as HDF5 (truncated or corrupt?)", path));
+  try {
+    h5::Id creator(H5Gopen2(f, "/h5md/creator", H5P_DEFAULT));
+    if (!creator.valid() || h5::read_string_attribute(creator, "name") != "granbeam")
+      throw std::runtime_error("x");
+  } catch (const std::exception&) {
+    H5Fclose(f);
+    throw InputError(fmt::format("{}: not a granbeam file (no /h5md/creator name = \"granbeam\")", path));
+  }
+  return f;
+}
+
+LoadedCheckpoint read_checkpoint(const std::string& path) {
+  h5::Id file(open_granbeam_file(path));
+  LoadedCheckpoint out;
+  try {
+    if (!h5::exists(file, "/checkpoint"))
+      throw std::runtime_error("has no /checkpoint group (not a checkpoint)");
+    h5::Id cp(H5Gopen2(file, "/checkpoint", H5P_DEFAULT));
+    const long long version = h5::read_int_attribute(cp, "schema_version");
+    if (version != kCheckpointSchemaVersion)
+      throw std::runtime_error(fmt::format("checkpoint schema version {} (this build reads {})",
+                                           version, kCheckpointSchemaVersion));
+    out.meta.stage = h5::read_string_attribute(cp, "stage");
+    out.meta.status = h5::read_string_attribute(cp, "status");
+    out.meta.note = h5::read_string_attribute(cp, "note");
+    State& s = out.state;
+    s.step = h5::read_int_attribute(cp, "step");
+    s.time = h5::read_double_attribute(cp, "time");
+    s.dt = h5::read_double_attribute(cp, "dt");
+    const long long n_attr = h5::read_int_attribute(cp, "particle_count");
+    if (n_attr < 0 || !(s.dt > 0.0) || s.step < 0)
+      throw std::runtime_error("checkpoint attributes are implausible (corrupt?)");
+    const hsize_t n = static_cast<hsize_t>(n_attr);
+    ParticleArrays& p = s.particles;
+    const std::string g = "/checkpoint/particles/";
+    p.position = to_vec3(h5::read_doubles(file, g + "position", {n, 3}));
+    p.velocity = to_vec3(h5::read_doubles(file, g + "velocity", {n, 3}));
+    p.angular_velocity = to_vec3(h5::read_doubles(file, g + "angular_velocity", {n, 3}));
+    p.force = to_vec3(h5::read_doubles(file, g + "force", {n, 3}));
+    p.torque = to_vec3(h5::read_doubles(file, g + "torque", {n, 3}));
+    p.radius = h5::read_doubles(file, g + "radius", {n});
+    p.mass = h5::read_doubles(file, g + "mass", {n});
+    p.inv_mass = h5::read_doubles(file, g + "inv_mass", {n});
+    p.inv_inertia = h5::read_doubles(file, g + "inv_inertia", {n});
+    p.id = h5::read_u32s(file, g + "id", {n});
+    const auto mat = h5::read_i32s(file, g + "material", {n});
+    p.material.assign(mat.begin(), mat.end());
+    for (std::size_t i = 0; i < n; ++i)
+      if (!(p.radius[i] > 0.0) || !(p.mass[i] > 0.0) || p.material[i] < 0)
+        throw std::runtime_error(fmt::format("particle {} has a non-positive radius or mass", i));
+    s.pair_history = read_history(file, "/checkpoint/contacts/pairs");
+    auto count_groups = [&](const std::string& path) {
+      h5::Id grp(H5Gopen2(file, path.c_str(), H5P_DEFAULT));
+      H5G_info_t info{};
+      if (!grp.valid() || H5Gget_info(grp, &info) < 0) throw std::runtime_error(path + " is missing");
+      return static_cast<std::size_t>(info.nlinks);
+    };
+    for (std::size_t w = 0, nw = count_groups("/checkpoint/contacts/planes"); w < nw; ++w)
+      s.plane_history.push_back(read_history(file, "/checkpoint/contacts/planes/" + std::to_string(w)));
+    for (std::size_t w = 0, nw = count_groups("/checkpoint/contacts/cylinders"); w < nw; ++w)
+      s.cylinder_history.push_back(
+          read_history(file, "/checkpoint/contacts/cylinders/" + std::to_string(w)));
+    s.planes = read_walls<PlaneState>(file, "/checkpoint/walls/planes", true);
+    s.cylinders = read_walls<CylinderState>(file, "/checkpoint/walls/cylinders", false);
+    const auto rng = h5::read_u64s(file, "/checkpoint/rng_state", {4});
+    for (int i = 0; i < 4; ++i) s.rng_state[i] = rng[i];
+    out.config_toml = h5::read_string_dataset(file, "/parameters/config_toml");
+    h5::Id params(H5Gopen2(file, "/parameters", H5P_DEFAULT));
+    out.config_source = h5::read_string_attribute(params, "config_source");
+    if (h5::exists(file, "/parameters/provenance")) {
+      h5::Id prov(H5Gopen2(file, "/parameters/provenance", H5P_DEFAULT));
+      out.config_sha256 = h5::read_string_attribute(prov, "config_sha256");
+    }
+  } catch (const InputError&) {
+    throw;
+  } catch (const std::exception& e) {
+    throw InputError(fmt::format("{}: {}", path, e.what()));
+  }
+  return out;
+}
+
+}  // namespace granbeam
