@@ -1,0 +1,62 @@
+#pragma once
+// Runs the project's executables from tests and compares checkpoints bit for bit.
+#include <sys/wait.h>
+
+#include <cstdlib>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+#include "sim/io/checkpoint.hpp"
+
+namespace granbeam::test_support {
+
+inline std::string exe(const std::string& name) { return std::string(GRANBEAM_BIN_DIR) + "/" + name; }
+
+struct CommandResult {
+  int code = -1;
+  std::string output;  // stdout and stderr
+};
+
+inline CommandResult run_command(const std::string& cmd) {
+  static int counter = 0;
+  const auto log = std::filesystem::temp_directory_path() /
+                   ("granbeam_cmd_" + std::to_string(::getpid()) + "_" + std::to_string(counter++) + ".log");
+  const int rc = std::system((cmd + " > " + log.string() + " 2>&1").c_str());
+  CommandResult r;
+  r.code = WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
+  std::ifstream in(log);
+  r.output.assign(std::istreambuf_iterator<char>(in), {});
+  std::filesystem::remove(log);
+  return r;
+}
+
+template <class T>
+bool same_bits(const std::vector<T>& a, const std::vector<T>& b) {
+  return a.size() == b.size() && (a.empty() || std::memcmp(a.data(), b.data(), a.size() * sizeof(T)) == 0);
+}
+
+// Empty string when the two states are bit-identical, else the first differing quantity.
+inline std::string state_difference(const State& a, const State& b) {
+  const ParticleArrays &p = a.particles, &q = b.particles;
+  if (a.step != b.step) return "step";
+  if (std::memcmp(&a.time, &b.time, sizeof(double)) != 0) return "time";
+  if (!same_bits(p.position, q.position)) return "position";
+  if (!same_bits(p.velocity, q.velocity)) return "velocity";
+  if (!same_bits(p.angular_velocity, q.angular_velocity)) return "angular_velocity";
+  if (!same_bits(p.force, q.force)) return "force";
+  if (!same_bits(p.torque, q.torque)) return "torque";
+  if (!same_bits(p.radius, q.radius)) return "radius";
+  if (!same_bits(a.pair_history.key, b.pair_history.key)) return "pair history keys";
+  if (!same_bits(a.pair_history.spring, b.pair_history.spring)) return "pair springs";
+  for (std::size_t w = 0; w < a.plane_history.size(); ++w)
+    if (!same_bits(a.plane_history[w].spring, b.plane_history[w].spring)) return "plane springs";
+  for (std::size_t w = 0; w < a.planes.size(); ++w)
+    if (std::memcmp(&a.planes[w], &b.planes[w], sizeof(PlaneState)) != 0) return "plane state";
+  for (std::size_t w = 0; w < a.cylinders.size(); ++w)
+    if (std::memcmp(&a.cylinders[w], &b.cylinders[w], sizeof(CylinderState)) != 0) return "cylinder state";
+  return "";
+}
+
+}  // namespace granbeam::test_support
