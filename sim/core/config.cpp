@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include "sim/core/error.hpp"
 
@@ -50,6 +51,10 @@ const toml::node* ConfigTable::get(const std::string& key) const {
 
 bool ConfigTable::has(const std::string& key) const { return t_->contains(key); }
 
+void ConfigTable::note(const std::string& key, const std::string& value) const {
+  (*effective_)[key_path(key)] = value;
+}
+
 bool ConfigTable::is_array(const std::string& key) const {
   const toml::node* n = t_->get(key);
   return n && n->is_array();
@@ -64,36 +69,52 @@ double ConfigTable::number(const std::string& key, double lo, double hi, const c
   if (!std::isfinite(v) || v < lo || v > hi)
     fail(key, fmt::format("value {} {} is outside the plausible range [{}, {}] {}", v, unit, lo,
                           hi, unit));
+  note(key, fmt::format("{:.17g}", v));
   return v;
 }
 
 double ConfigTable::number(const std::string& key, double fallback, double lo, double hi,
                            const char* unit) const {
-  return has(key) ? number(key, lo, hi, unit) : fallback;
+  if (has(key)) return number(key, lo, hi, unit);
+  note(key, fmt::format("{:.17g}", fallback));
+  return fallback;
 }
 
 std::int64_t ConfigTable::integer(const std::string& key, std::int64_t fallback, std::int64_t lo,
                                   std::int64_t hi) const {
   const toml::node* n = get(key);
-  if (!n) return fallback;
-  if (!n->is_integer()) fail(key, "expected an integer");
-  const std::int64_t v = *n->value<std::int64_t>();
-  if (v < lo || v > hi) fail(key, fmt::format("value {} is outside [{}, {}]", v, lo, hi));
+  std::int64_t v = fallback;
+  if (n) {
+    if (!n->is_integer()) fail(key, "expected an integer");
+    v = *n->value<std::int64_t>();
+    if (v < lo || v > hi) fail(key, fmt::format("value {} is outside [{}, {}]", v, lo, hi));
+  }
+  note(key, std::to_string(v));
   return v;
 }
 
 bool ConfigTable::boolean(const std::string& key, bool fallback) const {
   const toml::node* n = get(key);
-  if (!n) return fallback;
-  if (!n->is_boolean()) fail(key, "expected true or false");
-  return *n->value<bool>();
+  bool v = fallback;
+  if (n) {
+    if (!n->is_boolean()) fail(key, "expected true or false");
+    v = *n->value<bool>();
+  }
+  note(key, v ? "true" : "false");
+  return v;
 }
 
 std::string ConfigTable::string(const std::string& key, const std::string& fallback) const {
   const toml::node* n = get(key);
-  if (!n) return fallback;
-  if (!n->is_string()) fail(key, "expected a string");
-  return *n->value<std::string>();
+  std::string v = fallback;
+  if (n) {
+    if (!n->is_string()) fail(key, "expected a string");
+    v = *n->value<std::string>();
+  }
+  std::ostringstream os;
+  os << toml::value<std::string>(v);
+  note(key, os.str());
+  return v;
 }
 
 std::string ConfigTable::string(const std::string& key) const {
@@ -113,6 +134,7 @@ std::vector<double> ConfigTable::numbers(const std::string& key, std::size_t cou
       fail(key, fmt::format("expected an array of {} finite numbers", count));
     out.push_back(*v);
   }
+  note(key, fmt::format("[{:.17g}]", fmt::join(out, ", ")));
   return out;
 }
 
@@ -134,12 +156,17 @@ Vec3 ConfigTable::vec3(const std::string& key) const {
 }
 
 Vec3 ConfigTable::vec3(const std::string& key, const Vec3& fallback) const {
-  return has(key) ? vec3(key) : fallback;
+  if (has(key)) return vec3(key);
+  note(key, fmt::format("[{:.17g}, {:.17g}, {:.17g}]", fallback.x, fallback.y, fallback.z));
+  return fallback;
 }
 
 std::optional<double> ConfigTable::number_or_auto(const std::string& key, double lo, double hi,
                                                   const char* unit) const {
-  if (!has(key)) return std::nullopt;
+  if (!has(key)) {
+    note(key, "\"auto\"");
+    return std::nullopt;
+  }
   const toml::node* n = t_->get(key);
   if (n->is_string()) {
     if (string(key, "") != "auto") fail(key, fmt::format("expected \"auto\" or a number in {}", unit));
@@ -168,7 +195,7 @@ std::optional<ConfigTable> ConfigTable::table(const std::string& key) const {
   if (!n) return std::nullopt;
   const toml::table* t = n->as_table();
   if (!t) fail(key, "expected a table");
-  return ConfigTable(t, key_path(key), source_, used_);
+  return ConfigTable(t, key_path(key), source_, used_, effective_);
 }
 
 std::vector<ConfigTable> ConfigTable::table_array(const std::string& key) const {
@@ -180,7 +207,7 @@ std::vector<ConfigTable> ConfigTable::table_array(const std::string& key) const 
   for (std::size_t i = 0; i < a->size(); ++i) {
     const toml::table* t = (*a)[i].as_table();
     if (!t) fail(key, "expected an array of tables ([[" + key_path(key) + "]])");
-    out.emplace_back(t, key_path(key) + "." + std::to_string(i), source_, used_);
+    out.emplace_back(t, key_path(key) + "." + std::to_string(i), source_, used_, effective_);
     used_->insert(out.back().path());
   }
   return out;
@@ -245,7 +272,13 @@ void Config::set(const std::string& assignment) {
   t->insert_or_assign(parts.back(), *holder.get("v"));
 }
 
-ConfigTable Config::root() { return ConfigTable(&table_, "", source_, &used_); }
+ConfigTable Config::root() { return ConfigTable(&table_, "", source_, &used_, &effective_); }
+
+std::string Config::effective_text() const {
+  std::string out;
+  for (const auto& [k, v] : effective_) out += k + " = " + v + "\n";
+  return out;
+}
 
 void Config::check_unknown() const {
   // Walk every table and leaf: each must have been asked for by some reader.

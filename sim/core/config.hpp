@@ -2,6 +2,7 @@
 // Checked access to a TOML config: every key read is recorded, so unknown keys (typos) are
 // reported with their full dotted name and the file; values are range-checked with units.
 #include <cstdint>
+#include <map>
 #include <optional>
 #include <set>
 #include <string>
@@ -16,8 +17,9 @@ namespace granbeam {
 class ConfigTable {
  public:
   ConfigTable(const toml::table* t, std::string path, std::string source,
-              std::set<std::string>* used)
-      : t_(t), path_(std::move(path)), source_(std::move(source)), used_(used) {}
+              std::set<std::string>* used, std::map<std::string, std::string>* effective)
+      : t_(t), path_(std::move(path)), source_(std::move(source)), used_(used),
+        effective_(effective) {}
 
   bool has(const std::string& key) const;
   bool is_array(const std::string& key) const;
@@ -53,9 +55,11 @@ class ConfigTable {
 
  private:
   const toml::node* get(const std::string& key) const;
+  void note(const std::string& key, const std::string& value) const;
   const toml::table* t_;
   std::string path_, source_;
   std::set<std::string>* used_;
+  std::map<std::string, std::string>* effective_;
 };
 
 class Config {
@@ -71,6 +75,8 @@ class Config {
   void check_unknown() const;
   // The resolved TOML text (overrides applied).
   std::string text() const;
+  // Every value the readers used, defaults included, as sorted `dotted.key = value` lines.
+  std::string effective_text() const;
   const std::string& source() const { return source_; }
   const toml::table& table() const { return table_; }
 
@@ -78,6 +84,7 @@ class Config {
   toml::table table_;
   std::string source_;
   std::set<std::string> used_;
+  std::map<std::string, std::string> effective_;
 };
 
 }  // namespace granbeam
