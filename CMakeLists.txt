@@ -11,7 +11,19 @@ set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
 add_compile_options(-Wall -Wextra)
-# No -ffast-math: results must be IEEE-reproducible; contraction into FMA is fixed per binary.
+# IEEE-reproducible arithmetic: no -ffast-math and no FMA contraction, so the vectorised contact
+# kernel gives the bits of the scalar reference path and results do not depend on the compiler's
+# choice of contractions.
+add_compile_options(-ffp-contract=off)
+# AVX2 is the portable baseline of the explicitly vectorised kernels; GRANBEAM_NATIVE tunes for
+# the build machine; GRANBEAM_ARCH= (empty) builds the portable scalar fallback.
+option(GRANBEAM_NATIVE "Compile with -march=native" OFF)
+set(GRANBEAM_ARCH "x86-64-v3" CACHE STRING "-march baseline (x86-64-v3 = AVX2; empty = compiler default)")
+if(GRANBEAM_NATIVE)
+  add_compile_options(-march=native)
+elseif(GRANBEAM_ARCH)
+  add_compile_options(-march=${GRANBEAM_ARCH})
+endif()
 set(CMAKE_CXX_FLAGS_RELEASE "-O3 -DNDEBUG")
 
 # --- dependencies: Debian 12 packages only (see `make deps`) ---
@@ -79,6 +91,13 @@ granbeam_test_suite(granbeam_validation_tests validation TIMEOUT 1200 ${GRANBEAM
 # Tests that run OpenMP teams of several threads: never side by side with other tests.
 granbeam_test_suite(granbeam_threads_tests validation RUN_SERIAL TRUE
                     ${CMAKE_SOURCE_DIR}/tests/validation/test_threads_*.cpp)
+# Membrane tests (issue 4): label "membrane" besides "validation"; the long hold also "slow".
+granbeam_test_suite(granbeam_membrane_tests "membrane;validation" TIMEOUT 1200
+                    ${CMAKE_SOURCE_DIR}/tests/membrane/test_*.cpp)
+granbeam_test_suite(granbeam_membrane_threads_tests "membrane;validation" RUN_SERIAL TRUE
+                    ${CMAKE_SOURCE_DIR}/tests/membrane/threads_*.cpp)
+granbeam_test_suite(granbeam_membrane_slow_tests "membrane;validation;slow" TIMEOUT 1200
+                    ${CMAKE_SOURCE_DIR}/tests/membrane/slow_*.cpp)
 if(TARGET granbeam_validation_tests)
   add_dependencies(granbeam_validation_tests granbeam-run granbeam-inspect)
 endif()

@@ -124,6 +124,7 @@ int run(int argc, char** argv) {
 
   OutputOptions oo;
   oo.resolved_config = scene.resolved_toml;
+  oo.effective_config = scene.effective_config;
   oo.config_source = scene.source;
   oo.effects = scene.effect_names;
   oo.forces = rs.output_forces;

@@ -7,37 +7,52 @@
 #include <limits>
 #include <numbers>
 #include <string>
+#include <type_traits>
 
 #include <fmt/format.h>
 
 #include "sim/contact/contact_history.hpp"
+#include "sim/contact/hertz_brilliantov_normal.hpp"
+#include "sim/contact/simd.hpp"
 #include "sim/contact/materials.hpp"
 #include "sim/contact/time_scales.hpp"
 #include "sim/core/effect.hpp"
 
 namespace granbeam {
 
+// Which implementation of the pair loop runs (`effects.contacts.kernel`).
+enum class ContactKernel { Vectorized, Scalar };
+
 // Time-step policy for contacts: dt_auto = auto_fraction * min(T_R, t_c) (physics.md: 1/50),
-// dt_max = limit_fraction * min(T_R, t_c).
+// dt_max = limit_fraction * min(T_R, t_c); plus the pair-loop options.
 struct ContactTimeStepPolicy {
   double reference_speed = 1.0;  // m/s, impact speed for t_c
   double auto_fraction = 0.02;
   double limit_fraction = 0.1;
+  ContactKernel kernel = ContactKernel::Vectorized;
+  bool radii_fixed = true;  // no radius growth: per-pair sqrt(R_eff) and m_eff are cached
 };
 
-namespace detail {
-struct PairForce {
-  Vec3 f;
+// Per-pair results as rows of 4 doubles, so the gather reads each contribution with one
+// 32-byte load: `fj` holds [f 0 | torque_j 0] per pair (what the reverse gather, which jumps
+// around memory, needs: one cache line), `ti` holds [torque_i 0] per pair (read in order).
+// f is the force on the owner i; the partner j gets -f. Frictionless laws store f only.
+struct PairBuffers {
+  std::vector<double> fj, ti;
+  std::size_t stride = 4;  // doubles per pair in fj: 4 (force) or 8 (force, torque_j)
+  void resize(std::size_t n, bool torques) {
+    stride = torques ? 8 : 4;
+    fj.assign(stride * n + 8, 0.0);
+    ti.assign(torques ? 4 * n + 4 : 0, 0.0);
+  }
+  std::size_t bytes() const { return (fj.capacity() + ti.capacity()) * sizeof(double); }
 };
-struct PairForceTorque {
-  Vec3 f, torque_i, torque_j;
-};
-}  // namespace detail
 
 template <class Normal, class Tangential>
 class ParticleContacts final : public Effect {
-  using Buffer = std::conditional_t<Tangential::kHasHistory, detail::PairForceTorque,
-                                    detail::PairForce>;
+  static constexpr bool kT = Tangential::kHasHistory;
+  // The explicitly vectorised kernel implements exactly the Hertz-Brilliantov normal law.
+  static constexpr bool kHasVectorKernel = std::is_same_v<Normal, HertzBrilliantovNormal>;
 
  public:
   ParticleContacts(MaterialTable table, ContactTimeStepPolicy policy)
@@ -47,8 +62,22 @@ class ParticleContacts final : public Effect {
   bool needs_pair_list() const override { return true; }
 
   void on_rebuild(State& s, const Workspace& w) override {
-    buffer_.assign(w.neighbors.pair_count(), Buffer{});
-    if constexpr (Tangential::kHasHistory) {
+    const std::size_t npairs = w.neighbors.pair_count();
+    buffer_.resize(npairs, kT);
+    const ParticleArrays& p = s.particles;
+    uniform_material_ = true;
+    for (std::size_t i = 1; i < p.size(); ++i) uniform_material_ &= p.material[i] == p.material[0];
+    if (policy_.radii_fixed) {
+      // Pure functions of the two radii and masses, computed exactly as in pair_scalar.
+      pair_sqrt_reff_.resize(npairs);
+      pair_m_eff_.resize(npairs);
+      for (std::size_t k = 0; k < npairs; ++k) {
+        const std::uint32_t i = w.neighbors.owner()[k], j = w.neighbors.partner()[k];
+        pair_sqrt_reff_[k] = std::sqrt(p.radius[i] * p.radius[j] / (p.radius[i] + p.radius[j]));
+        pair_m_eff_[k] = p.mass[i] * p.mass[j] / (p.mass[i] + p.mass[j]);
+      }
+    }
+    if constexpr (kT) {
       const auto& own = w.neighbors.owner();
       const auto& par = w.neighbors.partner();
       std::vector<std::uint64_t> keys(own.size());
@@ -61,72 +90,25 @@ class ParticleContacts final : public Effect {
   void add_forces(State& s, Workspace& w) override {
     ParticleArrays& p = s.particles;
     const NeighborList& nl = w.neighbors;
-    const std::uint32_t* own = nl.owner().data();
-    const std::uint32_t* par = nl.partner().data();
     const long long npairs = static_cast<long long>(nl.pair_count());
-    const double dt = s.dt;
-    Buffer* buf = buffer_.data();
-    [[maybe_unused]] Vec3* spring = s.pair_history.spring.data();
-
+    long long done = 0;
+    if constexpr (kHasVectorKernel) {
+      if (policy_.kernel == ContactKernel::Vectorized && uniform_material_ && p.size() > 0) {
+        pack_rows(p);
+        const long long blocks = npairs / 4;
+        if (policy_.radii_fixed) {
 #pragma omp parallel for schedule(static)
-    for (long long k = 0; k < npairs; ++k) {
-      const std::uint32_t i = own[k], j = par[k];
-      const Vec3 d = p.position[i] - p.position[j];
-      const double rsum = p.radius[i] + p.radius[j];
-      const double r2 = norm2(d);
-      if (r2 >= rsum * rsum) {
-        buf[k] = Buffer{};
-        if constexpr (Tangential::kHasHistory) spring[k] = Vec3{};
-        continue;
-      }
-      const double r = std::sqrt(r2);
-      const Vec3 n = d * (1.0 / r);  // from j to i
-      const double xi = rsum - r;
-      const double sqrt_xi = std::sqrt(xi);
-      const double sqrt_reff = std::sqrt(p.radius[i] * p.radius[j] / rsum);
-      const Vec3 v_ij = p.velocity[i] - p.velocity[j];
-      const double xi_dot = -dot(v_ij, n);
-      const ContactParameters& cp = table_.pair(p.material[i], p.material[j]);
-      const double f_n = Normal::force(cp, sqrt_reff, xi, sqrt_xi, xi_dot);
-      Buffer b;
-      b.f = n * f_n;
-      if constexpr (Tangential::kHasHistory) {
-        // Lever arms to the contact point, b_ij = -(R_i - xi/2) n, b_ji = (R_j - xi/2) n.
-        const double l_i = p.radius[i] - 0.5 * xi, l_j = p.radius[j] - 0.5 * xi;
-        const Vec3 v_c =
-            v_ij - cross(p.angular_velocity[i] * l_i + p.angular_velocity[j] * l_j, n);
-        const Vec3 v_t = v_c - n * dot(n, v_c);
-        const double m_eff = p.mass[i] * p.mass[j] / (p.mass[i] + p.mass[j]);
-        const Vec3 f_t =
-            Tangential::force(cp, sqrt_reff, sqrt_xi, m_eff, f_n, n, v_t, dt, spring[k]);
-        b.f += f_t;
-        const Vec3 n_x_ft = cross(n, f_t);
-        b.torque_i = n_x_ft * (-l_i);
-        b.torque_j = n_x_ft * (-l_j);
-      }
-      buf[k] = b;
-    }
-
-    // Ordered gather: own pairs by partner, then reverse pairs by owner.
-    const std::uint32_t* off = nl.offset().data();
-    const std::uint32_t* roff = nl.reverse_offset().data();
-    const std::uint32_t* rpair = nl.reverse_pair().data();
-    const long long n = static_cast<long long>(p.size());
+          for (long long b = 0; b < blocks; ++b) pairs4<true>(s, nl, 4 * b);
+        } else {
 #pragma omp parallel for schedule(static)
-    for (long long i = 0; i < n; ++i) {
-      Vec3 f, t;
-      for (std::uint32_t k = off[i]; k < off[i + 1]; ++k) {
-        f += buf[k].f;
-        if constexpr (Tangential::kHasHistory) t += buf[k].torque_i;
+          for (long long b = 0; b < blocks; ++b) pairs4<false>(s, nl, 4 * b);
+        }
+        done = 4 * blocks;
       }
-      for (std::uint32_t m = roff[i]; m < roff[i + 1]; ++m) {
-        const std::uint32_t k = rpair[m];
-        f -= buf[k].f;
-        if constexpr (Tangential::kHasHistory) t += buf[k].torque_j;
-      }
-      p.force[i] += f;
-      if constexpr (Tangential::kHasHistory) p.torque[i] += t;
     }
+#pragma omp parallel for schedule(static)
+    for (long long k = done; k < npairs; ++k) pair_scalar(s, nl, k);
+    gather(p, nl);
   }
 
   std::vector<StabilityLimit> stability_limits(const State& s) const override {
@@ -183,15 +165,232 @@ class ParticleContacts final : public Effect {
   }
 
   std::size_t allocated_bytes(const State& s) const override {
-    return buffer_.capacity() * sizeof(Buffer) + s.pair_history.bytes();
+    return buffer_.bytes() + s.pair_history.bytes() +
+           (rows_x_.capacity() + rows_v_.capacity() + rows_w_.capacity()) * sizeof(double);
   }
 
   const MaterialTable& materials() const { return table_; }
 
  private:
+  // Reference implementation: one pair, plain scalar code (physics.md formulas).
+  void pair_scalar(State& s, const NeighborList& nl, long long k) {
+    const ParticleArrays& p = s.particles;
+    const std::uint32_t i = nl.owner()[k], j = nl.partner()[k];
+    PairBuffers& out = buffer_;
+    auto store = [&](const Vec3& f, const Vec3& ti, const Vec3& tj) {
+      double* row = &out.fj[out.stride * k];
+      row[0] = f.x, row[1] = f.y, row[2] = f.z, row[3] = 0.0;
+      if constexpr (kT) {
+        row[4] = tj.x, row[5] = tj.y, row[6] = tj.z, row[7] = 0.0;
+        double* t = &out.ti[4 * k];
+        t[0] = ti.x, t[1] = ti.y, t[2] = ti.z, t[3] = 0.0;
+      }
+    };
+    const Vec3 d = p.position[i] - p.position[j];
+    const double rsum = p.radius[i] + p.radius[j];
+    const double r2 = norm2(d);
+    if (r2 >= rsum * rsum) {
+      store({}, {}, {});
+      if constexpr (kT) s.pair_history.spring[k] = Vec3{};
+      return;
+    }
+    const double r = std::sqrt(r2);
+    const Vec3 n = d * (1.0 / r);  // from j to i
+    const double xi = rsum - r;
+    const double sqrt_xi = std::sqrt(xi);
+    const double sqrt_reff = std::sqrt(p.radius[i] * p.radius[j] / rsum);
+    const Vec3 v_ij = p.velocity[i] - p.velocity[j];
+    const double xi_dot = -dot(v_ij, n);
+    const ContactParameters& cp = table_.pair(p.material[i], p.material[j]);
+    const double f_n = Normal::force(cp, sqrt_reff, xi, sqrt_xi, xi_dot);
+    Vec3 f = n * f_n, ti, tj;
+    if constexpr (kT) {
+      // Lever arms to the contact point, b_ij = -(R_i - xi/2) n, b_ji = (R_j - xi/2) n.
+      const double l_i = p.radius[i] - 0.5 * xi, l_j = p.radius[j] - 0.5 * xi;
+      const Vec3 v_c = v_ij - cross(p.angular_velocity[i] * l_i + p.angular_velocity[j] * l_j, n);
+      const Vec3 v_t = v_c - n * dot(n, v_c);
+      const double m_eff = p.mass[i] * p.mass[j] / (p.mass[i] + p.mass[j]);
+      const Vec3 f_t = Tangential::force(cp, sqrt_reff, sqrt_xi, m_eff, f_n, n, v_t, s.dt,
+                                         s.pair_history.spring[k]);
+      f += f_t;
+      const Vec3 n_x_ft = cross(n, f_t);
+      ti = n_x_ft * (-l_i);
+      tj = n_x_ft * (-l_j);
+    }
+    store(f, ti, tj);
+  }
+
+  // Particle rows [x y z R], [vx vy vz m], [wx wy wz 0]: one 4-wide load per particle.
+  void pack_rows(const ParticleArrays& p) {
+    const long long n = static_cast<long long>(p.size());
+    rows_x_.resize(4 * p.size());
+    rows_v_.resize(4 * p.size());
+    if constexpr (kT) rows_w_.resize(4 * p.size());
+#pragma omp parallel for schedule(static)
+    for (long long i = 0; i < n; ++i) {
+      double* x = &rows_x_[4 * i];
+      x[0] = p.position[i].x, x[1] = p.position[i].y, x[2] = p.position[i].z, x[3] = p.radius[i];
+      double* v = &rows_v_[4 * i];
+      v[0] = p.velocity[i].x, v[1] = p.velocity[i].y, v[2] = p.velocity[i].z, v[3] = p.mass[i];
+      if constexpr (kT) {
+        double* w = &rows_w_[4 * i];
+        w[0] = p.angular_velocity[i].x, w[1] = p.angular_velocity[i].y;
+        w[2] = p.angular_velocity[i].z, w[3] = 0.0;
+      }
+    }
+  }
+
+  // Loads the rows of the 4 particles idx[0..3] and transposes them into 4 lane vectors.
+  [[gnu::always_inline]] static inline void load4(const std::vector<double>& rows, const std::uint32_t* idx, simd::V4& a,
+                    simd::V4& b, simd::V4& c, simd::V4& d) {
+    using simd::V4;
+    simd::transpose(V4::load(&rows[4 * idx[0]]), V4::load(&rows[4 * idx[1]]),
+                    V4::load(&rows[4 * idx[2]]), V4::load(&rows[4 * idx[3]]), a, b, c, d);
+  }
+
+  // Four consecutive pairs at once: the same IEEE operations, in the same order, as
+  // pair_scalar with HertzBrilliantovNormal and KruggelEmdenTangential, so every lane has the
+  // reference path's bits (tested). Lanes not in contact are computed and masked to zero.
+  template <bool kCached>
+  [[gnu::always_inline]] inline void pairs4(State& s, const NeighborList& nl, long long k) {
+    using simd::V4;
+    const std::uint32_t* own = nl.owner().data() + k;
+    const std::uint32_t* par = nl.partner().data() + k;
+    V4 xi_, yi, zi, ri, xj, yj, zj, rj;
+    load4(rows_x_, own, xi_, yi, zi, ri);
+    load4(rows_x_, par, xj, yj, zj, rj);
+    const V4 zero(0.0);
+    const V4 dx = xi_ - xj, dy = yi - yj, dz = zi - zj;
+    const V4 rsum = ri + rj;
+    const V4 r2 = dx * dx + dy * dy + dz * dz;
+    const simd::M4 contact = r2 < rsum * rsum;
+    PairBuffers& out = buffer_;
+    [[maybe_unused]] double* spring =
+        kT ? reinterpret_cast<double*>(s.pair_history.spring.data() + k) : nullptr;
+    if (simd::none(contact)) {
+      for (std::size_t q = 0; q < 4 * out.stride; q += 4) zero.store(&out.fj[out.stride * k] + q);
+      if constexpr (kT) {
+        for (int q = 0; q < 4; ++q) zero.store(&out.ti[4 * k] + 4 * q);
+        simd::store_xyz4(spring, zero, zero, zero);
+      }
+      return;
+    }
+    const int m0 = s.particles.material[0];
+    const ContactParameters& cp = table_.pair(m0, m0);
+    V4 vxi, vyi, vzi, mi, vxj, vyj, vzj, mj;
+    load4(rows_v_, own, vxi, vyi, vzi, mi);
+    load4(rows_v_, par, vxj, vyj, vzj, mj);
+    const V4 r = simd::sqrt(r2);
+    const V4 inv_r = V4(1.0) / r;
+    const V4 nx = dx * inv_r, ny = dy * inv_r, nz = dz * inv_r;
+    const V4 xi = rsum - r;
+    const V4 sqrt_xi = simd::sqrt(xi);
+    const V4 sqrt_reff =
+        kCached ? V4::load(pair_sqrt_reff_.data() + k) : simd::sqrt(ri * rj / rsum);
+    const V4 vx = vxi - vxj, vy = vyi - vyj, vz = vzi - vzj;
+    const V4 xi_dot = -(vx * nx + vy * ny + vz * nz);
+    // Normal: HertzBrilliantovNormal::force, lane by lane.
+    const V4 fn_raw =
+        V4(cp.hertz_factor) * sqrt_reff * sqrt_xi * (xi + V4(1.5 * cp.dissipation_A) * xi_dot);
+    const V4 f_n = simd::select(fn_raw > zero, fn_raw, zero);
+    V4 fx = nx * f_n, fy = ny * f_n, fz = nz * f_n;
+    if constexpr (kT) {
+      V4 wxi, wyi, wzi, pad_i, wxj, wyj, wzj, pad_j;
+      load4(rows_w_, own, wxi, wyi, wzi, pad_i);
+      load4(rows_w_, par, wxj, wyj, wzj, pad_j);
+      const V4 half(0.5);
+      const V4 l_i = ri - half * xi, l_j = rj - half * xi;
+      const V4 ax = wxi * l_i + wxj * l_j, ay = wyi * l_i + wyj * l_j, az = wzi * l_i + wzj * l_j;
+      const V4 vcx = vx - (ay * nz - az * ny), vcy = vy - (az * nx - ax * nz),
+               vcz = vz - (ax * ny - ay * nx);
+      const V4 dn = nx * vcx + ny * vcy + nz * vcz;
+      const V4 vtx = vcx - nx * dn, vty = vcy - ny * dn, vtz = vcz - nz * dn;
+      const V4 m_eff = kCached ? V4::load(pair_m_eff_.data() + k) : mi * mj / (mi + mj);
+      // Tangential: KruggelEmdenTangential::force, lane by lane.
+      V4 sx, sy, sz;
+      simd::load_xyz4(spring, sx, sy, sz);
+      const V4 s2 = sx * sx + sy * sy + sz * sz;
+      const V4 ns = nx * sx + ny * sy + nz * sz;
+      const V4 px = sx - nx * ns, py = sy - ny * ns, pz = sz - nz * ns;
+      const V4 p2 = px * px + py * py + pz * pz;
+      const V4 scale = simd::sqrt(s2 / p2);
+      const simd::M4 has_spring = s2 > zero, has_proj = p2 > zero;
+      sx = simd::select(has_spring, simd::select(has_proj, px * scale, zero), sx);
+      sy = simd::select(has_spring, simd::select(has_proj, py * scale, zero), sy);
+      sz = simd::select(has_spring, simd::select(has_proj, pz * scale, zero), sz);
+      const V4 dt(s.dt);
+      sx = sx + vtx * dt, sy = sy + vty * dt, sz = sz + vtz * dt;
+      const V4 k_t = V4(cp.tangential_factor) * sqrt_reff * sqrt_xi;
+      const V4 ks = V4(-2.0 / 3.0) * k_t;
+      const V4 damp = V4(cp.tangential_damping) * simd::sqrt(m_eff * k_t);
+      V4 ftx = sx * ks - vtx * damp, fty = sy * ks - vty * damp, ftz = sz * ks - vtz * damp;
+      const V4 f2 = ftx * ftx + fty * fty + ftz * ftz;
+      const V4 cap = V4(cp.friction) * f_n;
+      const simd::M4 slip = f2 > cap * cap;
+      const V4 factor = cap / simd::sqrt(f2);
+      ftx = simd::select(slip, ftx * factor, ftx);
+      fty = simd::select(slip, fty * factor, fty);
+      ftz = simd::select(slip, ftz * factor, ftz);
+      const V4 reset = V4(-1.5) / k_t;
+      sx = simd::select(slip, ftx * reset, sx);
+      sy = simd::select(slip, fty * reset, sy);
+      sz = simd::select(slip, ftz * reset, sz);
+      simd::store_xyz4(spring, simd::select(contact, sx, zero), simd::select(contact, sy, zero),
+                       simd::select(contact, sz, zero));
+      fx = fx + ftx, fy = fy + fty, fz = fz + ftz;
+      const V4 cx = ny * ftz - nz * fty, cy = nz * ftx - nx * ftz, cz = nx * fty - ny * ftx;
+      const V4 mli = -l_i, mlj = -l_j;
+      store_rows(&out.ti[4 * k], 4, simd::select(contact, cx * mli, zero),
+                 simd::select(contact, cy * mli, zero), simd::select(contact, cz * mli, zero));
+      store_rows(&out.fj[8 * k] + 4, 8, simd::select(contact, cx * mlj, zero),
+                 simd::select(contact, cy * mlj, zero), simd::select(contact, cz * mlj, zero));
+    }
+    store_rows(&out.fj[out.stride * k], out.stride, simd::select(contact, fx, zero),
+               simd::select(contact, fy, zero), simd::select(contact, fz, zero));
+  }
+
+  // Lanes (x, y, z) of 4 pairs -> 4 rows [x y z 0], `stride` doubles apart.
+  [[gnu::always_inline]] static inline void store_rows(double* dst, std::size_t stride,
+                                                       simd::V4 x, simd::V4 y, simd::V4 z) {
+    simd::V4 r0, r1, r2, r3;
+    simd::transpose(x, y, z, simd::V4(0.0), r0, r1, r2, r3);
+    r0.store(dst), r1.store(dst + stride), r2.store(dst + 2 * stride), r3.store(dst + 3 * stride);
+  }
+
+  // Ordered gather: own pairs by partner, then reverse pairs by owner. Lane-wise vector adds
+  // in this fixed order give the same bits as a scalar sum per component.
+  void gather(ParticleArrays& p, const NeighborList& nl) const {
+    using simd::V4;
+    const std::uint32_t* off = nl.offset().data();
+    const std::uint32_t* roff = nl.reverse_offset().data();
+    const std::uint32_t* rpair = nl.reverse_pair().data();
+    const double* fj = buffer_.fj.data();
+    [[maybe_unused]] const double* ti = buffer_.ti.data();
+    const std::size_t stride = buffer_.stride;
+    const long long n = static_cast<long long>(p.size());
+#pragma omp parallel for schedule(static)
+    for (long long i = 0; i < n; ++i) {
+      V4 f(0.0), t(0.0);
+      for (std::uint32_t k = off[i]; k < off[i + 1]; ++k) {
+        f = f + V4::load(fj + stride * k);
+        if constexpr (kT) t = t + V4::load(ti + 4 * k);
+      }
+      for (std::uint32_t m = roff[i]; m < roff[i + 1]; ++m) {
+        const std::size_t k = rpair[m];
+        f = f - V4::load(fj + stride * k);
+        if constexpr (kT) t = t + V4::load(fj + stride * k + 4);
+      }
+      p.force[i] += Vec3{f.lane(0), f.lane(1), f.lane(2)};
+      if constexpr (kT) p.torque[i] += Vec3{t.lane(0), t.lane(1), t.lane(2)};
+    }
+  }
+
   MaterialTable table_;
   ContactTimeStepPolicy policy_;
-  std::vector<Buffer> buffer_;
+  bool uniform_material_ = false;
+  std::vector<double> pair_sqrt_reff_, pair_m_eff_;  // per pair, when radii are fixed
+  PairBuffers buffer_;
+  std::vector<double> rows_x_, rows_v_, rows_w_;
 };
 
 }  // namespace granbeam

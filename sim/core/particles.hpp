@@ -28,6 +28,9 @@ struct ParticleArrays {
   void add(const Vec3& x, const Vec3& v, const Vec3& w, double r, double density, int mat);
   // Sets radius and recomputes mass and inertia at fixed density.
   void set_radius(std::size_t i, double r, double density);
+  // Reorders slots [first, size) along a Morton (Z-order) curve of their positions and renumbers
+  // their ids in the new order: neighbours in space become neighbours in memory.
+  void sort_spatially(std::size_t first);
 };
 
 }  // namespace granbeam

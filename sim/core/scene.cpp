@@ -74,16 +74,20 @@ void read_particles(const ConfigTable& t, const MaterialTable& mats, ParticleArr
     spec.density = mats.material(spec.material).density;
     spec.velocity = g->vec3("velocity", {});
     spec.random_speed = g->number("random_speed", 0.0, 0.0, 1.0e3, "m/s");
+    const std::size_t first = p.size();
     place_random(p, spec, rng, g->path() + " in " + g->source());
+    p.sort_spatially(first);
   }
   if (auto g = t.table("lammps_data")) {
     std::filesystem::path file = g->string("file");
     if (file.is_relative()) file = std::filesystem::path(base_dir) / file;
     const int m = material_index(mats, *g, "material");
     const LammpsData data = read_lammps_data(file.string());
+    const std::size_t first = p.size();
     for (const LammpsSphere& s : data.atoms)
       p.add(s.position, s.velocity, s.angular_velocity, 0.5 * s.diameter, mats.material(m).density,
             m);
+    p.sort_spatially(first);
   }
 }
 
@@ -273,6 +277,11 @@ Scene build_scene(Config& config, const std::string& base_dir, const State* rest
         contacts->fail("normal", fmt::format("unknown normal law '{}' (available: hertz_brilliantov)", normal));
       const std::string tangential = contacts->string("tangential", "kruggel_emden");
       policy.reference_speed = contacts->number("reference_speed", 1.0, 1.0e-6, 1.0e3, "m/s");
+      const std::string kernel = contacts->string("kernel", "vectorized");
+      if (kernel != "vectorized" && kernel != "scalar")
+        contacts->fail("kernel", "expected \"vectorized\" or \"scalar\" (the reference path)");
+      policy.kernel = kernel == "scalar" ? ContactKernel::Scalar : ContactKernel::Vectorized;
+      policy.radii_fixed = !eff->has("radius_growth");
       const bool pairs = contacts->boolean("between_particles", true);
       // mu = 0 for every pair means no tangential force at all: run the frictionless loop and
       // allocate no spring history (physics.md, "Tangential force").
@@ -300,6 +309,7 @@ Scene build_scene(Config& config, const std::string& base_dir, const State* rest
 
   config.check_unknown();
   scene.resolved_toml = config.text();
+  scene.effective_config = config.effective_text();
   scene.simulation = std::make_unique<Simulation>(std::move(state), std::move(effects), skin);
   return scene;
 }

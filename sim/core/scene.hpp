@@ -29,6 +29,7 @@ struct RunSettings {
 struct Scene {
   std::string source;          // file the scene came from
   std::string resolved_toml;   // the config with overrides applied
+  std::string effective_config;  // every value used, defaults included (dotted key = value)
   RunSettings run;
   MaterialTable materials;
   std::vector<std::string> effect_names;

@@ -85,6 +85,7 @@ TrajectoryWriter::TrajectoryWriter(const std::string& path, const Simulation& si
 
   h5::Id params = h5::create_group(file_, "parameters");
   h5::write_string_dataset(params, "config_toml", options_.resolved_config);
+  h5::write_string_dataset(params, "config_effective", options_.effective_config);
   h5::write_string_attribute(params, "config_source", options_.config_source);
   h5::write_string_attribute(params, "stage", options_.stage);
   std::string effects;

@@ -18,6 +18,7 @@ namespace granbeam {
 struct OutputOptions {
   std::string stage = "run";
   std::string resolved_config;   // TOML text
+  std::string effective_config;  // every value used, defaults included
   std::string config_source;     // file name
   std::vector<std::string> effects;
   bool radius_changes = false;   // radius as a time series instead of a fixed dataset
