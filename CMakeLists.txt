@@ -98,6 +98,9 @@ granbeam_test_suite(granbeam_membrane_threads_tests "membrane;validation" RUN_SE
                     ${CMAKE_SOURCE_DIR}/tests/membrane/threads_*.cpp)
 granbeam_test_suite(granbeam_membrane_slow_tests "membrane;validation;slow" TIMEOUT 1200
                     ${CMAKE_SOURCE_DIR}/tests/membrane/slow_*.cpp)
+if(TARGET granbeam_membrane_tests)
+  add_dependencies(granbeam_membrane_tests granbeam-run)
+endif()
 if(TARGET granbeam_validation_tests)
   add_dependencies(granbeam_validation_tests granbeam-run granbeam-inspect)
 endif()

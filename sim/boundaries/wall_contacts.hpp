@@ -2,6 +2,8 @@
 // Contacts of particles with rigid walls (planes, cylinders), one template for both geometries
 // and every contact law. Each wall keeps a candidate list (particles within R + skin at the last
 // rebuild) with tangential history keyed by particle id, and reports the total force on it.
+// A wall may also (or only) act on membrane vertices, as frictionless spheres of radius
+// vertex_radius; their reaction enters the wall's force, hence the servo's measured load.
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -61,7 +63,8 @@ class WallContacts final : public Effect {
       std::vector<std::uint32_t>& c = candidates_[w];
       c.clear();
       Vec3 n;
-      for (std::size_t i = 0; i < p.size(); ++i)
+      const std::size_t np = specs_[w].acts_on.particles ? p.size() : 0;
+      for (std::size_t i = 0; i < np; ++i)
         if (specs_[w].overlap(walls[w], p.position[i], p.radius[i], n) > -skin_)
           c.push_back(static_cast<std::uint32_t>(i));
       buffer_[w].assign(c.size(), Contribution{});
@@ -120,6 +123,7 @@ class WallContacts final : public Effect {
         if constexpr (Tangential::kHasHistory) p.torque[c[k]] += buf[k].torque;
         total -= buf[k].f;
       }
+      if (sp.acts_on.membrane) total -= membrane_vertex_forces(sp, wall, s.membrane);
       walls[w].force = total;
     }
   }
@@ -132,7 +136,7 @@ class WallContacts final : public Effect {
     std::vector<StabilityLimit> out;
     for (const Spec& sp : specs_) {
       for (int a = 0; a < table_.size(); ++a) {
-        if (!std::isfinite(r_min[a])) continue;
+        if (!std::isfinite(r_min[a]) || !sp.acts_on.particles) continue;
         const double m = table_.material(a).density * 4.0 / 3.0 * std::numbers::pi *
                          std::pow(r_min[a], 3);
         const double t_c = hertz_contact_time(m, r_min[a], table_.pair(a, sp.material).effective_modulus,
@@ -140,6 +144,22 @@ class WallContacts final : public Effect {
         out.push_back({name(),
                        fmt::format("Hertz contact time t_c = {:.4g} s of '{}' on {} at {:.3g} m/s",
                                    t_c, table_.material(a).name, sp.label, policy_.reference_speed),
+                       policy_.limit_fraction * t_c, policy_.auto_fraction * t_c});
+      }
+      if (sp.acts_on.membrane) {
+        const MembraneState& m = s.membrane;
+        double m_v = std::numeric_limits<double>::infinity();
+        for (std::size_t v = 0; v < m.size(); ++v)
+          if (!m.fixed[v]) m_v = std::min(m_v, m.mass[v]);
+        if (!std::isfinite(m_v)) continue;
+        const double r_v = sp.acts_on.vertex_radius;
+        const double t_c = hertz_contact_time(
+            m_v, r_v, table_.pair(sp.acts_on.membrane_material, sp.material).effective_modulus,
+            policy_.reference_speed);
+        out.push_back({name(),
+                       fmt::format("Hertz contact time t_c = {:.4g} s of membrane vertices on {} "
+                                   "at {:.3g} m/s",
+                                   t_c, sp.label, policy_.reference_speed),
                        policy_.limit_fraction * t_c, policy_.auto_fraction * t_c});
       }
     }
@@ -157,6 +177,14 @@ class WallContacts final : public Effect {
         if (xi > 0.0)
           e += Normal::elastic_energy(table_.pair(p.material[i], specs_[w].material),
                                       std::sqrt(p.radius[i]), xi);
+      }
+      const Spec& sp = specs_[w];
+      if (!sp.acts_on.membrane) continue;
+      const ContactParameters& cp = table_.pair(sp.acts_on.membrane_material, sp.material);
+      for (const Vec3& x : s.membrane.position) {
+        Vec3 n;
+        const double xi = sp.overlap(walls[w], x, sp.acts_on.vertex_radius, n);
+        if (xi > 0.0) e += Normal::elastic_energy(cp, std::sqrt(sp.acts_on.vertex_radius), xi);
       }
     }
     return e;
@@ -183,6 +211,25 @@ class WallContacts final : public Effect {
   }
 
  private:
+  // Frictionless normal contacts of the membrane vertices (serial, in vertex order); returns
+  // the total force on the vertices.
+  Vec3 membrane_vertex_forces(const Spec& sp, const typename Spec::WallState& wall,
+                              MembraneState& m) const {
+    const ContactParameters& cp = table_.pair(sp.acts_on.membrane_material, sp.material);
+    const double r_v = sp.acts_on.vertex_radius, sqrt_r = std::sqrt(r_v);
+    Vec3 total;
+    for (std::size_t v = 0; v < m.size(); ++v) {
+      Vec3 n;
+      const double xi = sp.overlap(wall, m.position[v], r_v, n);
+      if (xi <= 0.0) continue;
+      const double f_n =
+          Normal::force(cp, sqrt_r, xi, std::sqrt(xi), -dot(m.velocity[v] - wall.velocity, n));
+      m.force[v] += n * f_n;
+      total += n * f_n;
+    }
+    return total;
+  }
+
   struct Contribution {
     Vec3 f, torque;
   };

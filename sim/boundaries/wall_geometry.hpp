@@ -11,6 +11,15 @@ namespace granbeam {
 
 enum class WallMotion { Fixed, Prescribed, Servo };
 
+// What a wall touches (scene key acts_on): grains, membrane vertices (small frictionless spheres
+// of radius vertex_radius, physics.md "Membrane"), or both.
+struct WallTargets {
+  bool particles = true;
+  bool membrane = false;
+  double vertex_radius = 3.0e-4;  // m
+  int membrane_material = 0;
+};
+
 // A plane wall: static, moving at a prescribed velocity, or a force servo along its normal.
 struct PlaneSpec {
   std::string label;          // "plane_0", ...
@@ -19,6 +28,7 @@ struct PlaneSpec {
   double servo_target_force = 0.0;  // N, compressive load the wall should carry
   double servo_gain = 0.0;          // m/(s N): normal speed per newton of load error
   double servo_max_speed = 0.0;     // m/s
+  WallTargets acts_on;
 
   using WallState = PlaneState;
   static std::vector<PlaneState>& walls(State& s) { return s.planes; }
@@ -42,6 +52,7 @@ struct CylinderSpec {
   double radius = 0.0;   // m
   double length = 0.0;   // m, 0 = infinite
   bool inside = false;   // particles inside the cylinder (a container) instead of outside (a rod)
+  WallTargets acts_on;
 
   using WallState = CylinderState;
   static std::vector<CylinderState>& walls(State& s) { return s.cylinders; }

@@ -17,6 +17,7 @@
 #include "sim/effects/gravity.hpp"
 #include "sim/effects/radius_growth.hpp"
 #include "sim/io/lammps_data.hpp"
+#include "sim/membrane/membrane_scene.hpp"
 
 namespace granbeam {
 
@@ -95,7 +96,7 @@ template <class Tangential>
 void add_contact_effects(EffectList& effects, State& state, const MaterialTable& mats,
                          ContactTimeStepPolicy policy, bool between_particles,
                          std::vector<PlaneSpec> planes, std::vector<CylinderSpec> cylinders,
-                         double skin) {
+                         double skin, const std::optional<MembraneSettings>& membrane) {
   using Normal = HertzBrilliantovNormal;
   if (between_particles)
     effects.push_back(std::make_unique<ParticleContacts<Normal, Tangential>>(mats, policy));
@@ -109,6 +110,7 @@ void add_contact_effects(EffectList& effects, State& state, const MaterialTable&
     effects.push_back(std::make_unique<WallContacts<CylinderSpec, Normal, Tangential>>(
         std::move(cylinders), mats, skin, policy));
   }
+  add_membrane_contacts<Normal, Tangential>(effects, mats, membrane, skin, policy);
 }
 
 }  // namespace
@@ -205,6 +207,7 @@ Scene build_scene(Config& config, const std::string& base_dir, const State* rest
       PlaneSpec sp;
       sp.label = t.string("label", fmt::format("plane_{}", planes.size()));
       sp.material = material_index(mats, t, "material");
+      sp.acts_on = read_wall_targets(t);
       PlaneState ps;
       ps.point = t.vec3("point");
       ps.normal = unit_vector(t, "normal");
@@ -225,6 +228,7 @@ Scene build_scene(Config& config, const std::string& base_dir, const State* rest
       sp.label = t.string("label", fmt::format("cylinder_{}", cylinders.size()));
       sp.material = material_index(mats, t, "material");
       sp.radius = t.number("radius", 1.0e-6, 1.0e3, "m");
+      sp.acts_on = read_wall_targets(t);
       sp.length = t.number("length", 0.0, 0.0, 1.0e3, "m");
       const std::string side = t.string("side", "outside");
       if (side != "inside" && side != "outside") t.fail("side", "expected \"inside\" or \"outside\"");
@@ -249,6 +253,10 @@ Scene build_scene(Config& config, const std::string& base_dir, const State* rest
     state.planes = restored_planes;
     state.cylinders = restored_cylinders;
   }
+  // [membrane], and the walls that act on its vertices.
+  const std::optional<MembraneSettings> membrane = read_membrane(root, mats, state);
+  finish_wall_targets(planes, cylinders, membrane, config.source());
+
   {
     std::set<std::string> labels;
     for (const auto& sp : planes)
@@ -289,9 +297,9 @@ Scene build_scene(Config& config, const std::string& base_dir, const State* rest
       for (int a = 0; a < mats.size(); ++a)
         for (int b = 0; b < mats.size(); ++b) any_friction |= mats.pair(a, b).friction > 0.0;
       if (tangential == KruggelEmdenTangential::kName && any_friction)
-        add_contact_effects<KruggelEmdenTangential>(effects, state, mats, policy, pairs, planes, cylinders, skin);
+        add_contact_effects<KruggelEmdenTangential>(effects, state, mats, policy, pairs, planes, cylinders, skin, membrane);
       else if (tangential == NoTangential::kName || tangential == KruggelEmdenTangential::kName)
-        add_contact_effects<NoTangential>(effects, state, mats, policy, pairs, planes, cylinders, skin);
+        add_contact_effects<NoTangential>(effects, state, mats, policy, pairs, planes, cylinders, skin, membrane);
       else
         contacts->fail("tangential", fmt::format("unknown tangential law '{}' (available: kruggel_emden, none)", tangential));
     }
@@ -305,6 +313,7 @@ Scene build_scene(Config& config, const std::string& base_dir, const State* rest
       effects.push_back(std::make_unique<RadiusGrowth>(g->number("rate", 0.0, 1.0e6, "1/s"), dens));
     }
   }
+  if (membrane) add_membrane_effects(effects, *membrane);
   for (const auto& e : effects) scene.effect_names.push_back(e->name());
 
   config.check_unknown();

@@ -55,6 +55,7 @@ void Simulation::compute_forces() {
   ParticleArrays& p = state_.particles;
   std::fill(p.force.begin(), p.force.end(), Vec3{});
   std::fill(p.torque.begin(), p.torque.end(), Vec3{});
+  std::fill(state_.membrane.force.begin(), state_.membrane.force.end(), Vec3{});
   for (const auto& e : effects_) e->add_forces(state_, ws_);
 }
 
@@ -62,12 +63,16 @@ void Simulation::step() {
   const double dt = state_.dt;
   ParticleArrays& p = state_.particles;
   half_kick(p, dt);
+  half_kick(state_.membrane, dt);
   drift(p, dt);
+  drift(state_.membrane, dt);
+  // Forces below belong to the end of the step (time-dependent loads such as the pressure ramp).
+  state_.time += dt;
   for (const auto& e : effects_) e->advance(state_, dt);
   rebuild_if_needed(false);
   compute_forces();
   half_kick(p, dt);
-  state_.time += dt;
+  half_kick(state_.membrane, dt);
   ++state_.step;
 }
 

@@ -3,6 +3,7 @@
 //   v += (F/m) dt/2; x += v dt;  [forces at the new positions];  v += (F/m) dt/2
 // Velocity-dependent forces (damping, friction) see the half-step velocity.
 #include "sim/core/particles.hpp"
+#include "sim/core/state.hpp"
 
 namespace granbeam {
 
@@ -20,6 +21,17 @@ inline void drift(ParticleArrays& p, double dt) {
   const long long n = static_cast<long long>(p.size());
 #pragma omp parallel for schedule(static)
   for (long long i = 0; i < n; ++i) p.position[i] += p.velocity[i] * dt;
+}
+
+// Membrane vertices: translation only; a fixed vertex has inv_mass = 0 and zero velocity, so the
+// same loops leave it in place (no branch), and loops over zero vertices cost nothing.
+inline void half_kick(MembraneState& m, double dt) {
+  const double h = 0.5 * dt;
+  for (std::size_t i = 0; i < m.size(); ++i) m.velocity[i] += m.force[i] * (h * m.inv_mass[i]);
+}
+
+inline void drift(MembraneState& m, double dt) {
+  for (std::size_t i = 0; i < m.size(); ++i) m.position[i] += m.velocity[i] * dt;
 }
 
 }  // namespace granbeam

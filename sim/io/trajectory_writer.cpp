@@ -81,6 +81,17 @@ TrajectoryWriter::TrajectoryWriter(const std::string& path, const Simulation& si
   else h5::write_doubles(grains_, "radius", {n}, p.radius.data(), "m");
   h5::write_uint32s(grains_, "id", {n}, p.id.data());
   h5::write_ints(grains_, "species", {n}, p.material.data());
+  if (const MembraneState& m = sim.state().membrane; m.size() > 0) {
+    // /particles/membrane: vertex frames plus the static mesh (triangles outward oriented).
+    membrane_ = h5::create_group(particles, "membrane");
+    const hsize_t nv = m.size();
+    membrane_position_ = h5::TimeSeries(membrane_, "position", {nv, 3}, "m");
+    membrane_velocity_ = h5::TimeSeries(membrane_, "velocity", {nv, 3}, "m s-1");
+    h5::write_uint32s(membrane_, "triangles", {m.triangle_count(), 3}, m.triangles.data());
+    h5::write_uint32s(membrane_, "edges", {m.edge_count(), 2}, m.edges.data());
+    h5::write_uint32s(membrane_, "fixed", {nv}, m.fixed.data());
+    h5::write_doubles(membrane_, "mass", {nv}, m.mass.data(), "kg");
+  }
   observables_ = h5::create_group(file_, "observables");
 
   h5::Id params = h5::create_group(file_, "parameters");
@@ -122,6 +133,10 @@ void TrajectoryWriter::write_frame(const Simulation& sim) {
     vec_frame(torque_, p.torque);
   }
   if (options_.radius_changes) radius_.append(s.step, s.time, p.radius.data());
+  if (s.membrane.size() > 0) {
+    vec_frame(membrane_position_, s.membrane.position);
+    vec_frame(membrane_velocity_, s.membrane.velocity);
+  }
   for (const Observable& o : sim.observables()) {
     auto it = observable_series_.find(o.name);
     if (it == observable_series_.end()) {
@@ -168,6 +183,9 @@ std::string TrajectoryWriter::finish(const State& state, const CheckpointMeta& m
   radius_ = {};
   force_ = {};
   torque_ = {};
+  membrane_position_ = {};
+  membrane_velocity_ = {};
+  membrane_.reset();
   grains_.reset();
   observables_.reset();
   h5::check(H5Fflush(file_, H5F_SCOPE_GLOBAL), "flush " + tmp_path_);

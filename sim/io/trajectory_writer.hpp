@@ -47,6 +47,8 @@ class TrajectoryWriter {
   OutputOptions options_;
   h5::Id file_, grains_, observables_;
   h5::TimeSeries position_, velocity_, angular_velocity_, radius_, force_, torque_;
+  h5::Id membrane_;                                       // only with a membrane
+  h5::TimeSeries membrane_position_, membrane_velocity_;
   std::map<std::string, h5::TimeSeries> observable_series_;
   std::vector<double> frame_times_;
   std::size_t particle_count_ = 0;

@@ -1,0 +1,106 @@
+#include "sim/membrane/membrane_scene.hpp"
+
+#include <fmt/format.h>
+
+#include "sim/core/error.hpp"
+#include "sim/membrane/membrane_edge_springs.hpp"
+#include "sim/membrane/membrane_mesh.hpp"
+
+namespace granbeam {
+
+std::optional<MembraneSettings> read_membrane(const ConfigTable& root, const MaterialTable& mats,
+                                              State& state) {
+  auto t = root.table("membrane");
+  if (!t) return std::nullopt;
+  MembraneSettings ms;
+  // Box: lo/hi or centre/size.
+  Vec3 lo, hi;
+  if (t->has("lo") || t->has("hi")) {
+    if (t->has("centre") || t->has("size"))
+      t->fail("centre", "give either lo/hi or centre/size, not both");
+    lo = t->vec3("lo");
+    hi = t->vec3("hi");
+  } else {
+    const Vec3 c = t->vec3("centre"), size = t->vec3("size");
+    lo = c - size * 0.5;
+    hi = c + size * 0.5;
+  }
+  if (!(hi.x > lo.x && hi.y > lo.y && hi.z > lo.z))
+    t->fail(t->has("hi") ? "hi" : "size",
+            "the membrane box must have positive size along x, y and z");
+  double r_mean = 0.0;
+  for (double r : state.particles.radius) r_mean += r;
+  r_mean /= std::max<double>(1.0, static_cast<double>(state.particles.size()));
+  const double edge = t->number("edge_length", r_mean, 1.0e-5, 1.0, "m");
+  const double thickness = t->number("thickness", 3.0e-4, 1.0e-6, 0.1, "m");
+  const double youngs = t->number("youngs_modulus", 1.0e7, 1.0e3, 1.0e12, "Pa");
+  const double density = t->number("density", 2000.0, 1.0, 1.0e5, "kg/m^3");
+  ms.damping = t->number("damping", 0.15, 0.0, 10.0, "-");
+  ms.vertex_radius = t->number("vertex_radius", 3.0e-4, 1.0e-7, 0.1, "m");
+  {
+    const std::string name = t->string("material", "membrane");
+    ms.material = mats.index_of(name);
+    if (ms.material < 0)
+      t->fail("material", fmt::format("unknown material '{}' (define [materials.{}])", name, name));
+  }
+  const double smallest = std::min({hi.x - lo.x, hi.y - lo.y, hi.z - lo.z});
+  if (edge > smallest)
+    t->fail("edge_length",
+            fmt::format("{} m exceeds the smallest side {} m of the membrane box", edge, smallest));
+  MembraneState m = membrane_from_mesh(cuboid_mesh(lo, hi, edge), youngs, thickness, density);
+  for (const ConfigTable& f : t->table_array("fixed")) {
+    const Vec3 a = f.vec3("box_min"), b = f.vec3("box_max");
+    if (fix_vertices_in_box(m, a, b) == 0)
+      f.fail("box_min", "the region [box_min, box_max] contains no free membrane vertex");
+  }
+  if (auto p = t->table("pressure")) {
+    PressureRamp r;
+    r.dp_target = p->number("dp_target", -1.0e8, 1.0e8, "Pa");
+    r.dp_initial = p->number("dp_initial", 0.0, -1.0e8, 1.0e8, "Pa");
+    r.start_time = p->number("start_time", 0.0, 0.0, 1.0e6, "s");
+    r.ramp_time = p->number("ramp_time", 0.0, 0.0, 1.0e6, "s");
+    ms.pressure = r;
+  }
+  if (state.membrane.size() == 0) {
+    state.membrane = std::move(m);
+  } else if (state.membrane.size() != m.size() || state.membrane.triangles != m.triangles) {
+    throw InputError(
+        fmt::format("{}: the restored membrane has {} vertices and {} triangles, the "
+                    "config's [membrane] {} and {}",
+                    t->source(), state.membrane.size(), state.membrane.triangle_count(), m.size(),
+                    m.triangle_count()));
+  }
+  return ms;
+}
+
+WallTargets read_wall_targets(const ConfigTable& wall) {
+  WallTargets w;
+  const std::string on = wall.string("acts_on", "particles");
+  if (on != "particles" && on != "membrane" && on != "both")
+    wall.fail("acts_on", "expected \"particles\", \"membrane\" or \"both\"");
+  w.particles = on != "membrane";
+  w.membrane = on != "particles";
+  return w;
+}
+
+void finish_wall_targets(std::vector<PlaneSpec>& planes, std::vector<CylinderSpec>& cylinders,
+                         const std::optional<MembraneSettings>& membrane,
+                         const std::string& source) {
+  auto finish = [&](WallTargets& w, const std::string& label) {
+    if (!w.membrane) return;
+    if (!membrane)
+      throw InputError(fmt::format(
+          "{}: wall '{}' acts on the membrane but the scene has no [membrane]", source, label));
+    w.vertex_radius = membrane->vertex_radius;
+    w.membrane_material = membrane->material;
+  };
+  for (PlaneSpec& p : planes) finish(p.acts_on, p.label);
+  for (CylinderSpec& c : cylinders) finish(c.acts_on, c.label);
+}
+
+void add_membrane_effects(EffectList& effects, const MembraneSettings& membrane) {
+  effects.push_back(std::make_unique<MembraneEdgeSprings>(membrane.damping));
+  if (membrane.pressure) effects.push_back(std::make_unique<MembranePressure>(*membrane.pressure));
+}
+
+}  // namespace granbeam

@@ -1,0 +1,52 @@
+#pragma once
+// The scene's [membrane] table and the walls' acts_on key (docs/scene-format.md, "membrane").
+#include <memory>
+#include <optional>
+#include <vector>
+
+#include "sim/boundaries/wall_geometry.hpp"
+#include "sim/contact/materials.hpp"
+#include "sim/contact/particle_contacts.hpp"
+#include "sim/core/config.hpp"
+#include "sim/core/effect.hpp"
+#include "sim/membrane/membrane_contacts.hpp"
+#include "sim/membrane/membrane_pressure.hpp"
+
+namespace granbeam {
+
+struct MembraneSettings {
+  int material = 0;               // material of the grain-membrane and vertex-wall contacts
+  double vertex_radius = 3.0e-4;  // m
+  double damping = 0.15;          // gamma_m
+  std::optional<PressureRamp> pressure;
+};
+
+// Reads [membrane] (nullopt without it) and meshes it into state.membrane. A state that already
+// holds a membrane (restored from a checkpoint) keeps it, after checking it has the mesh the
+// config describes.
+std::optional<MembraneSettings> read_membrane(const ConfigTable& root, const MaterialTable& mats,
+                                              State& state);
+
+// acts_on = "particles" (default) | "membrane" | "both" of one [[walls.plane]] /
+// [[walls.cylinder]].
+WallTargets read_wall_targets(const ConfigTable& wall);
+
+// Gives walls that act on the membrane its vertex radius and material; refuses them without one.
+void finish_wall_targets(std::vector<PlaneSpec>& planes, std::vector<CylinderSpec>& cylinders,
+                         const std::optional<MembraneSettings>& membrane,
+                         const std::string& source);
+
+// Edge springs and (with [membrane.pressure]) the confining pressure.
+void add_membrane_effects(EffectList& effects, const MembraneSettings& membrane);
+
+// Grain-membrane contacts with the scene's contact laws.
+template <class Normal, class Tangential>
+void add_membrane_contacts(EffectList& effects, const MaterialTable& mats,
+                           const std::optional<MembraneSettings>& membrane, double skin,
+                           ContactTimeStepPolicy policy) {
+  if (membrane)
+    effects.push_back(std::make_unique<MembraneContacts<Normal, Tangential>>(
+        mats, membrane->material, skin, policy));
+}
+
+}  // namespace granbeam

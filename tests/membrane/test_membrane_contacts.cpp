@@ -1,0 +1,181 @@
+// Issue 4, item 3: grain-triangle contacts. A grain pressed on a face, an edge or a vertex feels
+// the Hertz force of its overlap exactly once; sliding across triangle boundaries keeps the
+// force and the tangential spring continuous.
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include "tests/membrane/membrane_fixtures.hpp"
+
+using namespace granbeam;
+using namespace granbeam::membrane_test;
+
+namespace {
+
+constexpr double kL = 2.0e-3, kR = 2.35e-3;
+constexpr int kNu = 16, kNv = 16;
+
+// A rigid (all vertices fixed) flat patch in z = 0 and one grain; mu is the grain-membrane
+// friction.
+struct PatchSetup {
+  State state;
+  MaterialTable mats;
+  std::unique_ptr<Effect> contacts;
+  Workspace ws;
+
+  PatchSetup(double mu, bool friction, double tangential_damping = 0.3)
+      : mats(materials(mu, tangential_damping)) {
+    state.membrane = membrane_from_mesh(flat_patch(kNu, kNv, kL), kEm, kThickness, kRhoM);
+    fix_vertices_in_box(state.membrane, {-1, -1, -1}, {1, 1, 1});
+    state.particles.add({0, 0, kR}, {}, {}, kR, 2000.0, 0);
+    state.dt = 1.0e-6;
+    if (friction)
+      contacts = std::make_unique<MembraneContacts<HertzBrilliantovNormal, KruggelEmdenTangential>>(
+          mats, 1, 0.2 * kR, ContactTimeStepPolicy{});
+    else
+      contacts = std::make_unique<MembraneContacts<HertzBrilliantovNormal, NoTangential>>(
+          mats, 1, 0.2 * kR, ContactTimeStepPolicy{});
+  }
+  // Forces at the current positions; the candidate list is rebuilt when asked to.
+  void forces(bool rebuild = true) {
+    std::fill(state.particles.force.begin(), state.particles.force.end(), Vec3{});
+    std::fill(state.particles.torque.begin(), state.particles.torque.end(), Vec3{});
+    std::fill(state.membrane.force.begin(), state.membrane.force.end(), Vec3{});
+    if (rebuild) contacts->on_rebuild(state, ws);
+    contacts->add_forces(state, ws);
+  }
+  Vec3 membrane_force() const {
+    Vec3 f;
+    for (const Vec3& v : state.membrane.force) f += v;
+    return f;
+  }
+  std::size_t live() const {
+    return dynamic_cast<const MembraneContacts<HertzBrilliantovNormal, KruggelEmdenTangential>*>(
+               contacts.get())
+               ? dynamic_cast<
+                     const MembraneContacts<HertzBrilliantovNormal, KruggelEmdenTangential>*>(
+                     contacts.get())
+                     ->active_contacts()
+               : dynamic_cast<const MembraneContacts<HertzBrilliantovNormal, NoTangential>*>(
+                     contacts.get())
+                     ->active_contacts();
+  }
+};
+
+double hertz(const MaterialTable& mats, double xi) {
+  return mats.pair(0, 1).hertz_factor * std::sqrt(kR) * std::pow(xi, 1.5);
+}
+
+}  // namespace
+
+TEST(MembraneContacts, GrainPressedOnFaceEdgeAndVertex_FeelsItsHertzForceExactlyOnce) {
+  PatchSetup p(0.0, false);
+  const MembraneState& m = p.state.membrane;
+  const double row = std::sqrt(3.0) / 2.0 * kL;
+  const double xi = 1.0e-4;
+  // Interior triangle around (8 l, 8 rows): vertex (8l, 8row), edge midpoint, face centroid.
+  const Vec3 vertex{8 * kL, 8 * row, 0.0};
+  const Vec3 edge_mid{8.5 * kL, 8 * row, 0.0};
+  const Vec3 centroid{8.5 * kL, 8 * row + row / 3.0, 0.0};
+  const Vec3 cases[] = {centroid, edge_mid, vertex};
+  const char* names[] = {"face", "edge", "vertex"};
+  for (int c = 0; c < 3; ++c) {
+    p.state.particles.position[0] = cases[c] + Vec3{0, 0, kR - xi};
+    p.forces();
+    const Vec3 f = p.state.particles.force[0];
+    EXPECT_EQ(p.live(), 1u) << names[c];
+    EXPECT_NEAR(f.z, hertz(p.mats, xi), 1e-12 * hertz(p.mats, xi)) << names[c];
+    EXPECT_NEAR(std::hypot(f.x, f.y), 0.0, 1e-12 * f.z) << names[c];
+    // Reaction: the vertices carry exactly minus the grain's force.
+    EXPECT_LT(norm(p.membrane_force() + f), 1e-14 * f.z) << names[c];
+  }
+  // Anywhere over the patch interior: one contact with the exact force (random positions, so
+  // points near but not on edges and vertices are covered too).
+  std::mt19937_64 gen(4);
+  std::uniform_real_distribution<double> ux(4 * kL, 12 * kL), uy(4 * row, 12 * row);
+  for (int k = 0; k < 2000; ++k) {
+    p.state.particles.position[0] = {ux(gen), uy(gen), kR - xi};
+    p.forces();
+    ASSERT_EQ(p.live(), 1u) << k;
+    ASSERT_NEAR(p.state.particles.force[0].z, hertz(p.mats, xi), 1e-12 * hertz(p.mats, xi)) << k;
+  }
+  (void)m;
+}
+
+TEST(MembraneContacts, GrainInAConcaveCorner_TouchesEachFaceOnce) {
+  // Inside a closed cuboid, a grain in a corner touches three faces: three contacts, one each.
+  MaterialTable mats = materials(0.0);
+  State s;
+  s.membrane =
+      membrane_from_mesh(cuboid_mesh({0, 0, 0}, {0.02, 0.02, 0.02}, kL), kEm, kThickness, kRhoM);
+  fix_vertices_in_box(s.membrane, {-1, -1, -1}, {1, 1, 1});
+  const double xi = 1.0e-4;
+  s.particles.add({kR - xi, kR - xi, kR - xi}, {}, {}, kR, 2000.0, 0);
+  MembraneContacts<HertzBrilliantovNormal, NoTangential> c(mats, 1, 0.2 * kR, {});
+  Workspace ws;
+  s.dt = 1e-6;
+  c.on_rebuild(s, ws);
+  c.add_forces(s, ws);
+  EXPECT_EQ(c.active_contacts(), 3u);
+  const double f = hertz(mats, xi);
+  const Vec3 force = s.particles.force[0];
+  EXPECT_NEAR(force.x, f, 1e-12 * f);
+  EXPECT_NEAR(force.y, f, 1e-12 * f);
+  EXPECT_NEAR(force.z, f, 1e-12 * f);
+}
+
+namespace {
+
+// Slides the grain at constant velocity along x at height z = R - xi and fixed y, sticking
+// (mu huge), and checks every step against the analytic sticking force.
+void slide(double y, const char* what) {
+  PatchSetup p(1.0e4, true);  // always sticking over the whole path
+  const double xi = 1.0e-4, v = 0.5, dt = p.state.dt;
+  ParticleArrays& g = p.state.particles;
+  g.position[0] = {4 * kL, y, kR - xi};
+  g.velocity[0] = {v, 0, 0};
+  const ContactParameters& cp = p.mats.pair(0, 1);
+  const double f_n = hertz(p.mats, xi);
+  const double k_t = cp.tangential_factor * std::sqrt(kR) * std::sqrt(xi);
+  const double m_eff = g.mass[0];  // rigid patch: the grain's mass alone
+  const long steps = static_cast<long>(8 * kL / (v * dt));
+  double worst_fn = 0.0, worst_ft = 0.0, worst_jump = 0.0, prev_ft = 0.0;
+  Vec3 at_rebuild{1, 1, 1};
+  for (long n = 1; n <= steps; ++n) {
+    // Rebuild after 0.1 R of travel, well inside the skin of 0.2 R.
+    const bool rebuild = norm(g.position[0] - at_rebuild) > 0.1 * kR;
+    if (rebuild) at_rebuild = g.position[0];
+    p.forces(rebuild);
+    ASSERT_EQ(p.live(), 1u) << what << " step " << n;
+    const Vec3 f = g.force[0];
+    // Spring after n steps: n v dt; F_t = -(2/3) k_t xi_t - gamma sqrt(m k_t) v_t.
+    const double ft_expected =
+        -(2.0 / 3.0) * k_t * (n * v * dt) - cp.tangential_damping * std::sqrt(m_eff * k_t) * v;
+    worst_fn = std::max(worst_fn, std::abs(f.z - f_n) / f_n);
+    worst_ft = std::max(worst_ft, std::abs(f.x - ft_expected) / std::abs(ft_expected));
+    // Step-to-step change beyond the spring's own increment (2/3) k_t v dt, relative to |F_t|.
+    if (n > 1)
+      worst_jump = std::max(worst_jump,
+                            std::abs(f.x - prev_ft + (2.0 / 3.0) * k_t * v * dt) / std::abs(f.x));
+    prev_ft = f.x;
+    ASSERT_LT(norm(p.membrane_force() + f), 1e-12 * f_n);
+    g.position[0] += g.velocity[0] * dt;
+  }
+  std::printf("%s: %ld steps, max |dF_n|/F_n %.3g, max F_t error %.3g, max step jump %.3g\n", what,
+              steps, worst_fn, worst_ft, worst_jump);
+  // F_n is constant; what differs is round-off of the sticking force (up to 200 F_n here)
+  // re-projected on normals that differ in the last bits between face and edge contacts.
+  EXPECT_LT(worst_fn, 1e-8) << what;
+  EXPECT_LT(worst_ft, 1e-9) << what;    // no spring lost or reset at any triangle boundary
+  EXPECT_LT(worst_jump, 0.01) << what;  // no force jump above 1%
+  EXPECT_EQ(p.state.membrane.contact_spring.size(), 1u);
+}
+
+}  // namespace
+
+TEST(MembraneContacts, SlidingAcrossTriangles_KeepsForceAndSpringHistoryContinuous) {
+  const double row = std::sqrt(3.0) / 2.0 * kL;
+  slide(6.3 * row, "across faces and edges");
+  slide(6.0 * row, "along a row of edges through vertices");
+  slide(6.5 * row, "through odd-row vertices");
+}
