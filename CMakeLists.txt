@@ -91,12 +91,13 @@ granbeam_test_suite(granbeam_validation_tests validation TIMEOUT 1200 ${GRANBEAM
 # Tests that run OpenMP teams of several threads: never side by side with other tests.
 granbeam_test_suite(granbeam_threads_tests validation RUN_SERIAL TRUE
                     ${CMAKE_SOURCE_DIR}/tests/validation/test_threads_*.cpp)
-# Membrane tests (issue 4): label "membrane" besides "validation"; the long hold also "slow".
-granbeam_test_suite(granbeam_membrane_tests "membrane;validation" TIMEOUT 1200
+# Membrane tests (issue 4), label "membrane" (the suite function takes one label: a list would be
+# split into property pairs by gtest_discover_tests); the long hold and mold tests are slow_*.cpp.
+granbeam_test_suite(granbeam_membrane_tests membrane TIMEOUT 1200
                     ${CMAKE_SOURCE_DIR}/tests/membrane/test_*.cpp)
-granbeam_test_suite(granbeam_membrane_threads_tests "membrane;validation" RUN_SERIAL TRUE
+granbeam_test_suite(granbeam_membrane_threads_tests membrane RUN_SERIAL TRUE
                     ${CMAKE_SOURCE_DIR}/tests/membrane/threads_*.cpp)
-granbeam_test_suite(granbeam_membrane_slow_tests "membrane;validation;slow" TIMEOUT 1200
+granbeam_test_suite(granbeam_membrane_slow_tests membrane TIMEOUT 1200
                     ${CMAKE_SOURCE_DIR}/tests/membrane/slow_*.cpp)
 if(TARGET granbeam_membrane_tests)
   add_dependencies(granbeam_membrane_tests granbeam-run)
