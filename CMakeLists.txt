@@ -79,10 +79,12 @@ function(granbeam_test_suite name label extra_property extra_value)
                              GRANBEAM_BIN_DIR="${CMAKE_BINARY_DIR}/bin")
   # One OpenMP thread per test process unless a test asks for more: ctest -j runs processes side by
   # side, and spinning OpenMP teams on an oversubscribed machine slow everything down.
-  gtest_discover_tests(${name} PROPERTIES LABELS "${label}"
+  # gtest_add_tests scans the sources at configure time, so list-valued properties (several
+  # labels, several variables) can be set on the tests it returns.
+  gtest_add_tests(TARGET ${name} SOURCES ${srcs} TEST_LIST tests)
+  set_tests_properties(${tests} PROPERTIES LABELS "${label}"
                        ENVIRONMENT "OMP_NUM_THREADS=1;OMP_WAIT_POLICY=passive"
-                       ${extra_property} ${extra_value}
-                       DISCOVERY_TIMEOUT 60)
+                       ${extra_property} ${extra_value})
 endfunction()
 granbeam_test_suite(granbeam_unit_tests unit TIMEOUT 600 ${CMAKE_SOURCE_DIR}/tests/unit/*.cpp)
 file(GLOB GRANBEAM_VALIDATION_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/tests/validation/test_*.cpp)
@@ -93,11 +95,11 @@ granbeam_test_suite(granbeam_threads_tests validation RUN_SERIAL TRUE
                     ${CMAKE_SOURCE_DIR}/tests/validation/test_threads_*.cpp)
 # Membrane tests (issue 4), label "membrane" (the suite function takes one label: a list would be
 # split into property pairs by gtest_discover_tests); the long hold and mold tests are slow_*.cpp.
-granbeam_test_suite(granbeam_membrane_tests membrane TIMEOUT 1200
+granbeam_test_suite(granbeam_membrane_tests "membrane;validation" TIMEOUT 1200
                     ${CMAKE_SOURCE_DIR}/tests/membrane/test_*.cpp)
-granbeam_test_suite(granbeam_membrane_threads_tests membrane RUN_SERIAL TRUE
+granbeam_test_suite(granbeam_membrane_threads_tests "membrane;validation" RUN_SERIAL TRUE
                     ${CMAKE_SOURCE_DIR}/tests/membrane/threads_*.cpp)
-granbeam_test_suite(granbeam_membrane_slow_tests membrane TIMEOUT 1200
+granbeam_test_suite(granbeam_membrane_slow_tests "membrane;validation;slow" TIMEOUT 1200
                     ${CMAKE_SOURCE_DIR}/tests/membrane/slow_*.cpp)
 if(TARGET granbeam_membrane_tests)
   add_dependencies(granbeam_membrane_tests granbeam-run)

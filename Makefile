@@ -11,9 +11,10 @@ BIN := $(BUILD_DIR)/bin
 
 # Debian 12 packages the project needs (build, tests, figures).
 DEB_PACKAGES := g++ cmake make pkg-config libeigen3-dev libhdf5-dev hdf5-tools libtomlplusplus-dev \
-  libfmt-dev libspdlog-dev libgtest-dev libgmock-dev libcli11-dev voro++-dev libomp-dev gnuplot-nox
+  libfmt-dev libspdlog-dev libgtest-dev libgmock-dev libcli11-dev voro++-dev libomp-dev gnuplot-nox \
+  time
 
-.PHONY: all deps build test test-unit test-validation bench clean format
+.PHONY: all deps build test test-unit test-validation bench bench-deps clean format
 all: build
 
 # Idempotent: asks apt only for packages dpkg does not already report as installed.
@@ -42,14 +43,20 @@ test-unit: build
 test-validation: build
 	cd $(BUILD_DIR) && ctest --output-on-failure -L validation
 
-# Peer scene (10,000 dense frictional spheres) at 1 and 2 threads.
+# Peer scene (10,000 dense frictional spheres): granbeam at 1 and 2 threads and, when the Debian
+# `lammps` package is installed (make bench-deps), LAMMPS at 1 and 2 ranks, alternating.
+# Writes results/bench/peer.json and results/bench/peer.md.
 BENCH_STEPS ?= 20000
+BENCH_REPEATS ?= 3
 bench: build
-	@for t in 1 2; do \
-	  echo "== granbeam-run, $$t thread(s), bench.timed_steps=$(BENCH_STEPS)"; \
-	  $(BIN)/granbeam-run --config experiments/bench/dense_packing_10k.toml --out $(BUILD_DIR)/bench_$$t.h5 \
-	    --threads $$t --set bench.timed_steps=$(BENCH_STEPS) | grep -E 'particle-steps/s|dt ='; \
-	done
+	pipeline/bench/peer_bench.sh $(BIN) $(BENCH_STEPS) $(BENCH_REPEATS)
+
+bench-deps:
+	@for p in lammps openmpi-bin time; do \
+	  dpkg-query -W -f='$${Status}' $$p 2>/dev/null | grep -q 'install ok installed' || missing="$$missing $$p"; \
+	done; \
+	if [ -n "$$missing" ]; then SUDO=""; [ "$$(id -u)" -ne 0 ] && SUDO=sudo; \
+	  $$SUDO apt-get update -qq && DEBIAN_FRONTEND=noninteractive $$SUDO apt-get install -y -qq $$missing; fi
 
 format:
 	clang-format -i $$(git ls-files '*.cpp' '*.hpp')

@@ -52,10 +52,26 @@ inline std::string state_difference(const State& a, const State& b) {
   if (!same_bits(a.pair_history.spring, b.pair_history.spring)) return "pair springs";
   for (std::size_t w = 0; w < a.plane_history.size(); ++w)
     if (!same_bits(a.plane_history[w].spring, b.plane_history[w].spring)) return "plane springs";
-  for (std::size_t w = 0; w < a.planes.size(); ++w)
-    if (std::memcmp(&a.planes[w], &b.planes[w], sizeof(PlaneState)) != 0) return "plane state";
-  for (std::size_t w = 0; w < a.cylinders.size(); ++w)
-    if (std::memcmp(&a.cylinders[w], &b.cylinders[w], sizeof(CylinderState)) != 0) return "cylinder state";
+  // Wall state; `travel` is neighbour-list bookkeeping (reset by the rebuild after a restart).
+  auto same = [](const Vec3& u, const Vec3& v) { return std::memcmp(&u, &v, sizeof(Vec3)) == 0; };
+  for (std::size_t w = 0; w < a.planes.size(); ++w) {
+    const PlaneState &u = a.planes[w], &v = b.planes[w];
+    if (!same(u.point, v.point) || !same(u.normal, v.normal) || !same(u.velocity, v.velocity) ||
+        !same(u.force, v.force))
+      return "plane state";
+  }
+  for (std::size_t w = 0; w < a.cylinders.size(); ++w) {
+    const CylinderState &u = a.cylinders[w], &v = b.cylinders[w];
+    if (!same(u.point, v.point) || !same(u.axis, v.axis) || !same(u.velocity, v.velocity) ||
+        !same(u.force, v.force))
+      return "cylinder state";
+  }
+  const MembraneState &m = a.membrane, &o = b.membrane;
+  if (!same_bits(m.position, o.position)) return "membrane position";
+  if (!same_bits(m.velocity, o.velocity)) return "membrane velocity";
+  if (!same_bits(m.force, o.force)) return "membrane force";
+  if (!same_bits(m.contact_particle, o.contact_particle)) return "membrane contacts";
+  if (!same_bits(m.contact_spring, o.contact_spring)) return "membrane springs";
   return "";
 }
 

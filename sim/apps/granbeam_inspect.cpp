@@ -157,7 +157,8 @@ int inspect(int argc, char** argv) {
     kv("dt", json_number(s.dt));
     kv("dt_limited_by", json_escape(dt_limited_by));
     kv("particle_count", std::to_string(n));
-    kv("membrane_vertex_count", "0");
+    kv("membrane_vertex_count", std::to_string(s.membrane.size()));
+    kv("membrane_triangle_count", std::to_string(s.membrane.triangle_count()));
     kv("plane_count", std::to_string(s.planes.size()));
     kv("cylinder_count", std::to_string(s.cylinders.size()));
     kv("volume_fraction", json_number(phi));
@@ -185,8 +186,8 @@ int inspect(int argc, char** argv) {
               cp.meta.note.empty() ? "" : (" - " + cp.meta.note).c_str());
   std::printf("  time / step    %.9g s / %lld   (dt = %.6g s; %s)\n", s.time,
               static_cast<long long>(s.step), s.dt, dt_limited_by.c_str());
-  std::printf("  particles      %zu (membrane vertices: 0), planes %zu, cylinders %zu\n", n,
-              s.planes.size(), s.cylinders.size());
+  std::printf("  particles      %zu, membrane vertices %zu (triangles %zu), planes %zu, cylinders %zu\n",
+              n, s.membrane.size(), s.membrane.triangle_count(), s.planes.size(), s.cylinders.size());
   if (std::isfinite(phi)) std::printf("  volume frac.   %.6f (box of planes)\n", phi);
   std::printf("  coordination   z = %.4f (%zu particle contacts)\n", z, contacts);
   std::printf("  kinetic energy %.6g J\n", ke);

@@ -119,6 +119,25 @@ void write_checkpoint(hid_t file, const State& s, const CheckpointMeta& meta) {
     write_walls(g, "planes", s.planes, true);
     write_walls(g, "cylinders", s.cylinders, false);
   }
+  if (const MembraneState& m = s.membrane; m.size() > 0) {
+    h5::Id g = h5::create_group(cp, "membrane");
+    const hsize_t nv = m.size(), ne = m.edge_count(), nt = m.triangle_count();
+    const hsize_t nc = m.contact_particle.size();
+    h5::write_doubles_checked(g, "position", {nv, 3}, flat(m.position), "m");
+    h5::write_doubles_checked(g, "velocity", {nv, 3}, flat(m.velocity), "m s-1");
+    h5::write_doubles_checked(g, "force", {nv, 3}, flat(m.force), "N");
+    h5::write_doubles_checked(g, "mass", {nv}, m.mass.data(), "kg");
+    h5::write_doubles_checked(g, "inv_mass", {nv}, m.inv_mass.data(), "kg-1");
+    h5::write_u32s_checked(g, "fixed", {nv}, m.fixed.data());
+    h5::write_u32s_checked(g, "triangles", {nt, 3}, m.triangles.data());
+    h5::write_u32s_checked(g, "edges", {ne, 2}, m.edges.data());
+    h5::write_doubles_checked(g, "rest_length", {ne}, m.rest_length.data(), "m");
+    h5::write_doubles_checked(g, "stiffness", {ne}, m.stiffness.data(), "N m-1");
+    h5::write_u32s_checked(g, "contact_particle", {nc}, m.contact_particle.data());
+    h5::write_u32s_checked(g, "contact_triangle", {nc}, m.contact_triangle.data());
+    h5::write_doubles_checked(g, "contact_point", {nc, 3}, flat(m.contact_point), "m");
+    h5::write_doubles_checked(g, "contact_spring", {nc, 3}, flat(m.contact_spring), "m");
+  }
   const std::array<unsigned long long, 4> rng{s.rng_state[0], s.rng_state[1], s.rng_state[2],
                                               s.rng_state[3]};
   h5::write_u64s_checked(cp, "rng_state", {4}, rng.data());
@@ -196,6 +215,34 @@ LoadedCheckpoint read_checkpoint(const std::string& path) {
           read_history(file, "/checkpoint/contacts/cylinders/" + std::to_string(w)));
     s.planes = read_walls<PlaneState>(file, "/checkpoint/walls/planes", true);
     s.cylinders = read_walls<CylinderState>(file, "/checkpoint/walls/cylinders", false);
+    if (h5::exists(file, "/checkpoint/membrane")) {
+      MembraneState& m = s.membrane;
+      const std::string mg = "/checkpoint/membrane/";
+      const auto nv = h5::dataset_shape(file, mg + "position");
+      const auto ne = h5::dataset_shape(file, mg + "edges");
+      const auto nt = h5::dataset_shape(file, mg + "triangles");
+      const auto nc = h5::dataset_shape(file, mg + "contact_particle");
+      if (nv.size() != 2 || ne.size() != 2 || nt.size() != 2 || nc.size() != 1)
+        throw std::runtime_error("/checkpoint/membrane has datasets of unexpected shape");
+      m.position = to_vec3(h5::read_doubles(file, mg + "position", {nv[0], 3}));
+      m.velocity = to_vec3(h5::read_doubles(file, mg + "velocity", {nv[0], 3}));
+      m.force = to_vec3(h5::read_doubles(file, mg + "force", {nv[0], 3}));
+      m.mass = h5::read_doubles(file, mg + "mass", {nv[0]});
+      m.inv_mass = h5::read_doubles(file, mg + "inv_mass", {nv[0]});
+      m.fixed = h5::read_u32s(file, mg + "fixed", {nv[0]});
+      m.triangles = h5::read_u32s(file, mg + "triangles", {nt[0], 3});
+      m.edges = h5::read_u32s(file, mg + "edges", {ne[0], 2});
+      m.rest_length = h5::read_doubles(file, mg + "rest_length", {ne[0]});
+      m.stiffness = h5::read_doubles(file, mg + "stiffness", {ne[0]});
+      m.contact_particle = h5::read_u32s(file, mg + "contact_particle", {nc[0]});
+      m.contact_triangle = h5::read_u32s(file, mg + "contact_triangle", {nc[0]});
+      m.contact_point = to_vec3(h5::read_doubles(file, mg + "contact_point", {nc[0], 3}));
+      m.contact_spring = to_vec3(h5::read_doubles(file, mg + "contact_spring", {nc[0], 3}));
+      for (std::uint32_t v : m.triangles)
+        if (v >= nv[0]) throw std::runtime_error("/checkpoint/membrane/triangles index out of range");
+      for (std::uint32_t v : m.edges)
+        if (v >= nv[0]) throw std::runtime_error("/checkpoint/membrane/edges index out of range");
+    }
     const auto rng = h5::read_u64s(file, "/checkpoint/rng_state", {4});
     for (int i = 0; i < 4; ++i) s.rng_state[i] = rng[i];
     out.config_toml = h5::read_string_dataset(file, "/parameters/config_toml");

@@ -85,6 +85,8 @@ TrajectoryWriter::TrajectoryWriter(const std::string& path, const Simulation& si
     // /particles/membrane: vertex frames plus the static mesh (triangles outward oriented).
     membrane_ = h5::create_group(particles, "membrane");
     const hsize_t nv = m.size();
+    membrane_vertices_ = nv;
+    membrane_triangles_ = m.triangle_count();
     membrane_position_ = h5::TimeSeries(membrane_, "position", {nv, 3}, "m");
     membrane_velocity_ = h5::TimeSeries(membrane_, "velocity", {nv, 3}, "m s-1");
     h5::write_uint32s(membrane_, "triangles", {m.triangle_count(), 3}, m.triangles.data());
@@ -205,6 +207,8 @@ std::string TrajectoryWriter::finish(const State& state, const CheckpointMeta& m
   layout.times = frame_times_;
   layout.radius_changes = options_.radius_changes;
   layout.forces = options_.forces;
+  layout.membrane_vertex_count = membrane_vertices_;
+  layout.membrane_triangle_count = membrane_triangles_;
   write_xdmf_sidecar(target + ".xdmf", layout);
   return target;
 }

@@ -52,6 +52,7 @@ class TrajectoryWriter {
   std::map<std::string, h5::TimeSeries> observable_series_;
   std::vector<double> frame_times_;
   std::size_t particle_count_ = 0;
+  std::size_t membrane_vertices_ = 0, membrane_triangles_ = 0;
   long long frames_ = 0;
   bool finished_ = false;
 };

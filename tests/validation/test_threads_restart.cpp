@@ -14,12 +14,14 @@ using namespace granbeam;
 using namespace granbeam::test_support;
 namespace fs = std::filesystem;
 
-TEST(Restart, EveryValidationScene_UntilThenResume_IsBitIdenticalToOneRun) {
-  const fs::path dir = fs::path(GRANBEAM_SOURCE_DIR) / "experiments/validation";
+TEST(Restart, EveryValidationScene_IncludingMembrane_UntilThenResume_IsBitIdenticalToOneRun) {
   const fs::path tmp = fs::temp_directory_path() / "granbeam_restart";
   fs::create_directories(tmp);
-  int scenes = 0;
-  for (const auto& entry : fs::directory_iterator(dir)) {
+  int scenes = 0, membranes = 0;
+  std::vector<fs::directory_entry> entries;
+  for (const char* sub : {"experiments/validation"})
+    for (const auto& e : fs::directory_iterator(fs::path(GRANBEAM_SOURCE_DIR) / sub)) entries.push_back(e);
+  for (const auto& entry : entries) {
     if (entry.path().extension() != ".toml") continue;
     const std::string name = entry.path().stem().string();
     // Duration: 600 automatic steps; split after 250 (not a multiple of the output interval).
@@ -44,9 +46,11 @@ TEST(Restart, EveryValidationScene_UntilThenResume_IsBitIdenticalToOneRun) {
     EXPECT_EQ(mid.state.step, 251) << name;
     EXPECT_EQ(a.state.step, 600) << name;
     EXPECT_EQ(state_difference(a.state, b.state), "") << name;
+    membranes += a.state.membrane.size() > 0;
     ++scenes;
   }
-  EXPECT_GE(scenes, 6);
+  EXPECT_GE(scenes, 7);
+  EXPECT_GE(membranes, 1);  // membrane vertices, springs and grain-membrane history restart too
 }
 
 TEST(Restart, SigtermMidRun_WritesCheckpointAndResumeMatchesUninterruptedRun) {
