@@ -18,40 +18,16 @@
 #include "sim/core/scene.hpp"
 #include "sim/core/watchdog.hpp"
 #include "sim/io/checkpoint.hpp"
-#include "sim/io/trajectory_writer.hpp"
+#include "sim/io/run_driver.hpp"
 
 using namespace granbeam;
 
 namespace {
 
-// Exit codes (docs/checkpoint-format.md, "Exit codes").
-constexpr int kExitOk = 0, kExitError = 1, kExitBadInput = 2, kExitInterrupted = 3,
-              kExitUnstable = 4;
-
-volatile std::sig_atomic_t g_signal = 0;
-extern "C" void on_signal(int sig) { g_signal = sig; }
-
 std::string join_args(int argc, char** argv) {
   std::string s;
   for (int i = 0; i < argc; ++i) s += (i ? " " : "") + std::string(argv[i]);
   return s;
-}
-
-// "runs/x/bending.h5" -> "runs/x/bending.<suffix>.h5"
-std::string sibling(const std::string& out, const std::string& suffix) {
-  std::filesystem::path p(out);
-  const std::string ext = p.has_extension() ? p.extension().string() : ".h5";
-  p.replace_extension();
-  return p.string() + "." + suffix + ext;
-}
-
-const char* signal_name(int sig) {
-  switch (sig) {
-    case SIGINT: return "SIGINT";
-    case SIGTERM: return "SIGTERM";
-    case SIGUSR1: return "SIGUSR1";
-    default: return "signal";
-  }
 }
 
 int run(int argc, char** argv) {
@@ -122,99 +98,26 @@ int run(int argc, char** argv) {
   const long long output_every =
       rs.output_interval > 0.0 ? std::max(1LL, std::llround(rs.output_interval / dt)) : end_step;
 
-  OutputOptions oo;
-  oo.resolved_config = scene.resolved_toml;
-  oo.effective_config = scene.effective_config;
-  oo.config_source = scene.source;
-  oo.effects = scene.effect_names;
-  oo.forces = rs.output_forces;
-  for (const auto& n : scene.effect_names) oo.radius_changes |= n == "radius_growth";
-  TrajectoryWriter writer(out_path, sim, oo);
-  Provenance prov = start_provenance(scene.resolved_toml, join_args(argc, argv), threads);
-  writer.write_frame(sim);
-
-  for (int sig : {SIGINT, SIGTERM, SIGUSR1}) std::signal(sig, on_signal);
-  State last_good = sim.state();
-  CheckpointMeta meta;
-  int exit_code = kExitOk;
-  std::string written_to = out_path;
-
-  const auto t0 = std::chrono::steady_clock::now();
-  auto last_log = t0;
-  auto timed_start = t0;
-  const bool tty = isatty(fileno(stderr));
-  const double n = static_cast<double>(sim.state().particles.size());
-  const long long first_step = sim.state().step;
-  while (sim.state().step < stop_step) {
-    if (rs.bench && sim.state().step == rs.bench_warmup_steps)
-      timed_start = std::chrono::steady_clock::now();
-    sim.step();
-    const long long s = sim.state().step;
-    if (s % rs.watchdog_interval == 0 || s == stop_step) {
-      if (auto bad = find_unstable(sim.state(), rs.max_speed)) {
-        meta.status = "postmortem";
-        meta.note = *bad;
-        written_to = sibling(out_path, "postmortem");
-        writer.write_frame(sim);
-        finish_provenance(prov);
-        writer.finish(last_good, meta, prov, written_to);
-        throw std::runtime_error(fmt::format(
-            "watchdog: {}; last good state (step {}) written to {}", *bad, last_good.step,
-            written_to));
-      }
-      last_good = sim.state();
-    }
-    if (s % output_every == 0 || s == stop_step) writer.write_frame(sim);
-    if (g_signal) {
-      meta.status = "interrupted";
-      meta.note = fmt::format("{} received at step {}", signal_name(g_signal), s);
-      if (s % output_every != 0) writer.write_frame(sim);
-      written_to = sibling(out_path, "interrupted");
-      exit_code = kExitInterrupted;
-      break;
-    }
-    const auto now = std::chrono::steady_clock::now();
-    if (now - last_log > std::chrono::seconds(tty ? 1 : 10)) {
-      const double el = std::chrono::duration<double>(now - t0).count();
-      const double rate = static_cast<double>(s - first_step) / el;
-      const std::string line =
-          fmt::format("t = {:.4g} s, step {}/{}, {:.3g} steps/s, ETA {:.0f} s", sim.state().time,
-                      s, stop_step, rate, static_cast<double>(stop_step - s) / rate);
-      if (tty) std::fprintf(stderr, "\r%s   ", line.c_str());
-      else spdlog::info("{}", line);
-      last_log = now;
-    }
-  }
-  if (tty) std::fprintf(stderr, "\n");
-  const auto t1 = std::chrono::steady_clock::now();
-  const double wall = std::chrono::duration<double>(t1 - t0).count();
-  const long long steps_done = sim.state().step - first_step;
-  prov.wall_time = wall;
-  prov.steps = steps_done;
-  prov.particle_steps_per_second = wall > 0 ? n * static_cast<double>(steps_done) / wall : 0.0;
-  if (rs.bench && exit_code == kExitOk) {
-    const double timed = std::chrono::duration<double>(t1 - timed_start).count();
-    const double rate = n * static_cast<double>(rs.bench_timed_steps) / timed;
-    prov.particle_steps_per_second = rate;
-    std::printf("bench: %lld timed steps of %.0f particles on %d thread(s) in %.3f s\n",
-                static_cast<long long>(rs.bench_timed_steps), n, threads, timed);
-    std::printf("particle-steps/s: %.6g\n", rate);
-  }
-  if (meta.note.empty() && sim.state().step < end_step)
-    meta.note = fmt::format("stopped by --until at step {} of {}", sim.state().step, end_step);
-  if (!resumed_note.empty()) meta.note += (meta.note.empty() ? "" : "; ") + resumed_note;
-  finish_provenance(prov);
-  writer.finish(sim.state(), meta, prov, written_to);
-  spdlog::info("wrote {} ({} frames, {} steps, {:.3g} s wall, {:.3g} particle-steps/s, {} "
-               "neighbour builds)",
-               written_to, writer.frames(), steps_done, wall, prov.particle_steps_per_second,
-               sim.neighbor_builds());
-  if (exit_code == kExitInterrupted)
-    std::fprintf(stderr,
-                 "granbeam-run: interrupted (%s); checkpoint written to %s; continue with "
-                 "--resume %s --out %s\n",
-                 meta.note.c_str(), written_to.c_str(), written_to.c_str(), out_path.c_str());
-  return exit_code;
+  DriveOptions o;
+  o.out_path = out_path;
+  o.command_line = join_args(argc, argv);
+  o.threads = threads;
+  o.end_step = end_step;
+  o.stop_step = stop_step;
+  o.output_every = output_every;
+  o.watchdog_interval = rs.watchdog_interval;
+  o.max_speed = rs.max_speed;
+  o.bench = rs.bench;
+  o.bench_warmup_steps = rs.bench_warmup_steps;
+  o.bench_timed_steps = rs.bench_timed_steps;
+  o.resumed_note = resumed_note;
+  o.output.resolved_config = scene.resolved_toml;
+  o.output.effective_config = scene.effective_config;
+  o.output.config_source = scene.source;
+  o.output.effects = scene.effect_names;
+  o.output.forces = rs.output_forces;
+  for (const auto& n : scene.effect_names) o.output.radius_changes |= n == "radius_growth";
+  return drive(sim, o).exit_code;
 }
 
 }  // namespace

@@ -1,0 +1,132 @@
+#include "sim/io/run_driver.hpp"
+
+#include <unistd.h>
+
+#include <chrono>
+#include <csignal>
+#include <cstdio>
+#include <filesystem>
+#include <stdexcept>
+
+#include <fmt/format.h>
+#include <spdlog/spdlog.h>
+
+#include "sim/core/watchdog.hpp"
+#include "sim/io/provenance.hpp"
+
+namespace granbeam {
+
+namespace {
+
+volatile std::sig_atomic_t g_signal = 0;
+extern "C" void on_signal(int sig) { g_signal = sig; }
+
+const char* signal_name(int sig) {
+  switch (sig) {
+    case SIGINT: return "SIGINT";
+    case SIGTERM: return "SIGTERM";
+    case SIGUSR1: return "SIGUSR1";
+    default: return "signal";
+  }
+}
+
+}  // namespace
+
+std::string sibling_path(const std::string& out, const std::string& suffix) {
+  std::filesystem::path p(out);
+  const std::string ext = p.has_extension() ? p.extension().string() : ".h5";
+  p.replace_extension();
+  return p.string() + "." + suffix + ext;
+}
+
+DriveResult drive(Simulation& sim, const DriveOptions& o) {
+  TrajectoryWriter writer(o.out_path, sim, o.output);
+  Provenance prov = start_provenance(o.output.resolved_config, o.command_line, o.threads);
+  writer.write_frame(sim);
+  g_signal = 0;
+  for (int sig : {SIGINT, SIGTERM, SIGUSR1}) std::signal(sig, on_signal);
+
+  State last_good = sim.state();
+  CheckpointMeta meta;
+  meta.stage = o.output.stage;
+  DriveResult r;
+  r.written_to = o.out_path;
+  const auto t0 = std::chrono::steady_clock::now();
+  auto last_log = t0;
+  auto timed_start = t0;
+  const bool tty = isatty(fileno(stderr));
+  const double n = static_cast<double>(sim.state().particles.size());
+  const long long first_step = sim.state().step;
+  bool stage_done = false;
+  while (sim.state().step < o.stop_step && !stage_done) {
+    if (o.bench && sim.state().step == o.bench_warmup_steps)
+      timed_start = std::chrono::steady_clock::now();
+    sim.step();
+    const long long s = sim.state().step;
+    if (s % o.watchdog_interval == 0 || s == o.stop_step) {
+      if (auto bad = find_unstable(sim.state(), o.max_speed)) {
+        meta.status = "postmortem";
+        meta.note = *bad;
+        const std::string pm = sibling_path(o.out_path, "postmortem");
+        writer.write_frame(sim);
+        finish_provenance(prov);
+        writer.finish(last_good, meta, prov, pm);
+        throw std::runtime_error(fmt::format("watchdog: {}; last good state (step {}) written to {}",
+                                             *bad, last_good.step, pm));
+      }
+      last_good = sim.state();
+    }
+    if (o.finished && (s % o.check_interval == 0 || s == o.stop_step)) stage_done = o.finished(sim);
+    if (s % o.output_every == 0 || s == o.stop_step || stage_done) writer.write_frame(sim);
+    if (g_signal) {
+      meta.status = "interrupted";
+      meta.note = fmt::format("{} received at step {}", signal_name(g_signal), s);
+      if (s % o.output_every != 0) writer.write_frame(sim);
+      r.written_to = sibling_path(o.out_path, "interrupted");
+      r.exit_code = kExitInterrupted;
+      break;
+    }
+    const auto now = std::chrono::steady_clock::now();
+    if (now - last_log > std::chrono::seconds(tty ? 1 : 10)) {
+      const double el = std::chrono::duration<double>(now - t0).count();
+      const double rate = static_cast<double>(s - first_step) / el;
+      const std::string line =
+          fmt::format("{}: t = {:.4g} s, step {}/{}, {:.3g} steps/s, ETA {:.0f} s", meta.stage,
+                      sim.state().time, s, o.stop_step, rate, static_cast<double>(o.stop_step - s) / rate);
+      if (tty) std::fprintf(stderr, "\r%s   ", line.c_str());
+      else spdlog::info("{}", line);
+      last_log = now;
+    }
+  }
+  if (tty) std::fprintf(stderr, "\n");
+  const auto t1 = std::chrono::steady_clock::now();
+  r.wall_time = std::chrono::duration<double>(t1 - t0).count();
+  r.steps = sim.state().step - first_step;
+  r.particle_steps_per_second = r.wall_time > 0 ? n * static_cast<double>(r.steps) / r.wall_time : 0.0;
+  if (o.bench && r.exit_code == kExitOk) {
+    const double timed = std::chrono::duration<double>(t1 - timed_start).count();
+    r.particle_steps_per_second = n * static_cast<double>(o.bench_timed_steps) / timed;
+    std::printf("bench: %lld timed steps of %.0f particles on %d thread(s) in %.3f s\n",
+                o.bench_timed_steps, n, o.threads, timed);
+    std::printf("particle-steps/s: %.6g\n", r.particle_steps_per_second);
+  }
+  prov.wall_time = r.wall_time;
+  prov.steps = r.steps;
+  prov.particle_steps_per_second = r.particle_steps_per_second;
+  if (meta.note.empty() && stage_done) meta.note = fmt::format("stage finished at step {}", sim.state().step);
+  if (meta.note.empty() && sim.state().step < o.end_step)
+    meta.note = fmt::format("stopped by --until at step {} of {}", sim.state().step, o.end_step);
+  if (!o.resumed_note.empty()) meta.note += (meta.note.empty() ? "" : "; ") + o.resumed_note;
+  finish_provenance(prov);
+  writer.finish(sim.state(), meta, prov, r.written_to);
+  spdlog::info("wrote {} ({} frames, {} steps, {:.3g} s wall, {:.3g} element-steps/s, {} neighbour builds)",
+               r.written_to, writer.frames(), r.steps, r.wall_time, r.particle_steps_per_second,
+               sim.neighbor_builds());
+  if (r.exit_code == kExitInterrupted)
+    std::fprintf(stderr, "%s: interrupted (%s); checkpoint written to %s; continue with --resume %s --out %s\n",
+                 meta.stage.c_str(), meta.note.c_str(), r.written_to.c_str(), r.written_to.c_str(),
+                 o.out_path.c_str());
+  return r;
+}
+
+}  // namespace granbeam

@@ -1,0 +1,50 @@
+#pragma once
+// The run loop shared by every executable: steps a Simulation to its end step, writes frames,
+// watches stability, checkpoints on SIGINT/SIGTERM/SIGUSR1, reports progress, records cost.
+#include <functional>
+#include <string>
+
+#include "sim/core/simulation.hpp"
+#include "sim/io/trajectory_writer.hpp"
+
+namespace granbeam {
+
+// Exit codes of every executable (docs/checkpoint-format.md, "Exit codes").
+inline constexpr int kExitOk = 0, kExitError = 1, kExitBadInput = 2, kExitInterrupted = 3,
+                     kExitUnstable = 4;
+
+struct DriveOptions {
+  std::string out_path;
+  std::string command_line;
+  int threads = 1;
+  long long end_step = 0;         // absolute step at which the run is complete
+  long long stop_step = 0;        // stop here (--until); <= end_step
+  long long output_every = 1;     // steps between frames
+  long long watchdog_interval = 1000;
+  double max_speed = 100.0;       // m/s
+  bool bench = false;
+  long long bench_warmup_steps = 0, bench_timed_steps = 0;
+  std::string resumed_note;       // added to the checkpoint note
+  OutputOptions output;
+  // Optional stage logic, checked every check_interval steps (and at the end): returns true when
+  // the stage is done before end_step (e.g. a target volume fraction reached).
+  std::function<bool(Simulation&)> finished;
+  long long check_interval = 100;
+};
+
+struct DriveResult {
+  int exit_code = kExitOk;
+  std::string written_to;
+  long long steps = 0;
+  double wall_time = 0.0;
+  double particle_steps_per_second = 0.0;
+};
+
+// Throws InputError for bad input and std::runtime_error("watchdog: ...") when unstable (after
+// writing the post-mortem file).
+DriveResult drive(Simulation& sim, const DriveOptions& options);
+
+// "runs/x/bending.h5" -> "runs/x/bending.<suffix>.h5"
+std::string sibling_path(const std::string& out, const std::string& suffix);
+
+}  // namespace granbeam
