@@ -9,6 +9,8 @@
 #include <string>
 #include <type_traits>
 
+#include <omp.h>
+
 #include <fmt/format.h>
 
 #include "sim/contact/contact_history.hpp"
@@ -95,15 +97,27 @@ class ParticleContacts final : public Effect {
     if constexpr (kHasVectorKernel) {
       if (policy_.kernel == ContactKernel::Vectorized && uniform_material_ && p.size() > 0) {
         pack_rows(p);
-        const long long blocks = npairs / 4;
-        if (policy_.radii_fixed) {
-#pragma omp parallel for schedule(static)
-          for (long long b = 0; b < blocks; ++b) pairs4<true>(s, nl, 4 * b);
-        } else {
-#pragma omp parallel for schedule(static)
-          for (long long b = 0; b < blocks; ++b) pairs4<false>(s, nl, 4 * b);
+        // Each thread takes a fixed slice of the pair list: pairs out of contact get zero rows
+        // (and springs) at once; those in contact are compacted and run through the vector
+        // kernel four at a time. Every pair's result is a pure function of its own inputs, so
+        // the grouping into lanes cannot change any bit.
+#pragma omp parallel
+        {
+          const int nt = omp_get_num_threads(), t = omp_get_thread_num();
+#pragma omp single
+          compacted_.resize(static_cast<std::size_t>(nt));
+          std::vector<std::uint32_t>& list = compacted_[static_cast<std::size_t>(t)];
+          const long long lo = npairs * t / nt, hi = npairs * (t + 1) / nt;
+          filter_contacts(s, nl, lo, hi, list);
+          if (!list.empty()) {
+            while (list.size() % 4) list.push_back(list.back());  // repeat a lane: same result
+            for (std::size_t q = 0; q < list.size(); q += 4) {
+              if (policy_.radii_fixed) contacts4<true>(s, nl, &list[q]);
+              else contacts4<false>(s, nl, &list[q]);
+            }
+          }
         }
-        done = 4 * blocks;
+        done = npairs;
       }
     }
 #pragma omp parallel for schedule(static)
@@ -248,14 +262,40 @@ class ParticleContacts final : public Effect {
                     V4::load(&rows[4 * idx[2]]), V4::load(&rows[4 * idx[3]]), a, b, c, d);
   }
 
-  // Four consecutive pairs at once: the same IEEE operations, in the same order, as
+  // Writes zero results for the pairs in [lo, hi) that do not touch and lists those that do.
+  void filter_contacts(State& s, const NeighborList& nl, long long lo, long long hi,
+                       std::vector<std::uint32_t>& list) {
+    list.clear();
+    const std::uint32_t* own = nl.owner().data();
+    const std::uint32_t* par = nl.partner().data();
+    PairBuffers& out = buffer_;
+    for (long long k = lo; k < hi; ++k) {
+      const double* a = &rows_x_[4 * own[k]];
+      const double* b = &rows_x_[4 * par[k]];
+      const double dx = a[0] - b[0], dy = a[1] - b[1], dz = a[2] - b[2], rs = a[3] + b[3];
+      if (dx * dx + dy * dy + dz * dz < rs * rs) {
+        list.push_back(static_cast<std::uint32_t>(k));
+        continue;
+      }
+      std::fill_n(&out.fj[out.stride * k], out.stride, 0.0);
+      if constexpr (kT) {
+        std::fill_n(&out.ti[4 * k], 4, 0.0);
+        s.pair_history.spring[k] = Vec3{};
+      }
+    }
+  }
+
+  // Four listed pairs (ks[0..3]) at once: the same IEEE operations, in the same order, as
   // pair_scalar with HertzBrilliantovNormal and KruggelEmdenTangential, so every lane has the
-  // reference path's bits (tested). Lanes not in contact are computed and masked to zero.
+  // reference path's bits (tested). A lane out of contact is computed and masked to zero.
   template <bool kCached>
-  [[gnu::always_inline]] inline void pairs4(State& s, const NeighborList& nl, long long k) {
+  [[gnu::always_inline]] inline void contacts4(State& s, const NeighborList& nl,
+                                               const std::uint32_t* ks) {
     using simd::V4;
-    const std::uint32_t* own = nl.owner().data() + k;
-    const std::uint32_t* par = nl.partner().data() + k;
+    const std::uint32_t own[4] = {nl.owner()[ks[0]], nl.owner()[ks[1]], nl.owner()[ks[2]],
+                                  nl.owner()[ks[3]]};
+    const std::uint32_t par[4] = {nl.partner()[ks[0]], nl.partner()[ks[1]],
+                                  nl.partner()[ks[2]], nl.partner()[ks[3]]};
     V4 xi_, yi, zi, ri, xj, yj, zj, rj;
     load4(rows_x_, own, xi_, yi, zi, ri);
     load4(rows_x_, par, xj, yj, zj, rj);
@@ -265,16 +305,7 @@ class ParticleContacts final : public Effect {
     const V4 r2 = dx * dx + dy * dy + dz * dz;
     const simd::M4 contact = r2 < rsum * rsum;
     PairBuffers& out = buffer_;
-    [[maybe_unused]] double* spring =
-        kT ? reinterpret_cast<double*>(s.pair_history.spring.data() + k) : nullptr;
-    if (simd::none(contact)) {
-      for (std::size_t q = 0; q < 4 * out.stride; q += 4) zero.store(&out.fj[out.stride * k] + q);
-      if constexpr (kT) {
-        for (int q = 0; q < 4; ++q) zero.store(&out.ti[4 * k] + 4 * q);
-        simd::store_xyz4(spring, zero, zero, zero);
-      }
-      return;
-    }
+    [[maybe_unused]] Vec3* spring = kT ? s.pair_history.spring.data() : nullptr;
     const int m0 = s.particles.material[0];
     const ContactParameters& cp = table_.pair(m0, m0);
     V4 vxi, vyi, vzi, mi, vxj, vyj, vzj, mj;
@@ -286,7 +317,7 @@ class ParticleContacts final : public Effect {
     const V4 xi = rsum - r;
     const V4 sqrt_xi = simd::sqrt(xi);
     const V4 sqrt_reff =
-        kCached ? V4::load(pair_sqrt_reff_.data() + k) : simd::sqrt(ri * rj / rsum);
+        kCached ? V4::gather(pair_sqrt_reff_.data(), ks) : simd::sqrt(ri * rj / rsum);
     const V4 vx = vxi - vxj, vy = vyi - vyj, vz = vzi - vzj;
     const V4 xi_dot = -(vx * nx + vy * ny + vz * nz);
     // Normal: HertzBrilliantovNormal::force, lane by lane.
@@ -305,10 +336,11 @@ class ParticleContacts final : public Effect {
                vcz = vz - (ax * ny - ay * nx);
       const V4 dn = nx * vcx + ny * vcy + nz * vcz;
       const V4 vtx = vcx - nx * dn, vty = vcy - ny * dn, vtz = vcz - nz * dn;
-      const V4 m_eff = kCached ? V4::load(pair_m_eff_.data() + k) : mi * mj / (mi + mj);
+      const V4 m_eff = kCached ? V4::gather(pair_m_eff_.data(), ks) : mi * mj / (mi + mj);
       // Tangential: KruggelEmdenTangential::force, lane by lane.
-      V4 sx, sy, sz;
-      simd::load_xyz4(spring, sx, sy, sz);
+      V4 sx, sy, sz, pad;
+      simd::transpose(simd::load3(&spring[ks[0]].x), simd::load3(&spring[ks[1]].x),
+                      simd::load3(&spring[ks[2]].x), simd::load3(&spring[ks[3]].x), sx, sy, sz, pad);
       const V4 s2 = sx * sx + sy * sy + sz * sz;
       const V4 ns = nx * sx + ny * sy + nz * sz;
       const V4 px = sx - nx * ns, py = sy - ny * ns, pz = sz - nz * ns;
@@ -321,40 +353,50 @@ class ParticleContacts final : public Effect {
       const V4 dt(s.dt);
       sx = sx + vtx * dt, sy = sy + vty * dt, sz = sz + vtz * dt;
       const V4 k_t = V4(cp.tangential_factor) * sqrt_reff * sqrt_xi;
-      const V4 ks = V4(-2.0 / 3.0) * k_t;
+      const V4 k_spring = V4(-2.0 / 3.0) * k_t;
       const V4 damp = V4(cp.tangential_damping) * simd::sqrt(m_eff * k_t);
-      V4 ftx = sx * ks - vtx * damp, fty = sy * ks - vty * damp, ftz = sz * ks - vtz * damp;
+      V4 ftx = sx * k_spring - vtx * damp, fty = sy * k_spring - vty * damp,
+         ftz = sz * k_spring - vtz * damp;
       const V4 f2 = ftx * ftx + fty * fty + ftz * ftz;
       const V4 cap = V4(cp.friction) * f_n;
       const simd::M4 slip = f2 > cap * cap;
-      const V4 factor = cap / simd::sqrt(f2);
-      ftx = simd::select(slip, ftx * factor, ftx);
-      fty = simd::select(slip, fty * factor, fty);
-      ftz = simd::select(slip, ftz * factor, ftz);
-      const V4 reset = V4(-1.5) / k_t;
-      sx = simd::select(slip, ftx * reset, sx);
-      sy = simd::select(slip, fty * reset, sy);
-      sz = simd::select(slip, ftz * reset, sz);
-      simd::store_xyz4(spring, simd::select(contact, sx, zero), simd::select(contact, sy, zero),
-                       simd::select(contact, sz, zero));
+      if (!simd::none(slip && contact)) {  // most blocks of a jammed packing stick
+        const V4 factor = cap / simd::sqrt(f2);
+        ftx = simd::select(slip, ftx * factor, ftx);
+        fty = simd::select(slip, fty * factor, fty);
+        ftz = simd::select(slip, ftz * factor, ftz);
+        const V4 reset = V4(-1.5) / k_t;
+        sx = simd::select(slip, ftx * reset, sx);
+        sy = simd::select(slip, fty * reset, sy);
+        sz = simd::select(slip, ftz * reset, sz);
+      }
+      {
+        V4 r0, r1, r2_, r3;
+        simd::transpose(simd::select(contact, sx, zero), simd::select(contact, sy, zero),
+                        simd::select(contact, sz, zero), zero, r0, r1, r2_, r3);
+        simd::store3(&spring[ks[0]].x, r0), simd::store3(&spring[ks[1]].x, r1);
+        simd::store3(&spring[ks[2]].x, r2_), simd::store3(&spring[ks[3]].x, r3);
+      }
       fx = fx + ftx, fy = fy + fty, fz = fz + ftz;
       const V4 cx = ny * ftz - nz * fty, cy = nz * ftx - nx * ftz, cz = nx * fty - ny * ftx;
       const V4 mli = -l_i, mlj = -l_j;
-      store_rows(&out.ti[4 * k], 4, simd::select(contact, cx * mli, zero),
+      store_rows(out.ti.data(), 4, 0, ks, simd::select(contact, cx * mli, zero),
                  simd::select(contact, cy * mli, zero), simd::select(contact, cz * mli, zero));
-      store_rows(&out.fj[8 * k] + 4, 8, simd::select(contact, cx * mlj, zero),
+      store_rows(out.fj.data(), 8, 4, ks, simd::select(contact, cx * mlj, zero),
                  simd::select(contact, cy * mlj, zero), simd::select(contact, cz * mlj, zero));
     }
-    store_rows(&out.fj[out.stride * k], out.stride, simd::select(contact, fx, zero),
+    store_rows(out.fj.data(), out.stride, 0, ks, simd::select(contact, fx, zero),
                simd::select(contact, fy, zero), simd::select(contact, fz, zero));
   }
 
-  // Lanes (x, y, z) of 4 pairs -> 4 rows [x y z 0], `stride` doubles apart.
-  [[gnu::always_inline]] static inline void store_rows(double* dst, std::size_t stride,
+  // Lanes (x, y, z) of the pairs ks[0..3] -> rows [x y z 0] at base + stride * k + offset.
+  [[gnu::always_inline]] static inline void store_rows(double* base, std::size_t stride,
+                                                       std::size_t offset, const std::uint32_t* ks,
                                                        simd::V4 x, simd::V4 y, simd::V4 z) {
     simd::V4 r0, r1, r2, r3;
     simd::transpose(x, y, z, simd::V4(0.0), r0, r1, r2, r3);
-    r0.store(dst), r1.store(dst + stride), r2.store(dst + 2 * stride), r3.store(dst + 3 * stride);
+    r0.store(base + stride * ks[0] + offset), r1.store(base + stride * ks[1] + offset);
+    r2.store(base + stride * ks[2] + offset), r3.store(base + stride * ks[3] + offset);
   }
 
   // Ordered gather: own pairs by partner, then reverse pairs by owner. Lane-wise vector adds
@@ -389,6 +431,7 @@ class ParticleContacts final : public Effect {
   ContactTimeStepPolicy policy_;
   bool uniform_material_ = false;
   std::vector<double> pair_sqrt_reff_, pair_m_eff_;  // per pair, when radii are fixed
+  std::vector<std::vector<std::uint32_t>> compacted_;  // per thread: pairs in contact
   PairBuffers buffer_;
   std::vector<double> rows_x_, rows_v_, rows_w_;
 };

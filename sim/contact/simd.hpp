@@ -20,6 +20,10 @@ struct V4 {
   V4(__m256d x) : v(x) {}
   explicit V4(double s) : v(_mm256_set1_pd(s)) {}
   static V4 load(const double* p) { return _mm256_loadu_pd(p); }
+  // {p[i0], p[i1], p[i2], p[i3]}
+  static V4 gather(const double* p, const std::uint32_t* i) {
+    return _mm256_set_pd(p[i[3]], p[i[2]], p[i[1]], p[i[0]]);
+  }
   void store(double* p) const { _mm256_storeu_pd(p, v); }
   double lane(int i) const {
     alignas(32) double t[4];
@@ -55,6 +59,14 @@ inline void transpose(V4 r0, V4 r1, V4 r2, V4 r3, V4& c0, V4& c1, V4& c2, V4& c3
   c3 = _mm256_permute2f128_pd(t1, t3, 0x31);
 }
 
+// A 3-vector as a row [x y z 0] and back, touching exactly three doubles.
+inline V4 load3(const double* p) {
+  return _mm256_maskload_pd(p, _mm256_setr_epi64x(-1, -1, -1, 0));
+}
+inline void store3(double* p, V4 row) {
+  _mm256_maskstore_pd(p, _mm256_setr_epi64x(-1, -1, -1, 0), row.v);
+}
+
 // Four consecutive 3-vectors (12 doubles, AoS) <-> three 4-lane components (SoA).
 inline void load_xyz4(const double* p, V4& x, V4& y, V4& z) {
   const __m256d a = _mm256_loadu_pd(p), b = _mm256_loadu_pd(p + 4), c = _mm256_loadu_pd(p + 8);
@@ -78,6 +90,9 @@ struct V4 {
   V4() = default;
   explicit V4(double s) : v{s, s, s, s} {}
   static V4 load(const double* p) { return V4{p[0], p[1], p[2], p[3]}; }
+  static V4 gather(const double* p, const std::uint32_t* i) {
+    return V4{p[i[0]], p[i[1]], p[i[2]], p[i[3]]};
+  }
   V4(double a, double b, double c, double d) : v{a, b, c, d} {}
   void store(double* p) const { for (int i = 0; i < 4; ++i) p[i] = v[i]; }
   double lane(int i) const { return v[i]; }
@@ -111,6 +126,8 @@ inline void transpose(V4 r0, V4 r1, V4 r2, V4 r3, V4& c0, V4& c1, V4& c2, V4& c3
   c2 = {r0.v[2], r1.v[2], r2.v[2], r3.v[2]};
   c3 = {r0.v[3], r1.v[3], r2.v[3], r3.v[3]};
 }
+inline V4 load3(const double* p) { return {p[0], p[1], p[2], 0.0}; }
+inline void store3(double* p, V4 row) { p[0] = row.v[0], p[1] = row.v[1], p[2] = row.v[2]; }
 inline void load_xyz4(const double* p, V4& x, V4& y, V4& z) {
   x = {p[0], p[3], p[6], p[9]};
   y = {p[1], p[4], p[7], p[10]};
