@@ -93,6 +93,12 @@ granbeam_test_suite(granbeam_validation_tests validation TIMEOUT 1200 ${GRANBEAM
 # Tests that run OpenMP teams of several threads: never side by side with other tests.
 granbeam_test_suite(granbeam_threads_tests validation RUN_SERIAL TRUE
                     ${CMAKE_SOURCE_DIR}/tests/validation/test_threads_*.cpp)
+# Stability suite (issue 8): hard cases stay finite and bounded.
+granbeam_test_suite(granbeam_stability_tests stability TIMEOUT 1200
+                    ${CMAKE_SOURCE_DIR}/tests/stability/test_*.cpp)
+if(TARGET granbeam_stability_tests)
+  add_dependencies(granbeam_stability_tests granbeam-run)
+endif()
 # Membrane tests (issue 4), label "membrane" (the suite function takes one label: a list would be
 # split into property pairs by gtest_discover_tests); the long hold and mold tests are slow_*.cpp.
 granbeam_test_suite(granbeam_membrane_tests "membrane;validation" TIMEOUT 1200
