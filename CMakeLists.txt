@@ -113,3 +113,17 @@ endif()
 if(TARGET granbeam_validation_tests)
   add_dependencies(granbeam_validation_tests granbeam-run granbeam-inspect)
 endif()
+
+# --- analysis library, granbeam-analyze and their tests (issue 7; docs/analysis.md) ---
+file(GLOB GRANBEAM_ANALYSIS_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/analysis/*.cpp)
+add_library(granbeam_analysis STATIC ${GRANBEAM_ANALYSIS_SOURCES})
+target_link_libraries(granbeam_analysis PUBLIC granbeam_sim voro++)  # voro++ has no CMake config
+add_executable(granbeam-analyze analysis/apps/granbeam_analyze.cpp)
+target_link_libraries(granbeam-analyze PRIVATE granbeam_analysis CLI11::CLI11)
+target_link_libraries(granbeam_unit_tests PRIVATE granbeam_analysis)  # tests/unit/test_analysis_*
+granbeam_test_suite(granbeam_analysis_tests analysis TIMEOUT 600
+                    ${CMAKE_SOURCE_DIR}/tests/analysis/test_*.cpp)
+if(TARGET granbeam_analysis_tests)
+  target_link_libraries(granbeam_analysis_tests PRIVATE granbeam_analysis)
+  add_dependencies(granbeam_analysis_tests granbeam-analyze)
+endif()

@@ -1,0 +1,153 @@
+#include "analysis/granbeam_file.hpp"
+
+#include <fmt/format.h>
+
+#include <sstream>
+
+#include "sim/core/error.hpp"
+#include "sim/io/checkpoint.hpp"
+
+namespace granbeam::analysis {
+
+namespace {
+std::vector<Vec3> to_vec3(const std::vector<double>& v) {
+  std::vector<Vec3> out(v.size() / 3);
+  for (std::size_t k = 0; k < out.size(); ++k) out[k] = {v[3 * k], v[3 * k + 1], v[3 * k + 2]};
+  return out;
+}
+}  // namespace
+
+GranbeamFile::GranbeamFile(const std::string& path) : path_(path), file_(open_granbeam_file(path)) {
+  try {
+    if (h5::exists(file_, "/parameters/provenance")) {
+      h5::Id prov(H5Oopen(file_, "/parameters/provenance", H5P_DEFAULT));
+      if (h5::has_attribute(prov, "config_sha256"))
+        config_sha256_ = h5::read_string_attribute(prov, "config_sha256");
+      if (h5::has_attribute(prov, "git_describe"))
+        git_describe_ = h5::read_string_attribute(prov, "git_describe");
+    }
+    if (h5::exists(file_, "/particles/grains/position/value")) {
+      const auto shape = h5::dataset_shape(file_, "/particles/grains/position/value");
+      if (shape.size() != 3 || shape[2] != 3)
+        throw std::runtime_error("/particles/grains/position/value is not [frames][N][3]");
+      frames_ = shape[0], particles_ = shape[1];
+    }
+  } catch (const InputError&) {
+    throw;
+  } catch (const std::exception& e) {
+    fail(e.what());
+  }
+}
+
+void GranbeamFile::fail(const std::string& what) const {
+  throw InputError(fmt::format("{}: {}", path_, what));
+}
+
+std::size_t GranbeamFile::frame_index(long frame) const {
+  const long n = static_cast<long>(frames_);
+  const long k = frame < 0 ? n + frame : frame;
+  if (frames_ == 0) fail("has no frames (/particles/grains/position/value)");
+  if (k < 0 || k >= n) fail(fmt::format("frame {} does not exist ({} frames)", frame, frames_));
+  return static_cast<std::size_t>(k);
+}
+
+std::vector<double> GranbeamFile::frame_slab(const std::string& dataset, std::size_t frame,
+                                             std::size_t per_frame) const {
+  h5::Id ds(H5Dopen2(file_, dataset.c_str(), H5P_DEFAULT));
+  if (!ds.valid()) fail(fmt::format("has no dataset {}", dataset));
+  h5::Id space(H5Dget_space(ds));
+  const int rank = H5Sget_simple_extent_ndims(space);
+  std::vector<hsize_t> dims(static_cast<std::size_t>(std::max(rank, 1)));
+  H5Sget_simple_extent_dims(space, dims.data(), nullptr);
+  std::vector<hsize_t> start(dims.size(), 0), count = dims;
+  start[0] = frame, count[0] = 1;
+  hsize_t total = 1;
+  for (std::size_t k = 1; k < dims.size(); ++k) total *= dims[k];
+  if (rank < 1 || frame >= dims[0] || total != per_frame)
+    fail(fmt::format("{} has an unexpected shape", dataset));
+  H5Sselect_hyperslab(space, H5S_SELECT_SET, start.data(), nullptr, count.data(), nullptr);
+  h5::Id mem(H5Screate_simple(1, &total, nullptr));
+  std::vector<double> out(per_frame);
+  if (H5Dread(ds, H5T_NATIVE_DOUBLE, mem, space, H5P_DEFAULT, out.data()) < 0)
+    fail(fmt::format("cannot read {} (corrupt?)", dataset));
+  return out;
+}
+
+std::vector<Vec3> GranbeamFile::positions(long frame) const {
+  return to_vec3(
+      frame_slab("/particles/grains/position/value", frame_index(frame), 3 * particles_));
+}
+
+std::vector<double> GranbeamFile::radii(long frame) const {
+  const std::size_t k = frame_index(frame);
+  try {
+    if (h5::exists(file_, "/particles/grains/radius/value"))
+      return frame_slab("/particles/grains/radius/value", k, particles_);
+    return h5::read_doubles(file_, "/particles/grains/radius", {particles_});
+  } catch (const InputError&) {
+    throw;
+  } catch (const std::exception& e) {
+    fail(e.what());
+  }
+}
+
+double GranbeamFile::frame_time(long frame) const {
+  const std::size_t k = frame_index(frame);
+  try {
+    return h5::read_doubles(file_, "/particles/grains/position/time", {frames_})[k];
+  } catch (const std::exception& e) {
+    fail(e.what());
+  }
+}
+
+Series GranbeamFile::observable(const std::string& name) const {
+  const std::string g = "/observables/" + name;
+  if (!h5::exists(file_, g)) fail(fmt::format("has no observable {}", g));
+  try {
+    Series s;
+    s.value = h5::read_doubles(file_, g + "/value", {0});
+    s.time = h5::read_doubles(file_, g + "/time", {s.value.size()});
+    return s;
+  } catch (const std::exception& e) {
+    fail(e.what());
+  }
+}
+
+std::string GranbeamFile::config_value(const std::string& key) const {
+  std::string text;
+  try {
+    text = h5::read_string_dataset(file_, "/parameters/config_effective");
+  } catch (const std::exception& e) {
+    fail(e.what());
+  }
+  std::istringstream in(text);
+  std::string line;
+  const std::string prefix = key + " = ";
+  while (std::getline(in, line))
+    if (line.rfind(prefix, 0) == 0) return line.substr(prefix.size());
+  fail(fmt::format("config key '{}' not in /parameters/config_effective", key));
+}
+
+double GranbeamFile::config_number(const std::string& key) const {
+  const std::string v = config_value(key);
+  try {
+    std::size_t used = 0;
+    const double d = std::stod(v, &used);
+    if (used == v.size()) return d;
+  } catch (const std::exception&) {
+  }
+  fail(fmt::format("config key '{}' = {} is not a number", key, v));
+}
+
+void GranbeamFile::final_planes(std::vector<Vec3>& point, std::vector<Vec3>& normal) const {
+  point.clear(), normal.clear();
+  if (!h5::exists(file_, "/checkpoint/walls/planes/point")) return;
+  try {
+    point = to_vec3(h5::read_doubles(file_, "/checkpoint/walls/planes/point", {0, 3}));
+    normal = to_vec3(h5::read_doubles(file_, "/checkpoint/walls/planes/normal", {point.size(), 3}));
+  } catch (const std::exception& e) {
+    fail(e.what());
+  }
+}
+
+}  // namespace granbeam::analysis

@@ -1,0 +1,55 @@
+#pragma once
+// Read access to a granbeam HDF5 file for the analyses: frames, observables, provenance and
+// config values (docs/checkpoint-format.md). Every problem throws InputError naming the file.
+#include <string>
+#include <vector>
+
+#include "sim/core/vec3.hpp"
+#include "sim/io/hdf5_util.hpp"
+
+namespace granbeam::analysis {
+
+struct Series {
+  std::vector<double> time;   // s
+  std::vector<double> value;  // in the unit of the observable
+};
+
+class GranbeamFile {
+ public:
+  explicit GranbeamFile(const std::string& path);
+
+  const std::string& path() const { return path_; }
+  // Provenance of the run that wrote the file ("unknown" where absent).
+  const std::string& config_sha256() const { return config_sha256_; }
+  const std::string& git_describe() const { return git_describe_; }
+
+  // Frames of /particles/grains/position; a negative frame counts from the end (-1 = last).
+  std::size_t frame_count() const { return frames_; }
+  std::size_t particle_count() const { return particles_; }
+  std::size_t frame_index(long frame) const;
+  std::vector<Vec3> positions(long frame) const;
+  std::vector<double> radii(long frame) const;  // fixed radius or the frame's (growth)
+  double frame_time(long frame) const;
+
+  // /observables/<name>/{time, value} for a scalar observable.
+  Series observable(const std::string& name) const;
+
+  // A value of /parameters/config_effective (`dotted.key = value` lines), as text.
+  std::string config_value(const std::string& key) const;
+  double config_number(const std::string& key) const;
+
+  // Plane walls of the final state (/checkpoint/walls/planes), empty when there are none.
+  void final_planes(std::vector<Vec3>& point, std::vector<Vec3>& normal) const;
+
+ private:
+  [[noreturn]] void fail(const std::string& what) const;
+  std::vector<double> frame_slab(const std::string& dataset, std::size_t frame,
+                                 std::size_t per_frame) const;
+
+  std::string path_;
+  h5::Id file_;
+  std::string config_sha256_ = "unknown", git_describe_ = "unknown";
+  std::size_t frames_ = 0, particles_ = 0;
+};
+
+}  // namespace granbeam::analysis

@@ -1,0 +1,289 @@
+// granbeam-analyze end to end on small synthetic granbeam files with known answers.
+#include <fmt/format.h>
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <numbers>
+#include <random>
+#include <sstream>
+
+#include "analysis/strength_fit.hpp"
+#include "sim/io/hdf5_util.hpp"
+#include "tests/cli.hpp"
+
+using namespace granbeam;
+namespace fs = std::filesystem;
+using granbeam::test_support::exe;
+using granbeam::test_support::run_command;
+
+namespace {
+
+fs::path scratch() {
+  const fs::path d = fs::temp_directory_path() / ("granbeam_analyze_" + std::to_string(::getpid()));
+  fs::create_directories(d);
+  return d;
+}
+
+struct Synthetic {
+  std::vector<double> epsilon, sigma;     // observables (may be empty)
+  std::vector<std::vector<Vec3>> frames;  // positions per frame (may be empty)
+  std::vector<double> radius;
+  std::string config_effective = "materials.grain.friction = 0.3\n";
+  std::string sha = "0123abcd";
+};
+
+void write_file(const fs::path& path, const Synthetic& s) {
+  h5::Id fapl = h5::file_access_plist();
+  h5::Id f(H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, fapl));
+  {
+    h5::Id g = h5::create_group(f, "h5md");
+    h5::Id c = h5::create_group(g, "creator");
+    h5::write_string_attribute(c, "name", "granbeam");
+  }
+  {
+    h5::Id p = h5::create_group(f, "parameters");
+    h5::write_string_dataset(p, "config_effective", s.config_effective);
+    h5::Id prov = h5::create_group(p, "provenance");
+    h5::write_string_attribute(prov, "config_sha256", s.sha);
+    h5::write_string_attribute(prov, "git_describe", "synthetic-1");
+  }
+  h5::Id obs = h5::create_group(f, "observables");
+  if (!s.epsilon.empty()) {
+    h5::TimeSeries e(obs, "epsilon", {}, "1"), g(obs, "sigma", {}, "Pa");
+    for (std::size_t k = 0; k < s.epsilon.size(); ++k) {
+      e.append(static_cast<long long>(k), 0.01 * k, &s.epsilon[k]);
+      g.append(static_cast<long long>(k), 0.01 * k, &s.sigma[k]);
+    }
+  }
+  if (!s.frames.empty()) {
+    h5::Id p = h5::create_group(f, "particles");
+    h5::Id g = h5::create_group(p, "grains");
+    const auto n = static_cast<hsize_t>(s.radius.size());
+    h5::write_doubles(g, "radius", {n}, s.radius.data(), "m");
+    h5::TimeSeries pos(g, "position", {n, 3}, "m");
+    for (std::size_t k = 0; k < s.frames.size(); ++k)
+      pos.append(static_cast<long long>(k), 2.5 * k, &s.frames[k][0].x);
+  }
+}
+
+struct Dat {
+  std::vector<std::string> header;
+  std::vector<std::vector<double>> rows;
+  double note(const std::string& key) const {
+    for (const std::string& h : header)
+      if (h.rfind("# " + key + " = ", 0) == 0) return std::stod(h.substr(key.size() + 5));
+    ADD_FAILURE() << "no header line " << key;
+    return NAN;
+  }
+  bool has(const std::string& text) const {
+    for (const std::string& h : header)
+      if (h.find(text) != std::string::npos) return true;
+    return false;
+  }
+};
+
+Dat read_dat(const fs::path& path) {
+  std::ifstream in(path);
+  Dat d;
+  std::string line;
+  while (std::getline(in, line)) {
+    if (line.empty()) continue;
+    if (line[0] == '#') {
+      d.header.push_back(line);
+      continue;
+    }
+    std::istringstream s(line);
+    std::vector<double> row;
+    std::string tok;
+    while (s >> tok) row.push_back(tok == "NaN" ? NAN : std::stod(tok));
+    d.rows.push_back(row);
+  }
+  return d;
+}
+
+// sigma = scale (E eps - B (tanh((eps - ec)/w) + tanh(ec/w))): inflection at ec.
+Synthetic tanh_run(double scale) {
+  Synthetic s;
+  for (int k = 0; k <= 300; ++k) {
+    const double e = 1e-4 * k;
+    s.epsilon.push_back(e);
+    s.sigma.push_back(scale * (5e6 * e - 2e4 * (std::tanh((e - 0.01) / 0.002) + std::tanh(5.0))));
+  }
+  return s;
+}
+const double kYUnit = 5e6 * 0.01 - 2e4 * std::tanh(5.0);  // Y_b of tanh_run(1)
+
+std::vector<Vec3> cubic(int n, double a) {
+  std::vector<Vec3> x;
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < n; ++j)
+      for (int k = 0; k < n; ++k) x.push_back({a * i, a * j, a * k});
+  return x;
+}
+
+std::string cli(const std::string& args) {
+  return exe("granbeam-analyze") + " " + args;
+}
+
+}  // namespace
+
+TEST(GranbeamAnalyze, StressStrain_WritesEbYbAndInputProvenance) {
+  const fs::path dir = scratch(), in = dir / "ss.h5", out = dir / "results/ss.dat",
+                 sum = dir / "ss_summary.dat";
+  write_file(in, tanh_run(1.0));
+  const auto r =
+      run_command(cli(fmt::format("stress-strain --in {} --out {} --summary {} --filter-width 5",
+                                  in.string(), out.string(), sum.string())));
+  ASSERT_EQ(r.code, 0) << r.output;
+  const Dat d = read_dat(out);
+  EXPECT_EQ(d.rows.size(), 301u);
+  EXPECT_EQ(d.rows[0].size(), 6u);
+  EXPECT_TRUE(d.has("config_sha256=0123abcd git_describe=synthetic-1"));
+  EXPECT_TRUE(d.has("1:epsilon[1] 2:sigma[Pa]"));
+  EXPECT_NEAR(d.note("Y_b"), kYUnit, 1e-4 * kYUnit);
+  EXPECT_NEAR(d.note("epsilon_Y"), 0.01, 5e-6);
+  EXPECT_EQ(d.note("filter_width"), 5.0);
+  // E_b: the least-squares slope of the curve's first 21 samples, computed independently here.
+  double mx = 0, my = 0;
+  for (int k = 0; k <= 20; ++k) mx += d.rows[k][0] / 21, my += d.rows[k][1] / 21;
+  double sxy = 0, sxx = 0;
+  for (int k = 0; k <= 20; ++k)
+    sxy += (d.rows[k][0] - mx) * (d.rows[k][1] - my), sxx += std::pow(d.rows[k][0] - mx, 2);
+  EXPECT_NEAR(d.note("E_b"), sxy / sxx, 1e-6 * sxy / sxx);
+  const Dat s = read_dat(sum);
+  ASSERT_EQ(s.rows.size(), 1u);
+  EXPECT_NEAR(s.rows[0][3], kYUnit, 1e-4 * kYUnit);
+  EXPECT_FALSE(fs::exists(out.string() + ".tmp." + std::to_string(::getpid())));
+}
+
+TEST(GranbeamAnalyze, FrictionFit_OverSixRuns_RecoversTheExponential) {
+  const fs::path dir = scratch();
+  const double y0 = 40e3, yinf = 120e3, a = 4.0;
+  std::string ins;
+  for (int k = 0; k < 6; ++k) {
+    const double mu = 0.1 + 0.15 * k;
+    Synthetic s = tanh_run(analysis::exponential_model(y0, yinf, a, mu) / kYUnit);
+    s.config_effective = fmt::format("materials.grain.friction = {}\nrun.seed = 1\n", mu);
+    s.sha = fmt::format("sha{}", k);
+    const fs::path p = dir / fmt::format("mu{}.h5", k);
+    write_file(p, s);
+    ins += fmt::format(" {}", p.string());
+  }
+  const fs::path out = dir / "fit.dat", curve = dir / "fit_curve.dat";
+  const auto r = run_command(cli(
+      fmt::format("friction-fit --in{} --out {} --curve {}", ins, out.string(), curve.string())));
+  ASSERT_EQ(r.code, 0) << r.output;
+  const Dat d = read_dat(out);
+  ASSERT_EQ(d.rows.size(), 6u);
+  // Y_b of each run carries the 1e-4 relative method error of the clean tanh curve.
+  EXPECT_NEAR(d.note("Y0"), y0, 2e-3 * y0);
+  EXPECT_NEAR(d.note("Yinf"), yinf, 2e-3 * yinf);
+  EXPECT_NEAR(d.note("a"), a, 1e-2 * a);
+  for (int k = 0; k < 6; ++k) EXPECT_TRUE(d.has(fmt::format("config_sha256=sha{}", k)));
+  EXPECT_NEAR(d.rows[0][0], 0.1, 1e-12);
+  EXPECT_EQ(read_dat(curve).rows.size(), 201u);
+}
+
+TEST(GranbeamAnalyze, Coordination_OfCubicLattice_CountsSixPerInteriorSite) {
+  const fs::path dir = scratch(), in = dir / "sc.h5", out = dir / "z.dat";
+  Synthetic s;
+  s.frames = {cubic(5, 1e-3)};
+  s.radius.assign(125, 0.5e-3 * (1 + 1e-9));
+  write_file(in, s);
+  const auto r = run_command(cli(fmt::format(
+      "coordination --in {} --out {} --key materials.grain.friction", in.string(), out.string())));
+  ASSERT_EQ(r.code, 0) << r.output;
+  const Dat d = read_dat(out);
+  ASSERT_EQ(d.rows.size(), 1u);
+  EXPECT_EQ(d.rows[0][0], 0.3);    // the config key column
+  EXPECT_EQ(d.rows[0][1], 125.0);  // particles
+  EXPECT_EQ(d.rows[0][2], 300.0);  // 3 axes x 4 x 5 x 5 bonds
+  EXPECT_DOUBLE_EQ(d.rows[0][3], 4.8);
+  // A finite simple cubic cluster erodes completely under the < 4 rule: its corners have 3
+  // contacts, and each removed layer leaves new corners with 3.
+  EXPECT_EQ(d.rows[0][4], 125.0);
+  EXPECT_EQ(d.rows[0][5], 0.0);
+  EXPECT_EQ(d.rows[0][6], 0.0);  // no walls in the file
+}
+
+TEST(GranbeamAnalyze, D2min_OfDisplacedParticle_IsItsDisplacementSquared) {
+  const fs::path dir = scratch(), in = dir / "d2.h5", out = dir / "d2.dat", ac = dir / "ac.dat";
+  Synthetic s;
+  const auto x0 = cubic(5, 1e-3);
+  auto x1 = x0;
+  const std::size_t centre = 62;  // (2, 2, 2)
+  const Vec3 delta{3e-5, -2e-5, 1e-5};
+  x1[centre] += delta;
+  s.frames = {x0, x1};
+  s.radius.assign(x0.size(), 0.5e-3 * (1 + 1e-9));
+  write_file(in, s);
+  const auto r = run_command(
+      cli(fmt::format("d2min --in {} --out {} --ref-frame 0 --frame 1 --autocorrelation {}",
+                      in.string(), out.string(), ac.string())));
+  ASSERT_EQ(r.code, 0) << r.output;
+  const Dat d = read_dat(out);
+  ASSERT_EQ(d.rows.size(), 125u);
+  EXPECT_NEAR(d.rows[centre][4], norm2(delta), 1e-9 * norm2(delta));
+  EXPECT_NEAR(d.rows[centre][5], norm(delta) / 1e-3, 1e-9);
+  EXPECT_EQ(d.rows[0][4], 0.0);  // a corner far from the moved particle: affine (no motion)
+  EXPECT_EQ(d.note("excluded_few_contacts"), 0.0);  // corners have exactly 3 contacts
+  const Dat a = read_dat(ac);
+  ASSERT_EQ(a.rows.size(), 20u);
+  EXPECT_TRUE(a.has("config_sha256=0123abcd"));
+}
+
+TEST(GranbeamAnalyze, PairCorrelationAndVoronoi_OfKnownConfigurations) {
+  const fs::path dir = scratch(), gas = dir / "gas.h5", sc = dir / "sc.h5";
+  Synthetic g;
+  std::mt19937_64 rng(8);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  std::vector<Vec3> x(3000);
+  for (Vec3& p : x) p = {0.4 * u(rng), 0.04 * u(rng), 0.08 * u(rng)};
+  g.frames = {x};
+  g.radius.assign(x.size(), 1e-3);  // d_mean = 2 mm
+  write_file(gas, g);
+  const fs::path gout = dir / "g.dat";
+  auto r = run_command(cli(fmt::format("pair-correlation --in {} --out {} --r-max 5 --bins 10",
+                                       gas.string(), gout.string())));
+  ASSERT_EQ(r.code, 0) << r.output;
+  const Dat gd = read_dat(gout);
+  ASSERT_EQ(gd.rows.size(), 10u);
+  for (std::size_t b = 3; b < 10; ++b) EXPECT_NEAR(gd.rows[b][2], 1.0, 4.0 * gd.rows[b][3]) << b;
+  EXPECT_NEAR(gd.rows[9][1], 4.75, 1e-9);  // r / d_mean of the last bin centre
+
+  Synthetic c;
+  c.frames = {cubic(4, 2e-3)};
+  c.radius.assign(64, 1e-3);
+  write_file(sc, c);
+  const fs::path vout = dir / "v.dat";
+  r = run_command(cli(fmt::format("voronoi --in {} --out {}", sc.string(), vout.string())));
+  ASSERT_EQ(r.code, 0) << r.output;
+  const Dat vd = read_dat(vout);
+  ASSERT_EQ(vd.rows.size(), 64u);
+  for (const auto& row : vd.rows) EXPECT_NEAR(row[6], std::numbers::pi / 6, 1e-9);
+  EXPECT_NEAR(vd.note("sum_cell_volumes"), vd.note("container_volume"),
+              1e-9 * vd.note("container_volume"));
+}
+
+TEST(GranbeamAnalyze, BadInput_FailsWithOneLineNamingTheFile) {
+  const fs::path dir = scratch(), nothing = dir / "missing.h5", bare = dir / "bare.h5";
+  auto r = run_command(cli(
+      fmt::format("stress-strain --in {} --out {}", nothing.string(), (dir / "x.dat").string())));
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.output.find(nothing.string()), std::string::npos) << r.output;
+  EXPECT_EQ(std::count(r.output.begin(), r.output.end(), '\n'), 1) << r.output;
+  write_file(bare, Synthetic{});
+  r = run_command(
+      cli(fmt::format("stress-strain --in {} --out {}", bare.string(), (dir / "x.dat").string())));
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.output.find(bare.string() + ": has no observable /observables/epsilon"),
+            std::string::npos)
+      << r.output;
+  r = run_command(cli(
+      fmt::format("d2min --in {} --out {} --frame 3", bare.string(), (dir / "x.dat").string())));
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.output.find(bare.string()), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(dir / "x.dat"));
+}
