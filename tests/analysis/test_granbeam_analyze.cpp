@@ -186,7 +186,7 @@ TEST(GranbeamAnalyze, FrictionFit_OverSixRuns_RecoversTheExponential) {
   EXPECT_EQ(read_dat(curve).rows.size(), 201u);
 }
 
-TEST(GranbeamAnalyze, Coordination_OfCubicLattice_CountsSixPerInteriorSite) {
+TEST(GranbeamAnalyze, Coordination_OfCubicLattice_CountsBondsAndErodesAllRattlers) {
   const fs::path dir = scratch(), in = dir / "sc.h5", out = dir / "z.dat";
   Synthetic s;
   s.frames = {cubic(5, 1e-3)};
