@@ -73,17 +73,19 @@ TEST(Provenance, EveryOutput_CarriesVersionConfigHashEnvironmentAndCost) {
   EXPECT_NE(h5::read_string_attribute(g, "command_line").find("--set run.duration=2e-4"), std::string::npos);
 }
 
-TEST(Xdmf, Sidecar_PointsAtExistingDatasetsWithMatchingShapes) {
-  const std::string xml = file_bytes(reference_file() + ".xdmf");
-  ASSERT_FALSE(xml.empty());
+namespace {
+
+// Checks every HDF reference of a sidecar: file name, dataset existence and dimensions.
+int check_sidecar(const std::string& h5) {
+  const std::string xml = file_bytes(h5 + ".xdmf");
+  EXPECT_FALSE(xml.empty());
   H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
-  h5::Id f(H5Fopen(reference_file().c_str(), H5F_ACC_RDONLY, H5P_DEFAULT));
-  const auto times = h5::read_doubles(f, "/particles/grains/position/time", {0});
+  h5::Id f(H5Fopen(h5.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT));
   // Every HDF reference: <DataItem Dimensions="D" ... Format="HDF">file:/path</DataItem>
   const std::regex ref("<DataItem Dimensions=\"([0-9 ]+)\"[^>]*Format=\"HDF\">([^:<]+):([^<]+)</DataItem>");
   int refs = 0;
   for (auto it = std::sregex_iterator(xml.begin(), xml.end(), ref); it != std::sregex_iterator(); ++it) {
-    EXPECT_EQ((*it)[2].str(), fs::path(reference_file()).filename().string());
+    EXPECT_EQ((*it)[2].str(), fs::path(h5).filename().string());
     const auto shape = h5::dataset_shape(f, (*it)[3].str());
     std::string dims;
     for (std::size_t i = 0; i < shape.size(); ++i) {
@@ -93,11 +95,37 @@ TEST(Xdmf, Sidecar_PointsAtExistingDatasetsWithMatchingShapes) {
     EXPECT_EQ((*it)[1].str(), dims) << (*it)[3].str();
     ++refs;
   }
+  return refs;
+}
+
+}  // namespace
+
+TEST(Xdmf, Sidecar_PointsAtExistingDatasetsWithMatchingShapes) {
+  const int refs = check_sidecar(reference_file());
+  H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
+  h5::Id f(H5Fopen(reference_file().c_str(), H5F_ACC_RDONLY, H5P_DEFAULT));
+  const auto times = h5::read_doubles(f, "/particles/grains/position/time", {0});
   // position, radius, velocity, force per frame.
   EXPECT_EQ(refs, 4 * static_cast<int>(times.size()));
+  const std::string xml = file_bytes(reference_file() + ".xdmf");
   std::size_t n_time = 0;
   for (std::size_t p = xml.find("<Time Value="); p != std::string::npos; p = xml.find("<Time Value=", p + 1)) ++n_time;
   EXPECT_EQ(n_time, times.size());
+}
+
+TEST(Xdmf, MembraneSidecar_AddsTriangleSurfacesPointingAtTheMembraneFrames) {
+  const std::string out = (tmp_dir() / "membrane.h5").string();
+  auto r = run_command(exe("granbeam-run") + " --config " + validation_scene("membrane_jamming.toml") +
+                       " --out " + out + " --set run.duration=2e-4 --set run.output_interval=1e-4");
+  ASSERT_EQ(r.code, 0) << r.output;
+  const int refs = check_sidecar(out);
+  const std::string xml = file_bytes(out + ".xdmf");
+  H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
+  h5::Id f(H5Fopen(out.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT));
+  const auto frames = h5::read_doubles(f, "/particles/grains/position/time", {0}).size();
+  // grains: position, radius, velocity; membrane: triangles, position, velocity; per frame.
+  EXPECT_EQ(refs, 6 * static_cast<int>(frames));
+  EXPECT_NE(xml.find("TopologyType=\"Triangle\""), std::string::npos);
 }
 
 TEST(Inspect, JsonSummary_HasDocumentedKeysAndTheCheckpointValues) {
