@@ -14,6 +14,7 @@
 #include "sim/core/placement.hpp"
 #include "sim/core/rng.hpp"
 #include "sim/effects/background_damping.hpp"
+#include "sim/effects/beam_monitor.hpp"
 #include "sim/effects/gravity.hpp"
 #include "sim/effects/radius_growth.hpp"
 #include "sim/io/lammps_data.hpp"
@@ -312,8 +313,31 @@ Scene build_scene(Config& config, const std::string& base_dir, const State* rest
       for (const Material& m : mats.materials()) dens.push_back(m.density);
       effects.push_back(std::make_unique<RadiusGrowth>(g->number("rate", 0.0, 1.0e6, "1/s"), dens));
     }
+    if (auto b = eff->table("beam_monitor")) {
+      // Measurements of the beam stages (docs/stages.md); adds no force.
+      BeamMonitorSettings bm;
+      bm.length = b->number("length", 0.0, 0.0, 10.0, "m");
+      bm.height = b->number("height", 0.0, 0.0, 10.0, "m");
+      bm.depth = b->number("depth", 0.0, 0.0, 10.0, "m");
+      bm.reference_z = b->number("reference_z", 0.0, -10.0, 10.0, "m");
+      bm.pressure = b->number("pressure", 0.0, 0.0, 1.0e9, "Pa");
+      bm.growth_rate = b->number("growth_rate", 0.0, 0.0, 1.0e6, "1/s");
+      const auto count =
+          static_cast<std::size_t>(b->integer("deflection_vertex_count", 0, 0, 100000000));
+      if (count > 0)
+        for (double v : b->numbers("deflection_vertices", count)) {
+          if (!(v >= 0.0 && v < static_cast<double>(state.membrane.size())))
+            b->fail("deflection_vertices", "not a membrane vertex index");
+          bm.deflection_vertices.push_back(static_cast<std::uint32_t>(v));
+        }
+      const int m = material_index(mats, *b, "material");
+      bm.grain_rho_factor = mats.pair(m, m).hertz_factor;
+      effects.push_back(std::make_unique<BeamMonitor>(std::move(bm)));
+    }
   }
   if (membrane) add_membrane_effects(effects, *membrane);
+  // [stage]: written by the stage executables (docs/stages.md) for their own resume logic.
+  root.skip("stage");
   for (const auto& e : effects) scene.effect_names.push_back(e->name());
 
   config.check_unknown();

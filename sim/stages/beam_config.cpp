@@ -1,0 +1,177 @@
+#include "sim/stages/beam_config.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numbers>
+
+#include <fmt/format.h>
+
+#include "sim/core/config.hpp"
+#include "sim/core/error.hpp"
+
+namespace granbeam {
+
+namespace {
+
+// Mean of r^3 for r uniform in [a, b].
+double mean_cube(double a, double b) {
+  if (b - a < 1e-15) return a * a * a;
+  return (b * b * b * b - a * a * a * a) / (4.0 * (b - a));
+}
+
+BeamConfig read(Config& c) {
+  BeamConfig b;
+  b.source = c.source();
+  ConfigTable root = c.root();
+  auto table = [&](const char* name) {
+    auto t = root.table(name);
+    if (!t) throw InputError(fmt::format("{}: missing table [{}]", c.source(), name));
+    return *t;
+  };
+  const ConfigTable beam = table("beam");
+  b.length = beam.number("length", b.length, 1.0e-3, 10.0, "m");
+  b.height = beam.number("height", b.height, 1.0e-3, 10.0, "m");
+  b.depth = beam.number("depth", b.depth, 1.0e-3, 10.0, "m");
+
+  const ConfigTable g = table("grains");
+  b.count = g.integer("count", 0, 0, 100000000);
+  b.mean_radius = g.number("mean_radius", b.mean_radius, 1.0e-6, 1.0, "m");
+  b.radius_min = g.number("radius_min", b.radius_min, 1.0e-6, 1.0, "m");
+  b.radius_max = g.number("radius_max", b.radius_max, 1.0e-6, 1.0, "m");
+  if (b.radius_max < b.radius_min)
+    g.fail("radius_max",
+           fmt::format("{} m is below grains.radius_min = {} m", b.radius_max, b.radius_min));
+  // Random close packing (~0.64) bounds what a frictionless growth can reach.
+  b.phi_init = g.number("phi_init", b.phi_init, 0.01, 0.64, "-");
+  b.youngs_modulus = g.number("youngs_modulus", b.youngs_modulus, 1.0e3, 1.0e12, "Pa");
+  b.poisson_ratio = g.number("poisson_ratio", b.poisson_ratio, -0.99, 0.4999, "-");
+  b.dissipation_A = g.number("dissipation_A", b.dissipation_A, 0.0, 1.0e-2, "s");
+  b.density = g.number("density", b.density, 1.0, 1.0e5, "kg/m^3");
+  b.mu_init = g.number("mu_init", b.mu_init, 0.0, 10.0, "-");
+  b.mu_p = g.number("mu_p", b.mu_p, 0.0, 10.0, "-");
+  b.tangential_damping = g.number("tangential_damping", b.tangential_damping, 0.0, 10.0, "-");
+  b.tangential_stiffness_factor =
+      g.number("tangential_stiffness_factor", b.tangential_stiffness_factor, 0.0, 100.0, "-");
+
+  const ConfigTable m = table("membrane");
+  b.membrane_youngs_modulus =
+      m.number("youngs_modulus", b.membrane_youngs_modulus, 1.0e3, 1.0e12, "Pa");
+  b.membrane_thickness = m.number("thickness", b.membrane_thickness, 1.0e-6, 0.1, "m");
+  b.membrane_poisson_ratio =
+      m.number("poisson_ratio", b.membrane_poisson_ratio, -0.99, 0.4999, "-");
+  b.membrane_density = m.number("density", b.membrane_density, 1.0, 1.0e5, "kg/m^3");
+  b.membrane_damping = m.number("damping", b.membrane_damping, 0.0, 10.0, "-");
+  b.membrane_friction = m.number("friction", b.membrane_friction, 0.0, 10.0, "-");
+  b.edge_length = m.number("edge_length", 0.0, 0.0, 1.0, "m");
+  b.vertex_radius = m.number("vertex_radius", b.vertex_radius, 1.0e-7, 0.1, "m");
+
+  if (auto t = root.table("tools")) {
+    b.tool_youngs_modulus = t->number("youngs_modulus", b.tool_youngs_modulus, 1.0e3, 1.0e13, "Pa");
+    b.tool_poisson_ratio = t->number("poisson_ratio", b.tool_poisson_ratio, -0.99, 0.4999, "-");
+  }
+
+  if (auto p = root.table("prepare")) {
+    b.growth_factor = p->number("growth_factor", b.growth_factor, 1.0e-7, 1.0e-2, "-");
+    b.prepare_damping_rate = p->number("damping_rate", 0.0, 0.0, 1.0e7, "1/s");
+    b.prepare_speed = p->number("quasi_static_speed", b.prepare_speed, 1.0e-9, 10.0, "m/s");
+    b.prepare_max_relax_time =
+        p->number("max_relax_time", b.prepare_max_relax_time, 0.0, 1.0e3, "s");
+    b.prepare_inflation = p->number("inflation_pressure", b.prepare_inflation, 0.0, 1.0e6, "Pa");
+  }
+  if (auto j = root.table("jam")) {
+    b.dp_target = j->number("dp_target", b.dp_target, 1.0, 1.0e8, "Pa");
+    b.ramp_time = j->number("ramp_time", b.ramp_time, 0.0, 1.0e3, "s");
+    b.mold_contact_pressure = j->number("mold_contact_pressure", 0.0, 0.0, 1.0e8, "Pa");
+    b.mold_servo_time = j->number("mold_servo_time", 0.0, 0.0, 1.0e3, "s");
+    b.jam_damping_rate = j->number("damping_rate", 0.0, 0.0, 1.0e7, "1/s");
+    b.jam_speed = j->number("quasi_static_speed", b.jam_speed, 1.0e-9, 10.0, "m/s");
+    b.jam_force_balance = j->number("force_balance", b.jam_force_balance, 1.0e-9, 1.0, "-");
+    b.jam_max_hold_time = j->number("max_hold_time", b.jam_max_hold_time, 0.0, 1.0e3, "s");
+  }
+  if (auto bt = root.table("bend")) {
+    b.rod_radius = bt->number("rod_radius", b.rod_radius, 1.0e-5, 1.0, "m");
+    b.rod_speed = bt->number("rod_speed", b.rod_speed, 1.0e-9, 10.0, "m/s");
+    b.speed_up = bt->number("speed_up", b.speed_up, 1.0, 1.0e6, "-");
+    const auto pos = bt->has("rod_positions")
+                         ? bt->numbers("rod_positions", 2)
+                         : std::vector<double>{b.rod_position_1, b.rod_position_2};
+    b.rod_position_1 = pos[0];
+    b.rod_position_2 = pos[1];
+    b.support_band = bt->number("support_band", 0.0, 0.0, 10.0, "m");
+    b.deflection_band = bt->number("deflection_band", 0.0, 0.0, 10.0, "m");
+    b.epsilon_max = bt->number("epsilon_max", b.epsilon_max, 1.0e-6, 0.5, "-");
+    b.output_strain = bt->number("output_strain", b.output_strain, 1.0e-7, 0.1, "-");
+    b.bend_damping_rate = bt->number("damping_rate", 0.0, 0.0, 1.0e7, "1/s");
+    b.inertial_number_warning =
+        bt->number("inertial_number_warning", b.inertial_number_warning, 1.0e-9, 1.0, "-");
+    const double sb = b.support_width(), db = b.deflection_width();
+    if (!(b.rod_position_1 > 0.0 && b.rod_position_1 < b.rod_position_2 && b.rod_position_2 < 1.0))
+      bt->fail("rod_positions", fmt::format("[{}, {}] must satisfy 0 < x1 < x2 < 1 (fractions of "
+                                            "beam.length): the rods must lie on the beam",
+                                            b.rod_position_1, b.rod_position_2));
+    if (b.rod_position_1 * b.length <= sb + b.rod_radius ||
+        (1.0 - b.rod_position_2) * b.length <= sb + b.rod_radius)
+      bt->fail("rod_positions", "a rod overlaps a support band (support_band + rod_radius)");
+    if (sb >= b.length / 4.0) bt->fail("support_band", fmt::format("{} m is not below L/4", sb));
+    if (db >= (b.rod_position_2 - b.rod_position_1) * b.length)
+      bt->fail("deflection_band", fmt::format("{} m is wider than the span between the rods", db));
+  }
+  if (auto r = root.table("run")) {
+    b.dt_factor = r->number("dt_factor", b.dt_factor, 1.0e-6, 0.1, "-");
+    b.seed = static_cast<std::uint64_t>(
+        r->integer("seed", 1, 0, std::numeric_limits<std::int64_t>::max()));
+    b.output_interval_time = r->number("output_interval", 0.0, 0.0, 1.0e3, "s");
+  }
+  c.check_unknown();
+
+  // Cross-checks that need several keys.
+  const double smallest = std::min({b.length, b.height, b.depth});
+  if (2.0 * b.radius_max * (b.final_mean_radius() / b.initial_mean_radius()) > smallest)
+    throw InputError(fmt::format(
+        "{}: key 'grains.count': {} grains give a final radius {:.3g} m that does not fit the "
+        "beam's smallest side {} m",
+        b.source, b.particle_count(), b.final_mean_radius(), smallest));
+  if (b.membrane_edge() > 0.5 * smallest)
+    throw InputError(
+        fmt::format("{}: key 'membrane.edge_length': {} m exceeds half the beam's "
+                    "smallest side {} m",
+                    b.source, b.membrane_edge(), smallest));
+  if (b.rod_radius > b.length / 6.0)
+    throw InputError(
+        fmt::format("{}: key 'bend.rod_radius': {} m is larger than L/6", b.source, b.rod_radius));
+  return b;
+}
+
+}  // namespace
+
+std::int64_t BeamConfig::particle_count() const {
+  if (count > 0) return count;
+  const double s = mean_radius / initial_mean_radius();
+  const double v_grain =
+      4.0 / 3.0 * std::numbers::pi * s * s * s * mean_cube(radius_min, radius_max);
+  return std::max<std::int64_t>(1, std::llround(phi_init * length * height * depth / v_grain));
+}
+
+double BeamConfig::final_mean_radius() const {
+  const double n = static_cast<double>(particle_count());
+  const double s3 = phi_init * length * height * depth /
+                    (n * 4.0 / 3.0 * std::numbers::pi * mean_cube(radius_min, radius_max));
+  return std::cbrt(s3) * initial_mean_radius();
+}
+
+BeamConfig read_beam_config_file(const std::string& path) {
+  Config c = Config::from_file(path);
+  BeamConfig b = read(c);
+  b.text = c.text();
+  return b;
+}
+
+BeamConfig read_beam_config_text(const std::string& text, const std::string& source) {
+  Config c = Config::from_string(text, source);
+  BeamConfig b = read(c);
+  b.text = text;
+  return b;
+}
+
+}  // namespace granbeam

@@ -1,0 +1,336 @@
+#include "sim/stages/stage_runner.hpp"
+
+#include <omp.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <functional>
+#include <numbers>
+
+#include <fmt/format.h>
+#include <fmt/ranges.h>
+#include <spdlog/spdlog.h>
+#include <toml++/toml.h>
+#include <CLI/CLI.hpp>
+
+#include "sim/core/error.hpp"
+#include "sim/core/scene.hpp"
+#include "sim/effects/beam_monitor.hpp"
+#include "sim/io/checkpoint.hpp"
+#include "sim/io/run_driver.hpp"
+#include "sim/membrane/membrane_geometry.hpp"
+#include "sim/stages/beam_config.hpp"
+#include "sim/stages/stage_scenes.hpp"
+
+namespace granbeam {
+
+namespace {
+
+const char* program(StageKind k) {
+  switch (k) {
+    case StageKind::Prepare:
+      return "granbeam-prepare";
+    case StageKind::Jam:
+      return "granbeam-jam";
+    default:
+      return "granbeam-bend";
+  }
+}
+
+struct Args {
+  std::string config, in, out, resume, log_level = "info";
+  int threads = 1;
+  double until = -1.0;
+  std::string command_line;
+};
+
+double volume_fraction(const State& s) {
+  double v = 0.0;
+  for (double r : s.particles.radius) v += 4.0 / 3.0 * std::numbers::pi * r * r * r;
+  return v / enclosed_volume(s.membrane.position, s.membrane.triangles);
+}
+
+const BeamMonitor* find_monitor(const Simulation& sim) {
+  for (const auto& e : sim.effects())
+    if (const auto* m = dynamic_cast<const BeamMonitor*>(e.get())) return m;
+  throw InputError("the stage scene has no [effects.beam_monitor]");
+}
+
+// Time at which the jam's pressure ramp ends, from its stored scene.
+double ramp_end(const std::string& scene_text) {
+  const toml::table t = toml::parse(scene_text);
+  return t["membrane"]["pressure"]["start_time"].value_or(0.0) +
+         t["membrane"]["pressure"]["ramp_time"].value_or(0.0);
+}
+
+// The stage's end criterion, checked every check_interval steps; sets `done`.
+std::function<bool(Simulation&)> criterion(const std::string& stage, const BeamConfig& b,
+                                           const std::string& scene_text, bool& done) {
+  if (stage == "prepare.grow")
+    return
+        [&b, &done](Simulation& sim) { return done = volume_fraction(sim.state()) >= b.phi_init; };
+  if (stage == "prepare")
+    return [&b, &done](Simulation& sim) {
+      const BeamMeasures m = measure_beam(sim.state(), find_monitor(sim)->settings(), false);
+      done = m.rms_speed < b.prepare_speed;
+      if (done) {
+        // The relaxed membrane encloses slightly less than the mold; one common factor (a few
+        // 1e-4 in radius, logged) restores phi = phi_init before the packing is written.
+        const double f = std::cbrt(b.phi_init / m.volume_fraction);
+        ParticleArrays& p = sim.state().particles;
+        for (std::size_t i = 0; i < p.size(); ++i) p.set_radius(i, p.radius[i] * f, b.density);
+        spdlog::info("prepare: relaxed (rms speed {:.3g} m/s); radii scaled by {:.6f} to phi_init",
+                     m.rms_speed, f);
+      }
+      return done;
+    };
+  if (stage == "jam") {
+    const double t_ramp = ramp_end(scene_text);
+    return [&b, &done, t_ramp](Simulation& sim) {
+      if (sim.state().time < t_ramp) return false;
+      const BeamMeasures m = measure_beam(sim.state(), find_monitor(sim)->settings(), false);
+      return done = m.rms_speed < b.jam_speed && m.force_balance < b.jam_force_balance;
+    };
+  }
+  return [&b, &done, warned = false](Simulation& sim) mutable {
+    const BeamMeasures m = measure_beam(sim.state(), find_monitor(sim)->settings(), false);
+    if (!warned && m.inertial_number > b.inertial_number_warning) {
+      spdlog::warn(
+          "inertial number I = {:.3g} exceeds {:.3g}: the quasi-static assumption is at "
+          "risk (lower bend.speed_up)",
+          m.inertial_number, b.inertial_number_warning);
+      warned = true;
+    }
+    return done = m.epsilon >= b.epsilon_max;
+  };
+}
+
+struct StageRun {
+  int exit_code = kExitOk;
+  bool done = false;
+  std::string written_to;
+  double wall_time = 0.0;
+};
+
+StageRun run_scene(Scene& scene, const StageInfo& info, const BeamConfig& b, const Args& a,
+                   const std::string& out, const std::string& resumed_note) {
+  Simulation& sim = *scene.simulation;
+  const double dt = sim.state().dt;
+  const auto& choice = sim.time_step();
+  spdlog::info("{}: {} grains, {} membrane vertices, effects: {}", info.name,
+               sim.state().particles.size(), sim.state().membrane.size(),
+               fmt::join(scene.effect_names, ", "));
+  spdlog::info("{}: dt = {:.6g} s ({}; limiting: {}: {}), run.dt_factor = {}, bend.speed_up = {}",
+               info.name, dt, choice.automatic ? "auto" : "restart",
+               choice.limiting.effect.empty() ? "none" : choice.limiting.effect,
+               choice.limiting.reason, b.dt_factor, b.speed_up);
+  const long long end_step = info.end_step(dt);
+  long long stop_step = end_step;
+  if (a.until >= 0.0)
+    stop_step = std::min<long long>(
+        end_step, sim.state().step +
+                      static_cast<long long>(std::ceil((a.until - sim.state().time) / dt - 1e-9)));
+  const double frame = scene.run.output_interval;
+  StageRun r;
+  DriveOptions o;
+  o.out_path = out;
+  o.command_line = a.command_line;
+  o.threads = a.threads;
+  o.end_step = end_step;
+  o.stop_step = std::max<long long>(stop_step, sim.state().step);
+  o.output_every = frame > 0.0 ? std::max(1LL, std::llround(frame / dt)) : end_step;
+  o.watchdog_interval = scene.run.watchdog_interval;
+  o.max_speed = scene.run.max_speed;
+  o.resumed_note = resumed_note;
+  o.output.stage = info.name;
+  o.output.resolved_config = scene.resolved_toml;
+  o.output.effective_config = scene.effective_config;
+  o.output.config_source = scene.source;
+  o.output.effects = scene.effect_names;
+  for (const auto& n : scene.effect_names) o.output.radius_changes |= n == "radius_growth";
+  o.finished = criterion(info.name, b, scene.resolved_toml, r.done);
+  o.check_interval = info.name == "prepare.grow" ? 10 : 100;
+  const DriveResult d = drive(sim, o);
+  r.exit_code = d.exit_code;
+  r.written_to = d.written_to;
+  r.wall_time = d.wall_time;
+  if (r.exit_code == kExitOk && !r.done && sim.state().step >= end_step)
+    spdlog::warn("{}: reached the stage's time limit before its end criterion", info.name);
+  return r;
+}
+
+void summarize(const Simulation& sim, const std::string& stage) {
+  const BeamMeasures m = measure_beam(sim.state(), find_monitor(sim)->settings(), true);
+  const ParticleArrays& p = sim.state().particles;
+  const auto [r_lo, r_hi] = std::minmax_element(p.radius.begin(), p.radius.end());
+  spdlog::info(
+      "{}: N = {}, radii [{:.5g}, {:.5g}] m, phi = {:.5f}, z = {:.3f}, membrane {:.5g} x "
+      "{:.5g} x {:.5g} m, packing pressure {:.4g} Pa, mold pressure {:.4g} Pa",
+      stage, p.size(), *r_lo, *r_hi, m.volume_fraction, m.coordination_number, m.dims[0], m.dims[1],
+      m.dims[2], m.packing_pressure, m.mold_pressure);
+  if (stage == "bend")
+    spdlog::info("bend: epsilon = {:.5g}, sigma = {:.5g} Pa, F = {:.5g} N, dz = {:.5g} m",
+                 m.epsilon, m.sigma, m.rod_force, m.deflection);
+}
+
+// Refuses an input checkpoint from another stage or from a beam config that differs in what
+// the input's state already fixed.
+void check_compatible(const LoadedCheckpoint& cp, const std::string& path,
+                      const std::string& expected_stage, const BeamConfig& b, StageKind kind) {
+  if (cp.meta.stage != expected_stage)
+    throw InputError(
+        fmt::format("{}: is a '{}' checkpoint; this stage needs the output of "
+                    "granbeam-{}",
+                    path, cp.meta.stage, expected_stage));
+  if (cp.meta.status != "complete")
+    throw InputError(fmt::format(
+        "{}: checkpoint status is '{}'; finish that stage first (--resume)", path, cp.meta.status));
+  const StageInfo info = read_stage_info(cp.config_toml, path);
+  const BeamConfig o = read_beam_config_text(info.beam_config, info.beam_source);
+  auto same = [&](const char* key, double mine, double theirs) {
+    if (mine != theirs)
+      throw InputError(fmt::format("{}: was made with {} = {} but {} has {}: incompatible input",
+                                   path, key, theirs, b.source, mine));
+  };
+  same("grains.count (effective)", static_cast<double>(b.particle_count()),
+       static_cast<double>(o.particle_count()));
+  if (cp.state.particles.size() != static_cast<std::size_t>(b.particle_count()))
+    throw InputError(fmt::format("{}: holds {} grains but {} asks for {}", path,
+                                 cp.state.particles.size(), b.source, b.particle_count()));
+  same("beam.length", b.length, o.length);
+  same("beam.height", b.height, o.height);
+  same("beam.depth", b.depth, o.depth);
+  same("grains.radius_min", b.radius_min, o.radius_min);
+  same("grains.radius_max", b.radius_max, o.radius_max);
+  same("grains.phi_init", b.phi_init, o.phi_init);
+  same("membrane.edge_length (effective)", b.membrane_edge(), o.membrane_edge());
+  same("membrane.vertex_radius", b.vertex_radius, o.vertex_radius);
+  same("run.seed", static_cast<double>(b.seed), static_cast<double>(o.seed));
+  if (kind == StageKind::Bend) {
+    same("jam.dp_target", b.dp_target, o.dp_target);
+    same("grains.mu_init", b.mu_init, o.mu_init);
+  }
+}
+
+int run(StageKind kind, int argc, char** argv) {
+  const std::string name = program(kind);
+  CLI::App app{name + ": a stage of the beam protocol (docs/stages.md, docs/beam-format.md)"};
+  Args a;
+  for (int i = 0; i < argc; ++i) a.command_line += (i ? " " : "") + std::string(argv[i]);
+  auto* config_opt = app.add_option("--config", a.config, "beam TOML file (docs/beam-format.md)");
+  CLI::Option* in_opt = nullptr;
+  if (kind != StageKind::Prepare)
+    in_opt = app.add_option("--in", a.in, "checkpoint of the previous stage");
+  auto* resume_opt =
+      app.add_option("--resume", a.resume, "continue exactly from this stage's checkpoint");
+  config_opt->excludes(resume_opt);
+  if (in_opt) in_opt->excludes(resume_opt);
+  app.add_option("--out", a.out, "output HDF5 (H5MD) checkpoint")->required();
+  app.add_option("--until", a.until, "stop at this simulated time (s); continue with --resume");
+  app.add_option("--threads", a.threads, "OpenMP threads (results are identical for any count)")
+      ->check(CLI::Range(1, 1024));
+  app.add_option("--log-level", a.log_level, "trace, debug, info, warn, error")
+      ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error"}));
+  try {
+    app.parse(argc, argv);
+    if (a.resume.empty() && a.config.empty()) throw CLI::RequiredError("--config or --resume");
+    if (a.resume.empty() && kind != StageKind::Prepare && a.in.empty())
+      throw CLI::RequiredError("--in");
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e) == 0 ? kExitOk : kExitBadInput;
+  }
+  spdlog::set_level(spdlog::level::from_str(a.log_level));
+  spdlog::set_pattern("[%H:%M:%S] %v");
+  omp_set_num_threads(a.threads);
+
+  Scene scene;
+  StageInfo info;
+  BeamConfig b;
+  std::string resumed_note;
+  if (!a.resume.empty()) {
+    LoadedCheckpoint cp = read_checkpoint(a.resume);
+    info = read_stage_info(cp.config_toml, a.resume);
+    const bool mine = kind == StageKind::Prepare
+                          ? info.name.rfind("prepare", 0) == 0
+                          : info.name == (kind == StageKind::Jam ? "jam" : "bend");
+    if (!mine)
+      throw InputError(
+          fmt::format("{}: is a '{}' checkpoint, not one of {}", a.resume, info.name, name));
+    b = read_beam_config_text(info.beam_config, info.beam_source);
+    scene = load_scene_text(cp.config_toml, cp.config_source, {}, ".", &cp.state);
+    scene.simulation->initialize_from_checkpoint(cp.state.dt);
+    resumed_note = fmt::format("resumed from {} (step {}, status {})", a.resume, cp.state.step,
+                               cp.meta.status);
+    spdlog::info("{}", resumed_note);
+  } else {
+    b = read_beam_config_file(a.config);
+    std::string text;
+    State input;
+    if (kind == StageKind::Prepare) {
+      text = prepare_grow_scene(b);
+      spdlog::info("prepare: {} grains, radii [{}, {}] m, growth rate g = {:.4g} 1/s (g t_c = {})",
+                   b.particle_count(), b.radius_min, b.radius_max, prepare_growth_rate(b),
+                   b.growth_factor);
+    } else {
+      LoadedCheckpoint cp = read_checkpoint(a.in);
+      check_compatible(cp, a.in, kind == StageKind::Jam ? "prepare" : "jam", b, kind);
+      input = std::move(cp.state);
+      text = kind == StageKind::Jam ? jam_scene(b, input) : bend_scene(b, input);
+    }
+    info = read_stage_info(text, b.source);
+    scene = load_scene_text(text, b.source, {}, ".", kind == StageKind::Prepare ? nullptr : &input);
+    scene.simulation->initialize(std::nullopt, false);
+  }
+
+  // prepare runs two scenes: growth to phi_init, then relaxation at fixed radii.
+  if (info.name == "prepare.grow") {
+    const std::string grow_out = sibling_path(a.out, "grow");
+    const StageRun g = run_scene(scene, info, b, a, grow_out, resumed_note);
+    if (g.exit_code != kExitOk) return g.exit_code;
+    if (!g.done) {
+      if (a.until >= 0.0 && scene.simulation->state().time < a.until + scene.simulation->state().dt)
+        std::fprintf(stderr,
+                     "%s: stopped during growth; checkpoint %s; continue with --resume %s\n",
+                     name.c_str(), grow_out.c_str(), grow_out.c_str());
+      else
+        throw InputError(
+            fmt::format("{}: phi_init = {} not reached within the growth time "
+                        "(phi = {:.4f}): the packing jammed; lower grains.phi_init",
+                        b.source, b.phi_init, volume_fraction(scene.simulation->state())));
+      return kExitOk;
+    }
+    spdlog::info("prepare: phi = {:.6f} reached at t = {:.4g} s",
+                 volume_fraction(scene.simulation->state()), scene.simulation->state().time);
+    State grown = scene.simulation->state();
+    const std::string text = prepare_relax_scene(b, grown, grown.step);
+    info = read_stage_info(text, b.source);
+    scene = load_scene_text(text, b.source, {}, ".", &grown);
+    scene.simulation->initialize(std::nullopt, false);
+    std::filesystem::remove(grow_out);
+    std::filesystem::remove(grow_out + ".xdmf");
+    resumed_note.clear();
+  }
+  const StageRun r = run_scene(scene, info, b, a, a.out, resumed_note);
+  if (r.exit_code == kExitOk) summarize(*scene.simulation, info.name);
+  return r.exit_code;
+}
+
+}  // namespace
+
+int stage_main(StageKind kind, int argc, char** argv) {
+  const char* name = program(kind);
+  try {
+    return run(kind, argc, argv);
+  } catch (const InputError& e) {
+    std::fprintf(stderr, "%s: error: %s\n", name, e.what());
+    return kExitBadInput;
+  } catch (const std::exception& e) {
+    const std::string what = e.what();
+    std::fprintf(stderr, "%s: error: %s\n", name, what.c_str());
+    return what.rfind("watchdog:", 0) == 0 ? kExitUnstable : kExitError;
+  }
+}
+
+}  // namespace granbeam

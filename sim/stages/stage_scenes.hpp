@@ -1,0 +1,40 @@
+#pragma once
+// Translators from a beam config (and the previous stage's final state) to the granbeam scene
+// that runs one stage (docs/stages.md). The scene text is stored in the stage's output, so
+// --resume rebuilds exactly the same scene through the engine's checkpoint mechanism.
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "sim/core/state.hpp"
+#include "sim/stages/beam_config.hpp"
+
+namespace granbeam {
+
+// What a stage records in the scene's [stage] table for its own resume logic.
+struct StageInfo {
+  std::string name;         // prepare.grow | prepare | jam | bend
+  std::string beam_config;  // the beam TOML text
+  std::string beam_source;  // its file name
+  std::int64_t start_step = 0;
+  double duration = 0.0;  // s, longest the stage may run
+  std::int64_t end_step(double dt) const;
+};
+StageInfo read_stage_info(const std::string& scene_text, const std::string& source);
+
+// Hertz contact time of two of the smallest initial grains at 1 m/s (physics.md, "Time step").
+double grain_contact_time(const BeamConfig& b);
+double prepare_growth_rate(const BeamConfig& b);  // g = growth_factor / t_c
+
+std::string prepare_grow_scene(const BeamConfig& b);
+// Relaxation at fixed radii; `state` (the grown packing) gets radii scaled to phi_init exactly.
+std::string prepare_relax_scene(const BeamConfig& b, State& state, std::int64_t start_step);
+// Mold servos + pressure ramp; starts at the packing's time.
+std::string jam_scene(const BeamConfig& b, const State& packing);
+// Removes the mold, fixes the supports and adds the rods in `state` (the jammed beam).
+std::string bend_scene(const BeamConfig& b, State& state);
+
+// Membrane vertices of the original cuboid mesh on the bottom face selected by x ranges.
+std::vector<std::uint32_t> bottom_vertices(const BeamConfig& b, double x_from, double x_to);
+
+}  // namespace granbeam

@@ -1,0 +1,239 @@
+// The smoke beam (experiments/smoke/beam.toml) through granbeam-prepare, -jam and -bend
+// (issue 5). The three outputs are made once per build (cached next to the binaries).
+#include <gtest/gtest.h>
+#include <hdf5.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <numbers>
+
+#include "sim/core/error.hpp"
+#include "sim/effects/beam_monitor.hpp"
+#include "sim/io/hdf5_util.hpp"
+#include "sim/membrane/membrane_geometry.hpp"
+#include "sim/membrane/membrane_mesh.hpp"
+#include "sim/stages/beam_config.hpp"
+#include "sim/stages/stage_scenes.hpp"
+#include "tests/cli.hpp"
+
+namespace fs = std::filesystem;
+using namespace granbeam;
+using namespace granbeam::test_support;
+
+namespace {
+
+const std::string kSmoke = std::string(GRANBEAM_SOURCE_DIR) + "/experiments/smoke/beam.toml";
+
+std::string stage_cmd(const std::string& stage, const std::string& args) {
+  return "OMP_NUM_THREADS=1 " + exe("granbeam-" + stage) + " --log-level warn " + args;
+}
+
+// packing.h5, jammed.h5 and bending.h5 of the smoke beam, made once per build of the stages.
+const fs::path& smoke_outputs() {
+  static const fs::path dir = [] {
+    const auto stamp = fs::last_write_time(exe("granbeam-bend")).time_since_epoch().count() ^
+                       fs::last_write_time(kSmoke).time_since_epoch().count();
+    const fs::path d = fs::path(GRANBEAM_BIN_DIR) / ("stages_smoke_" + std::to_string(stamp));
+    if (fs::exists(d / "bending.h5")) return d;
+    const fs::path tmp = d.string() + ".tmp" + std::to_string(::getpid());
+    fs::create_directories(tmp);
+    const std::string c = " --config " + kSmoke;
+    for (const auto& [stage, args] : std::vector<std::pair<std::string, std::string>>{
+             {"prepare", c + " --out " + (tmp / "packing.h5").string()},
+             {"jam", c + " --in " + (tmp / "packing.h5").string() + " --out " +
+                         (tmp / "jammed.h5").string()},
+             {"bend", c + " --in " + (tmp / "jammed.h5").string() + " --out " +
+                          (tmp / "bending.h5").string()}}) {
+      const CommandResult r = run_command(stage_cmd(stage, args));
+      if (r.code != 0) throw std::runtime_error(stage + " failed: " + r.output);
+    }
+    std::error_code ec;
+    fs::rename(tmp, d, ec);  // another test process may have won the race: use its outputs
+    if (ec) fs::remove_all(tmp);
+    return d;
+  }();
+  return dir;
+}
+
+BeamConfig smoke_config() {
+  return read_beam_config_file(kSmoke);
+}
+
+double volume_fraction(const State& s) {
+  double v = 0.0;
+  for (double r : s.particles.radius) v += 4.0 / 3.0 * std::numbers::pi * r * r * r;
+  return v / enclosed_volume(s.membrane.position, s.membrane.triangles);
+}
+
+std::vector<double> observable(const fs::path& file, const std::string& name) {
+  const hid_t f = open_granbeam_file(file.string());
+  const std::string path = "/observables/" + name + "/value";
+  const auto shape = h5::dataset_shape(f, path);
+  std::vector<double> v = h5::read_doubles(f, path, shape);
+  H5Fclose(f);
+  return v;
+}
+
+}  // namespace
+
+TEST(StagesSmoke, Prepare_ReachesPhiInit_Within1e3) {
+  const BeamConfig b = smoke_config();
+  const LoadedCheckpoint cp = read_checkpoint((smoke_outputs() / "packing.h5").string());
+  EXPECT_EQ(cp.meta.stage, "prepare");
+  EXPECT_EQ(cp.state.particles.size(), static_cast<std::size_t>(b.particle_count()));
+  EXPECT_NEAR(volume_fraction(cp.state), b.phi_init, 1.0e-3);
+  // Growth scales all radii by one factor: the ratio range of the initial draw is kept.
+  const auto [lo, hi] =
+      std::minmax_element(cp.state.particles.radius.begin(), cp.state.particles.radius.end());
+  EXPECT_LE(*hi / *lo, b.radius_max / b.radius_min * (1.0 + 1e-9));
+}
+
+TEST(StagesSmoke, Jam_ConfiningStressOnPackingWithin5PercentOfDpTarget) {
+  // The packing carries dp plus the mold's contact load per face area (a servo target of dp/100).
+  const BeamConfig b = smoke_config();
+  const LoadedCheckpoint cp = read_checkpoint((smoke_outputs() / "jammed.h5").string());
+  BeamMonitorSettings st;
+  st.pressure = b.dp_target;
+  const BeamMeasures m = measure_beam(cp.state, st, false);
+  EXPECT_NEAR(b.dp_target + m.mold_pressure, b.dp_target, 0.05 * b.dp_target);
+  EXPECT_GT(m.mold_pressure, 0.0);  // the mold still touches every face
+  const std::vector<double> dp = observable(smoke_outputs() / "jammed.h5", "membrane/pressure");
+  EXPECT_DOUBLE_EQ(dp.back(), b.dp_target);
+}
+
+TEST(StagesSmoke, Jam_BeamStaysCuboid) {
+  // Each face's vertices stay within 3/4 of a mean grain radius (rms; the membrane drapes over the
+  // outer grains) of their mold plane.
+  const BeamConfig b = smoke_config();
+  const LoadedCheckpoint cp = read_checkpoint((smoke_outputs() / "jammed.h5").string());
+  const MembraneState& m = cp.state.membrane;
+  const double r_mean = b.final_mean_radius();
+  const TriangleMesh mesh =
+      cuboid_mesh({0.0, -0.5 * b.depth, -0.5 * b.height}, {b.length, 0.5 * b.depth, 0.5 * b.height},
+                  b.membrane_edge());
+  const double face[6] = {0.0,           b.length,        -0.5 * b.depth,
+                          0.5 * b.depth, -0.5 * b.height, 0.5 * b.height};
+  for (int k = 0; k < 6; ++k) {
+    const PlaneState& pl = cp.state.planes[k];
+    double sum2 = 0.0;
+    int n = 0;
+    for (std::size_t v = 0; v < m.size(); ++v) {
+      const double orig = k < 2   ? mesh.vertices[v].x
+                          : k < 4 ? mesh.vertices[v].y
+                                  : mesh.vertices[v].z;
+      if (std::abs(orig - face[k]) > 1e-9) continue;
+      const double gap = dot(m.position[v] - pl.point, pl.normal) - b.vertex_radius;
+      sum2 += gap * gap;
+      ++n;
+    }
+    ASSERT_GT(n, 0);
+    EXPECT_LT(std::sqrt(sum2 / n), 0.75 * r_mean) << "face " << k;
+  }
+}
+
+TEST(StagesSmoke, Jam_DensifiesAndJamsWithCoordinationAboveFour) {
+  const BeamConfig b = smoke_config();
+  const LoadedCheckpoint cp = read_checkpoint((smoke_outputs() / "jammed.h5").string());
+  EXPECT_GT(volume_fraction(cp.state), b.phi_init + 0.05);
+  const GrainContactSummary c = grain_contacts(cp.state.particles, 0.0);
+  EXPECT_GT(2.0 * static_cast<double>(c.contacts) / cp.state.particles.size(), 4.0);
+}
+
+TEST(StagesSmoke, Bend_PositiveInitialSlopeAndReachesEpsilonMax) {
+  const BeamConfig b = smoke_config();
+  const auto eps = observable(smoke_outputs() / "bending.h5", "epsilon");
+  const auto sigma = observable(smoke_outputs() / "bending.h5", "sigma");
+  ASSERT_EQ(eps.size(), sigma.size());
+  EXPECT_GE(eps.back(), b.epsilon_max);
+  // Least-squares slope of sigma(epsilon) for 0 <= epsilon <= 0.002 (the E_b window).
+  double sx = 0, sy = 0, sxx = 0, sxy = 0;
+  int n = 0;
+  for (std::size_t k = 0; k < eps.size(); ++k)
+    if (eps[k] >= 0.0 && eps[k] <= 0.002) {
+      sx += eps[k], sy += sigma[k], sxx += eps[k] * eps[k], sxy += eps[k] * sigma[k];
+      ++n;
+    }
+  ASSERT_GE(n, 4);
+  const double slope = (n * sxy - sx * sy) / (n * sxx - sx * sx);
+  EXPECT_GT(slope, 1.0e5);  // Pa: a jammed beam, not a loose bag (smoke beam: ~6 MPa)
+  EXPECT_EQ(observable(smoke_outputs() / "bending.h5", "rod_force").size(), eps.size());
+}
+
+TEST(StagesSmoke, Prepare_SameSeedGivesBitIdenticalCheckpoint) {
+  const fs::path again =
+      fs::temp_directory_path() / ("gb_prepare_" + std::to_string(::getpid()) + ".h5");
+  const CommandResult r =
+      run_command(stage_cmd("prepare", "--config " + kSmoke + " --out " + again.string()));
+  ASSERT_EQ(r.code, 0) << r.output;
+  const LoadedCheckpoint a = read_checkpoint((smoke_outputs() / "packing.h5").string());
+  const LoadedCheckpoint c = read_checkpoint(again.string());
+  EXPECT_EQ(state_difference(a.state, c.state), "");
+  fs::remove(again);
+  fs::remove(again.string() + ".xdmf");
+}
+
+TEST(StagesSmoke, Bend_ResumedHalfWayGivesSameFinalBits) {
+  const LoadedCheckpoint full = read_checkpoint((smoke_outputs() / "bending.h5").string());
+  const LoadedCheckpoint jammed = read_checkpoint((smoke_outputs() / "jammed.h5").string());
+  const double half = 0.5 * (jammed.state.time + full.state.time);
+  const std::string base =
+      (fs::temp_directory_path() / ("gb_bend_" + std::to_string(::getpid()))).string();
+  const std::string in = (smoke_outputs() / "jammed.h5").string();
+  CommandResult r =
+      run_command(stage_cmd("bend", "--config " + kSmoke + " --in " + in + " --out " + base +
+                                        ".half.h5 --until " + std::to_string(half)));
+  ASSERT_EQ(r.code, 0) << r.output;
+  r = run_command(stage_cmd("bend", "--resume " + base + ".half.h5 --out " + base + ".h5"));
+  ASSERT_EQ(r.code, 0) << r.output;
+  const LoadedCheckpoint resumed = read_checkpoint(base + ".h5");
+  EXPECT_GT(resumed.state.step, 0);
+  EXPECT_EQ(state_difference(full.state, resumed.state), "");
+  for (const char* s : {".half.h5", ".half.h5.xdmf", ".h5", ".h5.xdmf"}) fs::remove(base + s);
+}
+
+TEST(StagesSmoke, Jam_RefusesPackingOfAnotherParticleCount) {
+  const fs::path cfg =
+      fs::temp_directory_path() / ("gb_beam_" + std::to_string(::getpid()) + ".toml");
+  std::ifstream src(kSmoke);
+  std::string text((std::istreambuf_iterator<char>(src)), {});
+  text.replace(text.find("[grains]"), 8, "[grains]\ncount = 250");
+  std::ofstream(cfg) << text;
+  const CommandResult r = run_command(stage_cmd(
+      "jam", "--config " + cfg.string() + " --in " + (smoke_outputs() / "packing.h5").string() +
+                 " --out " + (fs::temp_directory_path() / "gb_never.h5").string()));
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.output.find("grains.count"), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(fs::temp_directory_path() / "gb_never.h5"));
+  fs::remove(cfg);
+}
+
+TEST(BeamConfig, InvalidValues_FailNamingKeyAndFile) {
+  std::ifstream src(kSmoke);
+  const std::string good((std::istreambuf_iterator<char>(src)), {});
+  auto error_of = [&](const std::string& from, const std::string& to) {
+    std::string t = good;
+    const auto at = t.find(from);
+    EXPECT_NE(at, std::string::npos) << from;
+    t.replace(at, from.size(), to);
+    try {
+      read_beam_config_text(t, "bad.toml");
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string("accepted");
+  };
+  auto expect_names = [](const std::string& what, const std::string& key) {
+    EXPECT_NE(what.find("bad.toml"), std::string::npos) << what;
+    EXPECT_NE(what.find(key), std::string::npos) << what;
+  };
+  expect_names(error_of("youngs_modulus = 1.0e8", "youngs_modulus = -5.0"),
+               "grains.youngs_modulus");
+  expect_names(error_of("phi_init = 0.5", "phi_init = 0.7"), "grains.phi_init");
+  expect_names(error_of("speed_up = 500.0", "speed_up = 500.0\nrod_positions = [0.02, 0.6]"),
+               "bend.rod_positions");
+  expect_names(error_of("dp_target = 9.0e4", "dp_traget = 9.0e4"), "jam.dp_traget");
+  expect_names(error_of("radius_max = 1.84e-3", "radius_max = 1.5e-3"), "grains.radius_max");
+  EXPECT_EQ(error_of("seed = 1", "seed = 2"), "accepted");
+}
