@@ -1,0 +1,33 @@
+# Stress-strain curve with the E_b fit line, the Y_b marker and the cyclic inset (paper Fig. 4).
+# Tables: stress_strain_example.dat and _summary.dat (granbeam-analyze stress-strain --summary),
+# optional stress_strain_cyclic.dat (columns epsilon, sigma).
+load "figures/style.gp"
+curve = RESULTS."/stress_strain_example.dat"
+summary = RESULTS."/stress_strain_example_summary.dat"
+cyclic = RESULTS."/stress_strain_cyclic.dat"
+stats summary using 1 nooutput
+E_b = STATS_min
+stats summary using 3 nooutput
+c_b = STATS_min
+stats summary using 4 nooutput
+Y_b = STATS_min
+do for [t in TERMINALS] {
+  call "figures/terminal.gp" t "stress_strain_example"
+  set multiplot
+  set xlabel "strain {/Symbol e}"
+  set ylabel "stress {/Symbol s} (kPa)"
+  set key bottom right
+  set origin 0, 0; set size 1, 1
+  plot curve using 1:($2/1e3) with lines ls 1 title "simulation", \
+       (E_b * x + c_b) / 1e3 with lines ls 9 title sprintf("E_b = %.3g MPa", E_b / 1e6), \
+       Y_b / 1e3 with lines ls 2 dt 3 title sprintf("Y_b = %.3g kPa", Y_b / 1e3)
+  if (file_exists(cyclic)) {
+    set origin 0.2, 0.5; set size 0.4, 0.42
+    unset xlabel; unset ylabel; unset key
+    set xtics 0.001 format "%.3f"; set ytics 5
+    plot cyclic using 1:($2/1e3) with lines ls 1
+    set xtics autofreq format "% h"; set ytics autofreq
+  }
+  unset multiplot
+  unset output
+}
