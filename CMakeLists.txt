@@ -64,6 +64,14 @@ add_executable(granbeam-run sim/apps/granbeam_run.cpp)
 target_link_libraries(granbeam-run PRIVATE granbeam_sim CLI11::CLI11)
 add_executable(granbeam-inspect sim/apps/granbeam_inspect.cpp)
 target_link_libraries(granbeam-inspect PRIVATE granbeam_sim CLI11::CLI11)
+# The beam stages (issue 5, docs/stages.md): beam config, scene translators, common main().
+file(GLOB GRANBEAM_STAGE_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/sim/stages/*.cpp)
+add_library(granbeam_stages STATIC ${GRANBEAM_STAGE_SOURCES})
+target_link_libraries(granbeam_stages PUBLIC granbeam_sim CLI11::CLI11)
+foreach(stage prepare jam bend)
+  add_executable(granbeam-${stage} sim/apps/granbeam_${stage}.cpp)
+  target_link_libraries(granbeam-${stage} PRIVATE granbeam_stages)
+endforeach()
 
 # --- tests ---
 enable_testing()
@@ -131,3 +139,10 @@ endif()
 add_test(NAME FiguresRender COMMAND sh ${CMAKE_SOURCE_DIR}/figures/check.sh ${CMAKE_BINARY_DIR}/figures-check
          WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
 set_tests_properties(FiguresRender PROPERTIES LABELS analysis TIMEOUT 300)
+# Stage tests (issue 5), label "stages": the smoke beam through prepare, jam and bend.
+granbeam_test_suite(granbeam_stage_tests "stages;validation" TIMEOUT 1200
+                    ${CMAKE_SOURCE_DIR}/tests/stages/test_*.cpp)
+if(TARGET granbeam_stage_tests)
+  target_link_libraries(granbeam_stage_tests PRIVATE granbeam_stages)
+  add_dependencies(granbeam_stage_tests granbeam-prepare granbeam-jam granbeam-bend)
+endif()
