@@ -123,6 +123,7 @@ int run(int argc, char** argv) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  install_checkpoint_signals();
   try {
     return run(argc, argv);
   } catch (const InputError& e) {

@@ -93,19 +93,19 @@ class ParticleContacts final : public Effect {
     ParticleArrays& p = s.particles;
     const NeighborList& nl = w.neighbors;
     const long long npairs = static_cast<long long>(nl.pair_count());
-    long long done = 0;
-    if constexpr (kHasVectorKernel) {
+      if constexpr (kHasVectorKernel) {
       if (policy_.kernel == ContactKernel::Vectorized && uniform_material_ && p.size() > 0) {
-        pack_rows(p);
-        // Each thread takes a fixed slice of the pair list: pairs out of contact get zero rows
-        // (and springs) at once; those in contact are compacted and run through the vector
-        // kernel four at a time. Every pair's result is a pure function of its own inputs, so
-        // the grouping into lanes cannot change any bit.
+        resize_rows(p.size());
+        compacted_.resize(static_cast<std::size_t>(omp_get_max_threads()));
+        // One parallel region for the whole pair loop: pack rows, then each thread takes a fixed
+        // slice of the pair list: pairs out of contact get zero rows (and springs) at once; those
+        // in contact are compacted and run through the vector kernel four at a time; then the
+        // ordered gather. Every pair's result is a pure function of its own inputs, so the
+        // grouping into lanes cannot change any bit.
 #pragma omp parallel
         {
           const int nt = omp_get_num_threads(), t = omp_get_thread_num();
-#pragma omp single
-          compacted_.resize(static_cast<std::size_t>(nt));
+          pack_rows(p);  // orphaned `omp for`, ends with a barrier
           std::vector<std::uint32_t>& list = compacted_[static_cast<std::size_t>(t)];
           const long long lo = npairs * t / nt, hi = npairs * (t + 1) / nt;
           filter_contacts(s, nl, lo, hi, list);
@@ -116,13 +116,18 @@ class ParticleContacts final : public Effect {
               else contacts4<false>(s, nl, &list[q]);
             }
           }
+#pragma omp barrier
+          gather(p, nl);  // orphaned `omp for`
         }
-        done = npairs;
+        return;
       }
     }
-#pragma omp parallel for schedule(static)
-    for (long long k = done; k < npairs; ++k) pair_scalar(s, nl, k);
-    gather(p, nl);
+#pragma omp parallel
+    {
+#pragma omp for schedule(static)
+      for (long long k = 0; k < npairs; ++k) pair_scalar(s, nl, k);
+      gather(p, nl);
+    }
   }
 
   std::vector<StabilityLimit> stability_limits(const State& s) const override {
@@ -235,12 +240,15 @@ class ParticleContacts final : public Effect {
   }
 
   // Particle rows [x y z R], [vx vy vz m], [wx wy wz 0]: one 4-wide load per particle.
+  void resize_rows(std::size_t n) {
+    rows_x_.resize(4 * n);
+    rows_v_.resize(4 * n);
+    if constexpr (kT) rows_w_.resize(4 * n);
+  }
+  // Called inside a parallel region: the loop is shared among its threads.
   void pack_rows(const ParticleArrays& p) {
     const long long n = static_cast<long long>(p.size());
-    rows_x_.resize(4 * p.size());
-    rows_v_.resize(4 * p.size());
-    if constexpr (kT) rows_w_.resize(4 * p.size());
-#pragma omp parallel for schedule(static)
+#pragma omp for schedule(static)
     for (long long i = 0; i < n; ++i) {
       double* x = &rows_x_[4 * i];
       x[0] = p.position[i].x, x[1] = p.position[i].y, x[2] = p.position[i].z, x[3] = p.radius[i];
@@ -400,7 +408,8 @@ class ParticleContacts final : public Effect {
   }
 
   // Ordered gather: own pairs by partner, then reverse pairs by owner. Lane-wise vector adds
-  // in this fixed order give the same bits as a scalar sum per component.
+  // in this fixed order give the same bits as a scalar sum per component. Called inside a
+  // parallel region: the loop is shared among its threads.
   void gather(ParticleArrays& p, const NeighborList& nl) const {
     using simd::V4;
     const std::uint32_t* off = nl.offset().data();
@@ -410,7 +419,7 @@ class ParticleContacts final : public Effect {
     [[maybe_unused]] const double* ti = buffer_.ti.data();
     const std::size_t stride = buffer_.stride;
     const long long n = static_cast<long long>(p.size());
-#pragma omp parallel for schedule(static)
+#pragma omp for schedule(static)
     for (long long i = 0; i < n; ++i) {
       V4 f(0.0), t(0.0);
       for (std::uint32_t k = off[i]; k < off[i + 1]; ++k) {

@@ -32,6 +32,10 @@ const char* signal_name(int sig) {
 
 }  // namespace
 
+void install_checkpoint_signals() {
+  for (int sig : {SIGINT, SIGTERM, SIGUSR1}) std::signal(sig, on_signal);
+}
+
 std::string sibling_path(const std::string& out, const std::string& suffix) {
   std::filesystem::path p(out);
   const std::string ext = p.has_extension() ? p.extension().string() : ".h5";
@@ -43,8 +47,7 @@ DriveResult drive(Simulation& sim, const DriveOptions& o) {
   TrajectoryWriter writer(o.out_path, sim, o.output);
   Provenance prov = start_provenance(o.output.resolved_config, o.command_line, o.threads);
   writer.write_frame(sim);
-  g_signal = 0;
-  for (int sig : {SIGINT, SIGTERM, SIGUSR1}) std::signal(sig, on_signal);
+  install_checkpoint_signals();  // a signal received during set-up stays pending in g_signal
 
   State last_good = sim.state();
   CheckpointMeta meta;

@@ -44,6 +44,10 @@ struct DriveResult {
 // writing the post-mortem file).
 DriveResult drive(Simulation& sim, const DriveOptions& options);
 
+// Installs the SIGINT/SIGTERM/SIGUSR1 handlers that make drive() checkpoint at the next step
+// boundary. Executables call it first thing, so a signal during set-up is not lost either.
+void install_checkpoint_signals();
+
 // "runs/x/bending.h5" -> "runs/x/bending.<suffix>.h5"
 std::string sibling_path(const std::string& out, const std::string& suffix);
 

@@ -320,6 +320,7 @@ int run(StageKind kind, int argc, char** argv) {
 }  // namespace
 
 int stage_main(StageKind kind, int argc, char** argv) {
+  install_checkpoint_signals();
   const char* name = program(kind);
   try {
     return run(kind, argc, argv);
