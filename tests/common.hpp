@@ -2,12 +2,22 @@
 // Shared helpers for the test suites: build scenes from the validation files or inline TOML.
 #include <fmt/format.h>
 
+#include <unistd.h>
+
+#include <filesystem>
 #include <string>
 #include <vector>
 
 #include "sim/core/scene.hpp"
 
 namespace granbeam::test_support {
+
+// A scratch path private to this test process: test binaries may run side by side (ctest -j,
+// two checkouts), so fixed names in /tmp would collide.
+inline std::filesystem::path scratch(const std::string& name) {
+  return std::filesystem::temp_directory_path() /
+         ("granbeam_" + std::to_string(::getpid()) + "_" + name);
+}
 
 inline Scene scene_from(const std::string& toml, const std::vector<std::string>& sets = {}) {
   return load_scene_text(toml, "test.toml", sets, GRANBEAM_SOURCE_DIR);

@@ -27,7 +27,7 @@ std::vector<hsize_t> dims(hid_t file, const std::string& path) {
 TEST(MembraneRun, ExampleScene_WritesMembraneFramesMeshAndObservables) {
   const std::string scene =
       std::string(GRANBEAM_SOURCE_DIR) + "/experiments/validation/membrane_jamming.toml";
-  const fs::path out = fs::temp_directory_path() / "granbeam_membrane_run.h5";
+  const fs::path out = granbeam::test_support::scratch("granbeam_membrane_run.h5");
   fs::remove(out);
   const std::string cmd = std::string(GRANBEAM_BIN_DIR) + "/granbeam-run --config " + scene +
                           " --out " + out.string() +

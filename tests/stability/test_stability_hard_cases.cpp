@@ -176,7 +176,7 @@ TEST(Stability, SoftGrainsAt120kPa_DeepOverlapsStayBoundedAndInside) {
 }
 
 TEST(Stability, RestartInTheMiddleOfTheSoftHighPressureCase_GivesTheSameBits) {
-  const auto tmp = std::filesystem::temp_directory_path() / "granbeam_stability";
+  const auto tmp = granbeam::test_support::scratch("granbeam_stability");
   std::filesystem::create_directories(tmp);
   const std::string cfg = " --config " + validation_scene("membrane_jamming.toml") +
                           " --set materials.grain.youngs_modulus=5.0e6 --set membrane.pressure.dp_target=1.2e5"

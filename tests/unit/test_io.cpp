@@ -51,7 +51,7 @@ TEST(LammpsData, PeerBenchmarkFile_Has10000SpheresInItsBox) {
 }
 
 TEST(LammpsData, TruncatedFile_IsRejectedNamingTheFile) {
-  const fs::path p = fs::temp_directory_path() / "truncated.data";
+  const fs::path p = granbeam::test_support::scratch("truncated.data");
   {
     std::ofstream out(p);
     out << "comment\n\n3 atoms\n\nAtoms # sphere\n\n1 1 0.004 2000 0 0 0\n";
@@ -66,7 +66,7 @@ TEST(LammpsData, TruncatedFile_IsRejectedNamingTheFile) {
 }
 
 TEST(TrajectoryWriter, UnfinishedOutput_LeavesNoFileUnderEitherName) {
-  const fs::path out = fs::temp_directory_path() / "granbeam_unfinished.h5";
+  const fs::path out = granbeam::test_support::scratch("granbeam_unfinished.h5");
   fs::remove(out);
   Scene s = test_support::load_validation("head_on_collision.toml");
   Simulation& sim = test_support::start(s);

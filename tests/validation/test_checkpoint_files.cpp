@@ -22,7 +22,7 @@ namespace fs = std::filesystem;
 namespace {
 
 fs::path tmp_dir() {
-  const fs::path d = fs::temp_directory_path() / "granbeam_files";
+  const fs::path d = granbeam::test_support::scratch("granbeam_files");
   fs::create_directories(d);
   return d;
 }

@@ -16,7 +16,7 @@ namespace {
 std::string bin() { return std::string(GRANBEAM_BIN_DIR) + "/granbeam-run"; }
 
 int run(const std::string& args, std::string* output = nullptr) {
-  const std::string log = (fs::temp_directory_path() / "granbeam_run_test.log").string();
+  const std::string log = (granbeam::test_support::scratch("granbeam_run_test.log")).string();
   const int rc = std::system((bin() + " " + args + " > " + log + " 2>&1").c_str());
   if (output) {
     std::ifstream in(log);
@@ -40,7 +40,7 @@ std::vector<hsize_t> dims(hid_t file, const std::string& path) {
 
 TEST(GranbeamRun, EveryValidationScene_RunsAndWritesH5mdFrames) {
   const fs::path dir = fs::path(GRANBEAM_SOURCE_DIR) / "experiments/validation";
-  const fs::path out_dir = fs::temp_directory_path() / "granbeam_run_scenes";
+  const fs::path out_dir = granbeam::test_support::scratch("granbeam_run_scenes");
   fs::create_directories(out_dir);
   H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
   int scenes = 0;
@@ -78,7 +78,7 @@ TEST(GranbeamRun, EveryValidationScene_RunsAndWritesH5mdFrames) {
 
 TEST(GranbeamRun, UserDtAboveStabilityLimit_IsRefusedNamingTheLimitingEffect) {
   const std::string scene = granbeam::test_support::validation_scene("head_on_collision.toml");
-  const fs::path out = fs::temp_directory_path() / "granbeam_refused.h5";
+  const fs::path out = granbeam::test_support::scratch("granbeam_refused.h5");
   fs::remove(out);
   std::string log;
   EXPECT_EQ(run("--config " + scene + " --out " + out.string() + " --set run.dt=1e-4", &log), 2);
@@ -95,7 +95,7 @@ TEST(GranbeamRun, UserDtAboveStabilityLimit_IsRefusedNamingTheLimitingEffect) {
 
 TEST(GranbeamRun, UnknownKey_FailsWithOneLineNamingKeyAndFile_AndLeavesNoOutput) {
   const std::string scene = granbeam::test_support::validation_scene("head_on_collision.toml");
-  const fs::path out = fs::temp_directory_path() / "granbeam_unknown.h5";
+  const fs::path out = granbeam::test_support::scratch("granbeam_unknown.h5");
   fs::remove(out);
   std::string log;
   EXPECT_EQ(run("--config " + scene + " --out " + out.string() + " --set run.durration=1", &log), 2);

@@ -15,7 +15,7 @@ using namespace granbeam::test_support;
 namespace fs = std::filesystem;
 
 TEST(Restart, EveryValidationScene_IncludingMembrane_UntilThenResume_IsBitIdenticalToOneRun) {
-  const fs::path tmp = fs::temp_directory_path() / "granbeam_restart";
+  const fs::path tmp = granbeam::test_support::scratch("granbeam_restart");
   fs::create_directories(tmp);
   int scenes = 0, membranes = 0;
   std::vector<fs::directory_entry> entries;
@@ -54,7 +54,7 @@ TEST(Restart, EveryValidationScene_IncludingMembrane_UntilThenResume_IsBitIdenti
 }
 
 TEST(Restart, SigtermMidRun_WritesCheckpointAndResumeMatchesUninterruptedRun) {
-  const fs::path tmp = fs::temp_directory_path() / "granbeam_signal";
+  const fs::path tmp = granbeam::test_support::scratch("granbeam_signal");
   fs::create_directories(tmp);
   const std::string scene = validation_scene("elastic_gas_in_box.toml");
   const std::string full = (tmp / "full.h5").string(), out = (tmp / "run.h5").string();
