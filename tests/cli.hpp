@@ -12,7 +12,9 @@
 
 namespace granbeam::test_support {
 
-inline std::string exe(const std::string& name) { return std::string(GRANBEAM_BIN_DIR) + "/" + name; }
+inline std::string exe(const std::string& name) {
+  return std::string(GRANBEAM_BIN_DIR) + "/" + name;
+}
 
 struct CommandResult {
   int code = -1;
@@ -21,8 +23,9 @@ struct CommandResult {
 
 inline CommandResult run_command(const std::string& cmd) {
   static int counter = 0;
-  const auto log = std::filesystem::temp_directory_path() /
-                   ("granbeam_cmd_" + std::to_string(::getpid()) + "_" + std::to_string(counter++) + ".log");
+  const auto log =
+      std::filesystem::temp_directory_path() /
+      ("granbeam_cmd_" + std::to_string(::getpid()) + "_" + std::to_string(counter++) + ".log");
   const int rc = std::system((cmd + " > " + log.string() + " 2>&1").c_str());
   CommandResult r;
   r.code = WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
@@ -34,7 +37,8 @@ inline CommandResult run_command(const std::string& cmd) {
 
 template <class T>
 bool same_bits(const std::vector<T>& a, const std::vector<T>& b) {
-  return a.size() == b.size() && (a.empty() || std::memcmp(a.data(), b.data(), a.size() * sizeof(T)) == 0);
+  return a.size() == b.size() &&
+         (a.empty() || std::memcmp(a.data(), b.data(), a.size() * sizeof(T)) == 0);
 }
 
 // Empty string when the two states are bit-identical, else the first differing quantity.

@@ -7,9 +7,9 @@
 #include <numbers>
 #include <sstream>
 
-#include <CLI/CLI.hpp>
 #include <fmt/format.h>
 #include <toml++/toml.h>
+#include <CLI/CLI.hpp>
 
 #include "sim/core/error.hpp"
 #include "sim/io/checkpoint.hpp"
@@ -24,19 +24,31 @@ std::string json_escape(const std::string& s) {
   std::string o = "\"";
   for (char c : s) {
     switch (c) {
-      case '"': o += "\\\""; break;
-      case '\\': o += "\\\\"; break;
-      case '\n': o += "\\n"; break;
-      case '\t': o += "\\t"; break;
+      case '"':
+        o += "\\\"";
+        break;
+      case '\\':
+        o += "\\\\";
+        break;
+      case '\n':
+        o += "\\n";
+        break;
+      case '\t':
+        o += "\\t";
+        break;
       default:
-        if (static_cast<unsigned char>(c) < 0x20) o += fmt::format("\\u{:04x}", c);
-        else o += c;
+        if (static_cast<unsigned char>(c) < 0x20)
+          o += fmt::format("\\u{:04x}", c);
+        else
+          o += c;
     }
   }
   return o + "\"";
 }
 
-std::string json_number(double v) { return std::isfinite(v) ? fmt::format("{:.17g}", v) : "null"; }
+std::string json_number(double v) {
+  return std::isfinite(v) ? fmt::format("{:.17g}", v) : "null";
+}
 
 struct DatasetInfo {
   std::string path;
@@ -74,7 +86,8 @@ int inspect(int argc, char** argv) {
   // Kinetic energy, grain volume, coordination (particle-particle contacts with overlap > 0).
   double ke = 0.0, v_grains = 0.0;
   for (std::size_t i = 0; i < n; ++i) {
-    ke += 0.5 * p.mass[i] * norm2(p.velocity[i]) + 0.5 * norm2(p.angular_velocity[i]) / p.inv_inertia[i];
+    ke += 0.5 * p.mass[i] * norm2(p.velocity[i]) +
+          0.5 * norm2(p.angular_velocity[i]) / p.inv_inertia[i];
     v_grains += 4.0 / 3.0 * std::numbers::pi * std::pow(p.radius[i], 3);
   }
   NeighborList nl(0.0);
@@ -93,8 +106,10 @@ int inspect(int argc, char** argv) {
     for (const PlaneState& w : s.planes)
       for (int a = 0; a < 3; ++a) {
         if (std::abs(w.normal[a]) > 1.0 - 1e-12) {
-          if (w.normal[a] > 0) lo[a] = w.point[a], has_lo[a] = true;
-          else hi[a] = w.point[a], has_hi[a] = true;
+          if (w.normal[a] > 0)
+            lo[a] = w.point[a], has_lo[a] = true;
+          else
+            hi[a] = w.point[a], has_hi[a] = true;
         }
       }
     if (has_lo[0] && has_lo[1] && has_lo[2] && has_hi[0] && has_hi[1] && has_hi[2])
@@ -106,14 +121,15 @@ int inspect(int argc, char** argv) {
   std::string effects, dt_limited_by;
   {
     h5::Id params(H5Gopen2(file, "/parameters", H5P_DEFAULT));
-    if (h5::has_attribute(params, "effects")) effects = h5::read_string_attribute(params, "effects");
+    if (h5::has_attribute(params, "effects"))
+      effects = h5::read_string_attribute(params, "effects");
     if (h5::has_attribute(params, "dt_limited_by"))
       dt_limited_by = h5::read_string_attribute(params, "dt_limited_by");
     if (h5::exists(file, "/parameters/provenance")) {
       h5::Id g(H5Gopen2(file, "/parameters/provenance", H5P_DEFAULT));
-      for (const char* k : {"git_describe", "version", "config_sha256", "compiler", "hdf5_version",
-                            "eigen_version", "command_line", "host", "slurm_job_id", "start_time",
-                            "end_time"})
+      for (const char* k :
+           {"git_describe", "version", "config_sha256", "compiler", "hdf5_version", "eigen_version",
+            "command_line", "host", "slurm_job_id", "start_time", "end_time"})
         if (h5::has_attribute(g, k)) prov[k] = h5::read_string_attribute(g, k);
       for (const char* k : {"wall_time", "cpu_time", "particle_steps_per_second"})
         if (h5::has_attribute(g, k)) prov[k] = json_number(h5::read_double_attribute(g, k));
@@ -168,14 +184,16 @@ int inspect(int argc, char** argv) {
     kv("materials", list(materials));
     std::string pj = "{";
     for (const auto& [k, v] : prov)
-      pj += (pj.size() > 1 ? "," : "") + json_escape(k) + ":" + (is_numeric(k) ? v : json_escape(v));
+      pj +=
+          (pj.size() > 1 ? "," : "") + json_escape(k) + ":" + (is_numeric(k) ? v : json_escape(v));
     kv("provenance", pj + "}");
     std::string dj = "[";
     for (std::size_t i = 0; i < datasets.size(); ++i) {
       std::string shape = "[";
       for (std::size_t d = 0; d < datasets[i].shape.size(); ++d)
         shape += (d ? "," : "") + std::to_string(datasets[i].shape[d]);
-      dj += (i ? "," : "") + fmt::format("{{\"path\":{},\"shape\":{}]}}", json_escape(datasets[i].path), shape);
+      dj += (i ? "," : "") +
+            fmt::format("{{\"path\":{},\"shape\":{}]}}", json_escape(datasets[i].path), shape);
     }
     kv("datasets", dj + "]");
     std::printf("%s}\n", o.c_str());
@@ -186,8 +204,9 @@ int inspect(int argc, char** argv) {
               cp.meta.note.empty() ? "" : (" - " + cp.meta.note).c_str());
   std::printf("  time / step    %.9g s / %lld   (dt = %.6g s; %s)\n", s.time,
               static_cast<long long>(s.step), s.dt, dt_limited_by.c_str());
-  std::printf("  particles      %zu, membrane vertices %zu (triangles %zu), planes %zu, cylinders %zu\n",
-              n, s.membrane.size(), s.membrane.triangle_count(), s.planes.size(), s.cylinders.size());
+  std::printf(
+      "  particles      %zu, membrane vertices %zu (triangles %zu), planes %zu, cylinders %zu\n", n,
+      s.membrane.size(), s.membrane.triangle_count(), s.planes.size(), s.cylinders.size());
   if (std::isfinite(phi)) std::printf("  volume frac.   %.6f (box of planes)\n", phi);
   std::printf("  coordination   z = %.4f (%zu particle contacts)\n", z, contacts);
   std::printf("  kinetic energy %.6g J\n", ke);
@@ -200,7 +219,8 @@ int inspect(int argc, char** argv) {
   std::printf("  datasets\n");
   for (const auto& d : datasets) {
     std::string shape;
-    for (std::size_t i = 0; i < d.shape.size(); ++i) shape += (i ? " x " : "") + std::to_string(d.shape[i]);
+    for (std::size_t i = 0; i < d.shape.size(); ++i)
+      shape += (i ? " x " : "") + std::to_string(d.shape[i]);
     std::printf("    %-52s [%s]\n", d.path.c_str(), shape.c_str());
   }
   return 0;

@@ -9,10 +9,10 @@
 #include <cstdio>
 #include <filesystem>
 
-#include <CLI/CLI.hpp>
 #include <fmt/format.h>
 #include <fmt/ranges.h>
 #include <spdlog/spdlog.h>
+#include <CLI/CLI.hpp>
 
 #include "sim/core/error.hpp"
 #include "sim/core/scene.hpp"
@@ -40,7 +40,8 @@ int run(int argc, char** argv) {
   auto* resume_opt = app.add_option("--resume", resume_path,
                                     "continue exactly from the checkpoint in this output file");
   config_opt->excludes(resume_opt);
-  app.add_option("--out", out_path, "output HDF5 (H5MD) file with a restart checkpoint")->required();
+  app.add_option("--out", out_path, "output HDF5 (H5MD) file with a restart checkpoint")
+      ->required();
   app.add_option("--until", until, "stop at this simulated time (s), before run.duration");
   app.add_option("--threads", threads, "OpenMP threads (results are identical for any count)")
       ->check(CLI::Range(1, 1024));
@@ -87,9 +88,8 @@ int run(int argc, char** argv) {
 
   // Steps are counted from the start of the whole run, so a resumed run ends where one
   // uninterrupted run would.
-  const long long end_step =
-      rs.bench ? rs.bench_warmup_steps + rs.bench_timed_steps
-               : static_cast<long long>(std::ceil(rs.duration / dt - 1e-9));
+  const long long end_step = rs.bench ? rs.bench_warmup_steps + rs.bench_timed_steps
+                                      : static_cast<long long>(std::ceil(rs.duration / dt - 1e-9));
   long long stop_step = end_step;
   if (until >= 0.0) {
     if (rs.bench) throw InputError("--until cannot be combined with a [bench] scene");

@@ -25,7 +25,12 @@ class WallContacts final : public Effect {
  public:
   WallContacts(std::vector<Spec> specs, MaterialTable table, double skin,
                ContactTimeStepPolicy policy)
-      : specs_(std::move(specs)), table_(std::move(table)), skin_(skin), policy_(policy), candidates_(specs_.size()), buffer_(specs_.size()) {}
+      : specs_(std::move(specs)),
+        table_(std::move(table)),
+        skin_(skin),
+        policy_(policy),
+        candidates_(specs_.size()),
+        buffer_(specs_.size()) {}
 
   std::string name() const override { return Spec::kFamily; }
   const std::vector<Spec>& specs() const { return specs_; }
@@ -137,10 +142,10 @@ class WallContacts final : public Effect {
     for (const Spec& sp : specs_) {
       for (int a = 0; a < table_.size(); ++a) {
         if (!std::isfinite(r_min[a]) || !sp.acts_on.particles) continue;
-        const double m = table_.material(a).density * 4.0 / 3.0 * std::numbers::pi *
-                         std::pow(r_min[a], 3);
-        const double t_c = hertz_contact_time(m, r_min[a], table_.pair(a, sp.material).effective_modulus,
-                                              policy_.reference_speed);
+        const double m =
+            table_.material(a).density * 4.0 / 3.0 * std::numbers::pi * std::pow(r_min[a], 3);
+        const double t_c = hertz_contact_time(
+            m, r_min[a], table_.pair(a, sp.material).effective_modulus, policy_.reference_speed);
         out.push_back({name(),
                        fmt::format("Hertz contact time t_c = {:.4g} s of '{}' on {} at {:.3g} m/s",
                                    t_c, table_.material(a).name, sp.label, policy_.reference_speed),
@@ -195,8 +200,12 @@ class WallContacts final : public Effect {
     const auto& walls = Spec::walls(s);
     for (std::size_t w = 0; w < specs_.size(); ++w) {
       const auto& st = walls[w];
-      out.push_back({fmt::format("walls/{}/force", specs_[w].label), "N", {st.force.x, st.force.y, st.force.z}});
-      out.push_back({fmt::format("walls/{}/position", specs_[w].label), "m", {st.point.x, st.point.y, st.point.z}});
+      out.push_back({fmt::format("walls/{}/force", specs_[w].label),
+                     "N",
+                     {st.force.x, st.force.y, st.force.z}});
+      out.push_back({fmt::format("walls/{}/position", specs_[w].label),
+                     "m",
+                     {st.point.x, st.point.y, st.point.z}});
     }
     return out;
   }
@@ -204,7 +213,8 @@ class WallContacts final : public Effect {
   std::size_t allocated_bytes(const State& s) const override {
     std::size_t b = 0;
     for (std::size_t w = 0; w < specs_.size(); ++w) {
-      b += candidates_[w].capacity() * sizeof(std::uint32_t) + buffer_[w].capacity() * sizeof(Contribution);
+      b += candidates_[w].capacity() * sizeof(std::uint32_t) +
+           buffer_[w].capacity() * sizeof(Contribution);
       if constexpr (Tangential::kHasHistory) b += Spec::history(s)[w].bytes();
     }
     return b;

@@ -22,7 +22,7 @@ struct WallTargets {
 
 // A plane wall: static, moving at a prescribed velocity, or a force servo along its normal.
 struct PlaneSpec {
-  std::string label;          // "plane_0", ...
+  std::string label;  // "plane_0", ...
   int material = 0;
   WallMotion motion = WallMotion::Fixed;
   double servo_target_force = 0.0;  // N, compressive load the wall should carry
@@ -49,9 +49,9 @@ struct PlaneSpec {
 struct CylinderSpec {
   std::string label;
   int material = 0;
-  double radius = 0.0;   // m
-  double length = 0.0;   // m, 0 = infinite
-  bool inside = false;   // particles inside the cylinder (a container) instead of outside (a rod)
+  double radius = 0.0;  // m
+  double length = 0.0;  // m, 0 = infinite
+  bool inside = false;  // particles inside the cylinder (a container) instead of outside (a rod)
   WallTargets acts_on;
 
   using WallState = CylinderState;

@@ -15,7 +15,8 @@ inline void remap_history(ContactHistory& h, std::vector<std::uint64_t> new_keys
   std::vector<std::pair<std::uint64_t, Vec3>> live;
   for (std::size_t k = 0; k < h.size(); ++k)
     if (h.spring[k] != Vec3{}) live.emplace_back(h.key[k], h.spring[k]);
-  std::sort(live.begin(), live.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+  std::sort(live.begin(), live.end(),
+            [](const auto& a, const auto& b) { return a.first < b.first; });
   h.key = std::move(new_keys);
   h.spring.assign(h.key.size(), Vec3{});
   if (live.empty()) return;

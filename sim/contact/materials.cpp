@@ -16,8 +16,8 @@ MaterialTable::MaterialTable(std::vector<Material> materials, double tangential_
       p.effective_modulus = 1.0 / ((1.0 - m1.poisson_ratio * m1.poisson_ratio) / m1.youngs_modulus +
                                    (1.0 - m2.poisson_ratio * m2.poisson_ratio) / m2.youngs_modulus);
       p.hertz_factor = 4.0 / 3.0 * p.effective_modulus;
-      // Mindlin: 1/G* = (2-nu1)/G1 + (2-nu2)/G2, G = E/(2(1+nu)); k_t = prefactor * 8 G* sqrt(R xi).
-      // For equal materials, prefactor 2 gives the paper's 8E/(2(1+nu)(2-nu)) sqrt(R xi).
+      // Mindlin: 1/G* = (2-nu1)/G1 + (2-nu2)/G2, G = E/(2(1+nu)); k_t = prefactor * 8 G* sqrt(R
+      // xi). For equal materials, prefactor 2 gives the paper's 8E/(2(1+nu)(2-nu)) sqrt(R xi).
       const double g1 = m1.youngs_modulus / (2.0 * (1.0 + m1.poisson_ratio));
       const double g2 = m2.youngs_modulus / (2.0 * (1.0 + m2.poisson_ratio));
       const double g_star = 1.0 / ((2.0 - m1.poisson_ratio) / g1 + (2.0 - m2.poisson_ratio) / g2);

@@ -8,12 +8,12 @@ namespace granbeam {
 
 struct Material {
   std::string name;
-  double density = 2000.0;           // kg/m^3
-  double youngs_modulus = 1.0e8;     // Pa
-  double poisson_ratio = 0.245;      // -
-  double dissipation_A = 7.0e-6;     // s (Brilliantov); 0 = elastic
-  double friction = 0.3;             // Coulomb mu
-  double tangential_damping = 0.3;   // gamma
+  double density = 2000.0;          // kg/m^3
+  double youngs_modulus = 1.0e8;    // Pa
+  double poisson_ratio = 0.245;     // -
+  double dissipation_A = 7.0e-6;    // s (Brilliantov); 0 = elastic
+  double friction = 0.3;            // Coulomb mu
+  double tangential_damping = 0.3;  // gamma
 };
 
 // Everything the contact laws need for one pair of materials, precomputed once.

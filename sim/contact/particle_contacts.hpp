@@ -15,8 +15,8 @@
 
 #include "sim/contact/contact_history.hpp"
 #include "sim/contact/hertz_brilliantov_normal.hpp"
-#include "sim/contact/simd.hpp"
 #include "sim/contact/materials.hpp"
+#include "sim/contact/simd.hpp"
 #include "sim/contact/time_scales.hpp"
 #include "sim/core/effect.hpp"
 
@@ -93,7 +93,7 @@ class ParticleContacts final : public Effect {
     ParticleArrays& p = s.particles;
     const NeighborList& nl = w.neighbors;
     const long long npairs = static_cast<long long>(nl.pair_count());
-      if constexpr (kHasVectorKernel) {
+    if constexpr (kHasVectorKernel) {
       if (policy_.kernel == ContactKernel::Vectorized && uniform_material_ && p.size() > 0) {
         resize_rows(p.size());
         compacted_.resize(static_cast<std::size_t>(omp_get_max_threads()));
@@ -112,8 +112,10 @@ class ParticleContacts final : public Effect {
           if (!list.empty()) {
             while (list.size() % 4) list.push_back(list.back());  // repeat a lane: same result
             for (std::size_t q = 0; q < list.size(); q += 4) {
-              if (policy_.radii_fixed) contacts4<true>(s, nl, &list[q]);
-              else contacts4<false>(s, nl, &list[q]);
+              if (policy_.radii_fixed)
+                contacts4<true>(s, nl, &list[q]);
+              else
+                contacts4<false>(s, nl, &list[q]);
             }
           }
 #pragma omp barrier
@@ -149,14 +151,13 @@ class ParticleContacts final : public Effect {
       }
       for (int b = a; b < table_.size(); ++b) {
         if (!std::isfinite(r_min[b])) continue;
-        const double ma = table_.material(a).density * 4.0 / 3.0 * std::numbers::pi *
-                          std::pow(r_min[a], 3);
-        const double mb = table_.material(b).density * 4.0 / 3.0 * std::numbers::pi *
-                          std::pow(r_min[b], 3);
-        const double t_c = hertz_contact_time(ma * mb / (ma + mb),
-                                              r_min[a] * r_min[b] / (r_min[a] + r_min[b]),
-                                              table_.pair(a, b).effective_modulus,
-                                              policy_.reference_speed);
+        const double ma =
+            table_.material(a).density * 4.0 / 3.0 * std::numbers::pi * std::pow(r_min[a], 3);
+        const double mb =
+            table_.material(b).density * 4.0 / 3.0 * std::numbers::pi * std::pow(r_min[b], 3);
+        const double t_c =
+            hertz_contact_time(ma * mb / (ma + mb), r_min[a] * r_min[b] / (r_min[a] + r_min[b]),
+                               table_.pair(a, b).effective_modulus, policy_.reference_speed);
         if (t_c < t_min) {
           t_min = t_c;
           why = fmt::format("Hertz contact time t_c = {:.4g} s of '{}'-'{}' at {:.3g} m/s", t_c,
@@ -165,8 +166,8 @@ class ParticleContacts final : public Effect {
       }
     }
     if (!std::isfinite(t_min)) return {};
-    return {StabilityLimit{name(), why, policy_.limit_fraction * t_min,
-                           policy_.auto_fraction * t_min}};
+    return {
+        StabilityLimit{name(), why, policy_.limit_fraction * t_min, policy_.auto_fraction * t_min}};
   }
 
   double potential_energy(const State& s, const Workspace& w) const override {
@@ -188,7 +189,9 @@ class ParticleContacts final : public Effect {
            (rows_x_.capacity() + rows_v_.capacity() + rows_w_.capacity()) * sizeof(double);
   }
 
-  const MaterialTable& materials() const { return table_; }
+  const MaterialTable& materials() const {
+    return table_;
+  }
 
  private:
   // Reference implementation: one pair, plain scalar code (physics.md formulas).
@@ -263,8 +266,9 @@ class ParticleContacts final : public Effect {
   }
 
   // Loads the rows of the 4 particles idx[0..3] and transposes them into 4 lane vectors.
-  [[gnu::always_inline]] static inline void load4(const std::vector<double>& rows, const std::uint32_t* idx, simd::V4& a,
-                    simd::V4& b, simd::V4& c, simd::V4& d) {
+  [[gnu::always_inline]] static inline void load4(const std::vector<double>& rows,
+                                                  const std::uint32_t* idx, simd::V4& a,
+                                                  simd::V4& b, simd::V4& c, simd::V4& d) {
     using simd::V4;
     simd::transpose(V4::load(&rows[4 * idx[0]]), V4::load(&rows[4 * idx[1]]),
                     V4::load(&rows[4 * idx[2]]), V4::load(&rows[4 * idx[3]]), a, b, c, d);
@@ -302,8 +306,8 @@ class ParticleContacts final : public Effect {
     using simd::V4;
     const std::uint32_t own[4] = {nl.owner()[ks[0]], nl.owner()[ks[1]], nl.owner()[ks[2]],
                                   nl.owner()[ks[3]]};
-    const std::uint32_t par[4] = {nl.partner()[ks[0]], nl.partner()[ks[1]],
-                                  nl.partner()[ks[2]], nl.partner()[ks[3]]};
+    const std::uint32_t par[4] = {nl.partner()[ks[0]], nl.partner()[ks[1]], nl.partner()[ks[2]],
+                                  nl.partner()[ks[3]]};
     V4 xi_, yi, zi, ri, xj, yj, zj, rj;
     load4(rows_x_, own, xi_, yi, zi, ri);
     load4(rows_x_, par, xj, yj, zj, rj);
@@ -348,7 +352,8 @@ class ParticleContacts final : public Effect {
       // Tangential: KruggelEmdenTangential::force, lane by lane.
       V4 sx, sy, sz, pad;
       simd::transpose(simd::load3(&spring[ks[0]].x), simd::load3(&spring[ks[1]].x),
-                      simd::load3(&spring[ks[2]].x), simd::load3(&spring[ks[3]].x), sx, sy, sz, pad);
+                      simd::load3(&spring[ks[2]].x), simd::load3(&spring[ks[3]].x), sx, sy, sz,
+                      pad);
       const V4 s2 = sx * sx + sy * sy + sz * sz;
       const V4 ns = nx * sx + ny * sy + nz * sz;
       const V4 px = sx - nx * ns, py = sy - ny * ns, pz = sz - nz * ns;
@@ -439,7 +444,7 @@ class ParticleContacts final : public Effect {
   MaterialTable table_;
   ContactTimeStepPolicy policy_;
   bool uniform_material_ = false;
-  std::vector<double> pair_sqrt_reff_, pair_m_eff_;  // per pair, when radii are fixed
+  std::vector<double> pair_sqrt_reff_, pair_m_eff_;    // per pair, when radii are fixed
   std::vector<std::vector<std::uint32_t>> compacted_;  // per thread: pairs in contact
   PairBuffers buffer_;
   std::vector<double> rows_x_, rows_v_, rows_w_;

@@ -35,17 +35,37 @@ struct M4 {
   __m256d m;  // all-ones lanes are true
 };
 
-inline V4 operator+(V4 a, V4 b) { return _mm256_add_pd(a.v, b.v); }
-inline V4 operator-(V4 a, V4 b) { return _mm256_sub_pd(a.v, b.v); }
-inline V4 operator*(V4 a, V4 b) { return _mm256_mul_pd(a.v, b.v); }
-inline V4 operator/(V4 a, V4 b) { return _mm256_div_pd(a.v, b.v); }
-inline V4 operator-(V4 a) { return _mm256_xor_pd(a.v, _mm256_set1_pd(-0.0)); }
-inline V4 sqrt(V4 a) { return _mm256_sqrt_pd(a.v); }
-inline M4 operator<(V4 a, V4 b) { return {_mm256_cmp_pd(a.v, b.v, _CMP_LT_OQ)}; }
-inline M4 operator>(V4 a, V4 b) { return {_mm256_cmp_pd(a.v, b.v, _CMP_GT_OQ)}; }
+inline V4 operator+(V4 a, V4 b) {
+  return _mm256_add_pd(a.v, b.v);
+}
+inline V4 operator-(V4 a, V4 b) {
+  return _mm256_sub_pd(a.v, b.v);
+}
+inline V4 operator*(V4 a, V4 b) {
+  return _mm256_mul_pd(a.v, b.v);
+}
+inline V4 operator/(V4 a, V4 b) {
+  return _mm256_div_pd(a.v, b.v);
+}
+inline V4 operator-(V4 a) {
+  return _mm256_xor_pd(a.v, _mm256_set1_pd(-0.0));
+}
+inline V4 sqrt(V4 a) {
+  return _mm256_sqrt_pd(a.v);
+}
+inline M4 operator<(V4 a, V4 b) {
+  return {_mm256_cmp_pd(a.v, b.v, _CMP_LT_OQ)};
+}
+inline M4 operator>(V4 a, V4 b) {
+  return {_mm256_cmp_pd(a.v, b.v, _CMP_GT_OQ)};
+}
 // select(m, a, b): a where m, else b.
-inline V4 select(M4 m, V4 a, V4 b) { return _mm256_blendv_pd(b.v, a.v, m.m); }
-inline bool none(M4 m) { return _mm256_movemask_pd(m.m) == 0; }
+inline V4 select(M4 m, V4 a, V4 b) {
+  return _mm256_blendv_pd(b.v, a.v, m.m);
+}
+inline bool none(M4 m) {
+  return _mm256_movemask_pd(m.m) == 0;
+}
 
 // Rows r0..r3 of 4 doubles -> columns c0..c3 (a 4x4 transpose in registers).
 inline void transpose(V4 r0, V4 r1, V4 r2, V4 r3, V4& c0, V4& c1, V4& c2, V4& c3) {
@@ -94,14 +114,16 @@ struct V4 {
     return V4{p[i[0]], p[i[1]], p[i[2]], p[i[3]]};
   }
   V4(double a, double b, double c, double d) : v{a, b, c, d} {}
-  void store(double* p) const { for (int i = 0; i < 4; ++i) p[i] = v[i]; }
+  void store(double* p) const {
+    for (int i = 0; i < 4; ++i) p[i] = v[i];
+  }
   double lane(int i) const { return v[i]; }
 };
 struct M4 {
   bool m[4];
 };
-#define GRANBEAM_V4_BINOP(op)                                            \
-  inline V4 operator op(V4 a, V4 b) {                                    \
+#define GRANBEAM_V4_BINOP(op)                                                        \
+  inline V4 operator op(V4 a, V4 b) {                                                \
     return {a.v[0] op b.v[0], a.v[1] op b.v[1], a.v[2] op b.v[2], a.v[3] op b.v[3]}; \
   }
 GRANBEAM_V4_BINOP(+)
@@ -109,25 +131,37 @@ GRANBEAM_V4_BINOP(-)
 GRANBEAM_V4_BINOP(*)
 GRANBEAM_V4_BINOP(/)
 #undef GRANBEAM_V4_BINOP
-inline V4 operator-(V4 a) { return {-a.v[0], -a.v[1], -a.v[2], -a.v[3]}; }
+inline V4 operator-(V4 a) {
+  return {-a.v[0], -a.v[1], -a.v[2], -a.v[3]};
+}
 inline V4 sqrt(V4 a) {
   return {std::sqrt(a.v[0]), std::sqrt(a.v[1]), std::sqrt(a.v[2]), std::sqrt(a.v[3])};
 }
-inline M4 operator<(V4 a, V4 b) { return {{a.v[0] < b.v[0], a.v[1] < b.v[1], a.v[2] < b.v[2], a.v[3] < b.v[3]}}; }
-inline M4 operator>(V4 a, V4 b) { return b < a; }
+inline M4 operator<(V4 a, V4 b) {
+  return {{a.v[0] < b.v[0], a.v[1] < b.v[1], a.v[2] < b.v[2], a.v[3] < b.v[3]}};
+}
+inline M4 operator>(V4 a, V4 b) {
+  return b < a;
+}
 inline V4 select(M4 m, V4 a, V4 b) {
   return {m.m[0] ? a.v[0] : b.v[0], m.m[1] ? a.v[1] : b.v[1], m.m[2] ? a.v[2] : b.v[2],
           m.m[3] ? a.v[3] : b.v[3]};
 }
-inline bool none(M4 m) { return !(m.m[0] || m.m[1] || m.m[2] || m.m[3]); }
+inline bool none(M4 m) {
+  return !(m.m[0] || m.m[1] || m.m[2] || m.m[3]);
+}
 inline void transpose(V4 r0, V4 r1, V4 r2, V4 r3, V4& c0, V4& c1, V4& c2, V4& c3) {
   c0 = {r0.v[0], r1.v[0], r2.v[0], r3.v[0]};
   c1 = {r0.v[1], r1.v[1], r2.v[1], r3.v[1]};
   c2 = {r0.v[2], r1.v[2], r2.v[2], r3.v[2]};
   c3 = {r0.v[3], r1.v[3], r2.v[3], r3.v[3]};
 }
-inline V4 load3(const double* p) { return {p[0], p[1], p[2], 0.0}; }
-inline void store3(double* p, V4 row) { p[0] = row.v[0], p[1] = row.v[1], p[2] = row.v[2]; }
+inline V4 load3(const double* p) {
+  return {p[0], p[1], p[2], 0.0};
+}
+inline void store3(double* p, V4 row) {
+  p[0] = row.v[0], p[1] = row.v[1], p[2] = row.v[2];
+}
 inline void load_xyz4(const double* p, V4& x, V4& y, V4& z) {
   x = {p[0], p[3], p[6], p[9]};
   y = {p[1], p[4], p[7], p[10]};

@@ -49,7 +49,9 @@ const toml::node* ConfigTable::get(const std::string& key) const {
   return n;
 }
 
-bool ConfigTable::has(const std::string& key) const { return t_->contains(key); }
+bool ConfigTable::has(const std::string& key) const {
+  return t_->contains(key);
+}
 
 void ConfigTable::note(const std::string& key, const std::string& value) const {
   (*effective_)[key_path(key)] = value;
@@ -64,11 +66,13 @@ double ConfigTable::number(const std::string& key, double lo, double hi, const c
   const toml::node* n = get(key);
   if (!n) fail(key, fmt::format("missing (a number in {})", unit));
   double v;
-  if (auto f = n->value<double>(); f && (n->is_floating_point() || n->is_integer())) v = *f;
-  else fail(key, fmt::format("expected a number in {}", unit));
+  if (auto f = n->value<double>(); f && (n->is_floating_point() || n->is_integer()))
+    v = *f;
+  else
+    fail(key, fmt::format("expected a number in {}", unit));
   if (!std::isfinite(v) || v < lo || v > hi)
-    fail(key, fmt::format("value {} {} is outside the plausible range [{}, {}] {}", v, unit, lo,
-                          hi, unit));
+    fail(key, fmt::format("value {} {} is outside the plausible range [{}, {}] {}", v, unit, lo, hi,
+                          unit));
   note(key, fmt::format("{:.17g}", v));
   return v;
 }
@@ -169,7 +173,8 @@ std::optional<double> ConfigTable::number_or_auto(const std::string& key, double
   }
   const toml::node* n = t_->get(key);
   if (n->is_string()) {
-    if (string(key, "") != "auto") fail(key, fmt::format("expected \"auto\" or a number in {}", unit));
+    if (string(key, "") != "auto")
+      fail(key, fmt::format("expected \"auto\" or a number in {}", unit));
     return std::nullopt;
   }
   return number(key, lo, hi, unit);
@@ -179,7 +184,7 @@ void ConfigTable::skip(const std::string& key) const {
   const toml::node* n = get(key);
   if (!n) return;
   std::function<void(const toml::node&, const std::string&)> mark = [&](const toml::node& x,
-                                                                         const std::string& p) {
+                                                                        const std::string& p) {
     used_->insert(p);
     if (const toml::table* t = x.as_table()) {
       for (const auto& [k, v] : *t) mark(v, p + "." + std::string(k.str()));
@@ -233,9 +238,8 @@ Config Config::from_string(const std::string& text, const std::string& source) {
   try {
     c.table_ = toml::parse(text, source);
   } catch (const toml::parse_error& e) {
-    throw InputError(fmt::format("{}:{}:{}: TOML syntax error: {}", source,
-                                 e.source().begin.line, e.source().begin.column,
-                                 e.description()));
+    throw InputError(fmt::format("{}:{}:{}: TOML syntax error: {}", source, e.source().begin.line,
+                                 e.source().begin.column, e.description()));
   }
   return c;
 }
@@ -272,7 +276,9 @@ void Config::set(const std::string& assignment) {
   t->insert_or_assign(parts.back(), *holder.get("v"));
 }
 
-ConfigTable Config::root() { return ConfigTable(&table_, "", source_, &used_, &effective_); }
+ConfigTable Config::root() {
+  return ConfigTable(&table_, "", source_, &used_, &effective_);
+}
 
 std::string Config::effective_text() const {
   std::string out;
@@ -283,11 +289,12 @@ std::string Config::effective_text() const {
 void Config::check_unknown() const {
   // Walk every table and leaf: each must have been asked for by some reader.
   std::function<void(const toml::node&, const std::string&)> walk = [&](const toml::node& n,
-                                                                          const std::string& p) {
+                                                                        const std::string& p) {
     if (const toml::table* t = n.as_table()) {
       if (!p.empty() && !used_.count(p))
         throw InputError(fmt::format("{}: unknown key '{}'", source_, p));
-      for (const auto& [k, v] : *t) walk(v, p.empty() ? std::string(k.str()) : p + "." + std::string(k.str()));
+      for (const auto& [k, v] : *t)
+        walk(v, p.empty() ? std::string(k.str()) : p + "." + std::string(k.str()));
     } else if (const toml::array* a = n.as_array(); a && !a->empty() && a->front().is_table()) {
       if (!used_.count(p)) throw InputError(fmt::format("{}: unknown key '{}'", source_, p));
       for (std::size_t i = 0; i < a->size(); ++i) walk((*a)[i], p + "." + std::to_string(i));

@@ -18,7 +18,10 @@ class ConfigTable {
  public:
   ConfigTable(const toml::table* t, std::string path, std::string source,
               std::set<std::string>* used, std::map<std::string, std::string>* effective)
-      : t_(t), path_(std::move(path)), source_(std::move(source)), used_(used),
+      : t_(t),
+        path_(std::move(path)),
+        source_(std::move(source)),
+        used_(used),
         effective_(effective) {}
 
   bool has(const std::string& key) const;
@@ -37,9 +40,9 @@ class ConfigTable {
   std::string string(const std::string& key, const std::string& fallback) const;
   std::string string(const std::string& key) const;  // required
   Vec3 vec3(const std::string& key, const Vec3& fallback) const;
-  Vec3 vec3(const std::string& key) const;  // required
+  Vec3 vec3(const std::string& key) const;                                       // required
   std::vector<double> numbers(const std::string& key, std::size_t count) const;  // required
-  std::vector<std::string> strings(const std::string& key) const;                 // required
+  std::vector<std::string> strings(const std::string& key) const;                // required
   // "auto" or a number: returns nullopt for "auto".
   std::optional<double> number_or_auto(const std::string& key, double lo, double hi,
                                        const char* unit) const;

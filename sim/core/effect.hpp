@@ -13,10 +13,10 @@ namespace granbeam {
 
 // A limit on the time step declared by an effect (physics.md, "Time step").
 struct StabilityLimit {
-  std::string effect;     // which effect
-  std::string reason;     // e.g. "Rayleigh time T_R = 5.7e-05 s of material 'grain'"
-  double dt_max = 0.0;    // s, hard limit: a user dt above it is refused
-  double dt_auto = 0.0;   // s, what the automatic selector takes
+  std::string effect;    // which effect
+  std::string reason;    // e.g. "Rayleigh time T_R = 5.7e-05 s of material 'grain'"
+  double dt_max = 0.0;   // s, hard limit: a user dt above it is refused
+  double dt_auto = 0.0;  // s, what the automatic selector takes
 };
 
 // Derived data shared by effects within a step; rebuilt from the state, never checkpointed.
@@ -28,7 +28,7 @@ struct Workspace {
 
 // A named time series column an effect adds to every output frame.
 struct Observable {
-  std::string name;   // HDF5 path below /observables
+  std::string name;  // HDF5 path below /observables
   std::string unit;
   std::vector<double> value;  // one frame's value (scalar: size 1, vector: size 3)
 };

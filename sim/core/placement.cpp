@@ -18,7 +18,8 @@ struct HashGrid {
   std::unordered_map<std::uint64_t, std::vector<std::uint32_t>> cells;
   static std::uint64_t key(long long x, long long y, long long z) {
     return (static_cast<std::uint64_t>(x & 0x1fffff) << 42) |
-           (static_cast<std::uint64_t>(y & 0x1fffff) << 21) | static_cast<std::uint64_t>(z & 0x1fffff);
+           (static_cast<std::uint64_t>(y & 0x1fffff) << 21) |
+           static_cast<std::uint64_t>(z & 0x1fffff);
   }
   long long c(double v) const { return static_cast<long long>(std::floor(v / cell)); }
   void insert(const Vec3& x, std::uint32_t i) { cells[key(c(x.x), c(x.y), c(x.z))].push_back(i); }
@@ -45,7 +46,8 @@ void place_random(ParticleArrays& p, const RandomPlacement& spec, Rng& rng,
   double r_all_max = spec.radius_max;
   for (double r : p.radius) r_all_max = std::max(r_all_max, r);
   HashGrid grid{2.0 * r_all_max, {}};
-  for (std::size_t i = 0; i < p.size(); ++i) grid.insert(p.position[i], static_cast<std::uint32_t>(i));
+  for (std::size_t i = 0; i < p.size(); ++i)
+    grid.insert(p.position[i], static_cast<std::uint32_t>(i));
   const Vec3 ext = spec.box_max - spec.box_min;
   if (ext.x < 2 * spec.radius_max || ext.y < 2 * spec.radius_max || ext.z < 2 * spec.radius_max)
     throw InputError(fmt::format("{}: box is smaller than one particle diameter", where));

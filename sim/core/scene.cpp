@@ -129,7 +129,8 @@ Scene build_scene(Config& config, const std::string& base_dir, const State* rest
   rs.dt = run->number_or_auto("dt", 1.0e-12, 1.0, "s");
   rs.dt_override = run->boolean("dt_override", false);
   rs.output_interval = run->number("output_interval", 0.0, 0.0, 1.0e6, "s");
-  rs.seed = static_cast<std::uint64_t>(run->integer("seed", 1, 0, std::numeric_limits<std::int64_t>::max()));
+  rs.seed = static_cast<std::uint64_t>(
+      run->integer("seed", 1, 0, std::numeric_limits<std::int64_t>::max()));
   rs.output_forces = run->boolean("output_forces", false);
   rs.watchdog_interval = run->integer("watchdog_interval", 1000, 1, 1000000000);
   rs.max_speed = run->number("max_speed", 100.0, 1.0e-6, 1.0e6, "m/s");
@@ -150,8 +151,10 @@ Scene build_scene(Config& config, const std::string& base_dir, const State* rest
   // [materials.NAME] and [[interactions]]
   std::vector<Material> materials;
   if (auto mt = root.table("materials"))
-    for (const std::string& name : mt->keys()) materials.push_back(read_material(*mt->table(name), name));
-  if (materials.empty()) throw InputError(fmt::format("{}: no [materials.NAME] defined", config.source()));
+    for (const std::string& name : mt->keys())
+      materials.push_back(read_material(*mt->table(name), name));
+  if (materials.empty())
+    throw InputError(fmt::format("{}: no [materials.NAME] defined", config.source()));
 
   auto contacts = root.table("effects") ? root.table("effects")->table("contacts") : std::nullopt;
   const double kt_prefactor =
@@ -191,14 +194,17 @@ Scene build_scene(Config& config, const std::string& base_dir, const State* rest
   if (!restored) state.rng_state = rng.raw_state();
   for (std::size_t i = 0; i < state.particles.size(); ++i)
     if (state.particles.material[i] >= mats.size())
-      throw InputError(fmt::format("{}: particle {} refers to material {} but the config defines {}",
-                                   config.source(), i, state.particles.material[i], mats.size()));
-  if (state.particles.size() == 0) throw InputError(fmt::format("{}: the scene has no particles", config.source()));
+      throw InputError(
+          fmt::format("{}: particle {} refers to material {} but the config defines {}",
+                      config.source(), i, state.particles.material[i], mats.size()));
+  if (state.particles.size() == 0)
+    throw InputError(fmt::format("{}: the scene has no particles", config.source()));
 
   // Walls (a restored state keeps its wall positions, velocities and forces)
   std::vector<PlaneSpec> planes;
   std::vector<CylinderSpec> cylinders;
-  const std::vector<PlaneState> restored_planes = restored ? restored->planes : std::vector<PlaneState>{};
+  const std::vector<PlaneState> restored_planes =
+      restored ? restored->planes : std::vector<PlaneState>{};
   const std::vector<CylinderState> restored_cylinders =
       restored ? restored->cylinders : std::vector<CylinderState>{};
   state.planes.clear();
@@ -215,7 +221,8 @@ Scene build_scene(Config& config, const std::string& base_dir, const State* rest
       ps.velocity = t.vec3("velocity", {});
       sp.motion = ps.velocity == Vec3{} ? WallMotion::Fixed : WallMotion::Prescribed;
       if (auto servo = t.table("servo")) {
-        if (t.has("velocity")) t.fail("servo", "a servo plane cannot also have a prescribed velocity");
+        if (t.has("velocity"))
+          t.fail("servo", "a servo plane cannot also have a prescribed velocity");
         sp.motion = WallMotion::Servo;
         sp.servo_target_force = servo->number("target_force", 0.0, 1.0e9, "N");
         sp.servo_gain = servo->number("gain", 0.0, 1.0e6, "m/(s N)");
@@ -232,7 +239,8 @@ Scene build_scene(Config& config, const std::string& base_dir, const State* rest
       sp.acts_on = read_wall_targets(t);
       sp.length = t.number("length", 0.0, 0.0, 1.0e3, "m");
       const std::string side = t.string("side", "outside");
-      if (side != "inside" && side != "outside") t.fail("side", "expected \"inside\" or \"outside\"");
+      if (side != "inside" && side != "outside")
+        t.fail("side", "expected \"inside\" or \"outside\"");
       sp.inside = side == "inside";
       if (sp.inside && sp.length > 0.0)
         t.fail("length", "a container cylinder (side = \"inside\") is always infinite");
@@ -247,9 +255,10 @@ Scene build_scene(Config& config, const std::string& base_dir, const State* rest
 
   if (restored && (state.planes.size() != restored_planes.size() ||
                    state.cylinders.size() != restored_cylinders.size()))
-    throw InputError(fmt::format("{}: the checkpoint has {} planes and {} cylinders, the config {} and {}",
-                                 config.source(), restored_planes.size(), restored_cylinders.size(),
-                                 state.planes.size(), state.cylinders.size()));
+    throw InputError(
+        fmt::format("{}: the checkpoint has {} planes and {} cylinders, the config {} and {}",
+                    config.source(), restored_planes.size(), restored_cylinders.size(),
+                    state.planes.size(), state.cylinders.size()));
   if (restored) {
     state.planes = restored_planes;
     state.cylinders = restored_cylinders;
@@ -262,10 +271,12 @@ Scene build_scene(Config& config, const std::string& base_dir, const State* rest
     std::set<std::string> labels;
     for (const auto& sp : planes)
       if (!labels.insert(sp.label).second || sp.label.find('/') != std::string::npos)
-        throw InputError(fmt::format("{}: wall label '{}' is repeated or contains '/'", config.source(), sp.label));
+        throw InputError(fmt::format("{}: wall label '{}' is repeated or contains '/'",
+                                     config.source(), sp.label));
     for (const auto& sp : cylinders)
       if (!labels.insert(sp.label).second || sp.label.find('/') != std::string::npos)
-        throw InputError(fmt::format("{}: wall label '{}' is repeated or contains '/'", config.source(), sp.label));
+        throw InputError(fmt::format("{}: wall label '{}' is repeated or contains '/'",
+                                     config.source(), sp.label));
   }
 
   // Neighbour skin: default a fifth of the mean radius.
@@ -283,7 +294,9 @@ Scene build_scene(Config& config, const std::string& base_dir, const State* rest
     if (contacts) {
       const std::string normal = contacts->string("normal", "hertz_brilliantov");
       if (normal != HertzBrilliantovNormal::kName)
-        contacts->fail("normal", fmt::format("unknown normal law '{}' (available: hertz_brilliantov)", normal));
+        contacts->fail(
+            "normal",
+            fmt::format("unknown normal law '{}' (available: hertz_brilliantov)", normal));
       const std::string tangential = contacts->string("tangential", "kruggel_emden");
       policy.reference_speed = contacts->number("reference_speed", 1.0, 1.0e-6, 1.0e3, "m/s");
       const std::string kernel = contacts->string("kernel", "vectorized");
@@ -298,11 +311,15 @@ Scene build_scene(Config& config, const std::string& base_dir, const State* rest
       for (int a = 0; a < mats.size(); ++a)
         for (int b = 0; b < mats.size(); ++b) any_friction |= mats.pair(a, b).friction > 0.0;
       if (tangential == KruggelEmdenTangential::kName && any_friction)
-        add_contact_effects<KruggelEmdenTangential>(effects, state, mats, policy, pairs, planes, cylinders, skin, membrane);
+        add_contact_effects<KruggelEmdenTangential>(effects, state, mats, policy, pairs, planes,
+                                                    cylinders, skin, membrane);
       else if (tangential == NoTangential::kName || tangential == KruggelEmdenTangential::kName)
-        add_contact_effects<NoTangential>(effects, state, mats, policy, pairs, planes, cylinders, skin, membrane);
+        add_contact_effects<NoTangential>(effects, state, mats, policy, pairs, planes, cylinders,
+                                          skin, membrane);
       else
-        contacts->fail("tangential", fmt::format("unknown tangential law '{}' (available: kruggel_emden, none)", tangential));
+        contacts->fail("tangential",
+                       fmt::format("unknown tangential law '{}' (available: kruggel_emden, none)",
+                                   tangential));
     }
     if (auto g = eff->table("gravity"))
       effects.push_back(std::make_unique<Gravity>(g->vec3("acceleration", {0.0, 0.0, -9.81})));

@@ -13,13 +13,13 @@
 namespace granbeam {
 
 struct RunSettings {
-  double duration = 0.0;            // s
-  std::optional<double> dt;         // s; nullopt = automatic
+  double duration = 0.0;     // s
+  std::optional<double> dt;  // s; nullopt = automatic
   bool dt_override = false;
-  double output_interval = 0.0;     // s; 0 = first and last frame only
+  double output_interval = 0.0;  // s; 0 = first and last frame only
   std::uint64_t seed = 1;
-  bool output_forces = false;       // also write force and torque frames
-  bool bench = false;               // [bench]: warm-up then timed steps instead of duration
+  bool output_forces = false;  // also write force and torque frames
+  bool bench = false;          // [bench]: warm-up then timed steps instead of duration
   std::int64_t bench_warmup_steps = 0;
   std::int64_t bench_timed_steps = 0;
   std::int64_t watchdog_interval = 1000;  // steps between stability checks
@@ -27,8 +27,8 @@ struct RunSettings {
 };
 
 struct Scene {
-  std::string source;          // file the scene came from
-  std::string resolved_toml;   // the config with overrides applied
+  std::string source;            // file the scene came from
+  std::string resolved_toml;     // the config with overrides applied
   std::string effective_config;  // every value used, defaults included (dotted key = value)
   RunSettings run;
   MaterialTable materials;

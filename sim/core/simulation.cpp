@@ -46,8 +46,10 @@ void Simulation::rebuild_if_needed(bool force) {
     const bool stale = ws_.neighbors.needs_rebuild(state_.particles, travel);
     if (!stale) return;
   }
-  if (ws_.has_neighbors) ws_.neighbors.build(state_.particles);
-  else ws_.neighbors.build_reference_only(state_.particles);
+  if (ws_.has_neighbors)
+    ws_.neighbors.build(state_.particles);
+  else
+    ws_.neighbors.build_reference_only(state_.particles);
   for (const auto& e : effects_) e->on_rebuild(state_, ws_);
 }
 

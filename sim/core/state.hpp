@@ -17,16 +17,18 @@ struct ContactHistory {
   std::vector<std::uint64_t> key;
   std::vector<Vec3> spring;
   std::size_t size() const { return spring.size(); }
-  std::size_t bytes() const { return key.capacity() * sizeof(std::uint64_t) + spring.capacity() * sizeof(Vec3); }
+  std::size_t bytes() const {
+    return key.capacity() * sizeof(std::uint64_t) + spring.capacity() * sizeof(Vec3);
+  }
 };
 
 // A plane wall: the point and normal (into the domain) move with the wall.
 struct PlaneState {
   Vec3 point;
   Vec3 normal;
-  Vec3 velocity;   // m/s, current (prescribed or servo-controlled)
-  Vec3 force;      // N, total force exerted by the particles on the wall
-  Vec3 travel;     // m, displacement since the last neighbour rebuild
+  Vec3 velocity;  // m/s, current (prescribed or servo-controlled)
+  Vec3 force;     // N, total force exerted by the particles on the wall
+  Vec3 travel;    // m, displacement since the last neighbour rebuild
 };
 
 // A cylinder (axis through point along unit axis), moving rigidly.
@@ -41,16 +43,16 @@ struct CylinderState {
 // The membrane: a closed triangulated skin of mass points joined by edge springs
 // (physics.md, "Membrane"). Plain arrays, all empty for a scene without [membrane].
 struct MembraneState {
-  std::vector<Vec3> position;             // m, per vertex
-  std::vector<Vec3> velocity;             // m/s
-  std::vector<Vec3> force;                // N, total from all effects at the current step
-  std::vector<double> mass;               // kg, consistent lumped mass
-  std::vector<double> inv_mass;           // 1/kg; 0 for a fixed vertex
-  std::vector<std::uint32_t> fixed;       // 1 = translation fixed (support), 0 = free
-  std::vector<std::uint32_t> triangles;   // 3 vertex indices per triangle, outward orientation
-  std::vector<std::uint32_t> edges;       // 2 vertex indices per edge (lower index first)
-  std::vector<double> rest_length;        // m, per edge
-  std::vector<double> stiffness;          // N/m, per edge: k_e = E_m t (A_1 + A_2) / |e|^2
+  std::vector<Vec3> position;            // m, per vertex
+  std::vector<Vec3> velocity;            // m/s
+  std::vector<Vec3> force;               // N, total from all effects at the current step
+  std::vector<double> mass;              // kg, consistent lumped mass
+  std::vector<double> inv_mass;          // 1/kg; 0 for a fixed vertex
+  std::vector<std::uint32_t> fixed;      // 1 = translation fixed (support), 0 = free
+  std::vector<std::uint32_t> triangles;  // 3 vertex indices per triangle, outward orientation
+  std::vector<std::uint32_t> edges;      // 2 vertex indices per edge (lower index first)
+  std::vector<double> rest_length;       // m, per edge
+  std::vector<double> stiffness;         // N/m, per edge: k_e = E_m t (A_1 + A_2) / |e|^2
   // Grain-membrane tangential springs, one per live contact, ordered by particle id; a contact
   // is identified by the particle id and its contact point, so it survives triangle changes.
   std::vector<std::uint32_t> contact_particle;
@@ -66,13 +68,13 @@ struct State {
   ParticleArrays particles;
   std::vector<PlaneState> planes;
   std::vector<CylinderState> cylinders;
-  ContactHistory pair_history;                    // empty unless the tangential law has history
-  std::vector<ContactHistory> plane_history;      // one per plane (empty without friction)
-  std::vector<ContactHistory> cylinder_history;   // one per cylinder
-  MembraneState membrane;                         // empty without [membrane]
-  double time = 0.0;        // s
+  ContactHistory pair_history;                   // empty unless the tangential law has history
+  std::vector<ContactHistory> plane_history;     // one per plane (empty without friction)
+  std::vector<ContactHistory> cylinder_history;  // one per cylinder
+  MembraneState membrane;                        // empty without [membrane]
+  double time = 0.0;                             // s
   std::int64_t step = 0;
-  double dt = 0.0;          // s
+  double dt = 0.0;                           // s
   std::array<std::uint64_t, 4> rng_state{};  // the scene's random stream after set-up
 };
 

@@ -20,7 +20,9 @@ class Gravity final : public Effect {
       e -= s.particles.mass[i] * dot(g_, s.particles.position[i]);
     return e;
   }
-  const Vec3& acceleration() const { return g_; }
+  const Vec3& acceleration() const {
+    return g_;
+  }
 
  private:
   Vec3 g_;

@@ -28,10 +28,10 @@ TimeStepChoice choose_time_step(const std::vector<StabilityLimit>& limits,
   if (by_max) {
     c.limiting = *by_max;
     if (*user_dt > by_max->dt_max && !override_limit)
-      throw InputError(fmt::format(
-          "run.dt = {:.4g} s exceeds the stability limit {:.4g} s of effect '{}' ({}); "
-          "lower run.dt or set run.dt_override = true",
-          *user_dt, by_max->dt_max, by_max->effect, by_max->reason));
+      throw InputError(
+          fmt::format("run.dt = {:.4g} s exceeds the stability limit {:.4g} s of effect '{}' ({}); "
+                      "lower run.dt or set run.dt_override = true",
+                      *user_dt, by_max->dt_max, by_max->effect, by_max->reason));
   }
   return c;
 }

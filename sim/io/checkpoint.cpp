@@ -11,7 +11,9 @@ namespace granbeam {
 
 namespace {
 
-const double* flat(const std::vector<Vec3>& v) { return reinterpret_cast<const double*>(v.data()); }
+const double* flat(const std::vector<Vec3>& v) {
+  return reinterpret_cast<const double*>(v.data());
+}
 
 std::vector<Vec3> to_vec3(const std::vector<double>& d) {
   std::vector<Vec3> out(d.size() / 3);
@@ -45,8 +47,10 @@ void write_walls(hid_t parent, const std::string& name, const std::vector<W>& wa
   std::vector<Vec3> a, b, v, f, t;
   for (const W& w : walls) {
     a.push_back(w.point);
-    if constexpr (requires { w.normal; }) b.push_back(w.normal);
-    else b.push_back(w.axis);
+    if constexpr (requires { w.normal; })
+      b.push_back(w.normal);
+    else
+      b.push_back(w.axis);
     v.push_back(w.velocity), f.push_back(w.force), t.push_back(w.travel);
   }
   const hsize_t n = walls.size();
@@ -69,8 +73,10 @@ std::vector<W> read_walls(hid_t parent, const std::string& name, bool plane) {
   std::vector<W> out(n[0]);
   for (std::size_t i = 0; i < out.size(); ++i) {
     out[i].point = a[i];
-    if constexpr (requires { out[i].normal; }) out[i].normal = b[i];
-    else out[i].axis = b[i];
+    if constexpr (requires { out[i].normal; })
+      out[i].normal = b[i];
+    else
+      out[i].axis = b[i];
     out[i].velocity = v[i], out[i].force = f[i], out[i].travel = t[i];
   }
   return out;
@@ -145,7 +151,8 @@ void write_checkpoint(hid_t file, const State& s, const CheckpointMeta& meta) {
 
 hid_t open_granbeam_file(const std::string& path) {
   H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
-  if (!std::filesystem::exists(path)) throw InputError(fmt::format("{}: file does not exist", path));
+  if (!std::filesystem::exists(path))
+    throw InputError(fmt::format("{}: file does not exist", path));
   if (H5Fis_hdf5(path.c_str()) <= 0)
     throw InputError(fmt::format("{}: not a readable HDF5 file (truncated or corrupt?)", path));
   h5::Id fapl = h5::file_access_plist();
@@ -157,7 +164,8 @@ hid_t open_granbeam_file(const std::string& path) {
       throw std::runtime_error("x");
   } catch (const std::exception&) {
     H5Fclose(f);
-    throw InputError(fmt::format("{}: not a granbeam file (no /h5md/creator name = \"granbeam\")", path));
+    throw InputError(
+        fmt::format("{}: not a granbeam file (no /h5md/creator name = \"granbeam\")", path));
   }
   return f;
 }
@@ -205,11 +213,13 @@ LoadedCheckpoint read_checkpoint(const std::string& path) {
     auto count_groups = [&](const std::string& path) {
       h5::Id grp(H5Gopen2(file, path.c_str(), H5P_DEFAULT));
       H5G_info_t info{};
-      if (!grp.valid() || H5Gget_info(grp, &info) < 0) throw std::runtime_error(path + " is missing");
+      if (!grp.valid() || H5Gget_info(grp, &info) < 0)
+        throw std::runtime_error(path + " is missing");
       return static_cast<std::size_t>(info.nlinks);
     };
     for (std::size_t w = 0, nw = count_groups("/checkpoint/contacts/planes"); w < nw; ++w)
-      s.plane_history.push_back(read_history(file, "/checkpoint/contacts/planes/" + std::to_string(w)));
+      s.plane_history.push_back(
+          read_history(file, "/checkpoint/contacts/planes/" + std::to_string(w)));
     for (std::size_t w = 0, nw = count_groups("/checkpoint/contacts/cylinders"); w < nw; ++w)
       s.cylinder_history.push_back(
           read_history(file, "/checkpoint/contacts/cylinders/" + std::to_string(w)));
@@ -239,7 +249,8 @@ LoadedCheckpoint read_checkpoint(const std::string& path) {
       m.contact_point = to_vec3(h5::read_doubles(file, mg + "contact_point", {nc[0], 3}));
       m.contact_spring = to_vec3(h5::read_doubles(file, mg + "contact_spring", {nc[0], 3}));
       for (std::uint32_t v : m.triangles)
-        if (v >= nv[0]) throw std::runtime_error("/checkpoint/membrane/triangles index out of range");
+        if (v >= nv[0])
+          throw std::runtime_error("/checkpoint/membrane/triangles index out of range");
       for (std::uint32_t v : m.edges)
         if (v >= nv[0]) throw std::runtime_error("/checkpoint/membrane/edges index out of range");
     }

@@ -8,14 +8,29 @@ namespace granbeam::h5 {
 void Id::reset() {
   if (id_ < 0) return;
   switch (H5Iget_type(id_)) {
-    case H5I_FILE: H5Fclose(id_); break;
-    case H5I_GROUP: H5Gclose(id_); break;
-    case H5I_DATASET: H5Dclose(id_); break;
-    case H5I_DATASPACE: H5Sclose(id_); break;
-    case H5I_DATATYPE: H5Tclose(id_); break;
-    case H5I_ATTR: H5Aclose(id_); break;
-    case H5I_GENPROP_LST: H5Pclose(id_); break;
-    default: break;
+    case H5I_FILE:
+      H5Fclose(id_);
+      break;
+    case H5I_GROUP:
+      H5Gclose(id_);
+      break;
+    case H5I_DATASET:
+      H5Dclose(id_);
+      break;
+    case H5I_DATASPACE:
+      H5Sclose(id_);
+      break;
+    case H5I_DATATYPE:
+      H5Tclose(id_);
+      break;
+    case H5I_ATTR:
+      H5Aclose(id_);
+      break;
+    case H5I_GENPROP_LST:
+      H5Pclose(id_);
+      break;
+    default:
+      break;
   }
   id_ = H5I_INVALID_HID;
 }
@@ -53,7 +68,8 @@ void write_string_array_attribute(hid_t obj, const std::string& name,
   std::size_t len = 1;
   for (const auto& v : values) len = std::max(len, v.size() + 1);
   std::vector<char> buf(len * values.size(), '\0');
-  for (std::size_t i = 0; i < values.size(); ++i) values[i].copy(buf.data() + i * len, values[i].size());
+  for (std::size_t i = 0; i < values.size(); ++i)
+    values[i].copy(buf.data() + i * len, values[i].size());
   Id type = string_type(len);
   const hsize_t n = values.size();
   Id space(H5Screate_simple(1, &n, nullptr));
@@ -97,9 +113,9 @@ void write_array(hid_t parent, const std::string& name, const std::vector<hsize_
                  hid_t file_type, hid_t mem_type, const void* data, const std::string& unit) {
   Id space(shape.empty() ? H5Screate(H5S_SCALAR)
                          : H5Screate_simple(static_cast<int>(shape.size()), shape.data(), nullptr));
-  Id ds(check(H5Dcreate2(parent, name.c_str(), file_type, space, H5P_DEFAULT, H5P_DEFAULT,
-                         H5P_DEFAULT),
-              "create dataset " + name));
+  Id ds(check(
+      H5Dcreate2(parent, name.c_str(), file_type, space, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT),
+      "create dataset " + name));
   check(H5Dwrite(ds, mem_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data), "write " + name);
   if (!unit.empty()) write_string_attribute(ds, "unit", unit);
 }
@@ -129,7 +145,8 @@ Id checked_create_plist(const std::vector<hsize_t>& shape, std::size_t elem_size
   std::vector<hsize_t> chunk = shape;
   hsize_t row = elem_size;
   for (std::size_t i = 1; i < shape.size(); ++i) row *= shape[i];
-  chunk[0] = std::max<hsize_t>(1, std::min<hsize_t>(shape[0], (1u << 20) / std::max<hsize_t>(row, 1)));
+  chunk[0] =
+      std::max<hsize_t>(1, std::min<hsize_t>(shape[0], (1u << 20) / std::max<hsize_t>(row, 1)));
   H5Pset_chunk(plist, static_cast<int>(chunk.size()), chunk.data());
   H5Pset_fletcher32(plist);
   H5Pset_shuffle(plist);
@@ -147,13 +164,14 @@ void write_checked(hid_t parent, const std::string& name, const std::vector<hsiz
               "create dataset " + name));
   hsize_t total = 1;
   for (hsize_t d : shape) total *= d;
-  if (total > 0) check(H5Dwrite(ds, mem_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data), "write " + name);
+  if (total > 0)
+    check(H5Dwrite(ds, mem_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data), "write " + name);
   if (!unit.empty()) write_string_attribute(ds, "unit", unit);
 }
 
 template <class T>
-std::vector<T> read_array(hid_t parent, const std::string& name,
-                          const std::vector<hsize_t>& expect, hid_t mem_type) {
+std::vector<T> read_array(hid_t parent, const std::string& name, const std::vector<hsize_t>& expect,
+                          hid_t mem_type) {
   const std::vector<hsize_t> shape = dataset_shape(parent, name);
   bool ok = shape.size() == expect.size();
   for (std::size_t i = 0; ok && i < shape.size(); ++i) ok = expect[i] == 0 || expect[i] == shape[i];
@@ -170,9 +188,8 @@ std::vector<T> read_array(hid_t parent, const std::string& name,
 
 }  // namespace
 
-void write_doubles_checked(hid_t parent, const std::string& name,
-                           const std::vector<hsize_t>& shape, const double* data,
-                           const std::string& unit) {
+void write_doubles_checked(hid_t parent, const std::string& name, const std::vector<hsize_t>& shape,
+                           const double* data, const std::string& unit) {
   write_checked(parent, name, shape, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, 8, data, unit);
 }
 void write_u64s_checked(hid_t parent, const std::string& name, const std::vector<hsize_t>& shape,
@@ -256,7 +273,8 @@ std::string read_string_attribute(hid_t obj, const std::string& name) {
   if (H5Sget_simple_extent_npoints(space) != 1)
     throw std::runtime_error("attribute " + name + " is not a single string");
   std::string out(H5Tget_size(type), '\0');
-  if (H5Aread(attr, type, out.data()) < 0) throw std::runtime_error("attribute " + name + " is unreadable");
+  if (H5Aread(attr, type, out.data()) < 0)
+    throw std::runtime_error("attribute " + name + " is unreadable");
   out.resize(out.find('\0') == std::string::npos ? out.size() : out.find('\0'));
   return out;
 }
@@ -265,7 +283,8 @@ double read_double_attribute(hid_t obj, const std::string& name) {
   if (!has_attribute(obj, name)) throw std::runtime_error("attribute " + name + " is missing");
   Id attr(H5Aopen(obj, name.c_str(), H5P_DEFAULT));
   double v = 0.0;
-  if (H5Aread(attr, H5T_NATIVE_DOUBLE, &v) < 0) throw std::runtime_error("attribute " + name + " is unreadable");
+  if (H5Aread(attr, H5T_NATIVE_DOUBLE, &v) < 0)
+    throw std::runtime_error("attribute " + name + " is unreadable");
   return v;
 }
 
@@ -273,7 +292,8 @@ long long read_int_attribute(hid_t obj, const std::string& name) {
   if (!has_attribute(obj, name)) throw std::runtime_error("attribute " + name + " is missing");
   Id attr(H5Aopen(obj, name.c_str(), H5P_DEFAULT));
   long long v = 0;
-  if (H5Aread(attr, H5T_NATIVE_LLONG, &v) < 0) throw std::runtime_error("attribute " + name + " is unreadable");
+  if (H5Aread(attr, H5T_NATIVE_LLONG, &v) < 0)
+    throw std::runtime_error("attribute " + name + " is unreadable");
   return v;
 }
 

@@ -54,9 +54,8 @@ void write_uint32s(hid_t parent, const std::string& name, const std::vector<hsiz
 
 // Chunked, shuffled, deflated and Fletcher-32 checksummed dataset (corruption is detected on
 // read). Empty datasets are stored contiguous.
-void write_doubles_checked(hid_t parent, const std::string& name,
-                           const std::vector<hsize_t>& shape, const double* data,
-                           const std::string& unit = "");
+void write_doubles_checked(hid_t parent, const std::string& name, const std::vector<hsize_t>& shape,
+                           const double* data, const std::string& unit = "");
 void write_u64s_checked(hid_t parent, const std::string& name, const std::vector<hsize_t>& shape,
                         const unsigned long long* data);
 void write_i32s_checked(hid_t parent, const std::string& name, const std::vector<hsize_t>& shape,

@@ -43,9 +43,12 @@ LammpsData read_lammps_data(const std::string& path) {
       if (body.find("atoms") != std::string::npos) {
         hs >> natoms;
       } else if (hs >> a >> b >> w1 >> w2) {
-        if (w1 == "xlo") d.box_lo.x = a, d.box_hi.x = b;
-        else if (w1 == "ylo") d.box_lo.y = a, d.box_hi.y = b;
-        else if (w1 == "zlo") d.box_lo.z = a, d.box_hi.z = b;
+        if (w1 == "xlo")
+          d.box_lo.x = a, d.box_hi.x = b;
+        else if (w1 == "ylo")
+          d.box_lo.y = a, d.box_hi.y = b;
+        else if (w1 == "zlo")
+          d.box_lo.z = a, d.box_hi.z = b;
       }
       continue;
     }
@@ -74,7 +77,8 @@ LammpsData read_lammps_data(const std::string& path) {
   if (static_cast<long long>(d.atoms.size()) != natoms)
     throw InputError(fmt::format("{}: header says {} atoms, Atoms section has {} (truncated file?)",
                                  path, natoms, d.atoms.size()));
-  std::sort(d.atoms.begin(), d.atoms.end(), [](const auto& a, const auto& b) { return a.id < b.id; });
+  std::sort(d.atoms.begin(), d.atoms.end(),
+            [](const auto& a, const auto& b) { return a.id < b.id; });
   return d;
 }
 

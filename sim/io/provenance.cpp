@@ -36,7 +36,8 @@ Provenance start_provenance(const std::string& resolved_config, const std::strin
   p.version = GRANBEAM_VERSION;
   p.config_sha256 = sha256_hex(resolved_config);
 #if defined(__clang__)
-  p.compiler = fmt::format("clang {}.{}.{}", __clang_major__, __clang_minor__, __clang_patchlevel__);
+  p.compiler =
+      fmt::format("clang {}.{}.{}", __clang_major__, __clang_minor__, __clang_patchlevel__);
 #elif defined(__GNUC__)
   p.compiler = fmt::format("gcc {}.{}.{}", __GNUC__, __GNUC_MINOR__, __GNUC_PATCHLEVEL__);
 #endif

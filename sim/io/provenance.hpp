@@ -5,7 +5,7 @@
 namespace granbeam {
 
 struct Provenance {
-  std::string git_describe;   // baked in at build time (git describe --always --dirty)
+  std::string git_describe;  // baked in at build time (git describe --always --dirty)
   std::string version;
   std::string config_sha256;  // of the resolved config text
   std::string compiler, hdf5_version, eigen_version;

@@ -19,14 +19,20 @@ namespace granbeam {
 namespace {
 
 volatile std::sig_atomic_t g_signal = 0;
-extern "C" void on_signal(int sig) { g_signal = sig; }
+extern "C" void on_signal(int sig) {
+  g_signal = sig;
+}
 
 const char* signal_name(int sig) {
   switch (sig) {
-    case SIGINT: return "SIGINT";
-    case SIGTERM: return "SIGTERM";
-    case SIGUSR1: return "SIGUSR1";
-    default: return "signal";
+    case SIGINT:
+      return "SIGINT";
+    case SIGTERM:
+      return "SIGTERM";
+    case SIGUSR1:
+      return "SIGUSR1";
+    default:
+      return "signal";
   }
 }
 
@@ -74,8 +80,8 @@ DriveResult drive(Simulation& sim, const DriveOptions& o) {
         writer.write_frame(sim);
         finish_provenance(prov);
         writer.finish(last_good, meta, prov, pm);
-        throw std::runtime_error(fmt::format("watchdog: {}; last good state (step {}) written to {}",
-                                             *bad, last_good.step, pm));
+        throw std::runtime_error(fmt::format(
+            "watchdog: {}; last good state (step {}) written to {}", *bad, last_good.step, pm));
       }
       last_good = sim.state();
     }
@@ -93,11 +99,13 @@ DriveResult drive(Simulation& sim, const DriveOptions& o) {
     if (now - last_log > std::chrono::seconds(tty ? 1 : 10)) {
       const double el = std::chrono::duration<double>(now - t0).count();
       const double rate = static_cast<double>(s - first_step) / el;
-      const std::string line =
-          fmt::format("{}: t = {:.4g} s, step {}/{}, {:.3g} steps/s, ETA {:.0f} s", meta.stage,
-                      sim.state().time, s, o.stop_step, rate, static_cast<double>(o.stop_step - s) / rate);
-      if (tty) std::fprintf(stderr, "\r%s   ", line.c_str());
-      else spdlog::info("{}", line);
+      const std::string line = fmt::format(
+          "{}: t = {:.4g} s, step {}/{}, {:.3g} steps/s, ETA {:.0f} s", meta.stage,
+          sim.state().time, s, o.stop_step, rate, static_cast<double>(o.stop_step - s) / rate);
+      if (tty)
+        std::fprintf(stderr, "\r%s   ", line.c_str());
+      else
+        spdlog::info("{}", line);
       last_log = now;
     }
   }
@@ -105,7 +113,8 @@ DriveResult drive(Simulation& sim, const DriveOptions& o) {
   const auto t1 = std::chrono::steady_clock::now();
   r.wall_time = std::chrono::duration<double>(t1 - t0).count();
   r.steps = sim.state().step - first_step;
-  r.particle_steps_per_second = r.wall_time > 0 ? n * static_cast<double>(r.steps) / r.wall_time : 0.0;
+  r.particle_steps_per_second =
+      r.wall_time > 0 ? n * static_cast<double>(r.steps) / r.wall_time : 0.0;
   if (o.bench && r.exit_code == kExitOk) {
     const double timed = std::chrono::duration<double>(t1 - timed_start).count();
     r.particle_steps_per_second = n * static_cast<double>(o.bench_timed_steps) / timed;
@@ -116,19 +125,23 @@ DriveResult drive(Simulation& sim, const DriveOptions& o) {
   prov.wall_time = r.wall_time;
   prov.steps = r.steps;
   prov.particle_steps_per_second = r.particle_steps_per_second;
-  if (meta.note.empty() && stage_done) meta.note = fmt::format("stage finished at step {}", sim.state().step);
+  if (meta.note.empty() && stage_done)
+    meta.note = fmt::format("stage finished at step {}", sim.state().step);
   if (meta.note.empty() && sim.state().step < o.end_step)
     meta.note = fmt::format("stopped by --until at step {} of {}", sim.state().step, o.end_step);
   if (!o.resumed_note.empty()) meta.note += (meta.note.empty() ? "" : "; ") + o.resumed_note;
   finish_provenance(prov);
   writer.finish(sim.state(), meta, prov, r.written_to);
-  spdlog::info("wrote {} ({} frames, {} steps, {:.3g} s wall, {:.3g} element-steps/s, {} neighbour builds)",
-               r.written_to, writer.frames(), r.steps, r.wall_time, r.particle_steps_per_second,
-               sim.neighbor_builds());
+  spdlog::info(
+      "wrote {} ({} frames, {} steps, {:.3g} s wall, {:.3g} element-steps/s, {} neighbour builds)",
+      r.written_to, writer.frames(), r.steps, r.wall_time, r.particle_steps_per_second,
+      sim.neighbor_builds());
   if (r.exit_code == kExitInterrupted)
-    std::fprintf(stderr, "%s: interrupted (%s); checkpoint written to %s; continue with --resume %s --out %s\n",
-                 meta.stage.c_str(), meta.note.c_str(), r.written_to.c_str(), r.written_to.c_str(),
-                 o.out_path.c_str());
+    std::fprintf(
+        stderr,
+        "%s: interrupted (%s); checkpoint written to %s; continue with --resume %s --out %s\n",
+        meta.stage.c_str(), meta.note.c_str(), r.written_to.c_str(), r.written_to.c_str(),
+        o.out_path.c_str());
   return r;
 }
 

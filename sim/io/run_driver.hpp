@@ -17,14 +17,14 @@ struct DriveOptions {
   std::string out_path;
   std::string command_line;
   int threads = 1;
-  long long end_step = 0;         // absolute step at which the run is complete
-  long long stop_step = 0;        // stop here (--until); <= end_step
-  long long output_every = 1;     // steps between frames
+  long long end_step = 0;      // absolute step at which the run is complete
+  long long stop_step = 0;     // stop here (--until); <= end_step
+  long long output_every = 1;  // steps between frames
   long long watchdog_interval = 1000;
-  double max_speed = 100.0;       // m/s
+  double max_speed = 100.0;  // m/s
   bool bench = false;
   long long bench_warmup_steps = 0, bench_timed_steps = 0;
-  std::string resumed_note;       // added to the checkpoint note
+  std::string resumed_note;  // added to the checkpoint note
   OutputOptions output;
   // Optional stage logic, checked every check_interval steps (and at the end): returns true when
   // the stage is done before end_step (e.g. a target volume fraction reached).

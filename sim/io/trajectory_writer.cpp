@@ -77,8 +77,10 @@ TrajectoryWriter::TrajectoryWriter(const std::string& path, const Simulation& si
     force_ = h5::TimeSeries(grains_, "force", {n, 3}, "N");
     torque_ = h5::TimeSeries(grains_, "torque", {n, 3}, "N m");
   }
-  if (options_.radius_changes) radius_ = h5::TimeSeries(grains_, "radius", {n}, "m");
-  else h5::write_doubles(grains_, "radius", {n}, p.radius.data(), "m");
+  if (options_.radius_changes)
+    radius_ = h5::TimeSeries(grains_, "radius", {n}, "m");
+  else
+    h5::write_doubles(grains_, "radius", {n}, p.radius.data(), "m");
   h5::write_uint32s(grains_, "id", {n}, p.id.data());
   h5::write_ints(grains_, "species", {n}, p.material.data());
   if (const MembraneState& m = sim.state().membrane; m.size() > 0) {
@@ -199,7 +201,9 @@ std::string TrajectoryWriter::finish(const State& state, const CheckpointMeta& m
   }
   std::error_code ec;
   std::filesystem::rename(tmp_path_, target, ec);
-  if (ec) throw std::runtime_error(fmt::format("{}: cannot rename from {}: {}", target, tmp_path_, ec.message()));
+  if (ec)
+    throw std::runtime_error(
+        fmt::format("{}: cannot rename from {}: {}", target, tmp_path_, ec.message()));
   finished_ = true;
   XdmfLayout layout;
   layout.h5_file = std::filesystem::path(target).filename().string();

@@ -21,8 +21,8 @@ struct OutputOptions {
   std::string effective_config;  // every value used, defaults included
   std::string config_source;     // file name
   std::vector<std::string> effects;
-  bool radius_changes = false;   // radius as a time series instead of a fixed dataset
-  bool forces = false;           // force and torque frames
+  bool radius_changes = false;  // radius as a time series instead of a fixed dataset
+  bool forces = false;          // force and torque frames
 };
 
 class TrajectoryWriter {
@@ -47,7 +47,7 @@ class TrajectoryWriter {
   OutputOptions options_;
   h5::Id file_, grains_, observables_;
   h5::TimeSeries position_, velocity_, angular_velocity_, radius_, force_, torque_;
-  h5::Id membrane_;                                       // only with a membrane
+  h5::Id membrane_;  // only with a membrane
   h5::TimeSeries membrane_position_, membrane_velocity_;
   std::map<std::string, h5::TimeSeries> observable_series_;
   std::vector<double> frame_times_;

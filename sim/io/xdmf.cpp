@@ -15,14 +15,16 @@ std::string slab(const XdmfLayout& l, const std::string& dataset, std::size_t f,
                  std::size_t n) {
   const std::size_t frames = l.times.size();
   const std::string dims = comp > 0 ? fmt::format("1 {} {}", n, comp) : fmt::format("1 {}", n);
-  const std::string full = comp > 0 ? fmt::format("{} {} {}", frames, n, comp) : fmt::format("{} {}", frames, n);
+  const std::string full =
+      comp > 0 ? fmt::format("{} {} {}", frames, n, comp) : fmt::format("{} {}", frames, n);
   const std::string start = comp > 0 ? fmt::format("{} 0 0", f) : fmt::format("{} 0", f);
   const std::string stride = comp > 0 ? "1 1 1" : "1 1";
   const std::string count = dims;
   const int rank = comp > 0 ? 3 : 2;
   return fmt::format(
       "<DataItem ItemType=\"HyperSlab\" Dimensions=\"{dims}\" Type=\"HyperSlab\">\n"
-      "            <DataItem Dimensions=\"3 {rank}\" Format=\"XML\">{start} {stride} {count}</DataItem>\n"
+      "            <DataItem Dimensions=\"3 {rank}\" Format=\"XML\">{start} {stride} "
+      "{count}</DataItem>\n"
       "            <DataItem Dimensions=\"{full}\" NumberType=\"Float\" Precision=\"8\" "
       "Format=\"HDF\">{file}:{ds}</DataItem>\n"
       "          </DataItem>",
@@ -41,12 +43,15 @@ std::string xdmf_text(const XdmfLayout& l) {
   for (std::size_t f = 0; f < l.times.size(); ++f) {
     out += fmt::format("      <Grid Name=\"frame_{}\" GridType=\"Uniform\">\n", f);
     out += fmt::format("        <Time Value=\"{:.17g}\"/>\n", l.times[f]);
-    out += fmt::format("        <Topology TopologyType=\"Polyvertex\" NumberOfElements=\"{}\"/>\n", n);
+    out +=
+        fmt::format("        <Topology TopologyType=\"Polyvertex\" NumberOfElements=\"{}\"/>\n", n);
     out += "        <Geometry GeometryType=\"XYZ\">\n          " +
            slab(l, "/particles/grains/position/value", f, 3, n) + "\n        </Geometry>\n";
     auto attr = [&](const std::string& name, const std::string& type, const std::string& item) {
-      out += fmt::format("        <Attribute Name=\"{}\" AttributeType=\"{}\" Center=\"Node\">\n          {}\n        </Attribute>\n",
-                         name, type, item);
+      out += fmt::format(
+          "        <Attribute Name=\"{}\" AttributeType=\"{}\" Center=\"Node\">\n          {}\n    "
+          "    </Attribute>\n",
+          name, type, item);
     };
     if (l.radius_changes) {
       attr("radius", "Scalar", slab(l, "/particles/grains/radius/value", f, 0, n));
@@ -73,8 +78,10 @@ std::string xdmf_text(const XdmfLayout& l) {
           l.membrane_triangle_count, l.h5_file);
       out += "        <Geometry GeometryType=\"XYZ\">\n          " +
              slab(l, "/particles/membrane/position/value", f, 3, nv) + "\n        </Geometry>\n";
-      out += "        <Attribute Name=\"velocity\" AttributeType=\"Vector\" Center=\"Node\">\n          " +
-             slab(l, "/particles/membrane/velocity/value", f, 3, nv) + "\n        </Attribute>\n";
+      out +=
+          "        <Attribute Name=\"velocity\" AttributeType=\"Vector\" Center=\"Node\">\n        "
+          "  " +
+          slab(l, "/particles/membrane/velocity/value", f, 3, nv) + "\n        </Attribute>\n";
       out += "      </Grid>\n";
     }
     out += "    </Grid>\n";

@@ -8,12 +8,12 @@
 namespace granbeam {
 
 struct XdmfLayout {
-  std::string h5_file;            // file name relative to the sidecar
+  std::string h5_file;  // file name relative to the sidecar
   std::size_t particle_count = 0;
-  std::vector<double> times;      // one per frame
-  bool radius_changes = false;    // radius is a time series
-  bool forces = false;            // force frames present
-  std::size_t membrane_vertex_count = 0;    // 0: no membrane grid
+  std::vector<double> times;              // one per frame
+  bool radius_changes = false;            // radius is a time series
+  bool forces = false;                    // force frames present
+  std::size_t membrane_vertex_count = 0;  // 0: no membrane grid
   std::size_t membrane_triangle_count = 0;
 };
 

@@ -59,7 +59,8 @@ struct CellGrid {
     for (std::size_t c = 0; c < ncell; ++c) cell_start[c + 1] += cell_start[c];
     members.resize(n);
     std::vector<std::uint32_t> fill(cell_start.begin(), cell_start.end() - 1);
-    for (std::size_t i = 0; i < n; ++i) members[fill[cell_index[i]]++] = static_cast<std::uint32_t>(i);
+    for (std::size_t i = 0; i < n; ++i)
+      members[fill[cell_index[i]]++] = static_cast<std::uint32_t>(i);
   }
 };
 
@@ -126,7 +127,8 @@ void NeighborList::build(const ParticleArrays& p) {
   for (std::size_t i = 0; i < n; ++i) rev_offset_[i + 1] += rev_offset_[i];
   rev_pair_.resize(npairs);
   std::vector<std::uint32_t> fill(rev_offset_.begin(), rev_offset_.end() - 1);
-  for (std::size_t k = 0; k < npairs; ++k) rev_pair_[fill[partner_[k]]++] = static_cast<std::uint32_t>(k);
+  for (std::size_t k = 0; k < npairs; ++k)
+    rev_pair_[fill[partner_[k]]++] = static_cast<std::uint32_t>(k);
 
   position_at_build_ = p.position;
   radius_at_build_ = p.radius;

@@ -95,9 +95,9 @@ material = "grain"
 
 TEST(Stability, Impact5msOnMembrane_GrainStaysInsideAndEnergyIsBounded) {
   // One grain fired at 5 m/s at the +x face of a free, unpressurised membrane.
-  Scene s = load_validation("membrane_jamming.toml",
-                            {"particles.0.random.count=1", "membrane.pressure.dp_target=0.0",
-                             "run.duration=4e-3"});
+  Scene s = load_validation(
+      "membrane_jamming.toml",
+      {"particles.0.random.count=1", "membrane.pressure.dp_target=0.0", "run.duration=4e-3"});
   Simulation& sim = start(s);
   State& st = sim.state();
   st.particles.position[0] = {0.018, 0.0, 0.0};
@@ -108,8 +108,9 @@ TEST(Stability, Impact5msOnMembrane_GrainStaysInsideAndEnergyIsBounded) {
   for (long k = 0; k < steps; ++k) {
     sim.step();
     if (k % 20 == 0) {
-      min_winding = std::min(min_winding, winding_number(st.membrane.position, st.membrane.triangles,
-                                                         st.particles.position[0]));
+      min_winding = std::min(
+          min_winding,
+          winding_number(st.membrane.position, st.membrane.triangles, st.particles.position[0]));
       double ke = sim.kinetic_energy();
       for (std::size_t v = 0; v < st.membrane.size(); ++v)
         ke += 0.5 * st.membrane.mass[v] * norm2(st.membrane.velocity[v]);
@@ -140,15 +141,15 @@ TEST(Stability, LargestAutomaticDt_LongRun_StaysBoundedWithShallowOverlaps) {
       max_rel_overlap = std::max(max_rel_overlap, -p.position[i].z / p.radius[i] + 1.0);
   }
   expect_sane(sim);
-  EXPECT_LT(max_ke, e_in);                 // no more than the energy put in (kinetic + gravity)
-  EXPECT_LT(max_rel_overlap, 0.05);        // floor overlaps stay below 5% of a radius
+  EXPECT_LT(max_ke, e_in);           // no more than the energy put in (kinetic + gravity)
+  EXPECT_LT(max_rel_overlap, 0.05);  // floor overlaps stay below 5% of a radius
 }
 
 TEST(Stability, SoftGrainsAt120kPa_DeepOverlapsStayBoundedAndInside) {
   // E_p = 5 MPa grains under 120 kPa: overlaps are deep but bounded, nothing leaks.
   Scene s = load_validation("membrane_jamming.toml",
-                            {"materials.grain.youngs_modulus=5.0e6", "membrane.pressure.dp_target=1.2e5",
-                             "run.duration=0.01"});
+                            {"materials.grain.youngs_modulus=5.0e6",
+                             "membrane.pressure.dp_target=1.2e5", "run.duration=0.01"});
   Simulation& sim = start(s);
   State& st = sim.state();
   const long steps = static_cast<long>(s.run.duration / st.dt);
@@ -161,7 +162,8 @@ TEST(Stability, SoftGrainsAt120kPa_DeepOverlapsStayBoundedAndInside) {
       std::pow(f_contact / (4.0 / 3.0 * e_star * std::sqrt(0.5 * r_mean)), 2.0 / 3.0) / r_mean;
   for (long k = 0; k < steps; ++k) sim.step();
   for (std::size_t i = 0; i < st.particles.size(); ++i) {
-    EXPECT_GT(winding_number(st.membrane.position, st.membrane.triangles, st.particles.position[i]), 0.999);
+    EXPECT_GT(winding_number(st.membrane.position, st.membrane.triangles, st.particles.position[i]),
+              0.999);
     for (std::size_t j = i + 1; j < st.particles.size(); ++j) {
       const double xi = st.particles.radius[i] + st.particles.radius[j] -
                         norm(st.particles.position[i] - st.particles.position[j]);
@@ -169,18 +171,19 @@ TEST(Stability, SoftGrainsAt120kPa_DeepOverlapsStayBoundedAndInside) {
     }
   }
   expect_sane(sim);
-  EXPECT_GT(xi_estimate, 0.2);              // deep overlaps are this regime's physics
-  EXPECT_GT(max_rel, 0.5 * xi_estimate);    // the packing carries the pressure
-  EXPECT_LT(max_rel, 1.6 * xi_estimate);    // and no contact runs away beyond the estimate
+  EXPECT_GT(xi_estimate, 0.2);            // deep overlaps are this regime's physics
+  EXPECT_GT(max_rel, 0.5 * xi_estimate);  // the packing carries the pressure
+  EXPECT_LT(max_rel, 1.6 * xi_estimate);  // and no contact runs away beyond the estimate
   EXPECT_LT(max_rel, 0.6);
 }
 
 TEST(Stability, RestartInTheMiddleOfTheSoftHighPressureCase_GivesTheSameBits) {
   const auto tmp = granbeam::test_support::scratch("granbeam_stability");
   std::filesystem::create_directories(tmp);
-  const std::string cfg = " --config " + validation_scene("membrane_jamming.toml") +
-                          " --set materials.grain.youngs_modulus=5.0e6 --set membrane.pressure.dp_target=1.2e5"
-                          " --set run.duration=4e-3";
+  const std::string cfg =
+      " --config " + validation_scene("membrane_jamming.toml") +
+      " --set materials.grain.youngs_modulus=5.0e6 --set membrane.pressure.dp_target=1.2e5"
+      " --set run.duration=4e-3";
   const std::string full = (tmp / "full.h5").string(), part = (tmp / "part.h5").string(),
                     cont = (tmp / "cont.h5").string();
   ASSERT_EQ(run_command(exe("granbeam-run") + cfg + " --out " + full).code, 0);

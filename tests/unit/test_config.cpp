@@ -35,13 +35,16 @@ std::string error_of(const std::string& toml, const std::vector<std::string>& se
 }  // namespace
 
 TEST(Config, UnknownKey_IsRejectedWithItsDottedNameAndFile) {
-  const std::string err = error_of(std::string(kMinimal) + "\n[effects.gravity]\naceleration = [0,0,-9.81]\n");
+  const std::string err =
+      error_of(std::string(kMinimal) + "\n[effects.gravity]\naceleration = [0,0,-9.81]\n");
   EXPECT_NE(err.find("effects.gravity.aceleration"), std::string::npos) << err;
   EXPECT_NE(err.find("test.toml"), std::string::npos) << err;
 }
 
 TEST(Config, UnknownKeyInArrayOfTables_NamesTheElement) {
-  const std::string err = error_of(std::string(kMinimal) + "\n[[particles]]\nposition=[1,0,0]\nradius=1e-3\nmaterial=\"grain\"\ncolour=1\n");
+  const std::string err =
+      error_of(std::string(kMinimal) +
+               "\n[[particles]]\nposition=[1,0,0]\nradius=1e-3\nmaterial=\"grain\"\ncolour=1\n");
   EXPECT_NE(err.find("particles.1.colour"), std::string::npos) << err;
 }
 

@@ -50,7 +50,8 @@ TEST(HertzBrilliantov, Force_IsHertzPlusDampingAndNeverAttractive) {
   const ContactParameters& p = t.pair(0, 0);
   const double sr = std::sqrt(1.25e-3), xi = 2e-5;
   const double elastic = p.hertz_factor * sr * std::pow(xi, 1.5);
-  EXPECT_NEAR(HertzBrilliantovNormal::force(p, sr, xi, std::sqrt(xi), 0.0), elastic, 1e-12 * elastic);
+  EXPECT_NEAR(HertzBrilliantovNormal::force(p, sr, xi, std::sqrt(xi), 0.0), elastic,
+              1e-12 * elastic);
   const double approaching = HertzBrilliantovNormal::force(p, sr, xi, std::sqrt(xi), 0.5);
   EXPECT_NEAR(approaching, elastic + p.hertz_factor * sr * 1.5 * 7e-6 * std::sqrt(xi) * 0.5,
               1e-12 * approaching);

@@ -36,7 +36,8 @@ TEST(Rng, SameSeed_SameStream_AndUniformMeanIsHalf) {
 }
 
 TEST(LammpsData, PeerBenchmarkFile_Has10000SpheresInItsBox) {
-  const std::string path = std::string(GRANBEAM_SOURCE_DIR) + "/experiments/bench/dense_packing_10k.data";
+  const std::string path =
+      std::string(GRANBEAM_SOURCE_DIR) + "/experiments/bench/dense_packing_10k.data";
   const LammpsData d = read_lammps_data(path);
   ASSERT_EQ(d.atoms.size(), 10000u);
   EXPECT_EQ(d.atoms.front().id, 1);

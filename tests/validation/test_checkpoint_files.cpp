@@ -31,9 +31,10 @@ fs::path tmp_dir() {
 const std::string& reference_file() {
   static const std::string path = [] {
     const std::string p = (tmp_dir() / "reference.h5").string();
-    auto r = run_command(exe("granbeam-run") + " --config " + validation_scene("settling_column.toml") +
-                         " --out " + p + " --set run.duration=2e-4 --set run.output_interval=5e-5" +
-                         " --set run.output_forces=true");
+    auto r =
+        run_command(exe("granbeam-run") + " --config " + validation_scene("settling_column.toml") +
+                    " --out " + p + " --set run.duration=2e-4 --set run.output_interval=5e-5" +
+                    " --set run.output_forces=true");
     EXPECT_EQ(r.code, 0) << r.output;
     return p;
   }();
@@ -70,7 +71,8 @@ TEST(Provenance, EveryOutput_CarriesVersionConfigHashEnvironmentAndCost) {
   EXPECT_GT(h5::read_double_attribute(g, "particle_steps_per_second"), 0.0);
   EXPECT_GT(h5::read_int_attribute(g, "steps"), 0);
   EXPECT_EQ(h5::read_int_attribute(g, "threads"), 1);
-  EXPECT_NE(h5::read_string_attribute(g, "command_line").find("--set run.duration=2e-4"), std::string::npos);
+  EXPECT_NE(h5::read_string_attribute(g, "command_line").find("--set run.duration=2e-4"),
+            std::string::npos);
 }
 
 namespace {
@@ -82,9 +84,11 @@ int check_sidecar(const std::string& h5) {
   H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
   h5::Id f(H5Fopen(h5.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT));
   // Every HDF reference: <DataItem Dimensions="D" ... Format="HDF">file:/path</DataItem>
-  const std::regex ref("<DataItem Dimensions=\"([0-9 ]+)\"[^>]*Format=\"HDF\">([^:<]+):([^<]+)</DataItem>");
+  const std::regex ref(
+      "<DataItem Dimensions=\"([0-9 ]+)\"[^>]*Format=\"HDF\">([^:<]+):([^<]+)</DataItem>");
   int refs = 0;
-  for (auto it = std::sregex_iterator(xml.begin(), xml.end(), ref); it != std::sregex_iterator(); ++it) {
+  for (auto it = std::sregex_iterator(xml.begin(), xml.end(), ref); it != std::sregex_iterator();
+       ++it) {
     EXPECT_EQ((*it)[2].str(), fs::path(h5).filename().string());
     const auto shape = h5::dataset_shape(f, (*it)[3].str());
     std::string dims;
@@ -109,14 +113,17 @@ TEST(Xdmf, Sidecar_PointsAtExistingDatasetsWithMatchingShapes) {
   EXPECT_EQ(refs, 4 * static_cast<int>(times.size()));
   const std::string xml = file_bytes(reference_file() + ".xdmf");
   std::size_t n_time = 0;
-  for (std::size_t p = xml.find("<Time Value="); p != std::string::npos; p = xml.find("<Time Value=", p + 1)) ++n_time;
+  for (std::size_t p = xml.find("<Time Value="); p != std::string::npos;
+       p = xml.find("<Time Value=", p + 1))
+    ++n_time;
   EXPECT_EQ(n_time, times.size());
 }
 
 TEST(Xdmf, MembraneSidecar_AddsTriangleSurfacesPointingAtTheMembraneFrames) {
   const std::string out = (tmp_dir() / "membrane.h5").string();
-  auto r = run_command(exe("granbeam-run") + " --config " + validation_scene("membrane_jamming.toml") +
-                       " --out " + out + " --set run.duration=2e-4 --set run.output_interval=1e-4");
+  auto r =
+      run_command(exe("granbeam-run") + " --config " + validation_scene("membrane_jamming.toml") +
+                  " --out " + out + " --set run.duration=2e-4 --set run.output_interval=1e-4");
   ASSERT_EQ(r.code, 0) << r.output;
   const int refs = check_sidecar(out);
   const std::string xml = file_bytes(out + ".xdmf");
@@ -148,8 +155,8 @@ TEST(Watchdog, UnstableRun_StopsWithMessageNamingParticleAndWritesLastGoodState)
   fs::remove(out);
   fs::remove(pm);
   // dt = 5e-5 s is twice the Rayleigh time of the smallest grain: the explicit scheme blows up.
-  auto r = run_command(exe("granbeam-run") + " --config " + validation_scene("settling_column.toml") +
-                       " --out " + out.string() +
+  auto r = run_command(exe("granbeam-run") + " --config " +
+                       validation_scene("settling_column.toml") + " --out " + out.string() +
                        " --set run.dt=5e-5 --set run.dt_override=true --set run.duration=1e-1"
                        " --set run.watchdog_interval=1");
   EXPECT_EQ(r.code, 4) << r.output;
@@ -167,9 +174,11 @@ TEST(Watchdog, UnstableRun_StopsWithMessageNamingParticleAndWritesLastGoodState)
 
 TEST(BadFiles, MissingForeignAndWrongSchemaFiles_GiveOneLineErrorsNamingTheFile) {
   auto resume = [](const std::string& in) {
-    return run_command(exe("granbeam-run") + " --resume " + in + " --out " + (tmp_dir() / "x.h5").string());
+    return run_command(exe("granbeam-run") + " --resume " + in + " --out " +
+                       (tmp_dir() / "x.h5").string());
   };
-  auto one_line_naming = [](const CommandResult& r, const std::string& file, const std::string& what) {
+  auto one_line_naming = [](const CommandResult& r, const std::string& file,
+                            const std::string& what) {
     EXPECT_EQ(r.code, 2) << r.output;
     EXPECT_EQ(std::count(r.output.begin(), r.output.end(), '\n'), 1) << r.output;
     EXPECT_NE(r.output.find(file), std::string::npos) << r.output;
@@ -238,7 +247,8 @@ TEST(BadFiles, TruncatedAndBitFlippedCheckpoints_FailCleanlyOrRestoreExactly) {
   std::string d = good;
   d[good.size() / 2] ^= 0x5a;
   write_bytes(bad, d);
-  auto r = run_command(exe("granbeam-run") + " --resume " + bad + " --out " + (tmp_dir() / "y.h5").string());
+  auto r = run_command(exe("granbeam-run") + " --resume " + bad + " --out " +
+                       (tmp_dir() / "y.h5").string());
   EXPECT_TRUE(r.code == 2 || r.code == 0) << r.output;
   EXPECT_EQ(r.output.find("HDF5-DIAG"), std::string::npos) << r.output;
 }

@@ -2,9 +2,9 @@
 #include <gtest/gtest.h>
 #include <hdf5.h>
 
+#include <algorithm>
 #include <cstdlib>
 #include <filesystem>
-#include <algorithm>
 #include <fstream>
 
 #include "tests/common.hpp"
@@ -13,7 +13,9 @@ namespace fs = std::filesystem;
 
 namespace {
 
-std::string bin() { return std::string(GRANBEAM_BIN_DIR) + "/granbeam-run"; }
+std::string bin() {
+  return std::string(GRANBEAM_BIN_DIR) + "/granbeam-run";
+}
 
 int run(const std::string& args, std::string* output = nullptr) {
   const std::string log = (granbeam::test_support::scratch("granbeam_run_test.log")).string();
@@ -55,7 +57,8 @@ TEST(GranbeamRun, EveryValidationScene_RunsAndWritesH5mdFrames) {
                       "--set run.output_interval=1e-7",
                   &log),
               0)
-        << entry.path() << "\n" << log;
+        << entry.path() << "\n"
+        << log;
     hid_t f = H5Fopen(out.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
     ASSERT_GE(f, 0) << out;
     const auto pos = dims(f, "/particles/grains/position/value");
@@ -98,7 +101,8 @@ TEST(GranbeamRun, UnknownKey_FailsWithOneLineNamingKeyAndFile_AndLeavesNoOutput)
   const fs::path out = granbeam::test_support::scratch("granbeam_unknown.h5");
   fs::remove(out);
   std::string log;
-  EXPECT_EQ(run("--config " + scene + " --out " + out.string() + " --set run.durration=1", &log), 2);
+  EXPECT_EQ(run("--config " + scene + " --out " + out.string() + " --set run.durration=1", &log),
+            2);
   EXPECT_NE(log.find("run.durration"), std::string::npos) << log;
   EXPECT_NE(log.find("head_on_collision.toml"), std::string::npos) << log;
   EXPECT_FALSE(fs::exists(out));

@@ -12,11 +12,21 @@ namespace {
 
 constexpr double kR = 2.5e-3, kE = 1.0e8, kNu = 0.245, kRho = 2000.0, kA = 7.0e-6;
 
-double mass() { return kRho * 4.0 / 3.0 * M_PI * kR * kR * kR; }
-double m_eff() { return 0.5 * mass(); }
-double r_eff() { return 0.5 * kR; }
-double e_star() { return kE / (2.0 * (1.0 - kNu * kNu)); }
-double rho_h() { return 4.0 / 3.0 * e_star() * std::sqrt(r_eff()); }
+double mass() {
+  return kRho * 4.0 / 3.0 * M_PI * kR * kR * kR;
+}
+double m_eff() {
+  return 0.5 * mass();
+}
+double r_eff() {
+  return 0.5 * kR;
+}
+double e_star() {
+  return kE / (2.0 * (1.0 - kNu * kNu));
+}
+double rho_h() {
+  return 4.0 / 3.0 * e_star() * std::sqrt(r_eff());
+}
 
 // Mueller & Poeschel (2011) Pade form of the restitution coefficient.
 double pade_restitution(double v) {

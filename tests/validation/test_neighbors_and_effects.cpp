@@ -60,9 +60,9 @@ TEST(NeighborList, Build_FindsExactlyTheBruteForcePairsWithinCutoff_Polydisperse
 }
 
 TEST(NeighborList, AcrossRebuilds_EveryTouchingPairIsListed) {
-  Scene s = test_support::load_validation("free_granular_gas.toml",
-                                          {"particles.random.radius=[0.5e-3, 3.0e-3]",
-                                           "particles.random.random_speed=3.0"});
+  Scene s = test_support::load_validation(
+      "free_granular_gas.toml",
+      {"particles.random.radius=[0.5e-3, 3.0e-3]", "particles.random.random_speed=3.0"});
   Simulation& sim = test_support::start(s);
   const ParticleArrays& p = sim.state().particles;
   std::size_t checked_contacts = 0;

@@ -25,7 +25,8 @@ Snapshot run_with_threads(int threads, long steps) {
   const State& st = sim.state();
   Snapshot out{st.particles.position, st.particles.velocity, st.particles.angular_velocity,
                st.pair_history.spring};
-  for (const auto& h : st.plane_history) out.springs.insert(out.springs.end(), h.spring.begin(), h.spring.end());
+  for (const auto& h : st.plane_history)
+    out.springs.insert(out.springs.end(), h.spring.begin(), h.spring.end());
   return out;
 }
 
@@ -48,4 +49,3 @@ TEST(Determinism, OneAndTwoThreads_GiveBitIdenticalTrajectories) {
   for (const Vec3& sp : one.springs) active += sp != Vec3{};
   EXPECT_GT(active, 100u);
 }
-

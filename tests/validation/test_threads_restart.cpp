@@ -20,7 +20,8 @@ TEST(Restart, EveryValidationScene_IncludingMembrane_UntilThenResume_IsBitIdenti
   int scenes = 0, membranes = 0;
   std::vector<fs::directory_entry> entries;
   for (const char* sub : {"experiments/validation"})
-    for (const auto& e : fs::directory_iterator(fs::path(GRANBEAM_SOURCE_DIR) / sub)) entries.push_back(e);
+    for (const auto& e : fs::directory_iterator(fs::path(GRANBEAM_SOURCE_DIR) / sub))
+      entries.push_back(e);
   for (const auto& entry : entries) {
     if (entry.path().extension() != ".toml") continue;
     const std::string name = entry.path().stem().string();
@@ -28,8 +29,8 @@ TEST(Restart, EveryValidationScene_IncludingMembrane_UntilThenResume_IsBitIdenti
     Scene probe = load_scene_file(entry.path().string());
     test_support::start(probe);
     const double dt = probe.simulation->state().dt;
-    const std::string sets = fmt::format(" --set run.duration={:.17g} --set run.output_interval={:.17g}",
-                                         600 * dt, 100 * dt);
+    const std::string sets = fmt::format(
+        " --set run.duration={:.17g} --set run.output_interval={:.17g}", 600 * dt, 100 * dt);
     const std::string full = (tmp / (name + "_full.h5")).string();
     const std::string part = (tmp / (name + "_part.h5")).string();
     const std::string cont = (tmp / (name + "_cont.h5")).string();
@@ -39,7 +40,8 @@ TEST(Restart, EveryValidationScene_IncludingMembrane_UntilThenResume_IsBitIdenti
     auto r2 = run_command(exe("granbeam-run") + cfg + " --out " + part + sets +
                           fmt::format(" --until {:.17g}", 250.5 * dt));
     ASSERT_EQ(r2.code, 0) << r2.output;
-    auto r3 = run_command(exe("granbeam-run") + " --resume " + part + " --out " + cont + " --threads 2");
+    auto r3 =
+        run_command(exe("granbeam-run") + " --resume " + part + " --out " + cont + " --threads 2");
     ASSERT_EQ(r3.code, 0) << r3.output;
     const LoadedCheckpoint a = read_checkpoint(full), b = read_checkpoint(cont),
                            mid = read_checkpoint(part);

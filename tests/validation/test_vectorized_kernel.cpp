@@ -21,7 +21,8 @@ State run_kernel(const std::string& scene, const std::string& kernel, long steps
 }  // namespace
 
 TEST(VectorizedKernel, DensePeerPacking_MatchesScalarReferenceBitForBit) {
-  const std::string scene = std::string(GRANBEAM_SOURCE_DIR) + "/experiments/bench/dense_packing_10k.toml";
+  const std::string scene =
+      std::string(GRANBEAM_SOURCE_DIR) + "/experiments/bench/dense_packing_10k.toml";
   const State a = run_kernel(scene, "vectorized", 300);
   const State b = run_kernel(scene, "scalar", 300);
   EXPECT_EQ(state_difference(a, b), "");

@@ -38,8 +38,10 @@ Impact impact(double vn, double vt, const std::vector<std::string>& extra) {
       const double fn = f.z, ft = std::hypot(f.x, f.y);
       const double mu = s.materials.pair(0, 0).friction;
       if (fn > 0.0) {
-        if (ft < mu * fn * (1 - 1e-9)) r.slipped_always = false;
-        else r.never_slipped = false;
+        if (ft < mu * fn * (1 - 1e-9))
+          r.slipped_always = false;
+        else
+          r.never_slipped = false;
       }
     }
     if (touched && !in_contact) break;
@@ -98,9 +100,10 @@ double sticking_reference_tangential_restitution(double vn, double vt) {
 
 TEST(ObliqueImpact, StickingRegime_SpringReturnsTangentialMotionElastically) {
   const double vn = 0.1, vt = 0.01;
-  const Impact r = impact(vn, vt, {"materials.grain.friction=10.0",
-                                   "materials.grain.tangential_damping=0.0",
-                                   "materials.grain.dissipation_A=0.0"});
+  const Impact r =
+      impact(vn, vt,
+             {"materials.grain.friction=10.0", "materials.grain.tangential_damping=0.0",
+              "materials.grain.dissipation_A=0.0"});
   ASSERT_TRUE(r.never_slipped);
   EXPECT_NEAR(r.v_after.z / vn, 1.0, 1e-3);  // elastic normal
   // Tangential restitution of the contact point velocity (omega_y > 0 moves it along -x).
@@ -120,12 +123,13 @@ double incline_acceleration(double theta_deg, double mu, bool& rolled) {
   const Vec3 n{std::sin(th), 0.0, std::cos(th)};
   const double m = kRho * 4.0 / 3.0 * M_PI * kR * kR * kR;
   const double e_star = kE / (2.0 * (1.0 - kNu * kNu));
-  const double xi = std::pow(m * 9.81 * std::cos(th) / (4.0 / 3.0 * e_star * std::sqrt(kR)), 2.0 / 3.0);
+  const double xi =
+      std::pow(m * 9.81 * std::cos(th) / (4.0 / 3.0 * e_star * std::sqrt(kR)), 2.0 / 3.0);
   const Vec3 x0 = n * (kR - xi);
-  Scene s = test_support::load_validation(
-      "sphere_on_incline.toml",
-      {"walls.plane.0.normal=" + vec(n.x, n.y, n.z), "particles.0.position=" + vec(x0.x, x0.y, x0.z),
-       fmt::format("materials.grain.friction={}", mu)});
+  Scene s = test_support::load_validation("sphere_on_incline.toml",
+                                          {"walls.plane.0.normal=" + vec(n.x, n.y, n.z),
+                                           "particles.0.position=" + vec(x0.x, x0.y, x0.z),
+                                           fmt::format("materials.grain.friction={}", mu)});
   Simulation& sim = test_support::start(s);
   const ParticleArrays& p = sim.state().particles;
   const Vec3 down{std::cos(th), 0.0, -std::sin(th)};
