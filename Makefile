@@ -14,7 +14,7 @@ DEB_PACKAGES := g++ cmake make pkg-config libeigen3-dev libhdf5-dev hdf5-tools l
   libfmt-dev libspdlog-dev libgtest-dev libgmock-dev libcli11-dev voro++-dev libomp-dev gnuplot-nox \
   time
 
-.PHONY: all deps build test test-unit test-validation bench bench-deps clean format
+.PHONY: all deps build test test-unit test-validation bench bench-deps bench-effects clean format
 all: build
 
 # Idempotent: asks apt only for packages dpkg does not already report as installed.
@@ -50,6 +50,10 @@ BENCH_STEPS ?= 20000
 BENCH_REPEATS ?= 3
 bench: build
 	pipeline/bench/peer_bench.sh $(BIN) $(BENCH_STEPS) $(BENCH_REPEATS)
+
+# The same packing with effects switched on one at a time: time per step and memory they hold.
+bench-effects: build
+	pipeline/bench/effects_bench.sh $(BIN) 2000
 
 bench-deps:
 	@for p in lammps openmpi-bin time; do \

@@ -117,7 +117,16 @@ int run(int argc, char** argv) {
   o.output.effects = scene.effect_names;
   o.output.forces = rs.output_forces;
   for (const auto& n : scene.effect_names) o.output.radius_changes |= n == "radius_growth";
-  return drive(sim, o).exit_code;
+  const DriveResult result = drive(sim, o);
+  // What each effect holds (contact history, candidate lists, buffers): absent effects hold none.
+  std::size_t total = 0;
+  for (const auto& e : sim.effects()) {
+    const std::size_t b = e->allocated_bytes(sim.state());
+    total += b;
+    spdlog::info("memory: effect {} holds {} bytes", e->name(), b);
+  }
+  spdlog::info("memory: effects hold {} bytes in total", total);
+  return result.exit_code;
 }
 
 }  // namespace
