@@ -8,9 +8,23 @@
 #include <fstream>
 #include <string>
 
+#include <hdf5.h>
+
 #include "sim/io/checkpoint.hpp"
 
 namespace granbeam::test_support {
+
+// Shape of a dataset, or {} when it is missing.
+inline std::vector<hsize_t> dims(hid_t file, const std::string& path) {
+  hid_t ds = H5Dopen2(file, path.c_str(), H5P_DEFAULT);
+  if (ds < 0) return {};
+  hid_t sp = H5Dget_space(ds);
+  std::vector<hsize_t> d(static_cast<std::size_t>(H5Sget_simple_extent_ndims(sp)));
+  H5Sget_simple_extent_dims(sp, d.data(), nullptr);
+  H5Sclose(sp);
+  H5Dclose(ds);
+  return d;
+}
 
 inline std::string exe(const std::string& name) {
   return std::string(GRANBEAM_BIN_DIR) + "/" + name;

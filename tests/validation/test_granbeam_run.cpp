@@ -7,9 +7,11 @@
 #include <filesystem>
 #include <fstream>
 
+#include "tests/cli.hpp"
 #include "tests/common.hpp"
 
 namespace fs = std::filesystem;
+using granbeam::test_support::dims;
 
 namespace {
 
@@ -25,17 +27,6 @@ int run(const std::string& args, std::string* output = nullptr) {
     output->assign(std::istreambuf_iterator<char>(in), {});
   }
   return WEXITSTATUS(rc);
-}
-
-std::vector<hsize_t> dims(hid_t file, const std::string& path) {
-  hid_t ds = H5Dopen2(file, path.c_str(), H5P_DEFAULT);
-  if (ds < 0) return {};
-  hid_t sp = H5Dget_space(ds);
-  std::vector<hsize_t> d(static_cast<std::size_t>(H5Sget_simple_extent_ndims(sp)));
-  H5Sget_simple_extent_dims(sp, d.data(), nullptr);
-  H5Sclose(sp);
-  H5Dclose(ds);
-  return d;
 }
 
 }  // namespace
