@@ -1,6 +1,8 @@
 // Coarse-grained displacement fields (analysis/coarse_grain.hpp).
 #include <gtest/gtest.h>
 
+#include "tests/unit/analysis_fixtures.hpp"
+
 #include <cmath>
 #include <random>
 
@@ -9,15 +11,7 @@
 using namespace granbeam;
 using namespace granbeam::analysis;
 
-namespace {
-std::vector<Vec3> cubic_lattice(int n, double a) {
-  std::vector<Vec3> x;
-  for (int i = 0; i < n; ++i)
-    for (int j = 0; j < n; ++j)
-      for (int k = 0; k < n; ++k) x.push_back({a * i, a * j, a * k});
-  return x;
-}
-}  // namespace
+using granbeam::test_support::cubic_lattice;
 
 TEST(AnalysisCoarseGrain, UniformDisplacement_IsReturnedEverywhere) {
   std::mt19937_64 rng(2);

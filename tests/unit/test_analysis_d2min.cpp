@@ -2,6 +2,8 @@
 // autocorrelation (analysis/d2min.hpp).
 #include <gtest/gtest.h>
 
+#include "tests/unit/analysis_fixtures.hpp"
+
 #include <cmath>
 #include <random>
 
@@ -10,15 +12,7 @@
 using namespace granbeam;
 using namespace granbeam::analysis;
 
-namespace {
-std::vector<Vec3> cubic_lattice(int n, double a) {
-  std::vector<Vec3> x;
-  for (int i = 0; i < n; ++i)
-    for (int j = 0; j < n; ++j)
-      for (int k = 0; k < n; ++k) x.push_back({a * i, a * j, a * k});
-  return x;
-}
-}  // namespace
+using granbeam::test_support::cubic_lattice;
 
 TEST(AnalysisD2min, AffineDeformation_GivesZeroAndRecoversTheMap) {
   std::mt19937_64 rng(5);
