@@ -64,6 +64,9 @@ add_executable(granbeam-run sim/apps/granbeam_run.cpp)
 target_link_libraries(granbeam-run PRIVATE granbeam_sim CLI11::CLI11)
 add_executable(granbeam-inspect sim/apps/granbeam_inspect.cpp)
 target_link_libraries(granbeam-inspect PRIVATE granbeam_sim CLI11::CLI11)
+# The pipeline's sweep expansion (docs/pipeline.md): profile -> cases, stage configs, cases.mk.
+add_executable(granbeam-sweep pipeline/sweep/granbeam_sweep.cpp)
+target_link_libraries(granbeam-sweep PRIVATE granbeam_sim CLI11::CLI11)
 # The beam stages (issue 5, docs/stages.md): beam config, scene translators, common main().
 file(GLOB GRANBEAM_STAGE_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/sim/stages/*.cpp)
 add_library(granbeam_stages STATIC ${GRANBEAM_STAGE_SOURCES})

@@ -1,8 +1,15 @@
-# granbeam: build, test and (later) the experiment DAG.
-# `make` reproduces every figure and table of the default profile; `make test` runs the test suite.
+# granbeam: build, test and the experiment DAG (docs/pipeline.md).
+#   make                    every figure and table of the default profile (quick)
+#   make PROFILE=smoke      the same DAG in minutes (CI); PROFILE=paper: the paper's full scale
+#   make test               the test suite
+#   make -n / make -q       the plan / whether everything is up to date
+#   make status / cost      done and pending stages / wall and CPU time of every stage and figure
+#   make runs/<profile>/<case>/bending.h5    one stage (and what it needs)
+#   make LAUNCH="srun --exclusive -n1 -c1"   every simulation and analysis as a SLURM step
 SHELL := /bin/bash
 .DELETE_ON_ERROR:
 .SUFFIXES:
+MAKEFLAGS += --no-builtin-rules
 
 BUILD_DIR ?= build
 BUILD_TYPE ?= Release
@@ -14,9 +21,29 @@ DEB_PACKAGES := g++ cmake make pkg-config libeigen3-dev libhdf5-dev hdf5-tools l
   libfmt-dev libspdlog-dev libgtest-dev libgmock-dev libcli11-dev voro++-dev libomp-dev gnuplot-nox \
   time
 
-.PHONY: all deps build test test-unit test-validation bench bench-deps bench-effects clean format
-all: build
+# --- the profile and its folders -------------------------------------------------------------
+# A goal under runs/<p>/, results/<p>/, tables/<p>/ or figures/out/<p>/ selects profile <p>.
+goal_profile = $(firstword $(foreach g,$(MAKECMDGOALS),$(if $(filter runs/% results/% tables/%,$(g)),$(word 2,$(subst /, ,$(g))),$(if $(filter figures/out/%,$(g)),$(word 3,$(subst /, ,$(g)))))))
+PROFILE ?= $(or $(goal_profile),quick)
+RUNS_ROOT ?= runs
+RUNS := $(RUNS_ROOT)/$(PROFILE)
+RESULTS := results/$(PROFILE)
+FIGS := figures/out/$(PROFILE)
+TABLES := tables/$(PROFILE)
+LOGS := logs/$(PROFILE)
+# Prefix of every simulation and analysis command (empty: run here). On SLURM, inside one
+# allocation: LAUNCH="srun --exclusive -n1 -c1"; from a login node, one job per recipe:
+# LAUNCH="srun -n1 -c1 --time=... --signal=USR1@120" (docs/pipeline.md, pipeline/slurm/).
+LAUNCH ?=
+# OpenMP threads per simulation (results are bit-identical for any count). With make -jN keep 1.
+THREADS ?= 1
+ANALYZE = $(LAUNCH) $(BIN)/granbeam-analyze
 
+.PHONY: all deps build test test-unit test-validation test-slurm bench bench-deps bench-effects \
+  clean format runs status cost pipeline-check
+all: runs
+
+# --- Debian packages, configure, build ---------------------------------------------------------
 # Idempotent: asks apt only for packages dpkg does not already report as installed.
 deps:
 	@missing=""; for p in $(DEB_PACKAGES); do \
@@ -28,11 +55,29 @@ deps:
 	  $$SUDO apt-get update -qq && DEBIAN_FRONTEND=noninteractive $$SUDO apt-get install -y -qq --no-install-recommends $$missing; \
 	else echo "make deps: all Debian packages present"; fi
 
-$(BUILD_DIR)/CMakeCache.txt: CMakeLists.txt | deps
+# Configuring needs the packages: a fresh machine gets them from here (make deps is idempotent).
+$(BUILD_DIR)/CMakeCache.txt: CMakeLists.txt
+	@$(MAKE) --no-print-directory deps
 	cmake -S . -B $(BUILD_DIR) -DCMAKE_BUILD_TYPE=$(BUILD_TYPE)
+	@touch $@
 
 build: deps $(BUILD_DIR)/CMakeCache.txt
 	cmake --build $(BUILD_DIR) -j $(JOBS)
+
+# The executables the pipeline runs, rebuilt when a source is newer (touched after the build, so
+# that a build that changes nothing leaves make with nothing to do). Simulations depend on them
+# order-only: a code change does not rerun finished simulations (their provenance records the
+# version); delete an output to recompute it.
+PIPELINE_EXES := granbeam-prepare granbeam-jam granbeam-bend granbeam-analyze granbeam-inspect \
+  granbeam-sweep granbeam-run
+PIPELINE_BINARIES := $(addprefix $(BIN)/,$(PIPELINE_EXES))
+CODE := CMakeLists.txt $(shell find sim analysis pipeline/sweep -name '*.cpp' -o -name '*.hpp' 2>/dev/null)
+$(PIPELINE_BINARIES) &: $(CODE) | $(BUILD_DIR)/CMakeCache.txt
+	cmake --build $(BUILD_DIR) -j $(JOBS) --target $(PIPELINE_EXES)
+	@touch $(PIPELINE_BINARIES)
+STAGE_BIN_prepare := $(BIN)/granbeam-prepare
+STAGE_BIN_jam := $(BIN)/granbeam-jam
+STAGE_BIN_bend := $(BIN)/granbeam-bend
 
 test: build
 	cd $(BUILD_DIR) && ctest --output-on-failure -j $(JOBS) $(CTEST_ARGS)
@@ -43,6 +88,48 @@ test-unit: build
 test-validation: build
 	cd $(BUILD_DIR) && ctest --output-on-failure -L validation
 
+# --- the experiment DAG ----------------------------------------------------------------------
+# experiments/<profile>/{beam,sweep}.toml -> runs/<profile>/cases.mk (cases, resolved stage
+# configs named by their hash, one rule per stage output) -> runs -> results -> figures, tables.
+NON_PIPELINE_GOALS := deps build test test-unit test-validation test-slurm bench bench-deps \
+  bench-effects clean format
+PIPELINE_GOALS := $(filter-out $(NON_PIPELINE_GOALS),$(or $(MAKECMDGOALS),all))
+CASES_MK := $(RUNS)/cases.mk
+SWEEP_CMD = $(BIN)/granbeam-sweep --profile experiments/$(PROFILE) --runs $(RUNS) --makefile $(CASES_MK)
+ifneq ($(PIPELINE_GOALS),)
+ifeq ($(wildcard experiments/$(PROFILE)/sweep.toml),)
+$(error PROFILE=$(PROFILE): no experiments/$(PROFILE)/sweep.toml (profiles: $(notdir $(patsubst %/sweep.toml,%,$(wildcard experiments/*/sweep.toml)))))
+endif
+include $(CASES_MK)
+-include pipeline/analysis.mk
+endif
+
+$(CASES_MK): $(wildcard experiments/$(PROFILE)/*.toml) $(BIN)/granbeam-sweep
+	$(SWEEP_CMD)
+# A deleted stage config is written again (the sweep rewrites every missing one).
+$(RUNS)/configs/%.toml:
+	$(SWEEP_CMD)
+
+# $(call run_stage,<stage>,<resolved config>,<input checkpoint or ->,<case>): runs the stage to
+# $@ (written through a temporary file and rename by the stage), logs to logs/<profile>/<case>/,
+# resumes from $@.interrupted.h5 when an earlier run of the same config and input was interrupted.
+run_stage = $(LAUNCH) pipeline/run_stage.sh $(STAGE_BIN_$(1)) $(2) $(3) $@ $(LOGS)/$(4)/$(1).log $(THREADS)
+# A shared stage output: a relative symbolic link to the case that computes it.
+link_stage = @ln -sfn $(1) $@.tmp.$$$$ && mv -Tf $@.tmp.$$$$ $@
+
+runs: $(RUN_FILES)
+
+status:
+	@pipeline/status.sh "$(PROFILE)" "$(OWNED_FILES_prepare)" "$(OWNED_FILES_jam)" "$(OWNED_FILES_bend)" \
+	  "$(LINKED_FILES)" "$(addprefix $(FIGS)/,$(addsuffix .pdf,$(FIGURE_NAMES)))" \
+	  "$(addprefix $(TABLES)/,$(addsuffix .md,$(TABLE_NAMES)))"
+
+cost: | $(BIN)/granbeam-inspect
+	@pipeline/cost.sh "$(PROFILE)" $(BIN)/granbeam-inspect "$(MAKE)" \
+	  "$(OWNED_FILES_prepare) $(OWNED_FILES_jam) $(OWNED_FILES_bend)" \
+	  "$(addprefix $(FIGS)/,$(addsuffix .pdf,$(FIGURE_NAMES)))"
+
+# --- benchmarks --------------------------------------------------------------------------------
 # Peer scene (10,000 dense frictional spheres): granbeam at 1 and 2 threads and, when the Debian
 # `lammps` package is installed (make bench-deps), LAMMPS at 1 and 2 ranks, alternating.
 # Writes results/bench/peer.json and results/bench/peer.md.

@@ -1,0 +1,48 @@
+#!/usr/bin/env bash
+# make cost: wall and CPU time of every stage of a profile, read from the provenance of its
+# checkpoints (/parameters/provenance), and the total behind every figure (the stage outputs it
+# depends on, found by walking make's own dependency database; shared stages counted once per
+# figure). Usage: cost.sh <profile> <granbeam-inspect> <make> <stage outputs> <figures>
+set -uo pipefail
+profile=$1 inspect=$2 make=$3 files=$4 figures=$5
+declare -A wall cpu
+field() { sed -n "s/.*\"$1\":\([-0-9.eE+]*\).*/\1/p" <<< "$2"; }
+total_w=0 total_c=0 n=0 missing=0
+printf '%-58s %10s %10s %12s\n' "stage output (profile $profile)" "wall [s]" "CPU [s]" "steps"
+for f in $files; do
+  if [ ! -e "$f" ]; then missing=$((missing + 1)); continue; fi
+  j=$("$inspect" --json "$f" 2>/dev/null) || { echo "cost: $f: unreadable checkpoint" >&2; continue; }
+  w=$(field wall_time "$j"); c=$(field cpu_time "$j"); s=$(field steps "$j")
+  real=$(readlink -f "$f"); wall[$real]=$w; cpu[$real]=$c
+  printf '%-58s %10.1f %10.1f %12s\n' "$f" "$w" "$c" "$s"
+  total_w=$(awk -v a="$total_w" -v b="$w" 'BEGIN { print a + b }')
+  total_c=$(awk -v a="$total_c" -v b="$c" 'BEGIN { print a + b }')
+  n=$((n + 1))
+done
+printf '%-58s %10.1f %10.1f\n' "total ($n stages, $missing not run yet)" "$total_w" "$total_c"
+[ -z "$figures" ] && exit 0
+echo
+printf '%-58s %10s %10s %8s\n' "figure" "wall [s]" "CPU [s]" "stages"
+# Make's database: "target: prerequisites" lines of the rules it read (no recipe is run: -q).
+$make -pq --no-print-directory PROFILE="$profile" runs 2>/dev/null | awk -v figs="$figures" '
+  /^# Files/ { infiles = 1 }
+  infiles && /^[^#\t .][^=]*:([^=]|$)/ {
+    t = $0; sub(/:.*/, "", t); p = $0; sub(/^[^:]*:+/, "", p); sub(/\|/, " ", p)
+    deps[t] = deps[t] " " p }
+  function walk(t, f,   n, a, i) { if (seen[f, t]++) return; if (t ~ /\.h5$/) print f, t
+    n = split(deps[t], a, " "); for (i = 1; i <= n; i++) walk(a[i], f) }
+  END { n = split(figs, F, " "); for (i = 1; i <= n; i++) walk(F[i], F[i]) }' |
+while read -r fig h5; do
+  [ -e "$h5" ] && echo "$fig $(readlink -f "$h5")"
+done | sort -u | {
+  declare -A fw fc fn
+  order=()
+  while read -r fig real; do
+    [ -n "${wall[$real]:-}" ] || continue
+    [ -z "${fn[$fig]:-}" ] && order+=("$fig")
+    fw[$fig]=$(awk -v a="${fw[$fig]:-0}" -v b="${wall[$real]}" 'BEGIN { print a + b }')
+    fc[$fig]=$(awk -v a="${fc[$fig]:-0}" -v b="${cpu[$real]}" 'BEGIN { print a + b }')
+    fn[$fig]=$(( ${fn[$fig]:-0} + 1 ))
+  done
+  for fig in "${order[@]}"; do printf '%-58s %10.1f %10.1f %8d\n' "$fig" "${fw[$fig]}" "${fc[$fig]}" "${fn[$fig]}"; done
+}

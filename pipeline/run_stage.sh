@@ -1,0 +1,49 @@
+#!/usr/bin/env bash
+# Runs one pipeline stage (docs/pipeline.md). Usage:
+#   run_stage.sh <stage executable> <resolved config> <input checkpoint | -> <output> <log> <threads>
+# The stage writes <output> through a temporary file and rename, so a failed or interrupted run
+# never leaves a partial <output>. On SIGINT/SIGTERM/SIGUSR1 (SLURM's --signal=USR1@120 before
+# the time limit) the stage writes <output minus .h5>.interrupted.h5 and exits 3; the next run of this
+# script with the same config and the same input resumes from it (bit-identical to an
+# uninterrupted run). An interrupted checkpoint made from another config or input is discarded.
+set -uo pipefail
+if [ $# -ne 6 ]; then echo "usage: $0 EXE CONFIG INPUT|- OUT LOG THREADS" >&2; exit 2; fi
+exe=$1 cfg=$2 in=$3 out=$4 log=$5 threads=$6
+stage=$(basename "$exe"); stage=${stage#granbeam-}
+for f in "$exe" "$cfg"; do [ -e "$f" ] || { echo "run_stage: $f: no such file" >&2; exit 2; }; done
+if [ "$in" != - ] && [ ! -e "$in" ]; then echo "run_stage: input $in: no such file" >&2; exit 2; fi
+mkdir -p "$(dirname "$out")" "$(dirname "$log")"
+
+# What the interrupted checkpoint must match: the config's content and the input's identity.
+key=$(sha256sum < "$cfg" | cut -d' ' -f1)
+[ "$in" != - ] && key="$key $(stat -L -c '%s %Y' "$in")"
+resume="${out%.h5}.interrupted.h5" keyfile="$out.resume-key"
+if [ -f "$resume" ] && [ -f "$keyfile" ] && [ "$(cat "$keyfile")" = "$key" ]; then
+  args=(--resume "$resume")
+  echo "[$(date -u +%FT%TZ)] $stage $out: resuming from $resume" | tee -a "$log"
+else
+  rm -f "$resume"
+  echo "$key" > "$keyfile"
+  args=(--config "$cfg")
+  [ "$in" != - ] && args+=(--in "$in")
+  echo "[$(date -u +%FT%TZ)] $stage $out" > "$log"
+  echo "[$(date -u +%FT%TZ)] $stage $out"
+fi
+# Forward the signals SLURM or the user send to this wrapper to the stage (it checkpoints).
+"$exe" "${args[@]}" --out "$out" --threads "$threads" --log-level info >> "$log" 2>&1 &
+pid=$!
+trap 'kill -USR1 $pid 2>/dev/null' USR1
+trap 'kill -TERM $pid 2>/dev/null' TERM
+trap 'kill -INT $pid 2>/dev/null' INT
+while true; do
+  wait $pid; rc=$?
+  # wait returns early (rc > 128) when a trapped signal arrives; wait again for the stage's exit.
+  if [ $rc -gt 128 ] && kill -0 $pid 2>/dev/null; then continue; fi
+  break
+done
+case $rc in
+  0) rm -f "$keyfile" "$resume" ;;
+  3) echo "run_stage: $out interrupted; checkpoint $resume kept, rerun make to resume" >&2 ;;
+  *) echo "run_stage: $stage failed (exit $rc) for $out; last lines of $log:" >&2; tail -n 5 "$log" >&2 ;;
+esac
+exit $rc
