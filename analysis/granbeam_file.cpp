@@ -2,6 +2,9 @@
 
 #include <fmt/format.h>
 
+#include <toml++/toml.h>
+#include <cmath>
+#include <limits>
 #include <sstream>
 
 #include "sim/core/error.hpp"
@@ -100,6 +103,19 @@ double GranbeamFile::frame_time(long frame) const {
   }
 }
 
+std::vector<double> GranbeamFile::frame_times() const {
+  if (frames_ == 0) fail("has no frames (/particles/grains/position/value)");
+  try {
+    return h5::read_doubles(file_, "/particles/grains/position/time", {frames_});
+  } catch (const std::exception& e) {
+    fail(e.what());
+  }
+}
+
+bool GranbeamFile::has_observable(const std::string& name) const {
+  return h5::exists(file_, "/observables/" + name + "/value");
+}
+
 Series GranbeamFile::observable(const std::string& name) const {
   const std::string g = "/observables/" + name;
   if (!h5::exists(file_, g)) fail(fmt::format("has no observable {}", g));
@@ -125,7 +141,52 @@ std::string GranbeamFile::config_value(const std::string& key) const {
   const std::string prefix = key + " = ";
   while (std::getline(in, line))
     if (line.rfind(prefix, 0) == 0) return line.substr(prefix.size());
-  fail(fmt::format("config key '{}' not in /parameters/config_effective", key));
+  const std::string beam = beam_config_value(key);
+  if (!beam.empty()) return beam;
+  fail(fmt::format(
+      "config key '{}' neither in /parameters/config_effective nor in the stored beam config",
+      key));
+}
+
+std::string GranbeamFile::beam_config_value(const std::string& key) const {
+  if (!h5::exists(file_, "/parameters/config_toml")) return "";
+  try {
+    const toml::table scene =
+        toml::parse(h5::read_string_dataset(file_, "/parameters/config_toml"));
+    const auto text = scene["stage"]["beam_config"].value<std::string>();
+    if (!text) return "";
+    const toml::table beam = toml::parse(*text);
+    const toml::node_view<const toml::node> v = beam.at_path(key);
+    if (const auto d = v.value<double>()) return fmt::format("{:.17g}", *d);
+    if (const auto b = v.value<bool>()) return *b ? "true" : "false";
+    if (const auto t = v.value<std::string>()) return *t;
+    return "";
+  } catch (const std::exception& e) {
+    fail(fmt::format("stored beam config unreadable: {}", e.what()));
+  }
+}
+
+double GranbeamFile::provenance_number(const std::string& attribute) const {
+  try {
+    if (!h5::exists(file_, "/parameters/provenance"))
+      return std::numeric_limits<double>::quiet_NaN();
+    h5::Id prov(H5Oopen(file_, "/parameters/provenance", H5P_DEFAULT));
+    if (!h5::has_attribute(prov, attribute)) return std::numeric_limits<double>::quiet_NaN();
+    return h5::read_double_attribute(prov, attribute);
+  } catch (const std::exception& e) {
+    fail(e.what());
+  }
+}
+
+std::string GranbeamFile::provenance_text(const std::string& attribute) const {
+  try {
+    if (!h5::exists(file_, "/parameters/provenance")) return "unknown";
+    h5::Id prov(H5Oopen(file_, "/parameters/provenance", H5P_DEFAULT));
+    if (!h5::has_attribute(prov, attribute)) return "unknown";
+    return h5::read_string_attribute(prov, attribute);
+  } catch (const std::exception& e) {
+    fail(e.what());
+  }
 }
 
 double GranbeamFile::config_number(const std::string& key) const {

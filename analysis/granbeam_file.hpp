@@ -31,18 +31,33 @@ class GranbeamFile {
   std::vector<double> radii(long frame) const;  // fixed radius or the frame's (growth)
   double frame_time(long frame) const;
 
+  // Times of every frame of /particles/grains/position (s).
+  std::vector<double> frame_times() const;
+
   // /observables/<name>/{time, value} for a scalar observable.
   Series observable(const std::string& name) const;
+  bool has_observable(const std::string& name) const;
 
-  // A value of /parameters/config_effective (`dotted.key = value` lines), as text.
+  // A value of /parameters/config_effective (`dotted.key = value` lines), as text; keys that are
+  // not there are looked up in the beam config the stage executables store in
+  // /parameters/config_toml ([stage] beam_config, e.g. `grains.mu_init`, `jam.dp_target`; only
+  // the keys the beam file sets).
   std::string config_value(const std::string& key) const;
   double config_number(const std::string& key) const;
+
+  // /parameters/provenance attributes (NaN / "unknown" where absent).
+  double provenance_number(const std::string& attribute) const;
+  std::string provenance_text(const std::string& attribute) const;
+
+  // The open file, for readers of further groups (e.g. contact_snapshots.hpp).
+  hid_t handle() const { return file_; }
+  [[noreturn]] void fail(const std::string& what) const;
 
   // Plane walls of the final state (/checkpoint/walls/planes), empty when there are none.
   void final_planes(std::vector<Vec3>& point, std::vector<Vec3>& normal) const;
 
  private:
-  [[noreturn]] void fail(const std::string& what) const;
+  std::string beam_config_value(const std::string& key) const;  // "" when absent
   std::vector<double> frame_slab(const std::string& dataset, std::size_t frame,
                                  std::size_t per_frame) const;
 

@@ -10,6 +10,7 @@
 #include <limits>
 
 #include "analysis/coarse_grain.hpp"
+#include "analysis/contact_snapshots.hpp"
 #include "analysis/coordination.hpp"
 #include "analysis/d2min.hpp"
 #include "analysis/granbeam_file.hpp"
@@ -19,6 +20,7 @@
 #include "analysis/stress_strain.hpp"
 #include "analysis/table.hpp"
 #include "analysis/voronoi.hpp"
+#include "analysis/windows.hpp"
 #include "sim/core/error.hpp"
 
 using namespace granbeam;
@@ -45,24 +47,56 @@ struct StressStrainOptions {
 };
 
 struct CurveResult {
-  std::vector<double> epsilon, sigma;
-  StiffnessFit stiffness;
-  StrengthResult strength;
+  std::vector<double> epsilon, sigma;  // the whole curve as recorded
+  std::vector<double> direction;       // loading_direction (+1 loading, -1 unloading)
+  std::size_t branch = 0;              // samples of the first loading branch
+  StiffnessFit stiffness;              // of the first loading branch
+  StrengthResult strength;             // of the first loading branch
 };
 
+// E_b and Y_b come from the first loading branch: the samples before the first negative
+// /observables/loading_direction (a cyclic run); the whole curve when there is no such observable.
 CurveResult analyse_curve(const GranbeamFile& f, const StressStrainOptions& o) {
   CurveResult c;
   c.epsilon = f.observable("epsilon").value;
   c.sigma = f.observable("sigma").value;
   if (c.epsilon.size() != c.sigma.size())
     throw InputError(f.path() + ": /observables/epsilon and /observables/sigma differ in length");
-  try {
-    c.stiffness = fit_stiffness(c.epsilon, c.sigma, o.epsilon_max);
-  } catch (const std::invalid_argument& e) {
-    throw InputError(f.path() + ": " + e.what());
+  c.direction.assign(c.epsilon.size(), 1.0);
+  if (f.has_observable("loading_direction")) {
+    c.direction = f.observable("loading_direction").value;
+    if (c.direction.size() != c.epsilon.size())
+      throw InputError(f.path() + ": /observables/loading_direction and epsilon differ in length");
   }
-  c.strength = ultimate_strength(c.epsilon, c.sigma, o.filter_width, o.epsilon_max);
+  c.branch = static_cast<std::size_t>(
+      std::find_if(c.direction.begin(), c.direction.end(), [](double d) { return d < 0.0; }) -
+      c.direction.begin());
+  const std::vector<double> e(c.epsilon.begin(), c.epsilon.begin() + long(c.branch)),
+      g(c.sigma.begin(), c.sigma.begin() + long(c.branch));
+  try {
+    c.stiffness = fit_stiffness(e, g, o.epsilon_max);
+  } catch (const std::invalid_argument& ex) {
+    throw InputError(f.path() + ": " + ex.what());
+  }
+  c.strength = ultimate_strength(e, g, o.filter_width, o.epsilon_max);
   return c;
+}
+
+// Y_b or NaN; epsilon_Y or NaN.
+double yb_of(const CurveResult& c) {
+  return c.strength.found ? c.strength.strength : kNaN;
+}
+double eps_y_of(const CurveResult& c) {
+  return c.strength.found ? c.strength.strain : kNaN;
+}
+
+// A config number or NaN where the key is in neither the scene nor the beam config.
+double optional_number(const GranbeamFile& f, const std::string& key) {
+  try {
+    return f.config_number(key);
+  } catch (const InputError&) {
+    return kNaN;
+  }
 }
 
 void note_curve(Table& t, const CurveResult& c, const StressStrainOptions& o) {
@@ -81,11 +115,16 @@ int stress_strain(const std::string& in, const std::string& out, const std::stri
   const CurveResult c = analyse_curve(f, o);
   Table t{"stress-strain", {}, {provenance(f)}, {}, {}};
   note_curve(t, c, o);
-  t.columns = {{"epsilon", "1"},       {"sigma", "Pa"},           {"epsilon_smooth", "1"},
-               {"sigma_smooth", "Pa"}, {"dsigma_depsilon", "Pa"}, {"d2sigma_depsilon2", "Pa"}};
-  for (std::size_t k = 0; k < c.epsilon.size(); ++k)
-    t.add_row({c.epsilon[k], c.sigma[k], c.strength.epsilon_smooth[k], c.strength.sigma_smooth[k],
-               c.strength.slope[k], c.strength.curvature[k]});
+  t.note("first_loading_branch", std::to_string(c.branch) + " samples (E_b and Y_b from these)");
+  t.columns = {{"epsilon", "1"},          {"sigma", "Pa"},           {"epsilon_smooth", "1"},
+               {"sigma_smooth", "Pa"},    {"dsigma_depsilon", "Pa"}, {"d2sigma_depsilon2", "Pa"},
+               {"loading_direction", "1"}};
+  for (std::size_t k = 0; k < c.epsilon.size(); ++k) {
+    const bool b = k < c.branch;
+    t.add_row({c.epsilon[k], c.sigma[k], b ? c.strength.epsilon_smooth[k] : kNaN,
+               b ? c.strength.sigma_smooth[k] : kNaN, b ? c.strength.slope[k] : kNaN,
+               b ? c.strength.curvature[k] : kNaN, c.direction[k]});
+  }
   t.write(out);
   if (!summary.empty()) {
     Table s{"stress-strain summary", {}, {provenance(f)}, {}, {}};
@@ -104,28 +143,43 @@ int stress_strain(const std::string& in, const std::string& out, const std::stri
 }
 
 int friction_fit(const std::vector<std::string>& ins, const std::string& out,
-                 const std::string& curve, const std::string& mu_key,
+                 const std::string& curve, const std::string& mu_key, const std::string& label,
                  const StressStrainOptions& o) {
   Table t{
       "friction-fit", {}, {}, {{"mu_p", "1"}, {"E_b", "Pa"}, {"Y_b", "Pa"}, {"Y_b_fit", "Pa"}}, {}};
-  std::vector<double> mu, yb, eb;
+  std::vector<double> mu, yb, eb, mu_all, yb_all, eb_all;
+  double e_p = kNaN;
   for (const std::string& in : ins) {
     const GranbeamFile f(in);
     const CurveResult c = analyse_curve(f, o);
-    if (!c.strength.found) throw InputError(in + ": no Y_b (no sigma'' sign change in the curve)");
     t.inputs.push_back(provenance(f));
-    mu.push_back(f.config_number(mu_key)), eb.push_back(c.stiffness.modulus),
-        yb.push_back(c.strength.strength);
+    const double e = optional_number(f, "materials.grain.youngs_modulus");
+    if (t.inputs.size() == 1)
+      e_p = e;
+    else if (!(e == e_p))
+      e_p = kNaN;  // mixed particle stiffness: reported as NaN
+    mu_all.push_back(f.config_number(mu_key)), eb_all.push_back(c.stiffness.modulus),
+        yb_all.push_back(yb_of(c));
+    if (c.strength.found)
+      mu.push_back(mu_all.back()), eb.push_back(eb_all.back()), yb.push_back(yb_all.back());
   }
   ExponentialFit fit;
+  std::string status = "ok";
   try {
     fit = fit_exponential(mu, yb);
   } catch (const std::invalid_argument& e) {
-    throw InputError(fmt::format("{}: {}", out, e.what()));
+    status =
+        fmt::format("not fitted: {} of {} runs have a Y_b ({})", mu.size(), ins.size(), e.what());
+    fit.y0 = fit.y_inf = fit.rate = fit.y0_stderr = fit.y_inf_stderr = fit.rate_stderr = fit.rss =
+        kNaN;
   }
+  if (!label.empty()) t.note("label", label);
+  t.note("E_p", e_p, "Pa");
   t.note("mu_key", mu_key);
   t.note("filter_width", o.filter_width, "samples");
   t.note("model", "Y_b = (Y0 - Yinf) exp(-a mu_p) + Yinf");
+  t.note("fit_status", status);
+  t.note("runs_with_Y_b", std::to_string(mu.size()));
   t.note("Y0", fit.y0, "Pa");
   t.note("Y0_stderr", fit.y0_stderr, "Pa");
   t.note("Yinf", fit.y_inf, "Pa");
@@ -133,13 +187,14 @@ int friction_fit(const std::vector<std::string>& ins, const std::string& out,
   t.note("a", fit.rate, "1");
   t.note("a_stderr", fit.rate_stderr, "1");
   t.note("rss", fit.rss, "Pa^2");
-  for (std::size_t k = 0; k < mu.size(); ++k)
-    t.add_row({mu[k], eb[k], yb[k], exponential_model(fit.y0, fit.y_inf, fit.rate, mu[k])});
+  for (std::size_t k = 0; k < mu_all.size(); ++k)
+    t.add_row({mu_all[k], eb_all[k], yb_all[k],
+               exponential_model(fit.y0, fit.y_inf, fit.rate, mu_all[k])});
   std::sort(t.rows.begin(), t.rows.end());
   t.write(out);
   if (!curve.empty()) {
     Table c{"friction-fit curve", t.notes, t.inputs, {{"mu_p", "1"}, {"Y_b_fit", "Pa"}}, {}};
-    const auto [lo, hi] = std::minmax_element(mu.begin(), mu.end());
+    const auto [lo, hi] = std::minmax_element(mu_all.begin(), mu_all.end());
     for (int k = 0; k <= 200; ++k) {
       const double m = *lo + (*hi - *lo) * k / 200.0;
       c.add_row({m, exponential_model(fit.y0, fit.y_inf, fit.rate, m)});
@@ -211,10 +266,48 @@ int pair_correlation_cmd(const std::string& in, const std::string& out, long fra
   return 0;
 }
 
+// Value of an observable series at the sample nearest in time to t.
+double at_time(const Series& s, double t) {
+  if (s.time.empty()) return kNaN;
+  std::size_t best = 0;
+  for (std::size_t k = 1; k < s.time.size(); ++k)
+    if (std::abs(s.time[k] - t) < std::abs(s.time[best] - t)) best = k;
+  return s.value[best];
+}
+
+// --at-sigma: the frame pair (k, k + stride), stride frames = the strain increment (see
+// d2min-windows), whose mean sigma is nearest `at_sigma`, among pairs in the first loading branch.
+// Sets ref_frame and frame; a NaN at_sigma leaves them.
+void pick_pair(const GranbeamFile& f, double at_sigma, double increment, long& ref_frame,
+               long& frame) {
+  if (std::isnan(at_sigma)) return;
+  const Series eps = f.observable("epsilon"), sig = f.observable("sigma");
+  const Series dir =
+      f.has_observable("loading_direction") ? f.observable("loading_direction") : Series{};
+  double frame_strain = optional_number(f, "bend.output_strain");
+  if (std::isnan(frame_strain)) frame_strain = 1e-4;
+  std::size_t stride = 0;
+  try {
+    stride = frame_stride(frame_strain, increment);
+  } catch (const std::invalid_argument& e) {
+    throw InputError(f.path() + ": " + e.what());
+  }
+  const std::vector<double> times = f.frame_times();
+  double best = std::numeric_limits<double>::infinity();
+  for (std::size_t k = 0; k + stride < times.size(); ++k) {
+    if (!dir.value.empty() && at_time(dir, times[k + stride]) < 0.0) break;
+    const double s = 0.5 * (at_time(sig, times[k]) + at_time(sig, times[k + stride]));
+    if (std::abs(s - at_sigma) < best)
+      best = std::abs(s - at_sigma), ref_frame = long(k), frame = long(k + stride);
+  }
+  if (!std::isfinite(best)) throw InputError(f.path() + ": fewer frames than one strain increment");
+}
+
 int d2min_cmd(const std::string& in, const std::string& out, long ref_frame, long frame,
               double cutoff_d, int min_contacts, const std::string& ac_out, double ac_r_max_d,
-              int ac_bins) {
+              int ac_bins, double at_sigma, double increment) {
   const GranbeamFile f(in);
+  pick_pair(f, at_sigma, increment, ref_frame, frame);
   const auto x0 = f.positions(ref_frame), x1 = f.positions(frame);
   const auto r0 = f.radii(ref_frame);
   const double d = mean_diameter(r0);
@@ -290,8 +383,9 @@ int voronoi_cmd(const std::string& in, const std::string& out, long frame) {
 }
 
 int displacement_cmd(const std::string& in, const std::string& out, long ref_frame, long frame,
-                     double spacing_d, bool mass_weighted) {
+                     double spacing_d, bool mass_weighted, double at_sigma, double increment) {
   const GranbeamFile f(in);
+  pick_pair(f, at_sigma, increment, ref_frame, frame);
   const auto x0 = f.positions(ref_frame), x1 = f.positions(frame);
   const auto r = f.radii(frame);
   const double d = mean_diameter(r);
@@ -327,11 +421,472 @@ int displacement_cmd(const std::string& in, const std::string& out, long ref_fra
   return 0;
 }
 
+// --- force per contact ------------------------------------------------------------------------
+
+// Y_b and epsilon_Y of a run's own curve, NaN where it has no curve or no Y_b.
+void curve_strength(const GranbeamFile& f, const StressStrainOptions& o, double& yb,
+                    double& eps_y) {
+  yb = eps_y = kNaN;
+  if (!f.has_observable("epsilon") || !f.has_observable("sigma")) return;
+  try {
+    const CurveResult c = analyse_curve(f, o);
+    yb = yb_of(c), eps_y = eps_y_of(c);
+  } catch (const InputError&) {
+  }
+}
+
+void note_case(Table& t, const GranbeamFile& f) {
+  t.note("mu_p", optional_number(f, "materials.grain.friction"), "1");
+  t.note("E_p", optional_number(f, "materials.grain.youngs_modulus"), "Pa");
+}
+
+int force_per_contact_cmd(const std::string& in, const std::string& out, double threshold,
+                          const StressStrainOptions& o) {
+  const GranbeamFile f(in);
+  const ContactSnapshots c = read_contact_snapshots(f);
+  double yb, eps_y;
+  curve_strength(f, o, yb, eps_y);
+  Table t{"force-per-contact", {}, {provenance(f)}, {}, {}};
+  note_case(t, f);
+  t.note("mu", c.mu, "1 (attribute of /contacts/grains)");
+  t.note("threshold", threshold, "1 (at the Coulomb limit: |F_t| >= threshold mu F_n)");
+  t.note("Y_b", yb, "Pa");
+  t.note("epsilon_Y", eps_y, "1");
+  t.columns = {{"step", "1"},
+               {"time", "s"},
+               {"epsilon", "1"},
+               {"sigma", "Pa"},
+               {"contacts", "1"},
+               {"mean_force", "N"},
+               {"mean_normal_force", "N"},
+               {"mean_tangential_force", "N"},
+               {"coulomb_fraction", "1"},
+               {"at_limit", "1"},
+               {"undefined_coulomb_ratio", "1"}};
+  std::size_t undefined = 0;
+  for (std::size_t s = 0; s < c.snapshots(); ++s) {
+    const ContactForceSummary m =
+        contact_force_summary(c, std::size_t(c.offset[s]), std::size_t(c.offset[s + 1]), threshold);
+    undefined += m.undefined_ratio;
+    t.add_row({double(c.step[s]), c.time[s], c.epsilon[s], c.sigma[s], double(m.contacts),
+               m.mean_force, m.mean_normal, m.mean_tangential, m.coulomb_fraction,
+               double(m.at_limit), double(m.undefined_ratio)});
+  }
+  t.note("undefined_coulomb_ratio_total",
+         std::to_string(undefined) +
+             " contacts with NaN coulomb_ratio (mu F_n <= 0), not at the limit");
+  t.write(out);
+  return 0;
+}
+
+// --- D_min over a bending run in sigma windows -----------------------------------------------
+
+struct WindowOptions {
+  double strain_increment = 5e-4, window = 25e3, slab_width = 4.0, cutoff = 1.5;
+  int min_contacts = 3, height_bins = 10, ac_bins = 20;
+  double ac_r_max = 5.0;
+  std::string mean_out, height_out, ac_out, phi_out;
+};
+
+struct PairResult {
+  std::size_t ref = 0, cur = 0;
+  double epsilon = 0, sigma = 0, phi = 0;
+  long window = 0;
+  std::vector<double> dmin;  // D_min / d_mean, NaN where excluded
+  std::vector<std::uint8_t> valid;
+  std::vector<double> xi, h;  // local normalised height and height, reference frame
+};
+
+int d2min_windows_cmd(const std::string& in, const WindowOptions& w,
+                      const StressStrainOptions& so) {
+  if (w.mean_out.empty() && w.height_out.empty() && w.ac_out.empty() && w.phi_out.empty())
+    throw InputError(
+        "d2min-windows: give at least one of --mean, --height, --autocorrelation, "
+        "--local-phi");
+  const GranbeamFile f(in);
+  const Series eps = f.observable("epsilon"), sig = f.observable("sigma");
+  const bool has_phi = f.has_observable("volume_fraction");
+  const Series phi = has_phi ? f.observable("volume_fraction") : Series{};
+  double yb, eps_y;
+  curve_strength(f, so, yb, eps_y);
+  const std::vector<double> times = f.frame_times();
+  std::vector<double> fe, fs, fp;
+  for (double t : times)
+    fe.push_back(at_time(eps, t)), fs.push_back(at_time(sig, t)),
+        fp.push_back(has_phi ? at_time(phi, t) : kNaN);
+  // Frames are written every bend.output_strain of nominal strain (rod travel); the default of
+  // docs/beam-format.md where the beam config does not set it.
+  double frame_strain = optional_number(f, "bend.output_strain");
+  if (std::isnan(frame_strain)) frame_strain = 1e-4;
+  std::size_t stride = 0;
+  try {
+    stride = frame_stride(frame_strain, w.strain_increment);
+  } catch (const std::invalid_argument& e) {
+    throw InputError(in + ": " + e.what());
+  }
+  std::vector<PairResult> pairs;
+  std::size_t excluded = 0;
+  double d_mean = 0.0;
+  for (std::size_t k = 0; k + stride < times.size(); k += stride) {
+    PairResult p;
+    p.ref = k, p.cur = k + stride;
+    const auto x0 = f.positions(long(k)), x1 = f.positions(long(k + stride));
+    const auto r0 = f.radii(long(k));
+    const double d = mean_diameter(r0);
+    d_mean = d;
+    const Coordination c = coordination(x0.size(), find_contacts(x0, r0), {});
+    const D2minResult r = d2min(x0, x1, w.cutoff * d, c.contact_count, w.min_contacts);
+    excluded += r.excluded_few_contacts + r.excluded_singular;
+    const LocalHeight lh = local_height(x0, r0, w.slab_width * d);
+    p.epsilon = 0.5 * (fe[k] + fe[k + stride]), p.sigma = 0.5 * (fs[k] + fs[k + stride]);
+    p.phi = 0.5 * (fp[k] + fp[k + stride]);
+    p.window = sigma_window(p.sigma, w.window);
+    for (std::size_t i = 0; i < x0.size(); ++i) {
+      const bool ok = r.status[i] == D2minStatus::ok;
+      p.valid.push_back(ok);
+      p.dmin.push_back(ok ? std::sqrt(r.d2min[i]) / d : kNaN);
+      p.h.push_back(lh.h[i]);
+      p.xi.push_back(lh.half_thickness[i] > 0 ? lh.h[i] / lh.half_thickness[i] : 0.0);
+    }
+    pairs.push_back(std::move(p));
+  }
+  if (pairs.empty()) throw InputError(in + ": fewer frames than one strain increment");
+  auto base = [&](const std::string& what) {
+    Table t{what, {}, {provenance(f)}, {}, {}};
+    note_case(t, f);
+    t.note("Y_b", yb, "Pa");
+    t.note("epsilon_Y", eps_y, "1");
+    t.note("strain_increment",
+           fmt::format("{} frames x bend.output_strain {:.6g} = {:.6g} nominal (asked {:.6g})",
+                       stride, frame_strain, stride * frame_strain, w.strain_increment));
+    t.note("pairs",
+           "consecutive frames k, k + stride; sigma and epsilon of a pair: the mean of its two "
+           "frames");
+    t.note("sigma_window", w.window, "Pa");
+    t.note("d_mean", d_mean, "m");
+    t.note("neighbour_cutoff", w.cutoff, "d_mean");
+    t.note("min_contacts", std::to_string(w.min_contacts));
+    t.note("excluded_total",
+           std::to_string(excluded) + " particle-pairs (few contacts or singular Y)");
+    t.note("height",
+           fmt::format("local: slabs of {} d_mean along x; faces = extreme grain surfaces; "
+                       "top (compression) h > 0, bottom (tension) h < 0",
+                       w.slab_width));
+    return t;
+  };
+  // Windows present, in increasing order.
+  std::vector<long> windows;
+  for (const PairResult& p : pairs) windows.push_back(p.window);
+  std::sort(windows.begin(), windows.end());
+  windows.erase(std::unique(windows.begin(), windows.end()), windows.end());
+
+  if (!w.mean_out.empty()) {
+    Table t = base("d2min-windows mean");
+    t.columns = {{"ref_frame", "1"},     {"frame", "1"},
+                 {"epsilon", "1"},       {"sigma", "Pa"},
+                 {"window", "1"},        {"Dmin_mean", "d_mean"},
+                 {"Dmin_top", "d_mean"}, {"Dmin_bottom", "d_mean"},
+                 {"phi", "1"},           {"particles", "1"}};
+    for (const PairResult& p : pairs) {
+      double a = 0, at = 0, ab = 0, n = 0, nt = 0, nb = 0;
+      for (std::size_t i = 0; i < p.dmin.size(); ++i) {
+        if (!p.valid[i]) continue;
+        a += p.dmin[i], n += 1;
+        if (p.h[i] > 0)
+          at += p.dmin[i], nt += 1;
+        else
+          ab += p.dmin[i], nb += 1;
+      }
+      t.add_row({double(p.ref), double(p.cur), p.epsilon, p.sigma, double(p.window),
+                 n > 0 ? a / n : kNaN, nt > 0 ? at / nt : kNaN, nb > 0 ? ab / nb : kNaN, p.phi, n});
+    }
+    t.write(w.mean_out);
+  }
+  if (!w.height_out.empty()) {
+    Table t = base("d2min-windows height");
+    t.note("blocks", "one gnuplot data block (index) per sigma window, increasing sigma");
+    t.columns = {
+        {"window", "1"},      {"sigma_lo", "Pa"},      {"sigma_hi", "Pa"},
+        {"sigma_mean", "Pa"}, {"pairs", "1"},          {"xi", "1 (h / local half thickness)"},
+        {"h", "m"},           {"Dmin_mean", "d_mean"}, {"count", "1"}};
+    for (long win : windows) {
+      HeightProfile hp(w.height_bins);
+      double ssum = 0, np = 0;
+      for (const PairResult& p : pairs) {
+        if (p.window != win) continue;
+        ssum += p.sigma, np += 1;
+        for (std::size_t i = 0; i < p.dmin.size(); ++i)
+          if (p.valid[i]) hp.add(p.xi[i], p.h[i], p.dmin[i]);
+      }
+      t.new_block();
+      for (int b = 0; b < hp.bins(); ++b)
+        t.add_row({double(win), win * w.window, (win + 1) * w.window, ssum / np, np,
+                   hp.xi_centre(b), hp.mean_h(b), hp.mean_value(b), hp.count(b)});
+    }
+    t.write(w.height_out);
+  }
+  if (!w.ac_out.empty()) {
+    Table t = base("d2min-windows autocorrelation");
+    t.note("blocks",
+           "one gnuplot data block (index) per sigma window; C(r)/C(0) averaged over the "
+           "window's pairs (bins with partners)");
+    t.columns = {{"window", "1"}, {"sigma_lo", "Pa"},     {"sigma_hi", "Pa"}, {"sigma_mean", "Pa"},
+                 {"pairs", "1"},  {"r_over_d_mean", "1"}, {"C_over_C0", "1"}};
+    for (long win : windows) {
+      std::vector<double> sum(std::size_t(w.ac_bins), 0.0), cnt(std::size_t(w.ac_bins), 0.0), r;
+      double ssum = 0, np = 0;
+      for (std::size_t q = 0; q < pairs.size(); ++q) {
+        const PairResult& p = pairs[q];
+        if (p.window != win) continue;
+        ssum += p.sigma, np += 1;
+        const auto x0 = f.positions(long(p.ref));
+        std::vector<double> v(p.dmin.size());
+        for (std::size_t i = 0; i < v.size(); ++i) v[i] = p.valid[i] ? p.dmin[i] : 0.0;
+        Autocorrelation a;
+        try {
+          a = autocorrelation(x0, v, p.valid, w.ac_r_max * d_mean, w.ac_bins);
+        } catch (const std::invalid_argument&) {
+          continue;  // no valid particle in this pair
+        }
+        r = a.r;
+        for (std::size_t b = 0; b < a.c.size(); ++b)
+          if (a.particles[b] > 0) sum[b] += a.c[b], cnt[b] += 1;
+      }
+      if (r.empty()) continue;
+      t.new_block();
+      for (std::size_t b = 0; b < r.size(); ++b)
+        t.add_row({double(win), win * w.window, (win + 1) * w.window, ssum / np, np, r[b] / d_mean,
+                   cnt[b] > 0 ? sum[b] / cnt[b] : kNaN});
+    }
+    t.write(w.ac_out);
+  }
+  if (!w.phi_out.empty()) {
+    Table t = base("d2min-windows local-phi");
+    t.note("pairs_used", "per sigma window the pair whose sigma is nearest the window centre");
+    t.note("delta_phi",
+           "radical Voronoi phi of the later frame minus that of the reference frame; "
+           "containers: each frame's centre bounding box grown by the largest radius");
+    t.columns = {{"window", "1"},
+                 {"sigma", "Pa"},
+                 {"above_Y_b", "1 (epsilon > epsilon_Y; NaN: no Y_b)"},
+                 {"top", "1 (h > 0)"},
+                 {"index", "1"},
+                 {"Dmin", "d_mean"},
+                 {"phi_ref", "1"},
+                 {"phi", "1"},
+                 {"delta_phi", "1"},
+                 {"on_boundary", "1"}};
+    auto voro = [&](std::size_t frame) {
+      const auto x = f.positions(long(frame));
+      const auto r = f.radii(long(frame));
+      Vec3 lo, hi;
+      bounding_box(x, lo, hi);
+      const double rmax = *std::max_element(r.begin(), r.end());
+      lo -= Vec3{rmax, rmax, rmax}, hi += Vec3{rmax, rmax, rmax};
+      try {
+        return radical_voronoi(x, r, lo, hi);
+      } catch (const std::invalid_argument& e) {
+        throw InputError(in + ": " + e.what());
+      }
+    };
+    for (long win : windows) {
+      const PairResult* best = nullptr;
+      const double centre = (win + 0.5) * w.window;
+      for (const PairResult& p : pairs)
+        if (p.window == win &&
+            (!best || std::abs(p.sigma - centre) < std::abs(best->sigma - centre)))
+          best = &p;
+      const VoronoiVolumes v0 = voro(best->ref), v1 = voro(best->cur);
+      const double above = std::isnan(eps_y) ? kNaN : (best->epsilon > eps_y ? 1.0 : 0.0);
+      for (std::size_t i = 0; i < best->dmin.size(); ++i) {
+        if (!best->valid[i]) continue;
+        t.add_row({double(win), best->sigma, above, best->h[i] > 0 ? 1.0 : 0.0, double(i),
+                   best->dmin[i], v0.volume_fraction[i], v1.volume_fraction[i],
+                   v1.volume_fraction[i] - v0.volume_fraction[i],
+                   double(v0.on_boundary[i] || v1.on_boundary[i])});
+      }
+    }
+    t.write(w.phi_out);
+  }
+  return 0;
+}
+
+// --- beam properties and strength-fit tables ----------------------------------------------------
+
+std::string case_name(const std::string& path) {
+  const std::filesystem::path p(path);
+  return p.has_parent_path() ? p.parent_path().filename().string() : p.stem().string();
+}
+
+std::string fmt_num(double v, const char* spec) {
+  return std::isfinite(v) ? fmt::format(fmt::runtime(spec), v) : std::string("n/a");
+}
+
+std::string provenance_line(const GranbeamFile& f) {
+  return fmt::format("{} config_sha256={} git_describe={}", f.path(), f.config_sha256(),
+                     f.git_describe());
+}
+
+int beam_properties_cmd(const std::vector<std::string>& ins, const std::string& out,
+                        const std::string& md, const std::string& tex,
+                        const StressStrainOptions& o) {
+  Table t{"beam-properties", {}, {}, {}, {}};
+  t.note("rows",
+         "one per input, in input order; bending files give E_b, Y_b (first loading "
+         "branch), phi_bend and z of their first frame; jammed files phi and z of their "
+         "last frame");
+  t.note("filter_width", o.filter_width, "samples");
+  t.columns = {{"E_p", "Pa"},
+               {"mu_init", "1"},
+               {"mu_p", "1 (NaN: no bending)"},
+               {"phi_init", "1"},
+               {"dp", "Pa"},
+               {"E_b", "Pa"},
+               {"E_b_stderr", "Pa"},
+               {"Y_b", "Pa"},
+               {"phi_bend", "1"},
+               {"z", "1"},
+               {"z_without_rattlers", "1"}};
+  TextTable text;
+  text.caption =
+      "Beam properties of every case: stiffness E_b, ultimate strength Y_b, volume "
+      "fraction at the onset of bending phi_bend and coordination number z.";
+  text.columns_markdown = {"case",     "E_p (MPa)", "mu_init",   "mu_p",     "phi_init",
+                           "dp (kPa)", "E_b (MPa)", "Y_b (kPa)", "phi_bend", "z"};
+  text.columns_latex = {"case",
+                        "$E_\\text{p}$ (MPa)",
+                        "$\\mu_\\text{init}$",
+                        "$\\mu_\\text{p}$",
+                        "$\\phi_\\text{init}$",
+                        "$\\Delta p$ (kPa)",
+                        "$E_\\text{b}$ (MPa)",
+                        "$Y_\\text{b}$ (kPa)",
+                        "$\\phi_\\text{bend}$",
+                        "$z$"};
+  for (const std::string& in : ins) {
+    const GranbeamFile f(in);
+    const bool bending = f.has_observable("epsilon") && f.has_observable("sigma");
+    const long frame = bending ? 0 : -1;
+    const double e_p = optional_number(f, "materials.grain.youngs_modulus");
+    double mu_init = optional_number(f, "grains.mu_init");
+    if (std::isnan(mu_init) && !bending) mu_init = optional_number(f, "materials.grain.friction");
+    const double mu_p = bending ? optional_number(f, "materials.grain.friction") : kNaN;
+    const double phi_init = optional_number(f, "grains.phi_init");
+    const double dp = optional_number(f, "jam.dp_target");
+    double eb = kNaN, eb_err = kNaN, yb = kNaN;
+    if (bending) {
+      const CurveResult c = analyse_curve(f, o);
+      eb = c.stiffness.modulus, eb_err = c.stiffness.modulus_stderr, yb = yb_of(c);
+    }
+    double phi = kNaN;
+    if (f.has_observable("volume_fraction")) {
+      const Series s = f.observable("volume_fraction");
+      if (!s.value.empty()) phi = bending ? s.value.front() : s.value.back();
+    }
+    const auto x = f.positions(frame);
+    const auto r = f.radii(frame);
+    const Coordination c = coordination(x.size(), find_contacts(x, r), {});
+    t.add_row({e_p, mu_init, mu_p, phi_init, dp, eb, eb_err, yb, phi, c.z, c.z_without_rattlers});
+    t.inputs.push_back(provenance(f));
+    text.rows.push_back(
+        {case_name(in), fmt_num(e_p / 1e6, "{:g}"), fmt_num(mu_init, "{:g}"), fmt_num(mu_p, "{:g}"),
+         fmt_num(phi_init, "{:g}"), fmt_num(dp / 1e3, "{:g}"), fmt_num(eb / 1e6, "{:.3g}"),
+         fmt_num(yb / 1e3, "{:.3g}"), fmt_num(phi, "{:.4f}"), fmt_num(c.z, "{:.3f}")});
+    text.provenance.push_back(provenance_line(f));
+  }
+  text.footnotes = {
+      "n/a: not bent (prepare and jam only), no Y_b found (no sign change of "
+      "sigma'' after the initial rise), or the key is not set in the case's beam "
+      "config. z: particle contacts per particle, rattlers included."};
+  if (!out.empty()) t.write(out);
+  if (!md.empty()) text.write_markdown(md);
+  if (!tex.empty()) text.write_latex(tex);
+  return 0;
+}
+
+int strength_table_cmd(const std::vector<std::string>& ins, const std::string& md,
+                       const std::string& tex) {
+  struct Row {
+    double e_p;
+    std::string label;
+    DatTable d;
+  };
+  std::vector<Row> rows;
+  for (const std::string& in : ins) {
+    DatTable d;
+    try {
+      d = read_dat_table(in);
+    } catch (const std::runtime_error& e) {
+      throw InputError(e.what());
+    }
+    if (d.note_text("Y0").empty()) throw InputError(in + ": not a friction-fit table (no Y0 line)");
+    rows.push_back({d.note("E_p"), d.note_text("label"), std::move(d)});
+  }
+  std::stable_sort(rows.begin(), rows.end(), [](const Row& a, const Row& b) {
+    return a.e_p != b.e_p ? a.e_p < b.e_p : a.label < b.label;
+  });
+  TextTable t;
+  t.caption =
+      "Fit parameters of Y_b(mu_p) = (Y0 - Yinf) exp(-a mu_p) + Yinf for each particle "
+      "stiffness E_p and protocol (value \u00b1 standard error).";
+  t.columns_markdown = {"E_p (MPa)", "protocol", "Y0 (kPa)", "Yinf (kPa)", "a", "runs"};
+  t.columns_latex = {"$E_\\text{p}$ (MPa)",         "protocol", "$Y_\\text{b}^0$ (kPa)",
+                     "$Y_\\text{b}^\\infty$ (kPa)", "$a$",      "runs"};
+  std::vector<std::string> notes;
+  for (std::size_t k = 0; k < rows.size(); ++k) {
+    const DatTable& d = rows[k].d;
+    const bool first = k == 0 || rows[k - 1].e_p != rows[k].e_p;
+    if (first && k > 0) t.group_starts.push_back(k);
+    auto pm = [&](const std::string& key, double scale) {
+      const double v = d.note(key), e = d.note(key + "_stderr");
+      if (!std::isfinite(v)) return std::string("n/a");
+      return fmt::format("{:.2f} \u00b1 {:.2f}", v / scale, e / scale);
+    };
+    t.rows.push_back({first ? fmt_num(rows[k].e_p / 1e6, "{:g}") : "",
+                      rows[k].label.empty() ? "?" : rows[k].label, pm("Y0", 1e3), pm("Yinf", 1e3),
+                      pm("a", 1.0),
+                      d.note_text("runs_with_Y_b") + "/" + std::to_string(d.rows.size())});
+    if (d.note_text("fit_status") != "ok")
+      notes.push_back(fmt::format("E_p = {} MPa, protocol {}: {}",
+                                  fmt_num(rows[k].e_p / 1e6, "{:g}"), rows[k].label,
+                                  d.note_text("fit_status")));
+    for (const std::string& in : d.inputs()) t.provenance.push_back(in);
+  }
+  t.footnotes = notes;
+  t.footnotes.push_back(
+      "runs: runs with a Y_b / runs of the sweep group; fit by variable "
+      "projection then Levenberg-Marquardt, standard errors from s^2 (J^T J)^-1.");
+  if (!md.empty()) t.write_markdown(md);
+  if (!tex.empty()) t.write_latex(tex);
+  return 0;
+}
+
+int provenance_cmd(const std::vector<std::string>& ins, const std::string& out) {
+  Table t{"provenance",
+          {},
+          {},
+          {{"wall_time", "s"}, {"cpu_time", "s"}, {"steps", "1"}, {"threads", "1"}},
+          {}};
+  double wall = 0, cpu = 0;
+  for (const std::string& in : ins) {
+    const GranbeamFile f(in);
+    t.inputs.push_back(provenance(f));
+    const double w = f.provenance_number("wall_time"), c = f.provenance_number("cpu_time");
+    t.add_row({w, c, f.provenance_number("steps"), f.provenance_number("threads")});
+    if (std::isfinite(w)) wall += w;
+    if (std::isfinite(c)) cpu += c;
+  }
+  t.note("total_wall_time", wall, "s");
+  t.note("total_cpu_time", cpu, "s");
+  t.write(out);
+  return 0;
+}
+
 int analyze(int argc, char** argv) {
   CLI::App app{"granbeam-analyze: tables (.dat) from granbeam HDF5 files (docs/analysis.md)"};
   app.require_subcommand(1);
   StressStrainOptions sso;
-  std::string in, out, summary, curve, ac_out, mu_key = "materials.grain.friction";
+  std::string in, out, summary, curve, ac_out, label, mu_key = "materials.grain.friction";
   std::vector<std::string> ins, keys;
   long frame = -1, ref_frame = 0;
   double r_max = 5.0, random_factor = 20.0, cutoff = 1.5, ac_r_max = 5.0, spacing = 1.0;
@@ -354,6 +909,7 @@ int analyze(int argc, char** argv) {
   ff->add_option("--out", out, "one row per run, fit parameters in the header")->required();
   ff->add_option("--curve", curve, "the fitted curve sampled in mu_p");
   ff->add_option("--mu-key", mu_key, "config key of the friction coefficient");
+  ff->add_option("--label", label, "label noted in the table (e.g. the protocol)");
   filter(ff);
   auto* co = app.add_subcommand("coordination", "contact numbers of one frame per file");
   co->add_option("--in", ins, "HDF5 files")->required();
@@ -391,19 +947,72 @@ int analyze(int argc, char** argv) {
   di->add_option("--frame", frame, "later frame");
   di->add_option("--spacing", spacing, "grid spacing, mean diameters")->check(CLI::PositiveNumber);
   di->add_flag("--mass-weighted", mass, "weight by mass instead of number");
+  double at_sigma = kNaN, increment = 5e-4;
+  for (CLI::App* a : {dm, di}) {
+    a->add_option(
+        "--at-sigma", at_sigma,
+        "instead of the frames: the pair a strain increment apart nearest this sigma, Pa");
+    a->add_option("--strain-increment", increment, "with --at-sigma")->check(CLI::PositiveNumber);
+  }
+  double threshold = 0.95;
+  auto* fp = app.add_subcommand("force-per-contact", "force per contact versus sigma");
+  fp->add_option("--in", in, "bending HDF5 file with /contacts/grains")->required();
+  fp->add_option("--out", out, "one row per contact snapshot")->required();
+  fp->add_option("--threshold", threshold, "Coulomb-limit fraction")->check(CLI::Range(0.0, 1.0));
+  filter(fp);
+  WindowOptions wo;
+  auto* dw = app.add_subcommand("d2min-windows",
+                                "D_min between frames a strain increment apart, in sigma windows");
+  dw->add_option("--in", in, "bending HDF5 file")->required();
+  dw->add_option("--mean", wo.mean_out, "table: mean D_min (all, top, bottom) and phi per pair");
+  dw->add_option("--height", wo.height_out, "table: D_min versus height per sigma window");
+  dw->add_option("--autocorrelation", wo.ac_out, "table: C(r)/C(0) per sigma window");
+  dw->add_option("--local-phi", wo.phi_out, "table: D_min and Voronoi delta phi per particle");
+  dw->add_option("--strain-increment", wo.strain_increment, "strain between compared frames")
+      ->check(CLI::PositiveNumber);
+  dw->add_option("--window", wo.window, "sigma interval, Pa")->check(CLI::PositiveNumber);
+  dw->add_option("--height-bins", wo.height_bins)->check(CLI::PositiveNumber);
+  dw->add_option("--slab-width", wo.slab_width, "x slabs of the local faces, mean diameters")
+      ->check(CLI::PositiveNumber);
+  dw->add_option("--cutoff", wo.cutoff, "neighbour cutoff, mean diameters")
+      ->check(CLI::PositiveNumber);
+  dw->add_option("--min-contacts", wo.min_contacts);
+  dw->add_option("--ac-r-max", wo.ac_r_max, "in mean diameters")->check(CLI::PositiveNumber);
+  dw->add_option("--ac-bins", wo.ac_bins)->check(CLI::PositiveNumber);
+  filter(dw);
+  std::string md, tex;
+  auto* bp = app.add_subcommand("beam-properties", "E_b, Y_b, phi_bend, z of every case");
+  bp->add_option("--in", ins, "bending or jammed HDF5 files (case = parent folder)")->required();
+  bp->add_option("--out", out, "one row per input (.dat)");
+  bp->add_option("--markdown", md, "table as Markdown");
+  bp->add_option("--latex", tex, "table as LaTeX");
+  filter(bp);
+  auto* st = app.add_subcommand("strength-table", "Y_b(mu_p) fit parameters table");
+  st->add_option("--in", ins, "friction-fit tables (.dat, with --label)")->required();
+  st->add_option("--markdown", md, "table as Markdown");
+  st->add_option("--latex", tex, "table as LaTeX");
+  auto* pv = app.add_subcommand("provenance", "config hashes and cost of run files");
+  pv->add_option("--in", ins, "HDF5 files")->required();
+  pv->add_option("--out", out, "one row per file")->required();
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     return app.exit(e) == 0 ? 0 : 2;
   }
   if (ss->parsed()) return stress_strain(in, out, summary, sso);
-  if (ff->parsed()) return friction_fit(ins, out, curve, mu_key, sso);
+  if (ff->parsed()) return friction_fit(ins, out, curve, mu_key, label, sso);
   if (co->parsed()) return coordination_cmd(ins, out, frame, keys);
   if (pc->parsed()) return pair_correlation_cmd(in, out, frame, r_max, bins, random_factor, seed);
   if (dm->parsed())
-    return d2min_cmd(in, out, ref_frame, frame, cutoff, min_contacts, ac_out, ac_r_max, ac_bins);
+    return d2min_cmd(in, out, ref_frame, frame, cutoff, min_contacts, ac_out, ac_r_max, ac_bins,
+                     at_sigma, increment);
   if (vo->parsed()) return voronoi_cmd(in, out, frame);
-  return displacement_cmd(in, out, ref_frame, frame, spacing, mass);
+  if (fp->parsed()) return force_per_contact_cmd(in, out, threshold, sso);
+  if (dw->parsed()) return d2min_windows_cmd(in, wo, sso);
+  if (bp->parsed()) return beam_properties_cmd(ins, out, md, tex, sso);
+  if (st->parsed()) return strength_table_cmd(ins, md, tex);
+  if (pv->parsed()) return provenance_cmd(ins, out);
+  return displacement_cmd(in, out, ref_frame, frame, spacing, mass, at_sigma, increment);
 }
 
 }  // namespace

@@ -18,116 +18,9 @@ namespace fs = std::filesystem;
 using granbeam::test_support::exe;
 using granbeam::test_support::run_command;
 
-namespace {
+#include "tests/analysis/synthetic_files.hpp"
 
-fs::path scratch() {
-  const fs::path d = fs::temp_directory_path() / ("granbeam_analyze_" + std::to_string(::getpid()));
-  fs::create_directories(d);
-  return d;
-}
-
-struct Synthetic {
-  std::vector<double> epsilon, sigma;     // observables (may be empty)
-  std::vector<std::vector<Vec3>> frames;  // positions per frame (may be empty)
-  std::vector<double> radius;
-  std::string config_effective = "materials.grain.friction = 0.3\n";
-  std::string sha = "0123abcd";
-};
-
-void write_file(const fs::path& path, const Synthetic& s) {
-  h5::Id fapl = h5::file_access_plist();
-  h5::Id f(H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, fapl));
-  {
-    h5::Id g = h5::create_group(f, "h5md");
-    h5::Id c = h5::create_group(g, "creator");
-    h5::write_string_attribute(c, "name", "granbeam");
-  }
-  {
-    h5::Id p = h5::create_group(f, "parameters");
-    h5::write_string_dataset(p, "config_effective", s.config_effective);
-    h5::Id prov = h5::create_group(p, "provenance");
-    h5::write_string_attribute(prov, "config_sha256", s.sha);
-    h5::write_string_attribute(prov, "git_describe", "synthetic-1");
-  }
-  h5::Id obs = h5::create_group(f, "observables");
-  if (!s.epsilon.empty()) {
-    h5::TimeSeries e(obs, "epsilon", {}, "1"), g(obs, "sigma", {}, "Pa");
-    for (std::size_t k = 0; k < s.epsilon.size(); ++k) {
-      e.append(static_cast<long long>(k), 0.01 * k, &s.epsilon[k]);
-      g.append(static_cast<long long>(k), 0.01 * k, &s.sigma[k]);
-    }
-  }
-  if (!s.frames.empty()) {
-    h5::Id p = h5::create_group(f, "particles");
-    h5::Id g = h5::create_group(p, "grains");
-    const auto n = static_cast<hsize_t>(s.radius.size());
-    h5::write_doubles(g, "radius", {n}, s.radius.data(), "m");
-    h5::TimeSeries pos(g, "position", {n, 3}, "m");
-    for (std::size_t k = 0; k < s.frames.size(); ++k)
-      pos.append(static_cast<long long>(k), 2.5 * k, &s.frames[k][0].x);
-  }
-}
-
-struct Dat {
-  std::vector<std::string> header;
-  std::vector<std::vector<double>> rows;
-  double note(const std::string& key) const {
-    for (const std::string& h : header)
-      if (h.rfind("# " + key + " = ", 0) == 0) return std::stod(h.substr(key.size() + 5));
-    ADD_FAILURE() << "no header line " << key;
-    return NAN;
-  }
-  bool has(const std::string& text) const {
-    for (const std::string& h : header)
-      if (h.find(text) != std::string::npos) return true;
-    return false;
-  }
-};
-
-Dat read_dat(const fs::path& path) {
-  std::ifstream in(path);
-  Dat d;
-  std::string line;
-  while (std::getline(in, line)) {
-    if (line.empty()) continue;
-    if (line[0] == '#') {
-      d.header.push_back(line);
-      continue;
-    }
-    std::istringstream s(line);
-    std::vector<double> row;
-    std::string tok;
-    while (s >> tok) row.push_back(tok == "NaN" ? NAN : std::stod(tok));
-    d.rows.push_back(row);
-  }
-  return d;
-}
-
-// sigma = scale (E eps - B (tanh((eps - ec)/w) + tanh(ec/w))): inflection at ec.
-Synthetic tanh_run(double scale) {
-  Synthetic s;
-  for (int k = 0; k <= 300; ++k) {
-    const double e = 1e-4 * k;
-    s.epsilon.push_back(e);
-    s.sigma.push_back(scale * (5e6 * e - 2e4 * (std::tanh((e - 0.01) / 0.002) + std::tanh(5.0))));
-  }
-  return s;
-}
-const double kYUnit = 5e6 * 0.01 - 2e4 * std::tanh(5.0);  // Y_b of tanh_run(1)
-
-std::vector<Vec3> cubic(int n, double a) {
-  std::vector<Vec3> x;
-  for (int i = 0; i < n; ++i)
-    for (int j = 0; j < n; ++j)
-      for (int k = 0; k < n; ++k) x.push_back({a * i, a * j, a * k});
-  return x;
-}
-
-std::string cli(const std::string& args) {
-  return exe("granbeam-analyze") + " " + args;
-}
-
-}  // namespace
+using namespace granbeam::test_support;
 
 TEST(GranbeamAnalyze, StressStrain_WritesEbYbAndInputProvenance) {
   const fs::path dir = scratch(), in = dir / "ss.h5", out = dir / "results/ss.dat",
@@ -139,7 +32,7 @@ TEST(GranbeamAnalyze, StressStrain_WritesEbYbAndInputProvenance) {
   ASSERT_EQ(r.code, 0) << r.output;
   const Dat d = read_dat(out);
   EXPECT_EQ(d.rows.size(), 301u);
-  EXPECT_EQ(d.rows[0].size(), 6u);
+  EXPECT_EQ(d.rows[0].size(), 7u);  // + loading_direction
   EXPECT_TRUE(d.has("config_sha256=0123abcd git_describe=synthetic-1"));
   EXPECT_TRUE(d.has("1:epsilon[1] 2:sigma[Pa]"));
   EXPECT_NEAR(d.note("Y_b"), kYUnit, 1e-4 * kYUnit);

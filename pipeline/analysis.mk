@@ -1,0 +1,174 @@
+# Analysis rules: run checkpoints -> results tables -> figures, tables and the gallery
+# (docs/analysis.md, "Make rules"). Included by the top-level Makefile after
+# runs/$(PROFILE)/cases.mk, which defines CASES, CASES_BEND, SWEEPS, SWEEP_<s>, GROUPS_<s>,
+# SWEEP_<s>_<group> and ROLE_<role>. Needs PROFILE, RUNS, RESULTS, FIGS, TABLES, BIN, LAUNCH and
+# ANALYZE. Results tables are flat files under $(RESULTS)/; per-case ones carry the case name.
+# Every recipe writes to a temporary name and renames (granbeam-analyze does so itself).
+
+# --- choices with defaults (override on the command line or in the top-level Makefile) ---
+GNUPLOT ?= gnuplot
+# Extra prerequisites of every results table (e.g. $(BIN)/granbeam-analyze to redo the analyses
+# when the analyser changes); empty by default so that a rebuilt binary does not redo them.
+ANALYSIS_DEPS ?=
+# Strain between the two frames compared by D2min and the displacement field (the paper's 2.5 s at
+# the paper's rod speed is 5.9e-4 of strain; rounded to a multiple of the bending frame spacing).
+STRAIN_INCREMENT ?= 5e-4
+# Width of the sigma windows of the D_min analyses (physics.md).
+SIGMA_WINDOW ?= 25e3
+# Stresses of the low- and high-strain snapshots (paper Figs. 8 and 9), Pa.
+SIGMA_LOW ?= 15e3
+SIGMA_HIGH ?= 100e3
+# Stress window of d2min_vs_height_friction (paper Fig. 13: 175-200 kPa); the figure takes the
+# highest window every case reaches when a case does not reach this one.
+FRICTION_WINDOW ?= 7
+# Cases of the force-per-contact and D_min-versus-friction figures: protocol B at the largest
+# E_p (paper: E_p = 100 MPa); falls back to the reference case.
+FORCE_GROUP ?= E100
+FORCE_CASES ?= $(or $(SWEEP_B_$(FORCE_GROUP)),$(ROLE_reference))
+# Groups (first-axis labels) of the D_min-and-phi-versus-stress figure (paper: E_p = 10, 100 MPa).
+DPHI_GROUPS ?= $(or $(filter E10 E100,$(GROUPS_A)),$(firstword $(GROUPS_A)) $(lastword $(GROUPS_A)))
+# Protocol sweeps (heatmaps, fits) and the preparation sweeps (coordination), with the config key
+# of each preparation sweep's varied quantity.
+PROTOCOLS ?= $(filter A B,$(SWEEPS))
+PREP_SWEEPS ?= $(filter phi_init dp,$(SWEEPS))
+COORD_KEY_phi_init ?= grains.phi_init
+COORD_KEY_dp ?= jam.dp_target
+FIGURE_STYLE := figures/style.gp figures/terminal.gp figures/viridis.pal
+
+FIGURE_NAMES := packing_coordination pair_correlation stress_strain_example heatmap_protocol_A \
+  heatmap_protocol_B stiffness_strength_vs_friction force_per_contact displacement_field \
+  d2min_snapshots d2min_autocorrelation d2min_vs_local_volume_fraction d2min_vs_height_stress \
+  d2min_vs_height_friction d2min_and_phi_vs_stress
+TABLE_NAMES := strength_fit_parameters beam_properties
+GALLERY = $(FIGS)/index.html
+
+REF := $(ROLE_reference)
+CYCLIC := $(ROLE_cyclic)
+D2MIN_CASES := $(sort $(REF) $(FORCE_CASES) \
+  $(foreach g,$(DPHI_GROUPS),$(foreach p,$(PROTOCOLS),$(SWEEP_$(p)_$(g)))))
+# Run file of a case: bending.h5 where it has a bending stage, else jammed.h5.
+run_file = $(if $(filter $(1),$(CASES_BEND)),$(RUNS)/$(1)/bending.h5,$(RUNS)/$(1)/jammed.h5)
+ALL_RUN_FILES := $(foreach c,$(CASES),$(RUNS)/$(c)/packing.h5 $(RUNS)/$(c)/jammed.h5) \
+  $(foreach c,$(CASES_BEND),$(RUNS)/$(c)/bending.h5)
+
+# --- results tables -----------------------------------------------------------------------------
+$(RESULTS)/stress_strain_example.dat $(RESULTS)/stress_strain_example_summary.dat &: \
+    $(RUNS)/$(REF)/bending.h5 $(ANALYSIS_DEPS)
+	$(ANALYZE) stress-strain --in $< --out $(RESULTS)/stress_strain_example.dat \
+	  --summary $(RESULTS)/stress_strain_example_summary.dat
+
+$(RESULTS)/stress_strain_cyclic.dat: $(RUNS)/$(CYCLIC)/bending.h5 $(ANALYSIS_DEPS)
+	$(ANALYZE) stress-strain --in $< --out $@
+
+$(RESULTS)/pair_correlation.dat: $(RUNS)/$(REF)/jammed.h5 $(ANALYSIS_DEPS)
+	$(ANALYZE) pair-correlation --in $< --out $@
+
+$(RESULTS)/displacement_low.dat: $(RUNS)/$(REF)/bending.h5 $(ANALYSIS_DEPS)
+	$(ANALYZE) displacement --in $< --out $@ --at-sigma $(SIGMA_LOW) --strain-increment $(STRAIN_INCREMENT)
+$(RESULTS)/displacement_high.dat: $(RUNS)/$(REF)/bending.h5 $(ANALYSIS_DEPS)
+	$(ANALYZE) displacement --in $< --out $@ --at-sigma $(SIGMA_HIGH) --strain-increment $(STRAIN_INCREMENT)
+$(RESULTS)/d2min_low.dat: $(RUNS)/$(REF)/bending.h5 $(ANALYSIS_DEPS)
+	$(ANALYZE) d2min --in $< --out $@ --at-sigma $(SIGMA_LOW) --strain-increment $(STRAIN_INCREMENT)
+$(RESULTS)/d2min_high.dat: $(RUNS)/$(REF)/bending.h5 $(ANALYSIS_DEPS)
+	$(ANALYZE) d2min --in $< --out $@ --at-sigma $(SIGMA_HIGH) --strain-increment $(STRAIN_INCREMENT)
+
+# Per bending case (pattern rules with several targets are made by one recipe run).
+$(RESULTS)/force_per_contact_%.dat: $(RUNS)/%/bending.h5 $(ANALYSIS_DEPS)
+	$(ANALYZE) force-per-contact --in $< --out $@
+$(RESULTS)/d2min_mean_%.dat $(RESULTS)/d2min_height_%.dat $(RESULTS)/d2min_autocorrelation_%.dat \
+    $(RESULTS)/d2min_local_phi_%.dat: $(RUNS)/%/bending.h5 $(ANALYSIS_DEPS)
+	$(ANALYZE) d2min-windows --in $< --strain-increment $(STRAIN_INCREMENT) --window $(SIGMA_WINDOW) \
+	  --mean $(RESULTS)/d2min_mean_$*.dat --height $(RESULTS)/d2min_height_$*.dat \
+	  --autocorrelation $(RESULTS)/d2min_autocorrelation_$*.dat \
+	  --local-phi $(RESULTS)/d2min_local_phi_$*.dat
+
+# Per protocol sweep: E_b, Y_b, phi_bend, z of its cases (heatmaps, findings); per sweep group the
+# Y_b(mu_p) fit (label = protocol).
+define protocol_rule
+$(RESULTS)/beam_properties_$(1).dat: $(foreach c,$(SWEEP_$(1)),$(RUNS)/$(c)/bending.h5) $(ANALYSIS_DEPS)
+	$$(ANALYZE) beam-properties --in $(foreach c,$(SWEEP_$(1)),$(RUNS)/$(c)/bending.h5) --out $$@
+endef
+define friction_rule
+$(RESULTS)/friction_fit_$(1)_$(2).dat $(RESULTS)/friction_fit_$(1)_$(2)_curve.dat &: \
+    $(foreach c,$(SWEEP_$(1)_$(2)),$(RUNS)/$(c)/bending.h5) $(ANALYSIS_DEPS)
+	$$(ANALYZE) friction-fit --label $(1) --in $(foreach c,$(SWEEP_$(1)_$(2)),$(RUNS)/$(c)/bending.h5) \
+	  --out $(RESULTS)/friction_fit_$(1)_$(2).dat --curve $(RESULTS)/friction_fit_$(1)_$(2)_curve.dat
+endef
+$(foreach p,$(PROTOCOLS),$(eval $(call protocol_rule,$(p)))\
+  $(foreach g,$(GROUPS_$(p)),$(eval $(call friction_rule,$(p),$(g)))))
+
+# Per preparation sweep group (one mu_init each): z of the jammed packings versus the varied key.
+define coordination_rule
+$(RESULTS)/coordination_$(1)_$(2).dat: $(foreach c,$(SWEEP_$(1)_$(2)),$(RUNS)/$(c)/jammed.h5) $(ANALYSIS_DEPS)
+	$$(ANALYZE) coordination --key $(COORD_KEY_$(1)) --key grains.mu_init \
+	  --in $(foreach c,$(SWEEP_$(1)_$(2)),$(RUNS)/$(c)/jammed.h5) --out $$@
+endef
+$(foreach s,$(PREP_SWEEPS),$(foreach g,$(GROUPS_$(s)),$(eval $(call coordination_rule,$(s),$(g)))))
+
+$(RESULTS)/provenance.dat: $(ALL_RUN_FILES) $(ANALYSIS_DEPS)
+	$(ANALYZE) provenance --in $(ALL_RUN_FILES) --out $@
+
+# --- figures: the tables each reads ------------------------------------------------------------
+FIG_INPUTS_packing_coordination = $(foreach s,$(PREP_SWEEPS),$(foreach g,$(GROUPS_$(s)),$(RESULTS)/coordination_$(s)_$(g).dat))
+FIG_INPUTS_pair_correlation = $(RESULTS)/pair_correlation.dat
+FIG_INPUTS_stress_strain_example = $(RESULTS)/stress_strain_example.dat \
+  $(RESULTS)/stress_strain_example_summary.dat $(if $(CYCLIC),$(RESULTS)/stress_strain_cyclic.dat)
+FIG_INPUTS_heatmap_protocol_A = $(RESULTS)/beam_properties_A.dat
+FIG_INPUTS_heatmap_protocol_B = $(RESULTS)/beam_properties_B.dat
+FIG_INPUTS_stiffness_strength_vs_friction = $(foreach p,$(PROTOCOLS),$(foreach g,$(GROUPS_$(p)),\
+  $(RESULTS)/friction_fit_$(p)_$(g).dat $(RESULTS)/friction_fit_$(p)_$(g)_curve.dat))
+FIG_INPUTS_force_per_contact = $(foreach c,$(FORCE_CASES),$(RESULTS)/force_per_contact_$(c).dat)
+FIG_INPUTS_displacement_field = $(RESULTS)/displacement_low.dat $(RESULTS)/displacement_high.dat
+FIG_INPUTS_d2min_snapshots = $(RESULTS)/d2min_low.dat $(RESULTS)/d2min_high.dat
+FIG_INPUTS_d2min_autocorrelation = $(RESULTS)/d2min_autocorrelation_$(REF).dat
+FIG_INPUTS_d2min_vs_local_volume_fraction = $(RESULTS)/d2min_local_phi_$(REF).dat
+FIG_INPUTS_d2min_vs_height_stress = $(RESULTS)/d2min_height_$(REF).dat
+FIG_INPUTS_d2min_vs_height_friction = $(foreach c,$(FORCE_CASES),$(RESULTS)/d2min_height_$(c).dat)
+FIG_INPUTS_d2min_and_phi_vs_stress = $(foreach g,$(DPHI_GROUPS),$(foreach p,$(PROTOCOLS),\
+  $(foreach c,$(SWEEP_$(p)_$(g)),$(RESULTS)/d2min_mean_$(c).dat)))
+
+# Variables handed to every figure script (lists are space-separated strings).
+FIG_VARS = PROFILE='$(PROFILE)'; RESULTS='$(RESULTS)'; REF='$(REF)'; \
+  FORCE_CASES='$(FORCE_CASES)'; DPHI_GROUPS='$(DPHI_GROUPS)'; FRICTION_WINDOW=$(FRICTION_WINDOW); \
+  PREP_SWEEPS='$(PREP_SWEEPS)'; $(foreach s,$(PREP_SWEEPS) $(PROTOCOLS),GROUPS_$(s)='$(GROUPS_$(s))'; )
+
+# gnuplot writes into a scratch OUTROOT; the png then the pdf are renamed into place.
+define figure_rule
+$(FIGS)/$(1).pdf $(FIGS)/$(1).png &: figures/$(1).gp $(FIGURE_STYLE) $(FIG_INPUTS_$(1))
+	@rm -rf $(FIGS)/.tmp.$(1)
+	$(LAUNCH) $(GNUPLOT) -e "$(FIG_VARS) OUTROOT='$(FIGS)/.tmp.$(1)'" figures/$(1).gp
+	mv -f $(FIGS)/.tmp.$(1)/$(PROFILE)/$(1).png $(FIGS)/$(1).png
+	mv -f $(FIGS)/.tmp.$(1)/$(PROFILE)/$(1).pdf $(FIGS)/$(1).pdf
+	@rm -rf $(FIGS)/.tmp.$(1)
+endef
+$(foreach f,$(FIGURE_NAMES),$(eval $(call figure_rule,$(f))))
+
+# --- tables ---------------------------------------------------------------------------------------
+STRENGTH_FITS = $(foreach p,$(PROTOCOLS),$(foreach g,$(GROUPS_$(p)),$(RESULTS)/friction_fit_$(p)_$(g).dat))
+$(TABLES)/strength_fit_parameters.md $(TABLES)/strength_fit_parameters.tex &: $(STRENGTH_FITS) $(ANALYSIS_DEPS)
+	$(ANALYZE) strength-table --in $(STRENGTH_FITS) --markdown $(TABLES)/strength_fit_parameters.md \
+	  --latex $(TABLES)/strength_fit_parameters.tex
+
+BEAM_FILES = $(foreach c,$(CASES),$(call run_file,$(c)))
+$(TABLES)/beam_properties.md $(TABLES)/beam_properties.tex &: $(BEAM_FILES) $(ANALYSIS_DEPS)
+	$(ANALYZE) beam-properties --in $(BEAM_FILES) --markdown $(TABLES)/beam_properties.md \
+	  --latex $(TABLES)/beam_properties.tex
+
+# --- gallery, findings, phony targets -----------------------------------------------------------
+FIGURE_FILES = $(foreach f,$(FIGURE_NAMES),$(FIGS)/$(f).pdf $(FIGS)/$(f).png)
+TABLE_FILES = $(foreach t,$(TABLE_NAMES),$(TABLES)/$(t).md $(TABLES)/$(t).tex)
+$(GALLERY): pipeline/gallery/gallery.sh $(FIGURE_FILES) $(TABLE_FILES) $(RESULTS)/provenance.dat
+	sh pipeline/gallery/gallery.sh --profile '$(PROFILE)' --figs $(FIGS) --tables $(TABLES) \
+	  --provenance $(RESULTS)/provenance.dat --cases '$(CASES)' --figures '$(FIGURE_NAMES)' \
+	  --table-names '$(TABLE_NAMES)' --out $@
+
+FINDINGS_INPUTS = $(foreach p,$(PROTOCOLS),$(RESULTS)/beam_properties_$(p).dat) \
+  $(FIG_INPUTS_packing_coordination)
+.PHONY: figures tables gallery check-findings clean-figures
+figures: $(FIGURE_FILES) $(GALLERY)
+tables: $(TABLE_FILES)
+gallery: $(GALLERY)
+check-findings: $(FINDINGS_INPUTS)
+	sh pipeline/gallery/check_findings.sh $(RESULTS)
+clean-figures:
+	rm -rf $(RESULTS) $(FIGS) $(TABLES)
