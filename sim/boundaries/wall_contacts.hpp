@@ -13,6 +13,7 @@
 
 #include "sim/boundaries/wall_geometry.hpp"
 #include "sim/contact/contact_history.hpp"
+#include "sim/contact/contact_report.hpp"
 #include "sim/contact/materials.hpp"
 #include "sim/contact/particle_contacts.hpp"
 #include "sim/contact/time_scales.hpp"
@@ -21,7 +22,7 @@
 namespace granbeam {
 
 template <class Spec, class Normal, class Tangential>
-class WallContacts final : public Effect {
+class WallContacts final : public Effect, public ContactReport {
  public:
   WallContacts(std::vector<Spec> specs, MaterialTable table, double skin,
                ContactTimeStepPolicy policy)
@@ -208,6 +209,25 @@ class WallContacts final : public Effect {
                      {st.point.x, st.point.y, st.point.z}});
     }
     return out;
+  }
+
+  // Grain contacts of the last force evaluation: the contact point lies (R_i - xi) from the
+  // centre along -n, so f . (x_c - x_i) = -(R_i - xi) f . n. Membrane vertices are not grains.
+  double love_weber_trace(const State& s) const override {
+    const ParticleArrays& p = s.particles;
+    const auto& walls = Spec::walls(s);
+    double t = 0.0;
+    for (std::size_t w = 0; w < specs_.size(); ++w) {
+      const std::vector<std::uint32_t>& c = candidates_[w];
+      if (buffer_[w].size() != c.size()) continue;
+      for (std::size_t k = 0; k < c.size(); ++k) {
+        const std::uint32_t i = c[k];
+        Vec3 n;
+        const double xi = specs_[w].overlap(walls[w], p.position[i], p.radius[i], n);
+        if (xi > 0.0) t -= (p.radius[i] - xi) * dot(buffer_[w][k].f, n);
+      }
+    }
+    return t;
   }
 
   std::size_t allocated_bytes(const State& s) const override {

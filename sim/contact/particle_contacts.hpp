@@ -14,6 +14,7 @@
 #include <fmt/format.h>
 
 #include "sim/contact/contact_history.hpp"
+#include "sim/contact/contact_report.hpp"
 #include "sim/contact/hertz_brilliantov_normal.hpp"
 #include "sim/contact/materials.hpp"
 #include "sim/contact/simd.hpp"
@@ -51,7 +52,7 @@ struct PairBuffers {
 };
 
 template <class Normal, class Tangential>
-class ParticleContacts final : public Effect {
+class ParticleContacts final : public Effect, public ContactReport {
   static constexpr bool kT = Tangential::kHasHistory;
   // The explicitly vectorised kernel implements exactly the Hertz-Brilliantov normal law.
   static constexpr bool kHasVectorKernel = std::is_same_v<Normal, HertzBrilliantovNormal>;
@@ -66,6 +67,8 @@ class ParticleContacts final : public Effect {
   void on_rebuild(State& s, const Workspace& w) override {
     const std::size_t npairs = w.neighbors.pair_count();
     buffer_.resize(npairs, kT);
+    evaluated_ = nullptr;  // until the next force evaluation
+    recorded_ = false;
     const ParticleArrays& p = s.particles;
     uniform_material_ = true;
     for (std::size_t i = 1; i < p.size(); ++i) uniform_material_ &= p.material[i] == p.material[0];
@@ -93,8 +96,17 @@ class ParticleContacts final : public Effect {
     ParticleArrays& p = s.particles;
     const NeighborList& nl = w.neighbors;
     const long long npairs = static_cast<long long>(nl.pair_count());
+    recorded_ = recording_;
+    evaluated_ = &nl;
+    if (recording_) {
+      // The reference path (same bits as the vector kernel), keeping F_n,cap and |F_t| per pair.
+      record_cap_.assign(static_cast<std::size_t>(npairs),
+                         std::numeric_limits<double>::quiet_NaN());
+      record_ft_.assign(static_cast<std::size_t>(npairs), 0.0);
+    }
     if constexpr (kHasVectorKernel) {
-      if (policy_.kernel == ContactKernel::Vectorized && uniform_material_ && p.size() > 0) {
+      if (policy_.kernel == ContactKernel::Vectorized && uniform_material_ && p.size() > 0 &&
+          !recording_) {
         resize_rows(p.size());
         compacted_.resize(static_cast<std::size_t>(omp_get_max_threads()));
         // One parallel region for the whole pair loop: pack rows, then each thread takes a fixed
@@ -193,6 +205,39 @@ class ParticleContacts final : public Effect {
     return table_;
   }
 
+  double love_weber_trace(const State& s) const override {
+    // f_i . (x_c - x_i) + f_j . (x_c - x_j) = -f_i . (x_i - x_j) for f_j = -f_i.
+    if (!evaluated_) return 0.0;
+    const ParticleArrays& p = s.particles;
+    const std::uint32_t* own = evaluated_->owner().data();
+    const std::uint32_t* par = evaluated_->partner().data();
+    double t = 0.0;
+    for (std::size_t k = 0; k < evaluated_->pair_count(); ++k) {
+      const double* f = &buffer_.fj[buffer_.stride * k];
+      const Vec3 d = p.position[own[k]] - p.position[par[k]];
+      t -= f[0] * d.x + f[1] * d.y + f[2] * d.z;
+    }
+    return t;
+  }
+  void set_recording(bool on) override {
+    recording_ = on;
+  }
+  bool recorded() const override {
+    return recorded_;
+  }
+  void grain_pairs(const State& s, std::vector<GrainPairRecord>& out) const override {
+    out.clear();
+    if (!recorded_ || !evaluated_) return;
+    const ParticleArrays& p = s.particles;
+    for (std::size_t k = 0; k < evaluated_->pair_count(); ++k) {
+      if (std::isnan(record_cap_[k])) continue;  // not touching
+      const double* f = &buffer_.fj[buffer_.stride * k];
+      const std::uint32_t i = evaluated_->owner()[k], j = evaluated_->partner()[k];
+      out.push_back({i, j, Vec3{f[0], f[1], f[2]}, record_cap_[k], record_ft_[k],
+                     table_.pair(p.material[i], p.material[j]).friction});
+    }
+  }
+
  private:
   // Reference implementation: one pair, plain scalar code (physics.md formulas).
   void pair_scalar(State& s, const NeighborList& nl, long long k) {
@@ -225,6 +270,7 @@ class ParticleContacts final : public Effect {
     const double xi_dot = -dot(v_ij, n);
     const ContactParameters& cp = table_.pair(p.material[i], p.material[j]);
     const double f_n = Normal::force(cp, sqrt_reff, xi, sqrt_xi, xi_dot);
+    if (recording_) record_cap_[k] = f_n;
     Vec3 f = n * f_n, ti, tj;
     if constexpr (kT) {
       // Lever arms to the contact point, b_ij = -(R_i - xi/2) n, b_ji = (R_j - xi/2) n.
@@ -234,6 +280,7 @@ class ParticleContacts final : public Effect {
       const double m_eff = p.mass[i] * p.mass[j] / (p.mass[i] + p.mass[j]);
       const Vec3 f_t = Tangential::force(cp, sqrt_reff, sqrt_xi, m_eff, f_n, n, v_t, s.dt,
                                          s.pair_history.spring[k]);
+      if (recording_) record_ft_[k] = norm(f_t);
       f += f_t;
       const Vec3 n_x_ft = cross(n, f_t);
       ti = n_x_ft * (-l_i);
@@ -444,7 +491,10 @@ class ParticleContacts final : public Effect {
   MaterialTable table_;
   ContactTimeStepPolicy policy_;
   bool uniform_material_ = false;
-  std::vector<double> pair_sqrt_reff_, pair_m_eff_;    // per pair, when radii are fixed
+  bool recording_ = false, recorded_ = false;
+  std::vector<double> record_cap_, record_ft_;       // per pair, while recording (NaN: no contact)
+  const NeighborList* evaluated_ = nullptr;          // the pair list of the last force evaluation
+  std::vector<double> pair_sqrt_reff_, pair_m_eff_;  // per pair, when radii are fixed
   std::vector<std::vector<std::uint32_t>> compacted_;  // per thread: pairs in contact
   PairBuffers buffer_;
   std::vector<double> rows_x_, rows_v_, rows_w_;

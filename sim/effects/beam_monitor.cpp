@@ -130,6 +130,20 @@ BeamMeasures measure_beam(const State& s, const BeamMonitorSettings& st, bool co
   return m;
 }
 
+double confining_pressure(const State& s, const std::vector<const ContactReport*>& reports) {
+  if (s.membrane.size() == 0) return 0.0;
+  const double volume = enclosed_volume(s.membrane.position, s.membrane.triangles);
+  double trace = 0.0;
+  for (const ContactReport* r : reports) trace += r->love_weber_trace(s);
+  return volume > 0.0 ? -trace / (3.0 * volume) : 0.0;
+}
+
+void BeamMonitor::attach(const EffectList& effects) {
+  reports_.clear();
+  for (const auto& e : effects)
+    if (const auto* r = dynamic_cast<const ContactReport*>(e.get())) reports_.push_back(r);
+}
+
 std::vector<Observable> BeamMonitor::observables(const State& s) const {
   const BeamMeasures m = measure_beam(s, settings_, true);
   std::vector<Observable> out{{"volume_fraction", "1", {m.volume_fraction}},
@@ -138,6 +152,8 @@ std::vector<Observable> BeamMonitor::observables(const State& s) const {
                               {"rms_speed", "m s-1", {m.rms_speed}},
                               {"strain_rate", "s-1", {m.strain_rate}},
                               {"beam_dimensions", "m", {m.dims[0], m.dims[1], m.dims[2]}}};
+  if (!reports_.empty())
+    out.push_back({"confining_pressure", "Pa", {confining_pressure(s, reports_)}});
   if (!s.planes.empty()) out.push_back({"mold_pressure", "Pa", {m.mold_pressure}});
   if (settings_.pressure > 0.0) {
     out.push_back({"force_balance", "1", {m.force_balance}});
@@ -148,6 +164,9 @@ std::vector<Observable> BeamMonitor::observables(const State& s) const {
     out.push_back({"deflection", "m", {m.deflection}});
     out.push_back({"sigma", "Pa", {m.sigma}});
     out.push_back({"epsilon", "1", {m.epsilon}});
+    // +1 while the rods move down (loading), -1 while they move up (cyclic unloading).
+    if (!s.cylinders.empty())
+      out.push_back({"loading_direction", "1", {s.cylinders[0].velocity.z > 0.0 ? -1.0 : 1.0}});
   }
   return out;
 }

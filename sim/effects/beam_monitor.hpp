@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "sim/contact/contact_report.hpp"
 #include "sim/core/effect.hpp"
 
 namespace granbeam {
@@ -44,15 +45,25 @@ struct BeamMeasures {
 };
 BeamMeasures measure_beam(const State& s, const BeamMonitorSettings& settings, bool contacts);
 
+// Confining pressure -trace(sigma)/3 of the Love-Weber stress sigma = (1/V) sum over all grain
+// contacts c (grain-grain, grain-membrane, grain-wall) and their grains i of f_c (x) (x_c - x_i),
+// V the membrane's enclosed volume, from the contact effects' last force evaluation.
+double confining_pressure(const State& s, const std::vector<const ContactReport*>& reports);
+
 class BeamMonitor final : public Effect {
  public:
   explicit BeamMonitor(BeamMonitorSettings settings) : settings_(std::move(settings)) {}
   std::string name() const override { return "beam_monitor"; }
   std::vector<Observable> observables(const State& s) const override;
   const BeamMonitorSettings& settings() const { return settings_; }
+  // The contact effects whose forces enter `confining_pressure` (the stages attach the scene's
+  // effects after building it; without them the observable is not written).
+  void attach(const EffectList& effects);
+  const std::vector<const ContactReport*>& reports() const { return reports_; }
 
  private:
   BeamMonitorSettings settings_;
+  std::vector<const ContactReport*> reports_;
 };
 
 }  // namespace granbeam

@@ -204,6 +204,10 @@ void write_u32s_checked(hid_t parent, const std::string& name, const std::vector
                         const unsigned* data) {
   write_checked(parent, name, shape, H5T_STD_U32LE, H5T_NATIVE_UINT, 4, data, "");
 }
+void write_i64s_checked(hid_t parent, const std::string& name, const std::vector<hsize_t>& shape,
+                        const long long* data) {
+  write_checked(parent, name, shape, H5T_STD_I64LE, H5T_NATIVE_LLONG, 8, data, "");
+}
 
 bool exists(hid_t parent, const std::string& path) {
   std::size_t pos = 0;
@@ -244,6 +248,10 @@ std::vector<int> read_i32s(hid_t parent, const std::string& name,
 std::vector<unsigned> read_u32s(hid_t parent, const std::string& name,
                                 const std::vector<hsize_t>& expect) {
   return read_array<unsigned>(parent, name, expect, H5T_NATIVE_UINT);
+}
+std::vector<long long> read_i64s(hid_t parent, const std::string& name,
+                                 const std::vector<hsize_t>& expect) {
+  return read_array<long long>(parent, name, expect, H5T_NATIVE_LLONG);
 }
 
 std::string read_string_dataset(hid_t parent, const std::string& name) {

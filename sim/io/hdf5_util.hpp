@@ -62,6 +62,8 @@ void write_i32s_checked(hid_t parent, const std::string& name, const std::vector
                         const int* data);
 void write_u32s_checked(hid_t parent, const std::string& name, const std::vector<hsize_t>& shape,
                         const unsigned* data);
+void write_i64s_checked(hid_t parent, const std::string& name, const std::vector<hsize_t>& shape,
+                        const long long* data);
 
 // Readers: throw std::runtime_error naming the object when it is missing, of another shape or
 // unreadable (checksum failure). `expect` entries of 0 accept any extent.
@@ -74,6 +76,8 @@ std::vector<int> read_i32s(hid_t parent, const std::string& name,
                            const std::vector<hsize_t>& expect);
 std::vector<unsigned> read_u32s(hid_t parent, const std::string& name,
                                 const std::vector<hsize_t>& expect);
+std::vector<long long> read_i64s(hid_t parent, const std::string& name,
+                                 const std::vector<hsize_t>& expect);
 std::string read_string_dataset(hid_t parent, const std::string& name);
 std::string read_string_attribute(hid_t obj, const std::string& name);
 double read_double_attribute(hid_t obj, const std::string& name);

@@ -52,7 +52,11 @@ std::string sibling_path(const std::string& out, const std::string& suffix) {
 DriveResult drive(Simulation& sim, const DriveOptions& o) {
   TrajectoryWriter writer(o.out_path, sim, o.output);
   Provenance prov = start_provenance(o.output.resolved_config, o.command_line, o.threads);
-  writer.write_frame(sim);
+  auto frame = [&] {
+    writer.write_frame(sim);
+    if (o.after_frame) o.after_frame(sim);
+  };
+  frame();
   install_checkpoint_signals();  // a signal received during set-up stays pending in g_signal
 
   State last_good = sim.state();
@@ -70,8 +74,10 @@ DriveResult drive(Simulation& sim, const DriveOptions& o) {
   while (sim.state().step < o.stop_step && !stage_done) {
     if (o.bench && sim.state().step == o.bench_warmup_steps)
       timed_start = std::chrono::steady_clock::now();
+    if (o.before_step) o.before_step(sim);
     sim.step();
     const long long s = sim.state().step;
+    const bool on_grid = (s - o.frame_origin) % o.output_every == 0;
     if (s % o.watchdog_interval == 0 || s == o.stop_step) {
       if (auto bad = find_unstable(sim.state(), o.max_speed)) {
         meta.status = "postmortem";
@@ -86,11 +92,11 @@ DriveResult drive(Simulation& sim, const DriveOptions& o) {
       last_good = sim.state();
     }
     if (o.finished && (s % o.check_interval == 0 || s == o.stop_step)) stage_done = o.finished(sim);
-    if (s % o.output_every == 0 || s == o.stop_step || stage_done) writer.write_frame(sim);
+    if (on_grid || s == o.stop_step || stage_done) frame();
     if (g_signal) {
       meta.status = "interrupted";
       meta.note = fmt::format("{} received at step {}", signal_name(g_signal), s);
-      if (s % o.output_every != 0) writer.write_frame(sim);
+      if (!(on_grid || s == o.stop_step || stage_done)) frame();
       r.written_to = sibling_path(o.out_path, "interrupted");
       r.exit_code = kExitInterrupted;
       break;
@@ -131,6 +137,7 @@ DriveResult drive(Simulation& sim, const DriveOptions& o) {
     meta.note = fmt::format("stopped by --until at step {} of {}", sim.state().step, o.end_step);
   if (!o.resumed_note.empty()) meta.note += (meta.note.empty() ? "" : "; ") + o.resumed_note;
   finish_provenance(prov);
+  if (o.before_close) o.before_close(writer.file());
   writer.finish(sim.state(), meta, prov, r.written_to);
   spdlog::info(
       "wrote {} ({} frames, {} steps, {:.3g} s wall, {:.3g} element-steps/s, {} neighbour builds)",

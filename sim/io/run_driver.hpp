@@ -30,6 +30,13 @@ struct DriveOptions {
   // the stage is done before end_step (e.g. a target volume fraction reached).
   std::function<bool(Simulation&)> finished;
   long long check_interval = 100;
+  // Frames at steps s with (s - frame_origin) % output_every == 0 (plus the first and last).
+  long long frame_origin = 0;
+  // Optional stage hooks: before every step; after every frame written; once before a complete
+  // or interrupted output is closed (the open file, e.g. to add datasets).
+  std::function<void(Simulation&)> before_step;
+  std::function<void(const Simulation&)> after_frame;
+  std::function<void(hid_t)> before_close;
 };
 
 struct DriveResult {

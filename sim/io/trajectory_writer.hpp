@@ -41,6 +41,7 @@ class TrajectoryWriter {
                      const std::string& final_path = "");
 
   const std::string& temporary_path() const { return tmp_path_; }
+  hid_t file() const { return file_; }  // the open output (until finish)
 
  private:
   std::string path_, tmp_path_;

@@ -21,6 +21,7 @@
 
 #include <fmt/format.h>
 
+#include "sim/contact/contact_report.hpp"
 #include "sim/contact/materials.hpp"
 #include "sim/contact/particle_contacts.hpp"
 #include "sim/contact/time_scales.hpp"
@@ -30,7 +31,7 @@
 namespace granbeam {
 
 template <class Normal, class Tangential>
-class MembraneContacts final : public Effect {
+class MembraneContacts final : public Effect, public ContactReport {
  public:
   MembraneContacts(MaterialTable table, int membrane_material, double skin,
                    ContactTimeStepPolicy policy)
@@ -221,6 +222,17 @@ class MembraneContacts final : public Effect {
   // Candidates of grain i (triangle indices) and whether each is a live contact; for tests.
   std::size_t active_contacts() const {
     return count_;
+  }
+
+  // Live contacts of the last force evaluation, in grain order: f . (contact point - centre).
+  double love_weber_trace(const State& s) const override {
+    const ParticleArrays& p = s.particles;
+    double t = 0.0;
+    if (offset_.size() != p.size() + 1 || slot_.size() != triangle_.size()) return 0.0;
+    for (std::size_t i = 0; i < p.size(); ++i)
+      for (std::uint32_t k = offset_[i]; k < offset_[i + 1]; ++k)
+        if (slot_[k].active) t += dot(slot_[k].f, slot_[k].point - p.position[i]);
+    return t;
   }
 
  private:

@@ -102,9 +102,20 @@ BeamConfig read(Config& c) {
     b.deflection_band = bt->number("deflection_band", 0.0, 0.0, 10.0, "m");
     b.epsilon_max = bt->number("epsilon_max", b.epsilon_max, 1.0e-6, 0.5, "-");
     b.output_strain = bt->number("output_strain", b.output_strain, 1.0e-7, 0.1, "-");
+    b.snapshot_strain = bt->number("snapshot_strain", b.snapshot_strain, 1.0e-7, 0.5, "-");
+    const double ratio = b.snapshot_strain / b.output_strain;
+    if (std::abs(ratio - std::round(ratio)) > 1.0e-9 * ratio || std::round(ratio) < 1.0)
+      bt->fail("snapshot_strain",
+               fmt::format("{} is not a positive multiple of bend.output_strain = {}",
+                           b.snapshot_strain, b.output_strain));
+    b.cyclic = bt->boolean("cyclic", b.cyclic);
+    b.cyclic_epsilon = bt->number("cyclic_epsilon", b.cyclic_epsilon, 1.0e-7, 0.5, "-");
     b.bend_damping_rate = bt->number("damping_rate", 0.0, 0.0, 1.0e7, "1/s");
     b.inertial_number_warning =
         bt->number("inertial_number_warning", b.inertial_number_warning, 1.0e-9, 1.0, "-");
+    if (b.cyclic && b.cyclic_epsilon >= b.epsilon_max)
+      bt->fail("cyclic_epsilon", fmt::format("{} is not below bend.epsilon_max = {}",
+                                             b.cyclic_epsilon, b.epsilon_max));
     const double sb = b.support_width(), db = b.deflection_width();
     if (!(b.rod_position_1 > 0.0 && b.rod_position_1 < b.rod_position_2 && b.rod_position_2 < 1.0))
       bt->fail("rod_positions", fmt::format("[{}, {}] must satisfy 0 < x1 < x2 < 1 (fractions of "

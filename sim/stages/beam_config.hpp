@@ -59,7 +59,10 @@ struct BeamConfig {
   double support_band = 0.0;                                      // m; 0: L/40
   double deflection_band = 0.0;                                   // m; 0: L/40
   double epsilon_max = 0.08;
-  double output_strain = 1.0e-4;   // strain between output frames (observables and snapshots)
+  double output_strain = 1.0e-4;    // strain between output frames (observables)
+  double snapshot_strain = 2.5e-3;  // strain between contact snapshots (a multiple of the above)
+  bool cyclic = false;              // unload at cyclic_epsilon, reload to epsilon_max
+  double cyclic_epsilon = 2.0e-3;
   double bend_damping_rate = 0.0;  // 1/s
   double inertial_number_warning = 1.0e-3;
 

@@ -22,6 +22,7 @@
 #include "sim/io/run_driver.hpp"
 #include "sim/membrane/membrane_geometry.hpp"
 #include "sim/stages/beam_config.hpp"
+#include "sim/stages/stage_output.hpp"
 #include "sim/stages/stage_scenes.hpp"
 
 namespace granbeam {
@@ -52,10 +53,24 @@ double volume_fraction(const State& s) {
   return v / enclosed_volume(s.membrane.position, s.membrane.triangles);
 }
 
-const BeamMonitor* find_monitor(const Simulation& sim) {
+BeamMonitor* find_monitor(const Simulation& sim) {
   for (const auto& e : sim.effects())
-    if (const auto* m = dynamic_cast<const BeamMonitor*>(e.get())) return m;
+    if (auto* m = dynamic_cast<BeamMonitor*>(e.get())) return m;
   throw InputError("the stage scene has no [effects.beam_monitor]");
+}
+
+// The grain-grain contact effect (the one that records per-contact results).
+ContactReport* find_pair_contacts(const Simulation& sim) {
+  for (const auto& e : sim.effects())
+    if (e->name() == "contacts")
+      if (auto* r = dynamic_cast<ContactReport*>(e.get())) return r;
+  throw InputError("the stage scene has no grain-grain contacts");
+}
+
+// z of the first rod's axis when bending started, from the stored scene.
+double rod_start_z(const std::string& scene_text) {
+  const toml::table t = toml::parse(scene_text);
+  return t["walls"]["cylinder"][0]["point"][2].value_or(0.0);
 }
 
 // Time at which the jam's pressure ramp ends, from its stored scene.
@@ -94,7 +109,9 @@ std::function<bool(Simulation&)> criterion(const std::string& stage, const BeamC
       return done = m.rms_speed < b.jam_speed && m.force_balance < b.jam_force_balance;
     };
   }
-  return [&b, &done, warned = false](Simulation& sim) mutable {
+  const StageInfo info = read_stage_info(scene_text, b.source);
+  const double z0 = rod_start_z(scene_text);
+  return [&b, &done, info, z0, warned = false](Simulation& sim) mutable {
     const BeamMeasures m = measure_beam(sim.state(), find_monitor(sim)->settings(), false);
     if (!warned && m.inertial_number > b.inertial_number_warning) {
       spdlog::warn(
@@ -103,7 +120,24 @@ std::function<bool(Simulation&)> criterion(const std::string& stage, const BeamC
           m.inertial_number, b.inertial_number_warning);
       warned = true;
     }
-    return done = m.epsilon >= b.epsilon_max;
+    if (!b.cyclic) return done = m.epsilon >= b.epsilon_max;
+    // Cyclic: down to cyclic_epsilon, up until the rod force is gone (or epsilon back to 0),
+    // down to epsilon_max. The phase follows from the state alone (exact after --resume): the
+    // rods' path length (steps x speed x dt) exceeds their net travel once they have moved up.
+    State& st = sim.state();
+    const double v = std::abs(st.cylinders[0].velocity.z);
+    const double path = static_cast<double>(st.step - info.start_step) * v * st.dt;
+    const double travel = z0 - st.cylinders[0].point.z;
+    const bool up = st.cylinders[0].velocity.z > 0.0;
+    const bool reloading = !up && path - travel > 50.0 * v * st.dt;
+    auto reverse = [&](const char* what) {
+      for (CylinderState& c : st.cylinders) c.velocity.z = -c.velocity.z;
+      spdlog::info("bend: {} at epsilon = {:.5g} (sigma = {:.5g} Pa, F = {:.4g} N)", what,
+                   m.epsilon, m.sigma, m.rod_force);
+    };
+    if (!up && !reloading && m.epsilon >= b.cyclic_epsilon) reverse("unloading");
+    if (up && (m.rod_force <= 0.0 || m.epsilon <= 0.0)) reverse("reloading");
+    return done = reloading && m.epsilon >= b.epsilon_max;
   };
 }
 
@@ -114,8 +148,10 @@ struct StageRun {
   double wall_time = 0.0;
 };
 
+// resumed_from: the checkpoint this scene continues (its frames and snapshots are carried over).
 StageRun run_scene(Scene& scene, const StageInfo& info, const BeamConfig& b, const Args& a,
-                   const std::string& out, const std::string& resumed_note) {
+                   const std::string& out, const std::string& resumed_note,
+                   const std::string& resumed_from) {
   Simulation& sim = *scene.simulation;
   const double dt = sim.state().dt;
   const auto& choice = sim.time_step();
@@ -152,7 +188,49 @@ StageRun run_scene(Scene& scene, const StageInfo& info, const BeamConfig& b, con
   for (const auto& n : scene.effect_names) o.output.radius_changes |= n == "radius_growth";
   o.finished = criterion(info.name, b, scene.resolved_toml, r.done);
   o.check_interval = info.name == "prepare.grow" ? 10 : 100;
+  o.frame_origin = info.start_step;
+
+  // Resumed: the previous file's frames (and snapshots) up to the resume point replace this
+  // file's first frame, so the output equals that of an uninterrupted run.
+  const bool resumed = !resumed_from.empty();
+  long long keep = 0;
+  ContactSnapshots snaps;
+  if (resumed) {
+    h5::Id prev(open_granbeam_file(resumed_from));
+    keep = frames_to_keep(prev, sim.state().step, o.frame_origin, o.output_every);
+    snaps = read_snapshots(prev, keep);
+  }
+  // Bending: contact snapshots every snapshot_strain (a whole number of frames) and at the last
+  // frame. Force evaluations that may end at such a frame (snapshot steps, the criterion's check
+  // steps) run the recording path of the contact law.
+  ContactReport* pairs = info.name == "bend" ? find_pair_contacts(sim) : nullptr;
+  const long long snap_every = o.output_every * std::llround(b.snapshot_strain / b.output_strain);
+  long long local_frame = 0;
+  if (pairs) {
+    o.before_step = [&, pairs](Simulation& s) {
+      const long long next = s.state().step + 1;
+      pairs->set_recording((next - o.frame_origin) % snap_every == 0 ||
+                           next % o.check_interval == 0 || next == o.stop_step || next == end_step);
+    };
+    o.after_frame = [&, pairs](const Simulation& s) {
+      const long long f = local_frame++;
+      if (resumed && f == 0) return;  // the previous file's frame (or an off-grid one, dropped)
+      const long long step = s.state().step;
+      if ((step - o.frame_origin) % snap_every != 0 && !r.done && step != end_step) return;
+      const BeamMeasures m = measure_beam(s.state(), find_monitor(s)->settings(), false);
+      take_snapshot(snaps, s.state(), *pairs, resumed ? keep - 1 + f : f, m.epsilon, m.sigma);
+    };
+  }
+  std::string previous = resumed_from;
+  o.before_close = [&](hid_t file) {
+    if (resumed) {
+      h5::Id prev(open_granbeam_file(previous));
+      prepend_frames(file, prev, keep);
+    }
+    if (pairs) write_snapshots(file, snaps, b.mu_p);
+  };
   const DriveResult d = drive(sim, o);
+  if (resumed) rewrite_sidecar(d.written_to);
   r.exit_code = d.exit_code;
   r.written_to = d.written_to;
   r.wall_time = d.wall_time;
@@ -167,9 +245,11 @@ void summarize(const Simulation& sim, const std::string& stage) {
   const auto [r_lo, r_hi] = std::minmax_element(p.radius.begin(), p.radius.end());
   spdlog::info(
       "{}: N = {}, radii [{:.5g}, {:.5g}] m, phi = {:.5f}, z = {:.3f}, membrane {:.5g} x "
-      "{:.5g} x {:.5g} m, packing pressure {:.4g} Pa, mold pressure {:.4g} Pa",
+      "{:.5g} x {:.5g} m, packing pressure {:.4g} Pa, confining pressure {:.4g} Pa, mold "
+      "pressure {:.4g} Pa",
       stage, p.size(), *r_lo, *r_hi, m.volume_fraction, m.coordination_number, m.dims[0], m.dims[1],
-      m.dims[2], m.packing_pressure, m.mold_pressure);
+      m.dims[2], m.packing_pressure, confining_pressure(sim.state(), find_monitor(sim)->reports()),
+      m.mold_pressure);
   if (stage == "bend")
     spdlog::info("bend: epsilon = {:.5g}, sigma = {:.5g} Pa, F = {:.5g} N, dz = {:.5g} m",
                  m.epsilon, m.sigma, m.rod_force, m.deflection);
@@ -260,6 +340,7 @@ int run(StageKind kind, int argc, char** argv) {
           fmt::format("{}: is a '{}' checkpoint, not one of {}", a.resume, info.name, name));
     b = read_beam_config_text(info.beam_config, info.beam_source);
     scene = load_scene_text(cp.config_toml, cp.config_source, {}, ".", &cp.state);
+    find_monitor(*scene.simulation)->attach(scene.simulation->effects());
     scene.simulation->initialize_from_checkpoint(cp.state.dt);
     resumed_note = fmt::format("resumed from {} (step {}, status {})", a.resume, cp.state.step,
                                cp.meta.status);
@@ -281,13 +362,16 @@ int run(StageKind kind, int argc, char** argv) {
     }
     info = read_stage_info(text, b.source);
     scene = load_scene_text(text, b.source, {}, ".", kind == StageKind::Prepare ? nullptr : &input);
+    find_monitor(*scene.simulation)->attach(scene.simulation->effects());
+    // The first bending frame is a contact snapshot: record the initial force evaluation.
+    if (info.name == "bend") find_pair_contacts(*scene.simulation)->set_recording(true);
     scene.simulation->initialize(std::nullopt, false);
   }
 
   // prepare runs two scenes: growth to phi_init, then relaxation at fixed radii.
   if (info.name == "prepare.grow") {
     const std::string grow_out = sibling_path(a.out, "grow");
-    const StageRun g = run_scene(scene, info, b, a, grow_out, resumed_note);
+    const StageRun g = run_scene(scene, info, b, a, grow_out, resumed_note, a.resume);
     if (g.exit_code != kExitOk) return g.exit_code;
     if (!g.done) {
       if (a.until >= 0.0 && scene.simulation->state().time < a.until + scene.simulation->state().dt)
@@ -307,12 +391,14 @@ int run(StageKind kind, int argc, char** argv) {
     const std::string text = prepare_relax_scene(b, grown, grown.step);
     info = read_stage_info(text, b.source);
     scene = load_scene_text(text, b.source, {}, ".", &grown);
+    find_monitor(*scene.simulation)->attach(scene.simulation->effects());
     scene.simulation->initialize(std::nullopt, false);
     std::filesystem::remove(grow_out);
     std::filesystem::remove(grow_out + ".xdmf");
     resumed_note.clear();
+    a.resume.clear();
   }
-  const StageRun r = run_scene(scene, info, b, a, a.out, resumed_note);
+  const StageRun r = run_scene(scene, info, b, a, a.out, resumed_note, a.resume);
   if (r.exit_code == kExitOk) summarize(*scene.simulation, info.name);
   return r.exit_code;
 }

@@ -342,8 +342,10 @@ std::string bend_scene(const BeamConfig& b, State& state) {
     state.cylinders[k].velocity = {0.0, 0.0, -speed};
   }
   const double eps_rate = speed * 108.0 * hei / (23.0 * len * len);
-  // Rod travel needed for epsilon_max if the beam followed the rods; allow three times that.
-  const double duration = 3.0 * b.epsilon_max / eps_rate;
+  // Rod travel needed for epsilon_max if the beam followed the rods (cyclic: plus down to
+  // cyclic_epsilon and back); allow three times that.
+  const double path = b.epsilon_max + (b.cyclic ? 2.0 * b.cyclic_epsilon : 0.0);
+  const double duration = 3.0 * path / eps_rate;
   const double frame = b.output_strain / eps_rate;
 
   std::string s = run_table(b, state.time + duration, frame);

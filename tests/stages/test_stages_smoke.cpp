@@ -17,66 +17,11 @@
 #include "sim/stages/beam_config.hpp"
 #include "sim/stages/stage_scenes.hpp"
 #include "tests/cli.hpp"
+#include "tests/stages/stage_fixture.hpp"
 
-namespace fs = std::filesystem;
 using namespace granbeam;
 using namespace granbeam::test_support;
-
-namespace {
-
-const std::string kSmoke = std::string(GRANBEAM_SOURCE_DIR) + "/experiments/smoke/beam.toml";
-
-std::string stage_cmd(const std::string& stage, const std::string& args) {
-  return "OMP_NUM_THREADS=1 " + exe("granbeam-" + stage) + " --log-level warn " + args;
-}
-
-// packing.h5, jammed.h5 and bending.h5 of the smoke beam, made once per build of the stages.
-const fs::path& smoke_outputs() {
-  static const fs::path dir = [] {
-    const auto stamp = fs::last_write_time(exe("granbeam-bend")).time_since_epoch().count() ^
-                       fs::last_write_time(kSmoke).time_since_epoch().count();
-    const fs::path d = fs::path(GRANBEAM_BIN_DIR) / ("stages_smoke_" + std::to_string(stamp));
-    if (fs::exists(d / "bending.h5")) return d;
-    const fs::path tmp = d.string() + ".tmp" + std::to_string(::getpid());
-    fs::create_directories(tmp);
-    const std::string c = " --config " + kSmoke;
-    for (const auto& [stage, args] : std::vector<std::pair<std::string, std::string>>{
-             {"prepare", c + " --out " + (tmp / "packing.h5").string()},
-             {"jam", c + " --in " + (tmp / "packing.h5").string() + " --out " +
-                         (tmp / "jammed.h5").string()},
-             {"bend", c + " --in " + (tmp / "jammed.h5").string() + " --out " +
-                          (tmp / "bending.h5").string()}}) {
-      const CommandResult r = run_command(stage_cmd(stage, args));
-      if (r.code != 0) throw std::runtime_error(stage + " failed: " + r.output);
-    }
-    std::error_code ec;
-    fs::rename(tmp, d, ec);  // another test process may have won the race: use its outputs
-    if (ec) fs::remove_all(tmp);
-    return d;
-  }();
-  return dir;
-}
-
-BeamConfig smoke_config() {
-  return read_beam_config_file(kSmoke);
-}
-
-double volume_fraction(const State& s) {
-  double v = 0.0;
-  for (double r : s.particles.radius) v += 4.0 / 3.0 * std::numbers::pi * r * r * r;
-  return v / enclosed_volume(s.membrane.position, s.membrane.triangles);
-}
-
-std::vector<double> observable(const fs::path& file, const std::string& name) {
-  const hid_t f = open_granbeam_file(file.string());
-  const std::string path = "/observables/" + name + "/value";
-  const auto shape = h5::dataset_shape(f, path);
-  std::vector<double> v = h5::read_doubles(f, path, shape);
-  H5Fclose(f);
-  return v;
-}
-
-}  // namespace
+using namespace granbeam::stage_test;
 
 TEST(StagesSmoke, Prepare_ReachesPhiInit_Within1e3) {
   const BeamConfig b = smoke_config();
@@ -90,16 +35,39 @@ TEST(StagesSmoke, Prepare_ReachesPhiInit_Within1e3) {
   EXPECT_LE(*hi / *lo, b.radius_max / b.radius_min * (1.0 + 1e-9));
 }
 
-TEST(StagesSmoke, Jam_ConfiningStressOnPackingWithin5PercentOfDpTarget) {
-  // The packing carries dp plus the mold's contact load per face area (a servo target of dp/100).
+TEST(StagesSmoke, Jam_LoveWeberConfiningPressureBalancesDpMembraneAndMold) {
+  // The Love-Weber pressure of all grain contacts (observable confining_pressure) must equal
+  // what the membrane side applies: with every vertex and grain at rest, the trace of
+  // sum_c f_c (x) (x_c - x_i) equals sum over vertices of (pressure + spring + mold forces) . x_v:
+  // -3 dp V from the pressure, -sum_e k_e (l_e - l0_e) l_e from the edge springs and
+  // sum_w load_w (n_w . p_w + r_v) from the mold planes pushing vertex spheres of radius r_v.
   const BeamConfig b = smoke_config();
-  const LoadedCheckpoint cp = read_checkpoint((smoke_outputs() / "jammed.h5").string());
-  BeamMonitorSettings st;
-  st.pressure = b.dp_target;
-  const BeamMeasures m = measure_beam(cp.state, st, false);
-  EXPECT_NEAR(b.dp_target + m.mold_pressure, b.dp_target, 0.05 * b.dp_target);
-  EXPECT_GT(m.mold_pressure, 0.0);  // the mold still touches every face
-  const std::vector<double> dp = observable(smoke_outputs() / "jammed.h5", "membrane/pressure");
+  const fs::path file = smoke_outputs() / "jammed.h5";
+  const LoadedCheckpoint cp = read_checkpoint(file.string());
+  const State& s = cp.state;
+  const MembraneState& m = s.membrane;
+  const double volume = enclosed_volume(m.position, m.triangles);
+  double springs = 0.0, mold = 0.0;
+  for (std::size_t e = 0; e < m.edge_count(); ++e) {
+    const double l = norm(m.position[m.edges[2 * e + 1]] - m.position[m.edges[2 * e]]);
+    springs += m.stiffness[e] * (l - m.rest_length[e]) * l;
+  }
+  for (const PlaneState& w : s.planes)
+    mold -= -dot(w.force, w.normal) * (dot(w.normal, w.point) + b.vertex_radius);
+  const double p_tension = springs / (3.0 * volume), p_mold = mold / (3.0 * volume);
+  const double p_lw = observable(file, "confining_pressure").back();
+  // Neglected: the residual net forces (force balance < 1e-2 of dp pi R^2 per grain, random in
+  // sign), damping of springs and contacts at rms speeds < 1e-4 m/s, and the vertices' overlap
+  // with the mold (~1e-7 m against cm lever arms): far below 0.5% of dp.
+  EXPECT_NEAR(p_lw, b.dp_target + p_tension + p_mold, 5e-3 * b.dp_target)
+      << "tension " << p_tension << " Pa, mold " << p_mold << " Pa";
+  // Issue 5 item 7: the packing carries dp_target within 5% (the membrane's own tension, ~5% of
+  // dp on this small beam where it drapes over the outer grains, comes on top; see
+  // docs/stages.md).
+  EXPECT_NEAR(p_lw - p_tension, b.dp_target, 0.05 * b.dp_target);
+  EXPECT_GT(p_tension, 0.0);  // stretched over the outer grains
+  EXPECT_GT(p_mold, 0.0);     // the mold still touches every face
+  const std::vector<double> dp = observable(file, "membrane/pressure");
   EXPECT_DOUBLE_EQ(dp.back(), b.dp_target);
 }
 
@@ -190,6 +158,9 @@ TEST(StagesSmoke, Bend_ResumedHalfWayGivesSameFinalBits) {
   const LoadedCheckpoint resumed = read_checkpoint(base + ".h5");
   EXPECT_GT(resumed.state.step, 0);
   EXPECT_EQ(state_difference(full.state, resumed.state), "");
+  // Frames, observables and contact snapshots too: the resumed file carries the first half over.
+  EXPECT_EQ(file_difference(smoke_outputs() / "bending.h5", base + ".h5", provenance_or_travel),
+            "");
   for (const char* s : {".half.h5", ".half.h5.xdmf", ".h5", ".h5.xdmf"}) fs::remove(base + s);
 }
 
@@ -235,5 +206,14 @@ TEST(BeamConfig, InvalidValues_FailNamingKeyAndFile) {
                "bend.rod_positions");
   expect_names(error_of("dp_target = 9.0e4", "dp_traget = 9.0e4"), "jam.dp_traget");
   expect_names(error_of("radius_max = 1.84e-3", "radius_max = 1.5e-3"), "grains.radius_max");
+  expect_names(error_of("output_strain = 2.5e-4", "output_strain = 2.5e-4\nsnapshot_strain = 6e-4"),
+               "bend.snapshot_strain");
+  expect_names(error_of("output_strain = 2.5e-4", "output_strain = 2.5e-4\nsnapshot_strain = 0.0"),
+               "bend.snapshot_strain");
+  expect_names(error_of("output_strain = 2.5e-4",
+                        "output_strain = 2.5e-4\ncyclic = true\ncyclic_epsilon = 0.02"),
+               "bend.cyclic_epsilon");
+  EXPECT_EQ(error_of("output_strain = 2.5e-4", "output_strain = 2.5e-4\nsnapshot_strain = 7.5e-4"),
+            "accepted");
   EXPECT_EQ(error_of("seed = 1", "seed = 2"), "accepted");
 }

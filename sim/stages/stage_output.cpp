@@ -1,0 +1,249 @@
+#include "sim/stages/stage_output.hpp"
+
+#include <cmath>
+#include <filesystem>
+#include <limits>
+#include <stdexcept>
+
+#include <fmt/format.h>
+
+#include "sim/io/checkpoint.hpp"
+#include "sim/io/hdf5_util.hpp"
+#include "sim/io/xdmf.hpp"
+
+namespace granbeam {
+
+namespace {
+
+constexpr const char* kGroup = "/contacts/grains";
+
+// Datasets of one time series group (H5MD step/time/value), each with frames along axis 0.
+const char* const kSeries[3] = {"step", "time", "value"};
+
+bool is_series(hid_t group) {
+  for (const char* n : kSeries)
+    if (H5Lexists(group, n, H5P_DEFAULT) <= 0) return false;
+  return true;
+}
+
+// Paths (below `root`) of every time series group, depth first in name order.
+void find_series(hid_t file, const std::string& path, std::vector<std::string>& out) {
+  h5::Id g(H5Gopen2(file, path.c_str(), H5P_DEFAULT));
+  if (!g.valid()) return;
+  if (is_series(g)) {
+    out.push_back(path);
+    return;
+  }
+  std::vector<std::string> children;
+  H5Literate(
+      g, H5_INDEX_NAME, H5_ITER_INC, nullptr,
+      [](hid_t, const char* name, const H5L_info_t*, void* data) -> herr_t {
+        static_cast<std::vector<std::string>*>(data)->push_back(name);
+        return 0;
+      },
+      &children);
+  for (const std::string& c : children) {
+    H5O_info_t info;
+    if (H5Oget_info_by_name2(g, c.c_str(), &info, H5O_INFO_BASIC, H5P_DEFAULT) < 0) continue;
+    if (info.type == H5O_TYPE_GROUP) find_series(file, path + "/" + c, out);
+  }
+}
+
+struct Frames {
+  h5::Id ds, type;
+  std::vector<hsize_t> dims;
+  std::size_t frame_bytes = 0;
+};
+
+Frames open_frames(hid_t file, const std::string& path) {
+  Frames f;
+  f.ds = h5::Id(H5Dopen2(file, path.c_str(), H5P_DEFAULT));
+  if (!f.ds.valid()) throw std::runtime_error("cannot open " + path);
+  h5::Id file_type(H5Dget_type(f.ds));
+  f.type = h5::Id(H5Tget_native_type(file_type, H5T_DIR_ASCEND));
+  h5::Id space(H5Dget_space(f.ds));
+  f.dims.resize(static_cast<std::size_t>(H5Sget_simple_extent_ndims(space)));
+  H5Sget_simple_extent_dims(space, f.dims.data(), nullptr);
+  if (f.dims.empty()) throw std::runtime_error(path + " is not a frame series");
+  f.frame_bytes = H5Tget_size(f.type);
+  for (std::size_t i = 1; i < f.dims.size(); ++i) f.frame_bytes *= f.dims[i];
+  return f;
+}
+
+void frame_io(const Frames& f, hsize_t index, void* buf, bool write) {
+  std::vector<hsize_t> start(f.dims.size(), 0), count = f.dims;
+  start[0] = index;
+  count[0] = 1;
+  h5::Id fspace(H5Dget_space(f.ds));
+  H5Sselect_hyperslab(fspace, H5S_SELECT_SET, start.data(), nullptr, count.data(), nullptr);
+  h5::Id mspace(H5Screate_simple(static_cast<int>(count.size()), count.data(), nullptr));
+  const herr_t e = write ? H5Dwrite(f.ds, f.type, mspace, fspace, H5P_DEFAULT, buf)
+                         : H5Dread(f.ds, f.type, mspace, fspace, H5P_DEFAULT, buf);
+  h5::check(e, write ? "write frame" : "read frame (corrupt?)");
+}
+
+template <class T>
+std::vector<T> slice(const std::vector<T>& v, std::size_t from, std::size_t to) {
+  return std::vector<T>(v.begin() + static_cast<std::ptrdiff_t>(from),
+                        v.begin() + static_cast<std::ptrdiff_t>(to));
+}
+
+}  // namespace
+
+void take_snapshot(ContactSnapshots& out, const State& s, const ContactReport& pairs,
+                   long long frame, double epsilon, double sigma) {
+  if (!pairs.recorded())
+    throw std::logic_error("contact snapshot: the last force evaluation was not recorded");
+  std::vector<GrainPairRecord> rec;
+  pairs.grain_pairs(s, rec);
+  const ParticleArrays& p = s.particles;
+  out.step.push_back(s.step);
+  out.time.push_back(s.time);
+  out.frame.push_back(frame);
+  out.epsilon.push_back(epsilon);
+  out.sigma.push_back(sigma);
+  for (const GrainPairRecord& c : rec) {
+    // The contact law's geometry: d = x_i - x_j, n_law = d / |d| (from j to i).
+    const Vec3 d = p.position[c.i] - p.position[c.j];
+    const double r = std::sqrt(norm2(d));
+    const Vec3 n_law = d * (1.0 / r);
+    out.pair.push_back(c.i);
+    out.pair.push_back(c.j);
+    // On j from i the force is -f_i, and the unit vector i -> j is -n_law.
+    out.normal_force.push_back(dot(c.force_on_i, n_law));
+    out.tangential_force.push_back(c.tangential);
+    const double limit = c.friction * c.normal_cap;
+    out.coulomb_ratio.push_back(limit > 0.0 ? c.tangential / limit
+                                            : std::numeric_limits<double>::quiet_NaN());
+    out.normal.push_back(-n_law.x);
+    out.normal.push_back(-n_law.y);
+    out.normal.push_back(-n_law.z);
+    out.overlap.push_back(p.radius[c.i] + p.radius[c.j] - r);
+  }
+  out.offset.push_back(static_cast<long long>(out.normal_force.size()));
+}
+
+void append_snapshots(ContactSnapshots& a, const ContactSnapshots& b) {
+  auto cat = [](auto& x, const auto& y) { x.insert(x.end(), y.begin(), y.end()); };
+  cat(a.step, b.step);
+  cat(a.time, b.time);
+  cat(a.frame, b.frame);
+  cat(a.epsilon, b.epsilon);
+  cat(a.sigma, b.sigma);
+  const long long base = a.offset.back();
+  for (std::size_t k = 1; k < b.offset.size(); ++k) a.offset.push_back(base + b.offset[k]);
+  cat(a.pair, b.pair);
+  cat(a.normal_force, b.normal_force);
+  cat(a.tangential_force, b.tangential_force);
+  cat(a.coulomb_ratio, b.coulomb_ratio);
+  cat(a.normal, b.normal);
+  cat(a.overlap, b.overlap);
+}
+
+void write_snapshots(hid_t file, const ContactSnapshots& c, double mu) {
+  h5::Id contacts = H5Lexists(file, "contacts", H5P_DEFAULT) > 0
+                        ? h5::Id(H5Gopen2(file, "contacts", H5P_DEFAULT))
+                        : h5::create_group(file, "contacts");
+  h5::Id g = h5::create_group(contacts, "grains");
+  h5::write_double_attribute(g, "mu", mu);
+  const hsize_t s = c.size(), m = c.normal_force.size();
+  h5::write_i64s_checked(g, "step", {s}, c.step.data());
+  h5::write_doubles_checked(g, "time", {s}, c.time.data(), "s");
+  h5::write_i64s_checked(g, "frame", {s}, c.frame.data());
+  h5::write_doubles_checked(g, "epsilon", {s}, c.epsilon.data(), "1");
+  h5::write_doubles_checked(g, "sigma", {s}, c.sigma.data(), "Pa");
+  h5::write_i64s_checked(g, "offset", {s + 1}, c.offset.data());
+  h5::write_i64s_checked(g, "pair", {m, 2}, c.pair.data());
+  h5::write_doubles_checked(g, "normal_force", {m}, c.normal_force.data(), "N");
+  h5::write_doubles_checked(g, "tangential_force", {m}, c.tangential_force.data(), "N");
+  h5::write_doubles_checked(g, "coulomb_ratio", {m}, c.coulomb_ratio.data(), "1");
+  h5::write_doubles_checked(g, "normal", {m, 3}, c.normal.data(), "1");
+  h5::write_doubles_checked(g, "overlap", {m}, c.overlap.data(), "m");
+}
+
+ContactSnapshots read_snapshots(hid_t file, long long frames) {
+  ContactSnapshots c;
+  if (!h5::exists(file, kGroup)) return c;
+  const std::string g = kGroup;
+  const auto step = h5::read_i64s(file, g + "/step", {0});
+  const auto n = step.size();
+  const auto frame = h5::read_i64s(file, g + "/frame", {n});
+  std::size_t keep = 0;
+  while (keep < n && frame[keep] < frames) ++keep;
+  const auto offset = h5::read_i64s(file, g + "/offset", {n + 1});
+  const auto rows = static_cast<std::size_t>(offset[keep]);
+  const auto m = static_cast<hsize_t>(offset[n]);
+  c.step = slice(step, 0, keep);
+  c.frame = slice(frame, 0, keep);
+  c.time = slice(h5::read_doubles(file, g + "/time", {n}), 0, keep);
+  c.epsilon = slice(h5::read_doubles(file, g + "/epsilon", {n}), 0, keep);
+  c.sigma = slice(h5::read_doubles(file, g + "/sigma", {n}), 0, keep);
+  c.offset = slice(offset, 0, keep + 1);
+  c.pair = slice(h5::read_i64s(file, g + "/pair", {m, 2}), 0, 2 * rows);
+  c.normal_force = slice(h5::read_doubles(file, g + "/normal_force", {m}), 0, rows);
+  c.tangential_force = slice(h5::read_doubles(file, g + "/tangential_force", {m}), 0, rows);
+  c.coulomb_ratio = slice(h5::read_doubles(file, g + "/coulomb_ratio", {m}), 0, rows);
+  c.normal = slice(h5::read_doubles(file, g + "/normal", {m, 3}), 0, 3 * rows);
+  c.overlap = slice(h5::read_doubles(file, g + "/overlap", {m}), 0, rows);
+  return c;
+}
+
+long long frames_to_keep(hid_t previous, long long resume_step, long long origin, long long every) {
+  const auto steps = h5::read_i64s(previous, "/particles/grains/position/step", {0});
+  long long keep = 0;
+  for (long long s : steps)
+    if (s < resume_step || (s == resume_step && (s - origin) % every == 0)) ++keep;
+  if (keep == 0) throw std::runtime_error("the file resumed from has no frame before its state");
+  return keep;
+}
+
+void prepend_frames(hid_t file, hid_t previous, long long keep) {
+  std::vector<std::string> series;
+  for (const char* root : {"/particles", "/observables"}) find_series(file, root, series);
+  std::vector<char> buf;
+  for (const std::string& path : series)
+    for (const char* name : kSeries) {
+      const std::string p = path + "/" + name;
+      Frames now = open_frames(file, p);
+      if (!h5::exists(previous, p))
+        throw std::runtime_error(fmt::format("the file resumed from has no {}", p));
+      Frames old = open_frames(previous, p);
+      bool same = old.dims.size() == now.dims.size() && old.dims[0] >= static_cast<hsize_t>(keep);
+      for (std::size_t i = 1; same && i < now.dims.size(); ++i) same = old.dims[i] == now.dims[i];
+      if (!same || H5Tequal(old.type, now.type) <= 0)
+        throw std::runtime_error(fmt::format("{} differs in shape from the file resumed from", p));
+      // now[1..F) -> [keep..keep+F-1), last first (keep >= 1: the targets lie at or after).
+      const hsize_t frames = now.dims[0], total = static_cast<hsize_t>(keep) + frames - 1;
+      std::vector<hsize_t> dims = now.dims;
+      dims[0] = total;
+      h5::check(H5Dset_extent(now.ds, dims.data()), "extend " + p);
+      now.dims = dims;
+      buf.resize(now.frame_bytes);
+      if (keep > 1)
+        for (hsize_t f = frames - 1; f >= 1; --f) {
+          frame_io(now, f, buf.data(), false);
+          frame_io(now, f + static_cast<hsize_t>(keep) - 1, buf.data(), true);
+        }
+      for (hsize_t f = 0; f < static_cast<hsize_t>(keep); ++f) {
+        frame_io(old, f, buf.data(), false);
+        frame_io(now, f, buf.data(), true);
+      }
+    }
+}
+
+void rewrite_sidecar(const std::string& path) {
+  h5::Id f(open_granbeam_file(path));
+  XdmfLayout l;
+  l.h5_file = std::filesystem::path(path).filename().string();
+  l.times = h5::read_doubles(f, "/particles/grains/position/time", {0});
+  l.particle_count = h5::dataset_shape(f, "/particles/grains/id")[0];
+  l.radius_changes = h5::exists(f, "/particles/grains/radius/value");
+  l.forces = h5::exists(f, "/particles/grains/force/value");
+  if (h5::exists(f, "/particles/membrane/triangles")) {
+    l.membrane_vertex_count = h5::dataset_shape(f, "/particles/membrane/mass")[0];
+    l.membrane_triangle_count = h5::dataset_shape(f, "/particles/membrane/triangles")[0];
+  }
+  write_xdmf_sidecar(path + ".xdmf", l);
+}
+
+}  // namespace granbeam

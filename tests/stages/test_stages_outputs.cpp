@@ -1,0 +1,284 @@
+// What granbeam-bend writes besides the observables (docs/stages.md): contact snapshots in
+// /contacts/grains, the cyclic option, and signal checkpoints that --resume finishes with the
+// bits of an uninterrupted run.
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <thread>
+
+#include <toml++/toml.h>
+
+#include "tests/stages/stage_fixture.hpp"
+
+using namespace granbeam;
+using namespace granbeam::stage_test;
+
+namespace {
+
+const std::string kG = "/contacts/grains/";
+
+struct Snapshots {
+  std::vector<long long> step, frame, offset, pair;
+  std::vector<double> time, epsilon, sigma, fn, ft, ratio, normal, overlap;
+  double mu = -1.0;
+  std::size_t size() const { return step.size(); }
+};
+
+Snapshots read_snapshots(const fs::path& f) {
+  Snapshots s;
+  s.step = int64s(f, kG + "step");
+  s.frame = int64s(f, kG + "frame");
+  s.offset = int64s(f, kG + "offset");
+  s.pair = int64s(f, kG + "pair");
+  s.time = doubles(f, kG + "time");
+  s.epsilon = doubles(f, kG + "epsilon");
+  s.sigma = doubles(f, kG + "sigma");
+  s.fn = doubles(f, kG + "normal_force");
+  s.ft = doubles(f, kG + "tangential_force");
+  s.ratio = doubles(f, kG + "coulomb_ratio");
+  s.normal = doubles(f, kG + "normal");
+  s.overlap = doubles(f, kG + "overlap");
+  const hid_t h = open_granbeam_file(f.string());
+  h5::Id g(H5Gopen2(h, kG.c_str(), H5P_DEFAULT));
+  s.mu = h5::read_double_attribute(g, "mu");
+  g.reset();
+  H5Fclose(h);
+  return s;
+}
+
+// Nominal strain rate of the bend stage: rod speed x 108 h / (23 L^2) with the monitor's L, h.
+double nominal_strain_rate(const fs::path& f) {
+  const LoadedCheckpoint cp = read_checkpoint(f.string());
+  const toml::table t = toml::parse(cp.config_toml);
+  const double len = t["effects"]["beam_monitor"]["length"].value_or(0.0);
+  const double h = t["effects"]["beam_monitor"]["height"].value_or(0.0);
+  return std::abs(cp.state.cylinders[0].velocity.z) * 108.0 * h / (23.0 * len * len);
+}
+
+}  // namespace
+
+TEST(StagesOutputs, Bend_SnapshotsAtConfiguredStrainsOnFrames) {
+  const BeamConfig b = smoke_config();
+  const fs::path f = smoke_outputs() / "bending.h5";
+  const Snapshots s = read_snapshots(f);
+  const auto frame_step = int64s(f, "/particles/grains/position/step");
+  const auto frame_time = doubles(f, "/particles/grains/position/time");
+  const auto eps = observable(f, "epsilon"), sigma = observable(f, "sigma");
+  ASSERT_GE(frame_step.size(), 3u);
+  const long long every = frame_step[1] - frame_step[0];  // steps per output frame
+  const long long per = std::llround(b.snapshot_strain / b.output_strain);
+  ASSERT_EQ(per, 10);  // smoke: 2.5e-3 / 2.5e-4
+  const double rate = nominal_strain_rate(f);
+  const double final_strain = (frame_time.back() - frame_time.front()) * rate;
+  // Snapshots at 0, d, 2d, ... of nominal strain while they fit, plus the last frame.
+  const std::size_t on_grid =
+      static_cast<std::size_t>(std::floor((frame_step.back() - frame_step[0]) / (per * every))) + 1;
+  const bool last_on_grid = (frame_step.back() - frame_step[0]) % (per * every) == 0;
+  ASSERT_EQ(s.size(), on_grid + (last_on_grid ? 0 : 1));
+  EXPECT_EQ(s.size(), static_cast<std::size_t>(std::floor(final_strain / b.snapshot_strain)) + 2)
+      << "final nominal strain " << final_strain;
+  EXPECT_EQ(s.frame.front(), 0);
+  EXPECT_EQ(s.frame.back(), static_cast<long long>(frame_step.size()) - 1);
+  for (std::size_t k = 0; k < s.size(); ++k) {
+    const auto fr = static_cast<std::size_t>(s.frame[k]);
+    ASSERT_LT(fr, frame_step.size());
+    EXPECT_EQ(s.step[k], frame_step[fr]);
+    EXPECT_EQ(s.time[k], frame_time[fr]);
+    EXPECT_EQ(s.epsilon[k], eps[fr]);  // the observables of that frame, bit for bit
+    EXPECT_EQ(s.sigma[k], sigma[fr]);
+    if (k + 1 < s.size()) {
+      EXPECT_EQ(s.step[k] - s.step[0], static_cast<long long>(k) * per * every);
+      // Nominal strain k d; frames are a whole number of steps (1/every relative rounding).
+      EXPECT_NEAR((s.time[k] - s.time[0]) * rate, k * b.snapshot_strain,
+                  k * b.snapshot_strain / static_cast<double>(every) + 1e-12);
+    }
+  }
+  EXPECT_EQ(s.mu, b.mu_p);
+}
+
+TEST(StagesOutputs, Bend_SnapshotContactsAreConsistent) {
+  const fs::path f = smoke_outputs() / "bending.h5";
+  const Snapshots s = read_snapshots(f);
+  const auto radius = doubles(f, "/particles/grains/radius");
+  const auto pos = doubles(f, "/particles/grains/position/value");
+  const long long n = static_cast<long long>(radius.size());
+  const std::size_t m = s.fn.size();
+  ASSERT_EQ(s.offset.size(), s.size() + 1);
+  EXPECT_EQ(s.offset.front(), 0);
+  EXPECT_EQ(s.offset.back(), static_cast<long long>(m));
+  std::size_t sliding = 0;
+  for (std::size_t k = 0; k < s.size(); ++k) {
+    ASSERT_LE(s.offset[k], s.offset[k + 1]);
+    EXPECT_GT(s.offset[k + 1] - s.offset[k], n);  // a jammed beam: z > 2
+    const double* x = &pos[static_cast<std::size_t>(s.frame[k]) * 3 * radius.size()];
+    for (auto c = static_cast<std::size_t>(s.offset[k]);
+         c < static_cast<std::size_t>(s.offset[k + 1]); ++c) {
+      const long long i = s.pair[2 * c], j = s.pair[2 * c + 1];
+      ASSERT_TRUE(i >= 0 && i < j && j < n) << i << " " << j;
+      if (c > static_cast<std::size_t>(s.offset[k])) {
+        ASSERT_TRUE(std::make_pair(s.pair[2 * c - 2], s.pair[2 * c - 1]) < std::make_pair(i, j));
+      }
+      // Geometry against the frame's positions and the radii.
+      const double d[3] = {x[3 * j] - x[3 * i], x[3 * j + 1] - x[3 * i + 1],
+                           x[3 * j + 2] - x[3 * i + 2]};
+      const double r = std::sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
+      for (int a = 0; a < 3; ++a) EXPECT_NEAR(s.normal[3 * c + a], d[a] / r, 1e-12);
+      EXPECT_NEAR(s.overlap[c], radius[i] + radius[j] - r, 1e-15);
+      EXPECT_GT(s.overlap[c], 0.0);
+      EXPECT_GE(s.fn[c], 0.0);  // Hertz-Brilliantov is never attractive
+      EXPECT_GE(s.ft[c], 0.0);
+      if (std::isnan(s.ratio[c])) {
+        // mu F_n,cap = 0: the tangential law gives no force, and the normal force is 0.
+        EXPECT_EQ(s.ft[c], 0.0);
+        EXPECT_EQ(s.fn[c], 0.0);
+      } else {
+        EXPECT_LE(s.ratio[c], 1.0 + 1e-9);
+        sliding += s.ratio[c] > 1.0 - 1e-9;
+      }
+    }
+  }
+  EXPECT_GT(sliding, 0u);  // some contacts slide (at the Coulomb limit) while bending
+}
+
+TEST(StagesOutputs, Bend_SnapshotNormalForcesMatchHertzFromPositions) {
+  // Independent of the simulation's code: Hertz F_el = (4/3) E* sqrt(R_eff) xi^1.5 from the
+  // frame's positions and the radii, E* = E / (2 (1 - nu^2)) for two grains.
+  const BeamConfig b = smoke_config();
+  const fs::path f = smoke_outputs() / "bending.h5";
+  const Snapshots s = read_snapshots(f);
+  const auto radius = doubles(f, "/particles/grains/radius");
+  const auto pos = doubles(f, "/particles/grains/position/value");
+  const auto vel = doubles(f, "/particles/grains/velocity/value");
+  const std::size_t n = radius.size();
+  const double e_star = b.youngs_modulus / (2.0 * (1.0 - b.poisson_ratio * b.poisson_ratio));
+  const double a_diss = b.dissipation_A;
+  for (std::size_t k = 0; k < s.size(); ++k) {
+    const double* x = &pos[static_cast<std::size_t>(s.frame[k]) * 3 * n];
+    const double* v = &vel[static_cast<std::size_t>(s.frame[k]) * 3 * n];
+    double sum_fn = 0.0, sum_el = 0.0, damping_bound = 0.0;
+    for (auto c = static_cast<std::size_t>(s.offset[k]);
+         c < static_cast<std::size_t>(s.offset[k + 1]); ++c) {
+      const auto i = static_cast<std::size_t>(s.pair[2 * c]),
+                 j = static_cast<std::size_t>(s.pair[2 * c + 1]);
+      double d2 = 0.0, dv2 = 0.0;
+      for (int a = 0; a < 3; ++a) {
+        d2 += (x[3 * j + a] - x[3 * i + a]) * (x[3 * j + a] - x[3 * i + a]);
+        dv2 += (v[3 * j + a] - v[3 * i + a]) * (v[3 * j + a] - v[3 * i + a]);
+      }
+      const double xi = radius[i] + radius[j] - std::sqrt(d2);
+      const double rho =
+          4.0 / 3.0 * e_star * std::sqrt(radius[i] * radius[j] / (radius[i] + radius[j]));
+      sum_fn += s.fn[c];
+      sum_el += rho * xi * std::sqrt(xi);
+      // The damping part is rho (3/2) A sqrt(xi) xi_dot with |xi_dot| <= |v_j - v_i|; the law
+      // saw the half-step velocities, which differ from the frame's by dt F/(2m): a factor 2 on
+      // the frame's relative speeds covers it at these quasi-static speeds.
+      damping_bound += rho * 1.5 * a_diss * std::sqrt(xi) * 2.0 * std::sqrt(dv2);
+    }
+    EXPECT_NEAR(sum_fn, sum_el, damping_bound + 1e-9 * sum_el) << "snapshot " << k;
+    EXPECT_LT(damping_bound, 0.05 * sum_el) << "snapshot " << k;  // the check is tight
+  }
+  // The last snapshot is the checkpoint's state: with the half-step velocities of its force
+  // evaluation, v - dt F / (2 m), each contact's Hertz-Brilliantov force is reproduced.
+  const LoadedCheckpoint cp = read_checkpoint(f.string());
+  const ParticleArrays& p = cp.state.particles;
+  const double dt = cp.state.dt;
+  const std::size_t last = s.size() - 1;
+  ASSERT_EQ(s.step[last], cp.state.step);
+  for (auto c = static_cast<std::size_t>(s.offset[last]);
+       c < static_cast<std::size_t>(s.offset[last + 1]); ++c) {
+    const auto i = static_cast<std::size_t>(s.pair[2 * c]),
+               j = static_cast<std::size_t>(s.pair[2 * c + 1]);
+    const Vec3 d = p.position[j] - p.position[i];
+    const double r = norm(d);
+    const Vec3 nij = d * (1.0 / r);
+    const Vec3 vi = p.velocity[i] - p.force[i] * (0.5 * dt * p.inv_mass[i]);
+    const Vec3 vj = p.velocity[j] - p.force[j] * (0.5 * dt * p.inv_mass[j]);
+    const double xi = p.radius[i] + p.radius[j] - r;
+    const double xi_dot = dot(vi - vj, nij);  // approach speed
+    const double rho =
+        4.0 / 3.0 * e_star * std::sqrt(p.radius[i] * p.radius[j] / (p.radius[i] + p.radius[j]));
+    const double fn = std::max(0.0, rho * std::sqrt(xi) * (xi + 1.5 * a_diss * xi_dot));
+    EXPECT_NEAR(s.fn[c], fn, 1e-9 * (fn + s.ft[c]) + 1e-15) << "contact " << c;
+  }
+}
+
+TEST(StagesOutputs, Bend_RecordingSnapshotsDoesNotChangeTheRun) {
+  // Snapshots at every frame (the recording path of the contact law at every frame's step)
+  // leave the dynamics unchanged, and every 10th of them is the default run's snapshot.
+  const BeamConfig b = smoke_config();
+  const fs::path cfg = smoke_variant("snap", "output_strain = 2.5e-4",
+                                     "output_strain = 2.5e-4\nsnapshot_strain = 2.5e-4");
+  const std::string base =
+      (fs::temp_directory_path() / ("gb_snap_" + std::to_string(::getpid()))).string();
+  const CommandResult r = run_command(stage_cmd(
+      "bend", "--config " + cfg.string() + " --in " + (smoke_outputs() / "jammed.h5").string() +
+                  " --out " + base + ".h5 --threads 2"));
+  ASSERT_EQ(r.code, 0) << r.output;
+  const LoadedCheckpoint a = read_checkpoint((smoke_outputs() / "bending.h5").string());
+  const LoadedCheckpoint c = read_checkpoint(base + ".h5");
+  EXPECT_EQ(test_support::state_difference(a.state, c.state), "");
+  const Snapshots every = read_snapshots(base + ".h5"),
+                  def = read_snapshots(smoke_outputs() / "bending.h5");
+  ASSERT_GT(every.size(), def.size());
+  for (std::size_t k = 0; k < def.size(); ++k) {
+    const auto it = std::find(every.step.begin(), every.step.end(), def.step[k]);
+    ASSERT_NE(it, every.step.end());
+    const auto e = static_cast<std::size_t>(it - every.step.begin());
+    const auto a0 = static_cast<std::size_t>(def.offset[k]),
+               a1 = static_cast<std::size_t>(def.offset[k + 1]);
+    const auto e0 = static_cast<std::size_t>(every.offset[e]);
+    ASSERT_EQ(every.offset[e + 1] - every.offset[e], def.offset[k + 1] - def.offset[k]);
+    for (std::size_t q = 0; q < a1 - a0; ++q) {
+      EXPECT_EQ(every.pair[2 * (e0 + q)], def.pair[2 * (a0 + q)]);
+      EXPECT_EQ(std::memcmp(&every.fn[e0 + q], &def.fn[a0 + q], sizeof(double)), 0);
+      EXPECT_EQ(std::memcmp(&every.ft[e0 + q], &def.ft[a0 + q], sizeof(double)), 0);
+    }
+  }
+  remove_outputs(base);
+  fs::remove(cfg);
+  (void)b;
+}
+
+TEST(StagesOutputs, Bend_SigtermThenResumeGivesTheUninterruptedFile) {
+  // The make pipeline's rule: if <out>.interrupted.h5 exists, rerun the stage with
+  // --resume <out>.interrupted.h5 --out <out>.
+  const std::string base =
+      (fs::temp_directory_path() / ("gb_sig_" + std::to_string(::getpid()))).string();
+  remove_outputs(base);
+  const std::string in = (smoke_outputs() / "jammed.h5").string();
+  const pid_t pid = ::fork();
+  ASSERT_GE(pid, 0);
+  if (pid == 0) {
+    const std::string prog = exe("granbeam-bend"), out = base + ".h5";
+    ::execl(prog.c_str(), prog.c_str(), "--config", kSmoke.c_str(), "--in", in.c_str(), "--out",
+            out.c_str(), "--log-level", "warn", static_cast<char*>(nullptr));
+    ::_exit(127);
+  }
+  // Once the output's temporary file exists the run loop is going; let it run a little.
+  const std::string tmp = base + ".h5.tmp." + std::to_string(pid);
+  const auto t0 = std::chrono::steady_clock::now();
+  while (!fs::exists(tmp) && std::chrono::steady_clock::now() - t0 < std::chrono::seconds(60))
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  std::this_thread::sleep_for(std::chrono::milliseconds(500));
+  ::kill(pid, SIGTERM);
+  int status = 0;
+  ::waitpid(pid, &status, 0);
+  ASSERT_TRUE(WIFEXITED(status));
+  ASSERT_EQ(WEXITSTATUS(status), 3) << "bend finished before the signal (machine too fast?)";
+  ASSERT_TRUE(fs::exists(base + ".interrupted.h5"));
+  EXPECT_FALSE(fs::exists(base + ".h5"));
+  const LoadedCheckpoint part = read_checkpoint(base + ".interrupted.h5");
+  EXPECT_EQ(part.meta.status, "interrupted");
+  const CommandResult r = run_command(
+      stage_cmd("bend", "--resume " + base + ".interrupted.h5 --out " + base + ".h5 --threads 2"));
+  ASSERT_EQ(r.code, 0) << r.output;
+  EXPECT_EQ(file_difference(smoke_outputs() / "bending.h5", base + ".h5", provenance_or_travel),
+            "");
+  remove_outputs(base);
+}
