@@ -1,18 +1,33 @@
-# E_b and Y_b versus mu_p for protocols A and B with the exponential fits (paper Fig. 7).
-# Tables: friction_fit_{A,B}.dat and friction_fit_{A,B}_curve.dat (granbeam-analyze friction-fit).
+# E_b (a) and Y_b (b) versus mu_p per E_p (colour) and protocol (A solid and filled, B dashed and
+# open), Y_b with the exponential fits (paper Fig. 7). Tables: friction_fit_<protocol>_<group>.dat
+# and _curve.dat (granbeam-analyze friction-fit: column 1 mu_p, 2 E_b, 3 Y_b; curve 1 mu_p,
+# 2 Y_b fit).
 load "figures/style.gp"
 W = 17.2
+if (!exists("GROUPS_A")) GROUPS_A = names_of("friction_fit_A_", "_curve.dat")
+if (!exists("GROUPS_B")) GROUPS_B = names_of("friction_fit_B_", "_curve.dat")
+ep(p, g) = note(RESULTS."/friction_fit_".p."_".g.".dat", "E_p") / 1e6
 do for [t in TERMINALS] {
   call "figures/terminal.gp" t "stiffness_strength_vs_friction"
   set multiplot layout 1, 2
   set xlabel "friction coefficient {/Symbol m}_p"
+  set key outside right top spacing 1.0 font ",7"
   set ylabel "E_b (MPa)"
   set label 1 panel(1) at graph 0.03, 0.93
-  plot for [p in "A B"] RESULTS."/friction_fit_".p.".dat" using 1:($2/1e6) with linespoints ls (p eq "A" ? 1 : 2) title "protocol ".p
+  plot for [i = 1:words(GROUPS_A)] RESULTS."/friction_fit_A_".word(GROUPS_A, i).".dat" using 1:($2/1e6) \
+         with linespoints lc i pt 7 dt 1 title sprintf("A, %g MPa", ep("A", word(GROUPS_A, i))), \
+       for [i = 1:words(GROUPS_B)] RESULTS."/friction_fit_B_".word(GROUPS_B, i).".dat" using 1:($2/1e6) \
+         with linespoints lc i pt 6 dt 2 title sprintf("B, %g MPa", ep("B", word(GROUPS_B, i)))
   set ylabel "Y_b (kPa)"
   set label 1 panel(2) at graph 0.03, 0.93
-  plot for [p in "A B"] RESULTS."/friction_fit_".p.".dat" using 1:($3/1e3) with points ls (p eq "A" ? 1 : 2) title "protocol ".p, \
-       for [p in "A B"] RESULTS."/friction_fit_".p."_curve.dat" using 1:($2/1e3) with lines ls (p eq "A" ? 1 : 2) notitle
+  plot for [i = 1:words(GROUPS_A)] RESULTS."/friction_fit_A_".word(GROUPS_A, i).".dat" using 1:($3/1e3) \
+         with points lc i pt 7 notitle, \
+       for [i = 1:words(GROUPS_A)] RESULTS."/friction_fit_A_".word(GROUPS_A, i)."_curve.dat" using 1:($2/1e3) \
+         with lines lc i dt 1 notitle, \
+       for [i = 1:words(GROUPS_B)] RESULTS."/friction_fit_B_".word(GROUPS_B, i).".dat" using 1:($3/1e3) \
+         with points lc i pt 6 notitle, \
+       for [i = 1:words(GROUPS_B)] RESULTS."/friction_fit_B_".word(GROUPS_B, i)."_curve.dat" using 1:($2/1e3) \
+         with lines lc i dt 2 notitle
   unset multiplot
   unset output
 }

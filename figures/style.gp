@@ -24,3 +24,18 @@ set datafile missing "NaN"
 # Panel label "(a)" etc. in the top-left corner of the current plot.
 panel(k) = sprintf("(%c)", 96 + k)
 file_exists(f) = system("test -f '".f."' && echo 1 || echo 0") + 0
+# Inputs named by the make rules (pipeline/analysis.mk); the defaults serve a manual run.
+if (!exists("REF")) REF = "reference"
+if (!exists("FRICTION_WINDOW")) FRICTION_WINDOW = 7
+# Words of the table names matching RESULTS/<prefix>*<suffix>, without prefix and suffix.
+names_of(prefix, suffix) = system("ls '".RESULTS."' 2>/dev/null | sed -n 's/^".prefix."\\(.*\\)".suffix."$/\\1/p' | tr '\\n' ' '")
+# (Numbers go through awk's %e: gnuplot 5.4 reads "1e7" as an error, "1.0e+07" fine.)
+# A `key = value` header line's value of a granbeam-analyze table (NaN when absent).
+note(file, key) = real(system("awk '/^# ".key." = /{v = $4; f = 1; exit} END{if (!f || v == \"NaN\") print \"NaN\"; else printf \"%.10e\\n\", v}' '".file."'"))
+# Data rows of a table matching an awk condition, and the mean of an awk expression over them.
+count_rows(file, cond) = int(system("awk '!/^#/ && NF && (".cond.") {n++} END{print n+0}' '".file."'"))
+mean_rows(file, cond, expr) = real(system("awk '!/^#/ && NF && (".cond.") {s+=".expr."; n++} END{if (n) printf \"%.10e\\n\", s/n; else print \"NaN\"}' '".file."'"))
+# Largest value of column c over a table's data rows.
+max_col(file, c) = real(system("awk '!/^#/ && NF && $".c." != \"NaN\" {if (!f || $".c." > m) m = $".c."; f = 1} END{if (f) printf \"%.10e\\n\", m; else print \"NaN\"}' '".file."'"))
+# Number of gnuplot data blocks (index 0 .. blocks-1) of a table.
+blocks_of(file) = int(system("awk '!/^#/ && NF {if (!seen || gap >= 2) b++; seen = 1; gap = 0; next} !NF {gap++} END{print b+0}' '".file."'"))
