@@ -25,12 +25,15 @@ DEB_PACKAGES := g++ cmake make pkg-config libeigen3-dev libhdf5-dev hdf5-tools l
 # A goal under runs/<p>/, results/<p>/, tables/<p>/ or figures/out/<p>/ selects profile <p>.
 goal_profile = $(firstword $(foreach g,$(MAKECMDGOALS),$(if $(filter runs/% results/% tables/%,$(g)),$(word 2,$(subst /, ,$(g))),$(if $(filter figures/out/%,$(g)),$(word 3,$(subst /, ,$(g)))))))
 PROFILE ?= $(or $(goal_profile),quick)
+# The profile's folder (another folder than experiments/<profile> only for tests of the DAG), the
+# root of its runs (another root keeps logs beside the runs: test-slurm's second run folder).
+PROFILE_DIR ?= experiments/$(PROFILE)
 RUNS_ROOT ?= runs
 RUNS := $(RUNS_ROOT)/$(PROFILE)
 RESULTS := results/$(PROFILE)
 FIGS := figures/out/$(PROFILE)
 TABLES := tables/$(PROFILE)
-LOGS := logs/$(PROFILE)
+LOGS := $(if $(filter runs,$(RUNS_ROOT)),logs,$(RUNS_ROOT)/logs)/$(PROFILE)
 # Prefix of every simulation and analysis command (empty: run here). On SLURM, inside one
 # allocation: LAUNCH="srun --exclusive -n1 -c1"; from a login node, one job per recipe:
 # LAUNCH="srun -n1 -c1 --time=... --signal=USR1@120" (docs/pipeline.md, pipeline/slurm/).
@@ -40,8 +43,10 @@ THREADS ?= 1
 ANALYZE = $(LAUNCH) $(BIN)/granbeam-analyze
 
 .PHONY: all deps build test test-unit test-validation test-slurm bench bench-deps bench-effects \
-  clean format runs status cost pipeline-check
-all: runs
+  clean format runs status cost deps-slurm check-dag
+# The default goal; its prerequisites (every run, figure, table and the gallery) follow the
+# included fragments below.
+all:
 
 # --- Debian packages, configure, build ---------------------------------------------------------
 # Idempotent: asks apt only for packages dpkg does not already report as installed.
@@ -91,20 +96,20 @@ test-validation: build
 # --- the experiment DAG ----------------------------------------------------------------------
 # experiments/<profile>/{beam,sweep}.toml -> runs/<profile>/cases.mk (cases, resolved stage
 # configs named by their hash, one rule per stage output) -> runs -> results -> figures, tables.
-NON_PIPELINE_GOALS := deps build test test-unit test-validation test-slurm bench bench-deps \
-  bench-effects clean format
+NON_PIPELINE_GOALS := deps build test test-unit test-validation test-slurm deps-slurm bench \
+  bench-deps bench-effects clean format
 PIPELINE_GOALS := $(filter-out $(NON_PIPELINE_GOALS),$(or $(MAKECMDGOALS),all))
 CASES_MK := $(RUNS)/cases.mk
-SWEEP_CMD = $(BIN)/granbeam-sweep --profile experiments/$(PROFILE) --runs $(RUNS) --makefile $(CASES_MK)
+SWEEP_CMD = $(BIN)/granbeam-sweep --profile $(PROFILE_DIR) --runs $(RUNS) --makefile $(CASES_MK)
 ifneq ($(PIPELINE_GOALS),)
-ifeq ($(wildcard experiments/$(PROFILE)/sweep.toml),)
-$(error PROFILE=$(PROFILE): no experiments/$(PROFILE)/sweep.toml (profiles: $(notdir $(patsubst %/sweep.toml,%,$(wildcard experiments/*/sweep.toml)))))
+ifeq ($(wildcard $(PROFILE_DIR)/sweep.toml),)
+$(error PROFILE=$(PROFILE): no $(PROFILE_DIR)/sweep.toml (profiles: $(notdir $(patsubst %/sweep.toml,%,$(wildcard experiments/*/sweep.toml)))))
 endif
 include $(CASES_MK)
 -include pipeline/analysis.mk
 endif
 
-$(CASES_MK): $(wildcard experiments/$(PROFILE)/*.toml) $(BIN)/granbeam-sweep
+$(CASES_MK): $(wildcard $(PROFILE_DIR)/*.toml) $(BIN)/granbeam-sweep
 	$(SWEEP_CMD)
 # A deleted stage config is written again (the sweep rewrites every missing one).
 $(RUNS)/configs/%.toml:
@@ -112,12 +117,38 @@ $(RUNS)/configs/%.toml:
 
 # $(call run_stage,<stage>,<resolved config>,<input checkpoint or ->,<case>): runs the stage to
 # $@ (written through a temporary file and rename by the stage), logs to logs/<profile>/<case>/,
-# resumes from $@.interrupted.h5 when an earlier run of the same config and input was interrupted.
+# resumes from the interrupted checkpoint (<output minus .h5>.interrupted.h5) when an earlier run of the same config and input was interrupted.
 run_stage = $(LAUNCH) pipeline/run_stage.sh $(STAGE_BIN_$(1)) $(2) $(3) $@ $(LOGS)/$(4)/$(1).log $(THREADS)
 # A shared stage output: a relative symbolic link to the case that computes it.
-link_stage = @ln -sfn $(1) $@.tmp.$$$$ && mv -Tf $@.tmp.$$$$ $@
+link_stage = @mkdir -p $(@D) && ln -sfn $(1) $@.tmp.$$$$ && mv -Tf $@.tmp.$$$$ $@
 
 runs: $(RUN_FILES)
+# What a complete make of the profile produces (checked by make check-dag).
+EXPECTED_OUTPUTS := $(foreach n,$(FIGURE_NAMES),$(FIGS)/$(n).pdf $(FIGS)/$(n).png) \
+  $(foreach n,$(TABLE_NAMES),$(TABLES)/$(n).md $(TABLES)/$(n).tex) $(GALLERY)
+all: runs $(EXPECTED_OUTPUTS)
+
+check-dag:
+	MAKE="$(MAKE)" pipeline/check_dag.sh $(PROFILE)
+
+# make print-VAR: the value of a pipeline variable (e.g. print-CASES, print-ROLE_reference).
+print-%:
+	@echo '$($*)'
+
+# --- SLURM -------------------------------------------------------------------------------------
+# A second case for test-slurm's one-job-per-recipe run (the first is ROLE_reference).
+SLURM_TEST_CASE ?= $(firstword $(SWEEP_A))
+deps-slurm:
+	@for p in slurm-wlm munge; do \
+	  dpkg-query -W -f='$${Status}' $$p 2>/dev/null | grep -q 'install ok installed' || missing="$$missing $$p"; \
+	done; \
+	if [ -n "$$missing" ]; then echo "make deps-slurm: installing$$missing"; SUDO=""; [ "$$(id -u)" -ne 0 ] && SUDO=sudo; \
+	  $$SUDO apt-get update -qq && DEBIAN_FRONTEND=noninteractive $$SUDO apt-get install -y -qq --no-install-recommends $$missing; fi
+
+# Starts a single-node SLURM on localhost, runs smoke stages through srun (inside one allocation,
+# and one job per recipe with a pre-timeout signal and resume), compares with local runs, stops.
+test-slurm: deps-slurm $(PIPELINE_BINARIES)
+	PROFILE=smoke MAKE="$(MAKE)" pipeline/slurm/test_slurm.sh
 
 status:
 	@pipeline/status.sh "$(PROFILE)" "$(OWNED_FILES_prepare)" "$(OWNED_FILES_jam)" "$(OWNED_FILES_bend)" \

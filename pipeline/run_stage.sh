@@ -7,6 +7,12 @@
 # script with the same config and the same input resumes from it (bit-identical to an
 # uninterrupted run). An interrupted checkpoint made from another config or input is discarded.
 set -uo pipefail
+# Forward the signals SLURM or the user send to this wrapper to the stage (it checkpoints); a
+# signal that arrives before the stage started is delivered to it once it runs.
+pid="" pending=""
+for s in USR1 TERM INT; do
+  trap "if [ -n \"\$pid\" ]; then kill -$s \$pid 2>/dev/null; else pending=$s; fi" $s
+done
 if [ $# -ne 6 ]; then echo "usage: $0 EXE CONFIG INPUT|- OUT LOG THREADS" >&2; exit 2; fi
 exe=$1 cfg=$2 in=$3 out=$4 log=$5 threads=$6
 stage=$(basename "$exe"); stage=${stage#granbeam-}
@@ -29,12 +35,9 @@ else
   echo "[$(date -u +%FT%TZ)] $stage $out" > "$log"
   echo "[$(date -u +%FT%TZ)] $stage $out"
 fi
-# Forward the signals SLURM or the user send to this wrapper to the stage (it checkpoints).
 "$exe" "${args[@]}" --out "$out" --threads "$threads" --log-level info >> "$log" 2>&1 &
 pid=$!
-trap 'kill -USR1 $pid 2>/dev/null' USR1
-trap 'kill -TERM $pid 2>/dev/null' TERM
-trap 'kill -INT $pid 2>/dev/null' INT
+[ -n "$pending" ] && kill -"$pending" $pid 2>/dev/null
 while true; do
   wait $pid; rc=$?
   # wait returns early (rc > 128) when a trapped signal arrives; wait again for the stage's exit.

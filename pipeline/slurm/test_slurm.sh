@@ -1,0 +1,63 @@
+#!/usr/bin/env bash
+# make test-slurm (docs/pipeline.md): starts a single-node SLURM cluster on localhost, runs smoke
+# simulations through LAUNCH="srun ..." both ways a cluster user would, and checks that every
+# output is bit-identical (all datasets and attributes but /parameters/provenance) to a local
+# run; stops the cluster on exit.
+#   1. inside one allocation: sbatch -n 2 --wrap 'make -j2 LAUNCH="srun --exclusive -n1 -c1" ...'
+#   2. one job per recipe from a login node: make LAUNCH="srun -n1 -c1 ..."; the jam stage gets
+#      a 1-minute limit with --signal=USR1@58, so SLURM interrupts it, make fails, and a second
+#      make (the resubmission) resumes it from its checkpoint.
+set -euo pipefail
+cd "$(dirname "$0")/../.."
+profile=${PROFILE:-smoke}
+MAKE=${MAKE:-make}
+mk() { "$MAKE" --no-print-directory PROFILE="$profile" "$@"; }
+state=$(mktemp -d /tmp/granbeam-slurm.XXXXXX)
+cleanup() { pipeline/slurm/local_cluster.sh stop "$state" || true; }
+trap cleanup EXIT
+pipeline/slurm/local_cluster.sh start "$state" > /dev/null
+export SLURM_CONF=$state/slurm.conf
+echo "test-slurm: cluster up ($(sinfo -h -o '%D node, %c CPUs, state %T'))"
+
+mk "runs/$profile/cases.mk" > /dev/null  # build and expand first, so that print-* prints only the value
+ref=$(mk -s print-ROLE_reference)
+other=$(mk -s print-SLURM_TEST_CASE)
+[ -n "$ref" ] && [ -n "$other" ] || { echo "test-slurm: profile $profile lacks ROLE_reference / cases" >&2; exit 1; }
+chain() { echo "$1/$2/packing.h5 $1/$2/jammed.h5 $1/$2/bending.h5"; }
+# Local outputs to compare with (made here unless the DAG made them already).
+mk THREADS=1 $(chain runs/$profile "$ref") $(chain runs/$profile "$other")
+
+rm -rf runs-slurm runs-slurm-jobs
+echo "test-slurm: 1. one allocation, make -j2 with srun steps: $ref"
+sbatch --wait -n 2 -c 1 -o "$state/alloc.out" --wrap \
+  "$MAKE --no-print-directory PROFILE=$profile RUNS_ROOT=runs-slurm -j2 LAUNCH='srun --exclusive -n1 -c1' $(chain runs-slurm/$profile "$ref")" \
+  || { echo "test-slurm: the allocation failed:"; cat "$state/alloc.out"; exit 1; }
+grep -q "run_stage.sh" "$state/alloc.out" || { echo "test-slurm: make ran no stage inside the allocation"; cat "$state/alloc.out"; exit 1; }
+
+echo "test-slurm: 2. one job per recipe: $other (jam interrupted by the pre-timeout signal, then resumed)"
+jobs_root=runs-slurm-jobs/$profile/$other
+mk RUNS_ROOT=runs-slurm-jobs LAUNCH="srun -n1 -c1" "$jobs_root/packing.h5"
+if mk RUNS_ROOT=runs-slurm-jobs LAUNCH="srun -n1 -c1 --time=1 --signal=USR1@58" "$jobs_root/jammed.h5" > "$state/jobs1.out" 2>&1; then
+  echo "test-slurm: the jam stage finished before SLURM's signal; expected an interruption"; cat "$state/jobs1.out"; exit 1
+fi
+[ -f "$jobs_root/jammed.interrupted.h5" ] || { echo "test-slurm: no interrupted checkpoint:"; cat "$state/jobs1.out"; exit 1; }
+[ ! -e "$jobs_root/jammed.h5" ] || { echo "test-slurm: an interrupted stage left its output"; exit 1; }
+mk RUNS_ROOT=runs-slurm-jobs LAUNCH="srun -n1 -c1" "$jobs_root/bending.h5" > "$state/jobs2.out" 2>&1 \
+  || { echo "test-slurm: resubmission failed:"; cat "$state/jobs2.out"; exit 1; }
+grep -q "resuming from" "runs-slurm-jobs/logs/$profile/$other/jam.log" || { echo "test-slurm: jam did not resume"; exit 1; }
+[ ! -e "$jobs_root/jammed.interrupted.h5" ] || { echo "test-slurm: interrupted checkpoint left behind"; exit 1; }
+
+status=0
+for pair in "runs-slurm/$profile/$ref:runs/$profile/$ref" "$jobs_root:runs/$profile/$other"; do
+  a=${pair%%:*} b=${pair#*:}
+  for f in packing.h5 jammed.h5 bending.h5; do
+    if h5diff -q --exclude-path /parameters/provenance "$a/$f" "$b/$f" > /dev/null 2>&1; then
+      echo "ok   $a/$f = $b/$f"
+    else
+      echo "FAIL $a/$f differs from $b/$f:"; h5diff -r --exclude-path /parameters/provenance "$a/$f" "$b/$f" | head -20
+      status=1
+    fi
+  done
+done
+[ $status -eq 0 ] && echo "test-slurm: passed" && rm -rf runs-slurm runs-slurm-jobs
+exit $status
