@@ -32,6 +32,24 @@ std::optional<std::string> find_unstable(const State& s, double max_speed) {
           "{} (t = {:.6g} s): kinetic energy exploded",
           p.id[i], v, max_speed, s.step, s.time);
   }
+  // Membrane vertices integrate with the grains: an edge spring net stepped above its limit
+  // blows up on its own, and its garbage must not pass for a good state either.
+  const MembraneState& m = s.membrane;
+  for (std::size_t k = 0; k < m.size(); ++k) {
+    const char* what = !is_finite(m.position[k])   ? "position"
+                       : !is_finite(m.velocity[k]) ? "velocity"
+                       : !is_finite(m.force[k])    ? "force"
+                                                   : nullptr;
+    if (what)
+      return fmt::format("membrane vertex {} has a non-finite {} at step {} (t = {:.6g} s)", k,
+                         what, s.step, s.time);
+    const double v = norm(m.velocity[k]);
+    if (v > max_speed)
+      return fmt::format(
+          "membrane vertex {} moves at {:.4g} m/s > run.max_speed = {:.4g} m/s at step "
+          "{} (t = {:.6g} s): kinetic energy exploded",
+          k, v, max_speed, s.step, s.time);
+  }
   return std::nullopt;
 }
 

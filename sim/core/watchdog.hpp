@@ -1,6 +1,6 @@
 #pragma once
 // Stops a run whose state became non-finite or whose grains move implausibly fast (an explicit
-// integrator that lost stability): names the first bad particle and quantity.
+// integrator that lost stability): names the first bad particle or membrane vertex and quantity.
 #include <optional>
 #include <string>
 
