@@ -1,0 +1,111 @@
+// Effects cost nothing when absent (docs/scene-format.md, "Effects"), measured with each effect's
+// allocated_bytes(). Complements tests/validation/test_neighbors_and_effects.cpp, which covers
+// tangential = "none" and the effect list of a wall-less scene: here mu = 0 in every material
+// (the engine must drop the tangential law itself), no membrane, no walls, and what granbeam-run
+// reports.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <map>
+#include <regex>
+
+#include "sim/io/hdf5_util.hpp"
+#include "tests/cli.hpp"
+#include "tests/common.hpp"
+
+namespace fs = std::filesystem;
+using namespace granbeam;
+using namespace granbeam::test_support;
+
+namespace {
+
+std::map<std::string, std::size_t> bytes_after(Scene& s, int steps) {
+  Simulation& sim = start(s);
+  for (int k = 0; k < steps; ++k) sim.step();
+  std::map<std::string, std::size_t> b;
+  for (const auto& e : sim.effects()) b[e->name()] = e->allocated_bytes(sim.state());
+  return b;
+}
+
+const std::vector<std::string> kNoFriction = {
+    "materials.grain.friction=0.0", "materials.membrane.friction=0.0",
+    "materials.steel.friction=0.0", "interactions.0.friction=0.0"};
+
+}  // namespace
+
+TEST(EffectsCostNothing, ZeroFrictionEverywhere_AllocatesExactlyAsTangentialNone_NoHistory) {
+  // Grains in the membrane in the servo mold, pressed for 2000 steps (contacts form with grains,
+  // membrane and mold alike).
+  Scene mu0 = load_validation("membrane_jamming.toml", kNoFriction);
+  auto with_none = kNoFriction;
+  with_none.push_back("effects.contacts.tangential=none");
+  Scene none = load_validation("membrane_jamming.toml", with_none);
+  Scene frictional = load_validation("membrane_jamming.toml");
+  const auto b0 = bytes_after(mu0, 2000), bn = bytes_after(none, 2000),
+             bf = bytes_after(frictional, 2000);
+  EXPECT_EQ(b0, bn);  // every effect, byte for byte
+  const State& st = mu0.simulation->state();
+  EXPECT_EQ(st.pair_history.bytes(), 0u);
+  EXPECT_EQ(st.membrane.contact_spring.capacity(), 0u);
+  EXPECT_EQ(st.membrane.contact_point.capacity(), 0u);
+  for (const auto& h : st.plane_history) EXPECT_EQ(h.bytes(), 0u);
+  EXPECT_EQ(mu0.simulation->tangential_history_bytes(), 0u);
+  // With friction the same run does hold history, so the checks above can fail.
+  EXPECT_GT(bf.at("contacts"), b0.at("contacts"));
+  EXPECT_GT(bf.at("membrane_contacts"), b0.at("membrane_contacts"));
+  EXPECT_GT(frictional.simulation->state().membrane.contact_spring.size(), 0u);
+}
+
+TEST(EffectsCostNothing, NoMembraneNoWalls_NoStateNoEffectNoOutputAndRunReportsOnlyContacts) {
+  Scene s = load_validation("free_granular_gas.toml", {"run.duration=1e-3"});
+  const auto b = bytes_after(s, 200);
+  ASSERT_EQ(b.size(), 1u);
+  EXPECT_EQ(b.count("contacts"), 1u);
+  const State& st = s.simulation->state();
+  const MembraneState& m = st.membrane;
+  EXPECT_EQ(m.position.capacity() + m.velocity.capacity() + m.force.capacity() +
+                m.contact_point.capacity() + m.contact_spring.capacity(),
+            0u);
+  EXPECT_EQ(
+      m.mass.capacity() + m.inv_mass.capacity() + m.rest_length.capacity() + m.stiffness.capacity(),
+      0u);
+  EXPECT_EQ(m.fixed.capacity() + m.triangles.capacity() + m.edges.capacity() +
+                m.contact_particle.capacity() + m.contact_triangle.capacity(),
+            0u);
+  EXPECT_EQ(st.planes.capacity() + st.cylinders.capacity(), 0u);
+  EXPECT_EQ(st.plane_history.capacity() + st.cylinder_history.capacity(), 0u);
+  // granbeam-run reports the bytes of exactly the effects present, and writes no membrane or
+  // wall groups.
+  const fs::path out = scratch("stability_absent.h5");
+  const CommandResult r =
+      run_command(exe("granbeam-run") + " --config " + validation_scene("free_granular_gas.toml") +
+                  " --out " + out.string() + " --set run.duration=1e-3");
+  ASSERT_EQ(r.code, 0) << r.output;
+  const std::regex line("memory: effect ([a-z_]+) holds ([0-9]+) bytes");
+  std::map<std::string, std::size_t> reported;
+  for (auto it = std::sregex_iterator(r.output.begin(), r.output.end(), line);
+       it != std::sregex_iterator(); ++it)
+    reported[(*it)[1]] = std::stoull((*it)[2]);
+  ASSERT_EQ(reported.size(), 1u) << r.output;
+  EXPECT_GT(reported.at("contacts"), 0u);  // pair buffers of the frictional gas
+  {
+    h5::Id f(open_granbeam_file(out.string()));
+    EXPECT_FALSE(h5::exists(f, "/particles/membrane"));
+    EXPECT_FALSE(h5::exists(f, "/observables/membrane"));
+    EXPECT_FALSE(h5::exists(f, "/observables/walls"));
+  }
+  fs::remove(out);
+  fs::remove(out.string() + ".xdmf");
+}
+
+TEST(EffectsCostNothing, FrictionlessMoldOnTheMembraneOnly_PlanesHoldNoBytes) {
+  // The mold planes act on membrane vertices only and frictionlessly: no particle candidates,
+  // no buffers, no tangential history, even though grains and planes coexist.
+  Scene s = load_validation("membrane_jamming.toml");
+  const auto b = bytes_after(s, 2000);
+  EXPECT_EQ(b.at("planes"), 0u);
+  EXPECT_EQ(b.at("membrane_springs"), 0u);
+  EXPECT_EQ(b.at("membrane_pressure"), 0u);
+  EXPECT_EQ(b.at("background_damping"), 0u);
+  for (const auto& h : s.simulation->state().plane_history) EXPECT_EQ(h.bytes(), 0u);
+}
