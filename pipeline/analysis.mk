@@ -130,7 +130,8 @@ FIG_INPUTS_d2min_and_phi_vs_stress = $(foreach g,$(DPHI_GROUPS),$(foreach p,$(PR
 # Variables handed to every figure script (lists are space-separated strings).
 FIG_VARS = PROFILE='$(PROFILE)'; RESULTS='$(RESULTS)'; REF='$(REF)'; \
   FORCE_CASES='$(FORCE_CASES)'; DPHI_GROUPS='$(DPHI_GROUPS)'; FRICTION_WINDOW=$(FRICTION_WINDOW); \
-  PREP_SWEEPS='$(PREP_SWEEPS)'; $(foreach s,$(PREP_SWEEPS) $(PROTOCOLS),GROUPS_$(s)='$(GROUPS_$(s))'; )
+  PREP_SWEEPS='$(PREP_SWEEPS)'; $(foreach s,$(PREP_SWEEPS) $(PROTOCOLS),GROUPS_$(s)='$(GROUPS_$(s))';) \
+  $(foreach p,$(PROTOCOLS),$(foreach g,$(DPHI_GROUPS),SWEEP_$(p)_$(g)='$(SWEEP_$(p)_$(g))';))
 
 # gnuplot writes into a scratch OUTROOT; the png then the pdf are renamed into place.
 define figure_rule

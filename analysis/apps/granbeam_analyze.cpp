@@ -840,7 +840,11 @@ int strength_table_cmd(const std::vector<std::string>& ins, const std::string& m
     auto pm = [&](const std::string& key, double scale) {
       const double v = d.note(key), e = d.note(key + "_stderr");
       if (!std::isfinite(v)) return std::string("n/a");
-      return fmt::format("{:.2f} \u00b1 {:.2f}", v / scale, e / scale);
+      // Two decimals as the paper's table; a degenerate fit's huge values in 3 digits.
+      const char* spec = std::abs(v / scale) < 1e4 && std::abs(e / scale) < 1e4
+                             ? "{:.2f} \u00b1 {:.2f}"
+                             : "{:.3g} \u00b1 {:.3g}";
+      return fmt::format(fmt::runtime(spec), v / scale, e / scale);
     };
     t.rows.push_back({first ? fmt_num(rows[k].e_p / 1e6, "{:g}") : "",
                       rows[k].label.empty() ? "?" : rows[k].label, pm("Y0", 1e3), pm("Yinf", 1e3),
@@ -868,7 +872,16 @@ int provenance_cmd(const std::vector<std::string>& ins, const std::string& out) 
           {{"wall_time", "s"}, {"cpu_time", "s"}, {"steps", "1"}, {"threads", "1"}},
           {}};
   double wall = 0, cpu = 0;
+  std::vector<std::string> seen;  // a run file linked into several cases counts once
+  std::size_t duplicates = 0;
   for (const std::string& in : ins) {
+    std::error_code ec;
+    const std::string canon = std::filesystem::weakly_canonical(in, ec).string();
+    if (std::find(seen.begin(), seen.end(), canon) != seen.end()) {
+      ++duplicates;
+      continue;
+    }
+    seen.push_back(canon);
     const GranbeamFile f(in);
     t.inputs.push_back(provenance(f));
     const double w = f.provenance_number("wall_time"), c = f.provenance_number("cpu_time");
@@ -876,6 +889,7 @@ int provenance_cmd(const std::vector<std::string>& ins, const std::string& out) 
     if (std::isfinite(w)) wall += w;
     if (std::isfinite(c)) cpu += c;
   }
+  t.note("duplicates_skipped", std::to_string(duplicates) + " (the same file under another path)");
   t.note("total_wall_time", wall, "s");
   t.note("total_cpu_time", cpu, "s");
   t.write(out);

@@ -19,21 +19,21 @@ done
 
 caption() {
   case "$1" in
-    packing_coordination) echo "Coordination number z of the jammed packings versus phi_init (a) and confining pressure dp (b), one curve per mu_init (paper Fig. 2)." ;;
-    pair_correlation) echo "Pair correlation g(r) of the reference case's jammed packing, boundary corrected by random-point pair counts (paper Fig. 3)." ;;
-    stress_strain_example) echo "Stress-strain curve of the reference case with the E_b fit and Y_b; inset: the cyclic run's loading, unloading and reloading (paper Fig. 4)." ;;
-    heatmap_protocol_A) echo "Protocol A (mu_init = mu_p): E_b (a) and Y_b (b) over mu_p and E_p (paper Fig. 5)." ;;
-    heatmap_protocol_B) echo "Protocol B (mu_init = 0.3): E_b (a) and Y_b (b) over mu_p and E_p (paper Fig. 6)." ;;
-    stiffness_strength_vs_friction) echo "E_b (a) and Y_b (b) versus mu_p per E_p, protocols A (solid) and B (dashed), Y_b with the exponential fits (paper Fig. 7)." ;;
-    force_per_contact) echo "Mean force per contact, its normal and tangential parts and the fraction of contacts at the Coulomb limit versus sigma, protocol B, lines at Y_b (paper Fig. 8)." ;;
-    displacement_field) echo "Coarse-grained displacement relative to the beam centre, x and z components at low and high stress (paper Fig. 9)." ;;
-    d2min_snapshots) echo "D_min / d_mean of every particle at low and high stress (paper Fig. 10)." ;;
-    d2min_autocorrelation) echo "Spatial autocorrelation C(r)/C(0) of D_min averaged over 25 kPa sigma windows (paper Fig. 11)." ;;
-    d2min_vs_local_volume_fraction) echo "D_min / d_mean versus the change of the Voronoi local volume fraction, top/bottom part below/above Y_b (paper Fig. 12)." ;;
-    d2min_vs_height_stress) echo "D_min / d_mean versus height, one line per 25 kPa sigma window (paper Fig. 13)." ;;
-    d2min_vs_height_friction) echo "D_min / d_mean versus height for each mu_p in one high-stress window, protocol B (paper Fig. 14)." ;;
-    d2min_and_phi_vs_stress) echo "Mean D_min and volume fraction versus sigma, protocols A and B, two particle stiffnesses (paper Fig. 15)." ;;
-    strength_fit_parameters) echo "Fit parameters Y0, Yinf, a of Y_b(mu_p) with standard errors per E_p and protocol (paper Table I)." ;;
+    packing_coordination) echo "Coordination number z of the jammed packings versus phi_init (a) and confining pressure dp (b), one curve per mu_init (paper: fig:packing:packingPressureContact)." ;;
+    pair_correlation) echo "Pair correlation g(r) of the reference case's jammed packing, boundary corrected by random-point pair counts (paper: fig:packing:pairCorrelation)." ;;
+    stress_strain_example) echo "Stress-strain curve of the reference case with the E_b fit and Y_b; inset: the cyclic run's loading, unloading and reloading (paper: fig:stressStrainExample)." ;;
+    heatmap_protocol_A) echo "Protocol A (mu_init = mu_p): E_b (a) and Y_b (b) over mu_p and E_p (paper: fig:heatmapElasticModulusProtA)." ;;
+    heatmap_protocol_B) echo "Protocol B (mu_init = 0.3): E_b (a) and Y_b (b) over mu_p and E_p (paper: fig:heatmapElasticModulusProtB)." ;;
+    stiffness_strength_vs_friction) echo "E_b (a) and Y_b (b) versus mu_p per E_p, protocols A (solid) and B (dashed), Y_b with the exponential fits (paper: fig:linePlotStiffness)." ;;
+    force_per_contact) echo "Mean force per contact, its normal and tangential parts and the fraction of contacts at the Coulomb limit versus sigma, protocol B, lines at Y_b (paper: fig:averageForcePerContact)." ;;
+    displacement_field) echo "Coarse-grained displacement relative to the beam centre, x and z components at low and high stress (paper: fig:coarseGrainedDisplacement)." ;;
+    d2min_snapshots) echo "D_min / d_mean of every particle at low and high stress (paper: fig:d2MinSnapshot)." ;;
+    d2min_autocorrelation) echo "Spatial autocorrelation C(r)/C(0) of D_min averaged over 25 kPa sigma windows (paper: fig:d2AutoCorr)." ;;
+    d2min_vs_local_volume_fraction) echo "D_min / d_mean versus the change of the Voronoi local volume fraction, top/bottom part below/above Y_b (paper: fig:d2MinVolumeFractionScatter)." ;;
+    d2min_vs_height_stress) echo "D_min / d_mean versus height, one line per 25 kPa sigma window (paper: fig:d2MinHeightStress)." ;;
+    d2min_vs_height_friction) echo "D_min / d_mean versus height for each mu_p in one high-stress window, protocol B (paper: fig:d2MinHeightStressMu)." ;;
+    d2min_and_phi_vs_stress) echo "Mean D_min and volume fraction versus sigma, protocols A and B, two particle stiffnesses (paper: fig:d2MinVolumeFraction)." ;;
+    strength_fit_parameters) echo "Fit parameters Y0, Yinf, a of Y_b(mu_p) with standard errors per E_p and protocol (paper: tab:expFitParams)." ;;
     beam_properties) echo "E_b, Y_b, phi_bend and z of every case." ;;
     *) echo "$1" ;;
   esac

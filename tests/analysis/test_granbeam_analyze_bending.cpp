@@ -265,6 +265,9 @@ TEST(GranbeamAnalyzeBending, Provenance_SumsWallAndCpuSeconds) {
     write_file(p, s);
     list += " " + p.string();
   }
+  fs::remove(dir / "prov_link.h5");
+  fs::create_symlink(dir / "prov0.h5", dir / "prov_link.h5");
+  list += " " + (dir / "prov_link.h5").string();  // the same run file under another name
   const fs::path out = dir / "prov.dat";
   const auto r = run_command(cli(fmt::format("provenance --in{} --out {}", list, out.string())));
   ASSERT_EQ(r.code, 0) << r.output;
@@ -273,5 +276,6 @@ TEST(GranbeamAnalyzeBending, Provenance_SumsWallAndCpuSeconds) {
   EXPECT_DOUBLE_EQ(d.note("total_wall_time"), 9.0);
   EXPECT_DOUBLE_EQ(d.note("total_cpu_time"), 12.0);
   EXPECT_TRUE(d.has("config_sha256=h2"));
+  EXPECT_TRUE(d.has("duplicates_skipped = 1"));
   EXPECT_TRUE(std::isnan(d.rows[0][3]));  // no threads attribute
 }
