@@ -11,7 +11,7 @@ do for [t in TERMINALS] {
   call "figures/terminal.gp" t "stiffness_strength_vs_friction"
   set multiplot layout 1, 2
   set xlabel "friction coefficient {/Symbol m}_p"
-  set key outside right top spacing 1.0 font ",7"
+  set key inside bottom right spacing 1.0 font ",6"
   set ylabel "E_b (MPa)"
   set label 1 panel(1) at graph 0.03, 0.93
   plot for [i = 1:words(GROUPS_A)] RESULTS."/friction_fit_A_".word(GROUPS_A, i).".dat" using 1:($2/1e6) \
@@ -19,6 +19,7 @@ do for [t in TERMINALS] {
        for [i = 1:words(GROUPS_B)] RESULTS."/friction_fit_B_".word(GROUPS_B, i).".dat" using 1:($2/1e6) \
          with linespoints lc i pt 6 dt 2 title sprintf("B, %g MPa", ep("B", word(GROUPS_B, i)))
   set ylabel "Y_b (kPa)"
+  unset key
   set label 1 panel(2) at graph 0.03, 0.93
   plot for [i = 1:words(GROUPS_A)] RESULTS."/friction_fit_A_".word(GROUPS_A, i).".dat" using 1:($3/1e3) \
          with points lc i pt 7 notitle, \

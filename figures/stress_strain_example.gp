@@ -18,13 +18,21 @@ do for [t in TERMINALS] {
   set ylabel "stress {/Symbol s} (kPa)"
   set key bottom right
   set origin 0, 0; set size 1, 1
+  set samples 500
+  # The inset's region (the cyclic run's range) as a red rectangle in the main plot.
+  if (file_exists(cyclic)) {
+    stats cyclic using 1:2 nooutput
+    set object 1 rect from STATS_min_x, STATS_min_y / 1e3 to STATS_max_x, STATS_max_y / 1e3 \
+        fs empty border lc rgb "red" lw 1 front
+  }
   plot curve using 1:($2/1e3) with lines ls 1 title "simulation", \
-       (E_b * x + c_b) / 1e3 with lines ls 9 title sprintf("E_b = %.3g MPa", E_b / 1e6), \
+       (x <= 0.005 ? (E_b * x + c_b) / 1e3 : NaN) with lines ls 9 title sprintf("E_b = %.3g MPa", E_b / 1e6), \
        Y_b / 1e3 with lines ls 2 dt 3 title sprintf("Y_b = %.3g kPa", Y_b / 1e3)
   if (file_exists(cyclic)) {
     set origin 0.2, 0.5; set size 0.4, 0.42
     unset xlabel; unset ylabel; unset key
     set xtics 0.001 format "%.3f"; set ytics 5
+    unset object 1
     plot cyclic using 1:($2/1e3) with lines ls 1
     set xtics autofreq format "% h"; set ytics autofreq
   }
