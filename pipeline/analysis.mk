@@ -10,6 +10,8 @@ GNUPLOT ?= gnuplot
 # Extra prerequisites of every results table (e.g. $(BIN)/granbeam-analyze to redo the analyses
 # when the analyser changes); empty by default so that a rebuilt binary does not redo them.
 ANALYSIS_DEPS ?=
+# The analyser, an order-only prerequisite of every results table (built first when missing).
+ANALYZE_BIN ?= $(BIN)/granbeam-analyze
 # Strain between the two frames compared by D2min and the displacement field (the paper's 2.5 s at
 # the paper's rod speed is 5.9e-4 of strain; rounded to a multiple of the bending frame spacing).
 STRAIN_INCREMENT ?= 5e-4
@@ -53,30 +55,30 @@ ALL_RUN_FILES := $(foreach c,$(CASES),$(RUNS)/$(c)/packing.h5 $(RUNS)/$(c)/jamme
 
 # --- results tables -----------------------------------------------------------------------------
 $(RESULTS)/stress_strain_example.dat $(RESULTS)/stress_strain_example_summary.dat &: \
-    $(RUNS)/$(REF)/bending.h5 $(ANALYSIS_DEPS)
+    $(RUNS)/$(REF)/bending.h5 $(ANALYSIS_DEPS) | $(ANALYZE_BIN)
 	$(ANALYZE) stress-strain --in $< --out $(RESULTS)/stress_strain_example.dat \
 	  --summary $(RESULTS)/stress_strain_example_summary.dat
 
-$(RESULTS)/stress_strain_cyclic.dat: $(RUNS)/$(CYCLIC)/bending.h5 $(ANALYSIS_DEPS)
+$(RESULTS)/stress_strain_cyclic.dat: $(RUNS)/$(CYCLIC)/bending.h5 $(ANALYSIS_DEPS) | $(ANALYZE_BIN)
 	$(ANALYZE) stress-strain --in $< --out $@
 
-$(RESULTS)/pair_correlation.dat: $(RUNS)/$(REF)/jammed.h5 $(ANALYSIS_DEPS)
+$(RESULTS)/pair_correlation.dat: $(RUNS)/$(REF)/jammed.h5 $(ANALYSIS_DEPS) | $(ANALYZE_BIN)
 	$(ANALYZE) pair-correlation --in $< --out $@
 
-$(RESULTS)/displacement_low.dat: $(RUNS)/$(REF)/bending.h5 $(ANALYSIS_DEPS)
+$(RESULTS)/displacement_low.dat: $(RUNS)/$(REF)/bending.h5 $(ANALYSIS_DEPS) | $(ANALYZE_BIN)
 	$(ANALYZE) displacement --in $< --out $@ --at-sigma $(SIGMA_LOW) --strain-increment $(STRAIN_INCREMENT)
-$(RESULTS)/displacement_high.dat: $(RUNS)/$(REF)/bending.h5 $(ANALYSIS_DEPS)
+$(RESULTS)/displacement_high.dat: $(RUNS)/$(REF)/bending.h5 $(ANALYSIS_DEPS) | $(ANALYZE_BIN)
 	$(ANALYZE) displacement --in $< --out $@ --at-sigma $(SIGMA_HIGH) --strain-increment $(STRAIN_INCREMENT)
-$(RESULTS)/d2min_low.dat: $(RUNS)/$(REF)/bending.h5 $(ANALYSIS_DEPS)
+$(RESULTS)/d2min_low.dat: $(RUNS)/$(REF)/bending.h5 $(ANALYSIS_DEPS) | $(ANALYZE_BIN)
 	$(ANALYZE) d2min --in $< --out $@ --at-sigma $(SIGMA_LOW) --strain-increment $(STRAIN_INCREMENT)
-$(RESULTS)/d2min_high.dat: $(RUNS)/$(REF)/bending.h5 $(ANALYSIS_DEPS)
+$(RESULTS)/d2min_high.dat: $(RUNS)/$(REF)/bending.h5 $(ANALYSIS_DEPS) | $(ANALYZE_BIN)
 	$(ANALYZE) d2min --in $< --out $@ --at-sigma $(SIGMA_HIGH) --strain-increment $(STRAIN_INCREMENT)
 
 # Per bending case (pattern rules with several targets are made by one recipe run).
-$(RESULTS)/force_per_contact_%.dat: $(RUNS)/%/bending.h5 $(ANALYSIS_DEPS)
+$(RESULTS)/force_per_contact_%.dat: $(RUNS)/%/bending.h5 $(ANALYSIS_DEPS) | $(ANALYZE_BIN)
 	$(ANALYZE) force-per-contact --in $< --out $@
 $(RESULTS)/d2min_mean_%.dat $(RESULTS)/d2min_height_%.dat $(RESULTS)/d2min_autocorrelation_%.dat \
-    $(RESULTS)/d2min_local_phi_%.dat: $(RUNS)/%/bending.h5 $(ANALYSIS_DEPS)
+    $(RESULTS)/d2min_local_phi_%.dat: $(RUNS)/%/bending.h5 $(ANALYSIS_DEPS) | $(ANALYZE_BIN)
 	$(ANALYZE) d2min-windows --in $< --strain-increment $(STRAIN_INCREMENT) --window $(SIGMA_WINDOW) \
 	  --mean $(RESULTS)/d2min_mean_$*.dat --height $(RESULTS)/d2min_height_$*.dat \
 	  --autocorrelation $(RESULTS)/d2min_autocorrelation_$*.dat \
@@ -85,12 +87,12 @@ $(RESULTS)/d2min_mean_%.dat $(RESULTS)/d2min_height_%.dat $(RESULTS)/d2min_autoc
 # Per protocol sweep: E_b, Y_b, phi_bend, z of its cases (heatmaps, findings); per sweep group the
 # Y_b(mu_p) fit (label = protocol).
 define protocol_rule
-$(RESULTS)/beam_properties_$(1).dat: $(foreach c,$(SWEEP_$(1)),$(RUNS)/$(c)/bending.h5) $(ANALYSIS_DEPS)
+$(RESULTS)/beam_properties_$(1).dat: $(foreach c,$(SWEEP_$(1)),$(RUNS)/$(c)/bending.h5) $(ANALYSIS_DEPS) | $(ANALYZE_BIN)
 	$$(ANALYZE) beam-properties --in $(foreach c,$(SWEEP_$(1)),$(RUNS)/$(c)/bending.h5) --out $$@
 endef
 define friction_rule
 $(RESULTS)/friction_fit_$(1)_$(2).dat $(RESULTS)/friction_fit_$(1)_$(2)_curve.dat &: \
-    $(foreach c,$(SWEEP_$(1)_$(2)),$(RUNS)/$(c)/bending.h5) $(ANALYSIS_DEPS)
+    $(foreach c,$(SWEEP_$(1)_$(2)),$(RUNS)/$(c)/bending.h5) $(ANALYSIS_DEPS) | $(ANALYZE_BIN)
 	$$(ANALYZE) friction-fit --label $(1) --in $(foreach c,$(SWEEP_$(1)_$(2)),$(RUNS)/$(c)/bending.h5) \
 	  --out $(RESULTS)/friction_fit_$(1)_$(2).dat --curve $(RESULTS)/friction_fit_$(1)_$(2)_curve.dat
 endef
@@ -99,13 +101,13 @@ $(foreach p,$(PROTOCOLS),$(eval $(call protocol_rule,$(p)))\
 
 # Per preparation sweep group (one mu_init each): z of the jammed packings versus the varied key.
 define coordination_rule
-$(RESULTS)/coordination_$(1)_$(2).dat: $(foreach c,$(SWEEP_$(1)_$(2)),$(RUNS)/$(c)/jammed.h5) $(ANALYSIS_DEPS)
+$(RESULTS)/coordination_$(1)_$(2).dat: $(foreach c,$(SWEEP_$(1)_$(2)),$(RUNS)/$(c)/jammed.h5) $(ANALYSIS_DEPS) | $(ANALYZE_BIN)
 	$$(ANALYZE) coordination --key $(COORD_KEY_$(1)) --key grains.mu_init \
 	  --in $(foreach c,$(SWEEP_$(1)_$(2)),$(RUNS)/$(c)/jammed.h5) --out $$@
 endef
 $(foreach s,$(PREP_SWEEPS),$(foreach g,$(GROUPS_$(s)),$(eval $(call coordination_rule,$(s),$(g)))))
 
-$(RESULTS)/provenance.dat: $(ALL_RUN_FILES) $(ANALYSIS_DEPS)
+$(RESULTS)/provenance.dat: $(ALL_RUN_FILES) $(ANALYSIS_DEPS) | $(ANALYZE_BIN)
 	$(ANALYZE) provenance --in $(ALL_RUN_FILES) --out $@
 
 # --- figures: the tables each reads ------------------------------------------------------------
@@ -146,12 +148,12 @@ $(foreach f,$(FIGURE_NAMES),$(eval $(call figure_rule,$(f))))
 
 # --- tables ---------------------------------------------------------------------------------------
 STRENGTH_FITS = $(foreach p,$(PROTOCOLS),$(foreach g,$(GROUPS_$(p)),$(RESULTS)/friction_fit_$(p)_$(g).dat))
-$(TABLES)/strength_fit_parameters.md $(TABLES)/strength_fit_parameters.tex &: $(STRENGTH_FITS) $(ANALYSIS_DEPS)
+$(TABLES)/strength_fit_parameters.md $(TABLES)/strength_fit_parameters.tex &: $(STRENGTH_FITS) $(ANALYSIS_DEPS) | $(ANALYZE_BIN)
 	$(ANALYZE) strength-table --in $(STRENGTH_FITS) --markdown $(TABLES)/strength_fit_parameters.md \
 	  --latex $(TABLES)/strength_fit_parameters.tex
 
 BEAM_FILES = $(foreach c,$(CASES),$(call run_file,$(c)))
-$(TABLES)/beam_properties.md $(TABLES)/beam_properties.tex &: $(BEAM_FILES) $(ANALYSIS_DEPS)
+$(TABLES)/beam_properties.md $(TABLES)/beam_properties.tex &: $(BEAM_FILES) $(ANALYSIS_DEPS) | $(ANALYZE_BIN)
 	$(ANALYZE) beam-properties --in $(BEAM_FILES) --markdown $(TABLES)/beam_properties.md \
 	  --latex $(TABLES)/beam_properties.tex
 
