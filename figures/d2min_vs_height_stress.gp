@@ -5,13 +5,15 @@
 load "figures/style.gp"
 f = RESULTS."/d2min_height_".REF.".dat"
 nb = blocks_of(f)
+# D_min axis in units of 10^EXP, EXP from the largest mean value.
+EXP = floor(log10(max_col(f, 8)))
+SC = 10.0**EXP
 do for [t in TERMINALS] {
   call "figures/terminal.gp" t "d2min_vs_height_stress"
-  set xlabel "D_{min} / d_{mean}"
+  set xlabel sprintf("D_{min} / d_{mean} (10^{%d})", EXP)
   set ylabel "h (cm)"
   set cblabel "{/Symbol s} (kPa)"
   unset key
-  set format x "%.2g"; set xtics rotate by -30 offset -0.5, 0
-  plot for [b = 0:nb - 1] f index b using 8:($7*100):($4/1e3) with linespoints lc palette pt 7 ps 0.4 notitle
+  plot for [b = 0:nb - 1] f index b using ($8/SC):($7*100):($4/1e3) with linespoints lc palette pt 7 ps 0.4 notitle
   unset output
 }
