@@ -282,3 +282,76 @@ TEST(StagesOutputs, Bend_SigtermThenResumeGivesTheUninterruptedFile) {
             "");
   remove_outputs(base);
 }
+
+TEST(StagesOutputs, Bend_CyclicUnloadsAndReloadsToEpsilonMax) {
+  // The paper's inset: unload at epsilon = 0.002, reload. Rods at speed-up 100 instead of the
+  // smoke beam's 500: a reversal must be slow compared with the beam's bending period (~4 ms).
+  const BeamConfig smoke = smoke_config();
+  const fs::path cfg =
+      smoke_variant("cyclic", "epsilon_max = 0.01",
+                    "epsilon_max = 0.003\ncyclic = true\ncyclic_epsilon = 0.002\nspeed_up = 100.0\n"
+                    "output_strain = 1.0e-4\n#");
+  std::string text;
+  {
+    std::ifstream in(cfg);
+    text.assign(std::istreambuf_iterator<char>(in), {});
+  }
+  // The smoke file's own speed_up and output_strain lines: drop them (keys may appear once).
+  for (const char* key : {"speed_up = 500.0", "output_strain = 2.5e-4"}) {
+    const auto at = text.find(key);
+    ASSERT_NE(at, std::string::npos) << key;
+    text.replace(at, std::string(key).size(), "#");
+  }
+  std::ofstream(cfg) << text;
+  const BeamConfig b = read_beam_config_file(cfg.string());
+  ASSERT_TRUE(b.cyclic);
+  const std::string base =
+      (fs::temp_directory_path() / ("gb_cyclic_" + std::to_string(::getpid()))).string();
+  const CommandResult r = run_command(
+      stage_cmd("bend", "--config " + cfg.string() + " --in " +
+                            (smoke_outputs() / "jammed.h5").string() + " --out " + base + ".h5"));
+  ASSERT_EQ(r.code, 0) << r.output;
+  const auto eps = observable(base + ".h5", "epsilon"), sigma = observable(base + ".h5", "sigma");
+  const auto dir = observable(base + ".h5", "loading_direction");
+  ASSERT_EQ(dir.size(), eps.size());
+  // Phases: loading (+1), unloading (-1), reloading (+1), each a run of frames.
+  std::vector<std::pair<std::size_t, std::size_t>> phase{{0, 0}};
+  for (std::size_t k = 1; k < dir.size(); ++k)
+    if (dir[k] != dir[k - 1]) phase.push_back({k, k});
+  for (std::size_t p = 0; p < phase.size(); ++p)
+    phase[p].second = p + 1 < phase.size() ? phase[p + 1].first : dir.size();
+  ASSERT_EQ(phase.size(), 3u);
+  ASSERT_EQ(dir[0], 1.0);
+  ASSERT_EQ(dir[phase[1].first], -1.0);
+  ASSERT_GE(phase[1].second - phase[1].first, 5u);
+  // Unloading: both epsilon and sigma come well down (the beam rings, so frame by frame they
+  // wobble; the phase as a whole goes down).
+  const std::size_t u0 = phase[1].first, u1 = phase[1].second - 1;
+  // The rods turn at the first check (every 100 steps) with epsilon >= cyclic_epsilon; the next
+  // frame is within the ringing's wobble (~20%) of it.
+  EXPECT_NEAR(eps[u0], b.cyclic_epsilon, 0.2 * b.cyclic_epsilon);
+  EXPECT_LT(eps[u1], 0.5 * eps[u0]);
+  EXPECT_LT(sigma[u1], 0.5 * sigma[u0]);
+  // Reloading reaches epsilon_max.
+  EXPECT_GE(eps.back(), b.epsilon_max);
+  EXPECT_EQ(dir.back(), 1.0);
+  // Least-squares slopes d sigma / d epsilon of the first loading and of the unloading.
+  auto slope = [&](std::size_t from, std::size_t to) {
+    double sx = 0, sy = 0, sxx = 0, sxy = 0, n = 0;
+    for (std::size_t k = from; k < to; ++k)
+      sx += eps[k], sy += sigma[k], sxx += eps[k] * eps[k], sxy += eps[k] * sigma[k], ++n;
+    return (n * sxy - sx * sy) / (n * sxx - sx * sx);
+  };
+  const double loading = slope(phase[0].first, phase[0].second);
+  const double unloading = slope(phase[1].first, phase[1].second);
+  // Both slopes probe the same contact network; plastic rearrangements can only soften the
+  // loading branch, and below epsilon = 0.002 this beam is nearly elastic (unloading returns to
+  // epsilon ~ 0). So the ratio must be near 1; the window [0.5, 2] leaves room for the ringing
+  // (an epsilon wobble of ~20% of the range, which also biases a least-squares slope low).
+  EXPECT_GT(loading, 1.0e6) << "loading slope";
+  EXPECT_GT(unloading, 0.5 * loading) << "unloading " << unloading << " loading " << loading;
+  EXPECT_LT(unloading, 2.0 * loading) << "unloading " << unloading << " loading " << loading;
+  (void)smoke;
+  remove_outputs(base);
+  fs::remove(cfg);
+}
