@@ -97,7 +97,8 @@ DriveResult drive(Simulation& sim, const DriveOptions& o) {
       meta.status = "interrupted";
       meta.note = fmt::format("{} received at step {}", signal_name(g_signal), s);
       if (!(on_grid || s == o.stop_step || stage_done)) frame();
-      r.written_to = sibling_path(o.out_path, "interrupted");
+      r.written_to =
+          o.interrupted_path.empty() ? sibling_path(o.out_path, "interrupted") : o.interrupted_path;
       r.exit_code = kExitInterrupted;
       break;
     }
@@ -148,7 +149,7 @@ DriveResult drive(Simulation& sim, const DriveOptions& o) {
         stderr,
         "%s: interrupted (%s); checkpoint written to %s; continue with --resume %s --out %s\n",
         meta.stage.c_str(), meta.note.c_str(), r.written_to.c_str(), r.written_to.c_str(),
-        o.out_path.c_str());
+        (o.resume_out.empty() ? o.out_path : o.resume_out).c_str());
   return r;
 }
 

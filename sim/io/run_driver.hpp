@@ -37,6 +37,9 @@ struct DriveOptions {
   std::function<void(Simulation&)> before_step;
   std::function<void(const Simulation&)> after_frame;
   std::function<void(hid_t)> before_close;
+  // Where a signal checkpoint goes (default <out stem>.interrupted.h5) and the --out its
+  // continuation should name (default out_path): a stage's intermediate output sets both.
+  std::string interrupted_path, resume_out;
 };
 
 struct DriveResult {

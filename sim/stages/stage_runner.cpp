@@ -189,6 +189,10 @@ StageRun run_scene(Scene& scene, const StageInfo& info, const BeamConfig& b, con
   o.finished = criterion(info.name, b, scene.resolved_toml, r.done);
   o.check_interval = info.name == "prepare.grow" ? 10 : 100;
   o.frame_origin = info.start_step;
+  // prepare's growth writes an intermediate file; a signal checkpoint still goes to
+  // <out stem>.interrupted.h5, continued with --out <out> (docs/stages.md).
+  o.interrupted_path = sibling_path(a.out, "interrupted");
+  o.resume_out = a.out;
 
   // Resumed: the previous file's frames (and snapshots) up to the resume point replace this
   // file's first frame, so the output equals that of an uninterrupted run.
