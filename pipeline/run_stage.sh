@@ -20,8 +20,9 @@ for f in "$exe" "$cfg"; do [ -e "$f" ] || { echo "run_stage: $f: no such file" >
 if [ "$in" != - ] && [ ! -e "$in" ]; then echo "run_stage: input $in: no such file" >&2; exit 2; fi
 mkdir -p "$(dirname "$out")" "$(dirname "$log")"
 
-# What the interrupted checkpoint must match: the config's content and the input's identity.
-key=$(sha256sum < "$cfg" | cut -d' ' -f1)
+# What the interrupted checkpoint must match: the config's content, the input's identity and the
+# executable (a checkpoint of another build may not resume bit-identically, or at all).
+key="$(sha256sum < "$cfg" | cut -d' ' -f1) $(stat -L -c '%s %Y' "$exe")"
 [ "$in" != - ] && key="$key $(stat -L -c '%s %Y' "$in")"
 resume="${out%.h5}.interrupted.h5" keyfile="$out.resume-key"
 if [ -f "$resume" ] && [ -f "$keyfile" ] && [ "$(cat "$keyfile")" = "$key" ]; then
