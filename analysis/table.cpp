@@ -15,7 +15,9 @@
 namespace granbeam::analysis {
 
 void Table::note(const std::string& key, double value, const std::string& unit) {
-  notes.push_back(fmt::format("{} = {:.10g} {}", key, value, unit));
+  // Undefined values read NaN as in the rows (fmt would write "nan").
+  notes.push_back(std::isfinite(value) ? fmt::format("{} = {:.10g} {}", key, value, unit)
+                                       : fmt::format("{} = NaN {}", key, unit));
 }
 
 void Table::note(const std::string& key, const std::string& value) {

@@ -82,11 +82,19 @@ vars="PROFILE='check'; RESULTS='$res'; OUTROOT='$tmp/out'; REF='ref'; FORCE_CASE
 DPHI_GROUPS='E10 E100'; FRICTION_WINDOW=7; GROUPS_A='E10 E100'; GROUPS_B='E10 E100'; \
 GROUPS_phi_init='mui0.1 mui0.5'; GROUPS_dp='mui0.1 mui0.5'; $dphi_vars"
 status=0
-names=""
-for script in figures/[a-z]*.gp; do
-  name=$(basename "$script" .gp)
-  case "$name" in style | terminal | heatmap) continue ;; esac
-  names="$names $name"
+# The figures of pipeline/analysis.mk (FIGURE_NAMES), each with synthetic tables above; another
+# figures/<name>.gp is rendered too when figures/check_data_<name>.sh exists (called with the
+# results folder, it writes that script's synthetic tables).
+names=$(awk '/^FIGURE_NAMES :=/ { f = 1; sub(/^FIGURE_NAMES :=/, "") } f { c = sub(/\\$/, ""); printf "%s ", $0; if (!c) exit }' pipeline/analysis.mk)
+[ -n "$names" ] || { echo "FAIL no FIGURE_NAMES in pipeline/analysis.mk"; exit 1; }
+for gen in figures/check_data_*.sh; do
+  [ -f "$gen" ] || continue
+  extra=$(basename "$gen" .sh); extra=${extra#check_data_}
+  sh "$gen" "$res" && names="$names $extra" || { echo "FAIL $gen"; status=1; }
+done
+for name in $names; do
+  script=figures/$name.gp
+  [ -f "$script" ] || { echo "FAIL $name: no $script"; status=1; continue; }
   if ! gnuplot -e "$vars" "$script" > "$tmp/$name.log" 2>&1; then
     echo "FAIL $name: gnuplot failed:"; cat "$tmp/$name.log"; status=1; continue
   fi

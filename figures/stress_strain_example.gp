@@ -5,6 +5,9 @@ load "figures/style.gp"
 curve = RESULTS."/stress_strain_example.dat"
 summary = RESULTS."/stress_strain_example_summary.dat"
 cyclic = RESULTS."/stress_strain_cyclic.dat"
+# The inset: the cyclic run's first loading, the unloading and the reloading up to the strain where
+# the unloading began (column 7 loading_direction); the rest of the reloading is left out.
+inset = "< awk '!/^#/ && NF { if ($7 < 0) down = 1; if (!down && $1 > m) m = $1; if (down && $7 > 0 && $1 > m) exit; print }' '".cyclic."'"
 stats summary using 1 nooutput
 E_b = STATS_min
 stats summary using 3 nooutput
@@ -21,7 +24,7 @@ do for [t in TERMINALS] {
   set samples 500
   # The inset's region (the cyclic run's range) as a red rectangle in the main plot.
   if (file_exists(cyclic)) {
-    stats cyclic using 1:2 nooutput
+    stats inset using 1:2 nooutput
     set object 1 rect from STATS_min_x, STATS_min_y / 1e3 to STATS_max_x, STATS_max_y / 1e3 \
         fs empty border lc rgb "red" lw 1 front
   }
@@ -31,10 +34,16 @@ do for [t in TERMINALS] {
   if (file_exists(cyclic)) {
     set origin 0.2, 0.5; set size 0.4, 0.42
     unset xlabel; unset ylabel; unset key
-    set xtics 0.001 format "%.3f"; set ytics 5
     unset object 1
-    plot cyclic using 1:($2/1e3) with lines ls 1
-    set xtics autofreq format "% h"; set ytics autofreq
+    set object 2 rect from graph 0, graph 0 to graph 1, graph 1 behind fc rgb "white" fs solid noborder
+    # Three tics per axis: the inset is small.
+    set xtics STATS_min_x, (STATS_max_x - STATS_min_x) / 2, STATS_max_x format "%.2g" font ",7"
+    set ytics STATS_min_y / 1e3, (STATS_max_y - STATS_min_y) / 2e3, STATS_max_y / 1e3 format "%.0f" font ",7"
+    set xrange [STATS_min_x:STATS_max_x]; set yrange [STATS_min_y / 1e3:STATS_max_y / 1e3]
+    plot inset using 1:($2/1e3) with lines ls 1
+    set xtics autofreq format "% h" font ""; set ytics autofreq format "% h" font ""
+    set autoscale
+    unset object 2
   }
   unset multiplot
   unset output

@@ -250,6 +250,7 @@ TEST(GranbeamAnalyzeBending, FrictionFit_WithTooFewStrengths_WritesNaNParameters
   ASSERT_EQ(r.code, 0) << r.output;
   const Dat d = read_dat(fit);
   EXPECT_TRUE(std::isnan(d.note("Y0")));
+  EXPECT_TRUE(d.has("# Y0 = NaN Pa"));  // spelled as in the rows, for gnuplot and awk
   EXPECT_TRUE(d.has("fit_status = not fitted: 2 of 2 runs have a Y_b"));
   EXPECT_EQ(d.rows.size(), 2u);
 }
