@@ -23,10 +23,10 @@ struct LocalHeight {
   std::vector<double> half_thickness;  // m, half the local distance between the faces
 };
 
-// The beam is cut along x into slabs of `slab_width` centred on x_min + k slab_width; in each slab the top face is the highest
-// z_i + R_i and the bottom face the lowest z_i - R_i of its particles (the grain surface, where the
-// membrane lies), the mid-plane halfway. h_i = z_i - mid-plane, so h > 0 is nearer the top face
-// (compression) and h < 0 nearer the bottom face (tension).
+// The beam is cut along x into slabs of `slab_width` centred on x_min + k slab_width; in each slab
+// the top face is the highest z_i + R_i and the bottom face the lowest z_i - R_i of its particles
+// (the grain surface, where the membrane lies), the mid-plane halfway. h_i = z_i - mid-plane, so h
+// > 0 is nearer the top face (compression) and h < 0 nearer the bottom face (tension).
 LocalHeight local_height(const std::vector<Vec3>& position, const std::vector<double>& radius,
                          double slab_width);
 
