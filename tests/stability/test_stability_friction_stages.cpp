@@ -1,12 +1,14 @@
 // The friction extremes through the stage executables: mu = 0 and mu = 1.2 during jamming and
 // bending (experiments/stability/beam_mu0.toml, beam_mu1_2.toml: 141 grains, one frictionless
-// packing shared by both). The outputs are made once per build of the stages and read back with
+// packing shared by all cases), and mu = 0.3 at the largest dt the stages allow
+// (beam_largest_dt.toml). The outputs are made once per build of the stages and read back with
 // the sim/io readers: every frame must be finite, energetically bounded, with shallow overlaps
 // and every grain inside the membrane, at the automatic dt.
 #include <gtest/gtest.h>
 #include <unistd.h>
 
 #include <cmath>
+#include <cstdint>
 #include <filesystem>
 
 #include <fmt/format.h>
@@ -26,23 +28,32 @@ constexpr double kE = 1.0e8, kDp = 9.0e4, kRodSpeed = 2.0e-4 * 500.0;
 // The stages' membrane material (docs/beam-format.md, [membrane] defaults).
 constexpr double kEm = 1.0e7, kNuM = 1.0 / 3.0;
 
-std::string config(const std::string& mu) {
-  return std::string(GRANBEAM_SOURCE_DIR) + "/experiments/stability/beam_mu" + mu + ".toml";
+const std::vector<std::string> kCases = {"mu0", "mu1_2", "largest_dt"};
+
+std::string config(const std::string& c) {
+  return std::string(GRANBEAM_SOURCE_DIR) + "/experiments/stability/beam_" + c + ".toml";
+}
+
+double friction(const std::string& c) {
+  return c == "mu0" ? 0.0 : c == "mu1_2" ? 1.2 : 0.3;
 }
 
 std::string stage_cmd(const std::string& stage, const std::string& args) {
   return "OMP_NUM_THREADS=1 " + exe("granbeam-" + stage) + " --log-level warn " + args;
 }
 
-// packing.h5 (shared), jam_<mu>.h5 and bend_<mu>.h5 for mu = 0 and 1_2, made once per build.
+// packing.h5 (shared), jam_<case>.h5 and bend_<case>.h5, made once per build of the stages.
 const fs::path& outputs() {
   static const fs::path dir = [] {
-    long long stamp = 0;
-    for (const std::string& f : {exe("granbeam-prepare"), exe("granbeam-jam"), exe("granbeam-bend"),
-                                 config("0"), config("1_2")})
-      stamp ^= fs::last_write_time(f).time_since_epoch().count();
+    std::uint64_t stamp = 0;  // changes with any input
+    std::vector<std::string> inputs = {exe("granbeam-prepare"), exe("granbeam-jam"),
+                                       exe("granbeam-bend")};
+    for (const auto& c : kCases) inputs.push_back(config(c));
+    for (const auto& f : inputs)
+      stamp = stamp * 31 +
+              static_cast<std::uint64_t>(fs::last_write_time(f).time_since_epoch().count());
     const fs::path d = fs::path(GRANBEAM_BIN_DIR) / ("stability_stages_" + std::to_string(stamp));
-    if (fs::exists(d / "bend_1_2.h5")) return d;
+    if (fs::exists(d / "bend_largest_dt.h5")) return d;
     const fs::path tmp = d.string() + ".tmp" + std::to_string(::getpid());
     fs::create_directories(tmp);
     auto run = [&](const std::string& stage, const std::string& args) {
@@ -50,8 +61,8 @@ const fs::path& outputs() {
       if (r.code != 0) throw std::runtime_error(stage + " failed: " + r.output);
     };
     const std::string pack = (tmp / "packing.h5").string();
-    run("prepare", "--config " + config("0") + " --out " + pack);
-    for (const std::string mu : {"0", "1_2"}) {
+    run("prepare", "--config " + config("mu0") + " --out " + pack);
+    for (const std::string& mu : kCases) {
       const std::string jam = (tmp / ("jam_" + mu + ".h5")).string();
       run("jam", "--config " + config(mu) + " --in " + pack + " --out " + jam);
       run("bend", "--config " + config(mu) + " --in " + jam + " --out " +
@@ -125,7 +136,7 @@ void expect_shallow_overlaps(const Measured& m) {
 // V_min (the mold servos add loads of dp/100 per face: 1% more).
 void check_jam(const std::string& mu) {
   const std::string file = output("jam", mu);
-  const Measured m = check_common(file, mu == "0" ? 0.0 : 1.2);
+  const Measured m = check_common(file, friction(mu));
   const auto volume = observable(file, "membrane/enclosed_volume");
   const double v_min = *std::min_element(volume.begin(), volume.end());
   const double work = 1.01 * kDp * (volume.front() - v_min);
@@ -143,7 +154,7 @@ void check_jam(const std::string& mu) {
 // volume decrease); factor 2 for sampling the rod force only at the frames.
 void check_bend(const std::string& mu) {
   const std::string file = output("bend", mu);
-  const Measured m = check_common(file, mu == "0" ? 0.0 : 1.2);
+  const Measured m = check_common(file, friction(mu));
   const Frames fr = read_frames(file);
   const auto force = observable(file, "rod_force");
   const auto volume = observable(file, "membrane/enclosed_volume");
@@ -181,33 +192,55 @@ void check_restart(const std::string& stage, const std::string& mu, const std::s
 }  // namespace
 
 TEST(Stability, JamAtMu0_FramesFiniteEnergyBelowPressureWorkOverlapsShallowGrainsInside) {
-  check_jam("0");
+  check_jam("mu0");
 }
 
 TEST(Stability, JamAtMu1_2_FramesFiniteEnergyBelowPressureWorkOverlapsShallowGrainsInside) {
-  check_jam("1_2");
+  check_jam("mu1_2");
 }
 
 TEST(Stability, BendAtMu0_FramesFiniteEnergyBelowRodWorkOverlapsShallowGrainsInside) {
-  check_bend("0");
+  check_bend("mu0");
 }
 
 TEST(Stability, BendAtMu1_2_FramesFiniteEnergyBelowRodWorkOverlapsShallowGrainsInside) {
-  check_bend("1_2");
+  check_bend("mu1_2");
+}
+
+TEST(Stability, JamAndBendAtTheLargestAllowedDt_RunAtTheMembraneSpringLimitAndStayBounded) {
+  // dt_factor = 0.1 makes the contacts' automatic dt their hard limit; the edge springs' own
+  // limit is lower still and sets dt, with no margin (dt_auto = dt_max = 0.2/omega_max).
+  for (const std::string stage : {"jam", "bend"}) {
+    const LoadedCheckpoint cp = read_checkpoint(output(stage, "largest_dt"));
+    const Scene scene = stored_scene(cp);
+    bool found = false;
+    for (const auto& l : scene.simulation->stability_limits())
+      if (l.effect == "membrane_springs") {
+        found = true;
+        EXPECT_NEAR(cp.state.dt, l.dt_max, 1e-9 * l.dt_max) << stage;
+      }
+    EXPECT_TRUE(found) << stage;
+  }
+  check_jam("largest_dt");
+  check_bend("largest_dt");
 }
 
 TEST(Stability, RestartInTheMiddleOfJamAtMu0_GivesTheSameBits) {
-  check_restart("jam", "0", (outputs() / "packing.h5").string());
+  check_restart("jam", "mu0", (outputs() / "packing.h5").string());
 }
 
 TEST(Stability, RestartInTheMiddleOfJamAtMu1_2_GivesTheSameBits) {
-  check_restart("jam", "1_2", (outputs() / "packing.h5").string());
+  check_restart("jam", "mu1_2", (outputs() / "packing.h5").string());
 }
 
 TEST(Stability, RestartInTheMiddleOfBendAtMu0_GivesTheSameBits) {
-  check_restart("bend", "0", output("jam", "0"));
+  check_restart("bend", "mu0", output("jam", "mu0"));
 }
 
 TEST(Stability, RestartInTheMiddleOfBendAtMu1_2_GivesTheSameBits) {
-  check_restart("bend", "1_2", output("jam", "1_2"));
+  check_restart("bend", "mu1_2", output("jam", "mu1_2"));
+}
+
+TEST(Stability, RestartInTheMiddleOfBendAtTheLargestAllowedDt_GivesTheSameBits) {
+  check_restart("bend", "largest_dt", output("jam", "largest_dt"));
 }
