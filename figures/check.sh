@@ -31,6 +31,12 @@ for p in A B; do
 done
 awk 'BEGIN { for (k = 0; k < 100; k++) { r = (k + 0.5) * 0.05; g = (r < 1 ? 0 : 1 + exp(-(r - 1)) * cos(6.28 * (r - 1)));
   print r * 4.7e-3, r, g, 0.01, g * (1 - r / 10), 100 } }' > "$res/pair_correlation.dat"
+# g(r) of the preparation cases (header phi_init, dp)
+for c in phi_init_a:0.45:9e4 phi_init_b:0.55:9e4 dp_a:0.5:4.5e4 dp_b:0.5:9e4; do
+  name=${c%%:*}; rest=${c#*:}; phi=${rest%%:*}; dp=${rest#*:}
+  awk -v phi=$phi -v dp=$dp 'BEGIN { printf "# phi_init = %g 1\n# dp = %g Pa\n", phi, dp; for (k = 0; k < 100; k++) { r = (k + 0.5) * 0.05;
+    g = (r < 1 ? 0 : 1 + phi * exp(-(r - 1)) * cos(6.28 * (r - 1))); print r * 4.7e-3, r, g, 0.01, g, 100 } }' > "$res/pair_correlation_$name.dat"
+done
 # coordination per preparation sweep and mu_init group: key, mu_init, particles, contacts, z, rattlers, z w/o, walls, z_wall
 for g in mui0.1 mui0.5; do
   mu=${g#mui}
@@ -80,7 +86,8 @@ done
 
 vars="PROFILE='check'; RESULTS='$res'; OUTROOT='$tmp/out'; REF='ref'; FORCE_CASES='$force_cases'; \
 DPHI_GROUPS='E10 E100'; FRICTION_WINDOW=7; GROUPS_A='E10 E100'; GROUPS_B='E10 E100'; \
-GROUPS_phi_init='mui0.1 mui0.5'; GROUPS_dp='mui0.1 mui0.5'; $dphi_vars"
+GROUPS_phi_init='mui0.1 mui0.5'; GROUPS_dp='mui0.1 mui0.5'; $dphi_vars \
+PAIR_CASES_phi_init='phi_init_a phi_init_b'; PAIR_CASES_dp='dp_a dp_b';"
 status=0
 # The figures of pipeline/analysis.mk (FIGURE_NAMES), each with synthetic tables above; another
 # figures/<name>.gp is rendered too when figures/check_data_<name>.sh exists (called with the
@@ -104,6 +111,13 @@ for name in $names; do
   if grep -qi "warning\|error" "$tmp/$name.log"; then echo "FAIL $name: gnuplot said:"; cat "$tmp/$name.log"; status=1; fi
   [ $status -eq 0 ] && echo "ok   $name"
 done
+# pair_correlation without preparation cases: the reference's g(r) alone.
+if gnuplot -e "$vars PAIR_CASES_phi_init=''; PAIR_CASES_dp=''; OUTROOT='$tmp/out1'" figures/pair_correlation.gp > "$tmp/pc1.log" 2>&1 &&
+   [ -s "$tmp/out1/check/pair_correlation.png" ] && ! grep -qi "warning\|error" "$tmp/pc1.log"; then
+  echo "ok   pair_correlation (reference only)"
+else
+  echo "FAIL pair_correlation (reference only):"; cat "$tmp/pc1.log"; status=1
+fi
 # The gallery of these outputs: every figure and table linked, provenance summed.
 for t in strength_fit_parameters beam_properties; do
   printf '<!-- synthetic -->\nA table.\n\n| a | b |\n|---|---|\n| 1 | 2 |\n' > "$tmp/tables/$t.md"

@@ -33,6 +33,10 @@ DPHI_GROUPS ?= $(or $(filter E10 E100,$(GROUPS_A)),$(firstword $(GROUPS_A)) $(la
 # of each preparation sweep's varied quantity.
 PROTOCOLS ?= $(filter A B,$(SWEEPS))
 PREP_SWEEPS ?= $(filter phi_init dp,$(SWEEPS))
+# mu_init group of the pair-correlation panels (variable phi_init; variable dp).
+PAIR_GROUP ?= $(or $(filter mui0.3,$(GROUPS_phi_init)),$(lastword $(GROUPS_phi_init)))
+PAIR_CASES_phi_init ?= $(SWEEP_phi_init_$(PAIR_GROUP))
+PAIR_CASES_dp ?= $(SWEEP_dp_$(PAIR_GROUP))
 COORD_KEY_phi_init ?= grains.phi_init
 COORD_KEY_dp ?= jam.dp_target
 FIGURE_STYLE := figures/style.gp figures/terminal.gp figures/viridis.pal
@@ -63,6 +67,8 @@ $(RESULTS)/stress_strain_cyclic.dat: $(RUNS)/$(CYCLIC)/bending.h5 $(ANALYSIS_DEP
 	$(ANALYZE) stress-strain --in $< --out $@
 
 $(RESULTS)/pair_correlation.dat: $(RUNS)/$(REF)/jammed.h5 $(ANALYSIS_DEPS) | $(ANALYZE_BIN)
+	$(ANALYZE) pair-correlation --in $< --out $@
+$(RESULTS)/pair_correlation_%.dat: $(RUNS)/%/jammed.h5 $(ANALYSIS_DEPS) | $(ANALYZE_BIN)
 	$(ANALYZE) pair-correlation --in $< --out $@
 
 $(RESULTS)/displacement_low.dat: $(RUNS)/$(REF)/bending.h5 $(ANALYSIS_DEPS) | $(ANALYZE_BIN)
@@ -112,7 +118,9 @@ $(RESULTS)/provenance.dat: $(ALL_RUN_FILES) $(ANALYSIS_DEPS) | $(ANALYZE_BIN)
 
 # --- figures: the tables each reads ------------------------------------------------------------
 FIG_INPUTS_packing_coordination = $(foreach s,$(PREP_SWEEPS),$(foreach g,$(GROUPS_$(s)),$(RESULTS)/coordination_$(s)_$(g).dat))
-FIG_INPUTS_pair_correlation = $(RESULTS)/pair_correlation.dat
+FIG_INPUTS_pair_correlation = $(if $(PAIR_CASES_phi_init)$(PAIR_CASES_dp),\
+  $(foreach c,$(PAIR_CASES_phi_init) $(PAIR_CASES_dp),$(RESULTS)/pair_correlation_$(c).dat),\
+  $(RESULTS)/pair_correlation.dat)
 FIG_INPUTS_stress_strain_example = $(RESULTS)/stress_strain_example.dat \
   $(RESULTS)/stress_strain_example_summary.dat $(if $(CYCLIC),$(RESULTS)/stress_strain_cyclic.dat)
 FIG_INPUTS_heatmap_protocol_A = $(RESULTS)/beam_properties_A.dat
@@ -132,7 +140,8 @@ FIG_INPUTS_d2min_and_phi_vs_stress = $(foreach g,$(DPHI_GROUPS),$(foreach p,$(PR
 # Variables handed to every figure script (lists are space-separated strings).
 FIG_VARS = PROFILE='$(PROFILE)'; RESULTS='$(RESULTS)'; REF='$(REF)'; \
   FORCE_CASES='$(FORCE_CASES)'; DPHI_GROUPS='$(DPHI_GROUPS)'; FRICTION_WINDOW=$(FRICTION_WINDOW); \
-  PREP_SWEEPS='$(PREP_SWEEPS)'; $(foreach s,$(PREP_SWEEPS) $(PROTOCOLS),GROUPS_$(s)='$(GROUPS_$(s))';) \
+  PREP_SWEEPS='$(PREP_SWEEPS)'; PAIR_CASES_phi_init='$(PAIR_CASES_phi_init)'; \
+  PAIR_CASES_dp='$(PAIR_CASES_dp)'; $(foreach s,$(PREP_SWEEPS) $(PROTOCOLS),GROUPS_$(s)='$(GROUPS_$(s))';) \
   $(foreach p,$(PROTOCOLS),$(foreach g,$(DPHI_GROUPS),SWEEP_$(p)_$(g)='$(SWEEP_$(p)_$(g))';))
 
 # gnuplot writes into a scratch OUTROOT; the png then the pdf are renamed into place.

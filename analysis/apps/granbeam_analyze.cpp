@@ -252,6 +252,11 @@ int pair_correlation_cmd(const std::string& in, const std::string& out, long fra
   Table t{"pair-correlation", {}, {provenance(f)}, {}, {}};
   t.note("frame", std::to_string(frame));
   t.note("d_mean", d, "m");
+  // The preparation parameters of the packing (figure legends; NaN where the beam config has
+  // none).
+  t.note("phi_init", optional_number(f, "grains.phi_init"), "1");
+  t.note("dp", optional_number(f, "jam.dp_target"), "Pa");
+  t.note("mu_init", optional_number(f, "grains.mu_init"), "1");
   t.note(
       "domain",
       fmt::format("bounding box of the centres [{:.6g},{:.6g}]x[{:.6g},{:.6g}]x[{:.6g},{:.6g}] m",
