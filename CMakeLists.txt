@@ -108,7 +108,8 @@ granbeam_test_suite(granbeam_threads_tests validation RUN_SERIAL TRUE
 granbeam_test_suite(granbeam_stability_tests stability TIMEOUT 1200
                     ${CMAKE_SOURCE_DIR}/tests/stability/test_*.cpp)
 if(TARGET granbeam_stability_tests)
-  add_dependencies(granbeam_stability_tests granbeam-run)
+  # The friction and largest-dt cases run the stage executables.
+  add_dependencies(granbeam_stability_tests granbeam-run granbeam-prepare granbeam-jam granbeam-bend)
 endif()
 # Membrane tests (issue 4), label "membrane" (the suite function takes one label: a list would be
 # split into property pairs by gtest_discover_tests); the long hold and mold tests are slow_*.cpp.
