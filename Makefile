@@ -43,7 +43,7 @@ THREADS ?= 1
 ANALYZE = $(LAUNCH) $(BIN)/granbeam-analyze
 
 .PHONY: all deps build test test-unit test-validation test-slurm bench bench-deps bench-effects \
-  clean format runs status cost deps-slurm check-dag
+  clean format runs packings jams bends status cost deps-slurm check-dag
 # The default goal; its prerequisites (every run, figure, table and the gallery) follow the
 # included fragments below.
 all:
@@ -123,6 +123,10 @@ run_stage = $(LAUNCH) pipeline/run_stage.sh $(STAGE_BIN_$(1)) $(2) $(3) $@ $(LOG
 link_stage = @mkdir -p $(@D) && ln -sfn $(1) $@.tmp.$$$$ && mv -Tf $@.tmp.$$$$ $@
 
 runs: $(RUN_FILES)
+# One stage for every case: e.g. make PROFILE=paper jams (then bends later, or elsewhere).
+packings: $(RUN_FILES_prepare)
+jams: $(RUN_FILES_jam)
+bends: $(RUN_FILES_bend)
 # What a complete make of the profile produces (checked by make check-dag).
 EXPECTED_OUTPUTS := $(foreach n,$(FIGURE_NAMES),$(FIGS)/$(n).pdf $(FIGS)/$(n).png) \
   $(foreach n,$(TABLE_NAMES),$(TABLES)/$(n).md $(TABLES)/$(n).tex) $(GALLERY)

@@ -2,7 +2,7 @@
 # make test-slurm (docs/pipeline.md): starts a single-node SLURM cluster on localhost, runs smoke
 # simulations through LAUNCH="srun ..." both ways a cluster user would, and checks that every
 # output is bit-identical (all datasets and attributes but /parameters/provenance) to a local
-# run; stops the cluster on exit.
+# run made by the same executables; stops the cluster on exit.
 #   1. inside one allocation: sbatch -n 2 --wrap 'make -j2 LAUNCH="srun --exclusive -n1 -c1" ...'
 #   2. one job per recipe from a login node: make LAUNCH="srun -n1 -c1 ..."; the jam stage gets
 #      a 1-minute limit with --signal=USR1@58, so SLURM interrupts it, make fails, and a second
@@ -24,10 +24,12 @@ ref=$(mk -s print-ROLE_reference)
 other=$(mk -s print-SLURM_TEST_CASE)
 [ -n "$ref" ] && [ -n "$other" ] || { echo "test-slurm: profile $profile lacks ROLE_reference / cases" >&2; exit 1; }
 chain() { echo "$1/$2/packing.h5 $1/$2/jammed.h5 $1/$2/bending.h5"; }
-# Local outputs to compare with (made here unless the DAG made them already).
-mk THREADS=1 $(chain runs/$profile "$ref") $(chain runs/$profile "$other")
-
-rm -rf runs-slurm runs-slurm-jobs
+rm -rf runs-local runs-slurm runs-slurm-jobs
+# Local outputs to compare with, made now by the same executables (runs/<profile> may hold
+# outputs of an older build: code changes do not rerun finished stages).
+echo "test-slurm: 0. local runs of $ref and $other"
+mk -j2 RUNS_ROOT=runs-local $(chain runs-local/$profile "$ref") $(chain runs-local/$profile "$other") > "$state/local.out" 2>&1 \
+  || { echo "test-slurm: the local runs failed:"; cat "$state/local.out"; exit 1; }
 echo "test-slurm: 1. one allocation, make -j2 with srun steps: $ref"
 sbatch --wait -n 2 -c 1 -o "$state/alloc.out" --wrap \
   "$MAKE --no-print-directory PROFILE=$profile RUNS_ROOT=runs-slurm -j2 LAUNCH='srun --exclusive -n1 -c1' $(chain runs-slurm/$profile "$ref")" \
@@ -48,16 +50,17 @@ grep -q "resuming from" "runs-slurm-jobs/logs/$profile/$other/jam.log" || { echo
 [ ! -e "$jobs_root/jammed.interrupted.h5" ] || { echo "test-slurm: interrupted checkpoint left behind"; exit 1; }
 
 status=0
-for pair in "runs-slurm/$profile/$ref:runs/$profile/$ref" "$jobs_root:runs/$profile/$other"; do
+for pair in "runs-slurm/$profile/$ref:runs-local/$profile/$ref" "$jobs_root:runs-local/$profile/$other"; do
   a=${pair%%:*} b=${pair#*:}
   for f in packing.h5 jammed.h5 bending.h5; do
     if h5diff -q --exclude-path /parameters/provenance "$a/$f" "$b/$f" > /dev/null 2>&1; then
       echo "ok   $a/$f = $b/$f"
     else
-      echo "FAIL $a/$f differs from $b/$f:"; h5diff -r --exclude-path /parameters/provenance "$a/$f" "$b/$f" | head -20
+      echo "FAIL $a/$f differs from $b/$f:"
+      h5diff -r --exclude-path /parameters/provenance "$a/$f" "$b/$f" | grep -v '^0 differences' | head -40 || true
       status=1
     fi
   done
 done
-[ $status -eq 0 ] && echo "test-slurm: passed" && rm -rf runs-slurm runs-slurm-jobs
+[ $status -eq 0 ] && echo "test-slurm: passed" && rm -rf runs-local runs-slurm runs-slurm-jobs
 exit $status
