@@ -1,4 +1,4 @@
-# Mean D_min / d_mean and volume fraction phi versus sigma (paper Fig. 14), one line per mu_p,
+# Mean D_min / d_mean and volume fraction phi versus sigma (paper fig:d2MinVolumeFraction), one line per mu_p,
 # vertical lines at each case's Y_b. Columns: the groups DPHI_GROUPS (paper: E_p = 10 and
 # 100 MPa); rows: protocol A D_min, A phi, B D_min, B phi. Tables: d2min_mean_<case>.dat for the
 # cases SWEEP_<protocol>_<group> (granbeam-analyze d2min-windows --mean: column 4 sigma,

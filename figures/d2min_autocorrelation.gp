@@ -1,5 +1,5 @@
 # Spatial autocorrelation C(r)/C(0) of D_min averaged over sigma windows of 25 kPa, colour = the
-# window's mean sigma (paper Fig. 10). Table: d2min_autocorrelation_<REF>.dat (granbeam-analyze
+# window's mean sigma (paper fig:d2AutoCorr). Table: d2min_autocorrelation_<REF>.dat (granbeam-analyze
 # d2min-windows --autocorrelation: one data block per window; column 4 mean sigma, 6 r/d_mean,
 # 7 C(r)/C(0)).
 load "figures/style.gp"

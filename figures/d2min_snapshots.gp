@@ -1,4 +1,4 @@
-# D_min / d_mean in the x-z plane at two stresses (paper Fig. 9). Tables: d2min_low.dat and
+# D_min / d_mean in the x-z plane at two stresses (paper fig:d2MinSnapshot). Tables: d2min_low.dat and
 # d2min_high.dat (granbeam-analyze d2min; columns 2 x, 4 z, 6 D_min/d_mean).
 load "figures/style.gp"
 W = 17.2; H = 8.0

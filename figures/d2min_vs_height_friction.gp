@@ -1,4 +1,4 @@
-# D_min / d_mean versus height for each friction coefficient in one sigma window (paper Fig. 13:
+# D_min / d_mean versus height for each friction coefficient in one sigma window (paper fig:d2MinHeightStressMu:
 # 175-200 kPa, window 7 of 25 kPa; when a case does not reach FRICTION_WINDOW, the highest window
 # every case reaches). Tables: d2min_height_<case>.dat for the cases FORCE_CASES (column 1 window,
 # 2-3 its sigma range, 7 mean h, 8 mean D_min/d_mean; header mu_p).

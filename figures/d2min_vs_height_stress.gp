@@ -1,5 +1,5 @@
 # D_min / d_mean versus height h above the local mid-plane (h > 0: compression, top), one line per
-# sigma window of 25 kPa, colour = the window's mean sigma (paper Fig. 12). Table:
+# sigma window of 25 kPa, colour = the window's mean sigma (paper fig:d2MinHeightStress). Table:
 # d2min_height_<REF>.dat (granbeam-analyze d2min-windows --height: one block per window; column
 # 4 mean sigma, 7 mean h, 8 mean D_min/d_mean).
 load "figures/style.gp"

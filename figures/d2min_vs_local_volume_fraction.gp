@@ -1,5 +1,5 @@
 # D_min / d_mean of every particle versus the change of its radical-Voronoi local volume fraction
-# (paper Fig. 11): (a, c) top part (compression), (b, d) bottom part (tension); (a, b) sigma < Y_b,
+# (paper fig:d2MinVolumeFractionScatter): (a, c) top part (compression), (b, d) bottom part (tension); (a, b) sigma < Y_b,
 # (c, d) sigma > Y_b (by strain: epsilon below or above epsilon_Y); dashed: the mean delta phi.
 # Table: d2min_local_phi_<REF>.dat (granbeam-analyze d2min-windows --local-phi: column 3 above
 # Y_b, 4 top, 6 D_min/d_mean, 9 delta phi).

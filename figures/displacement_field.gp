@@ -1,5 +1,5 @@
 # Coarse-grained displacement relative to the beam centre, x and z components at low and high
-# strain (paper Fig. 8). Tables: displacement_low.dat, displacement_high.dat (granbeam-analyze
+# strain (paper fig:coarseGrainedDisplacement). Tables: displacement_low.dat, displacement_high.dat (granbeam-analyze
 # displacement; columns 1 x, 3 z, 4 dr_x, 6 dr_z, 7 density).
 load "figures/style.gp"
 W = 17.2; H = 10.0

@@ -1,4 +1,4 @@
-# Force per contact versus sigma (paper Fig. 8 of the force network): (a) <|F|>, (b) <F_n> (left
+# Force per contact versus sigma (paper fig:averageForcePerContact): (a) <|F|>, (b) <F_n> (left
 # axis, solid) and <|F_t|> (right axis, dashed), (c) fraction of contacts at the Coulomb limit;
 # one colour per case (mu_p), vertical lines at each case's Y_b. Tables:
 # force_per_contact_<case>.dat (granbeam-analyze force-per-contact: column 4 sigma, 6 <|F|>,

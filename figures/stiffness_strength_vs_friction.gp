@@ -1,5 +1,5 @@
 # E_b (a) and Y_b (b) versus mu_p per E_p (colour) and protocol (A solid and filled, B dashed and
-# open), Y_b with the exponential fits (paper Fig. 7). Tables: friction_fit_<protocol>_<group>.dat
+# open), Y_b with the exponential fits (paper fig:linePlotStiffness). Tables: friction_fit_<protocol>_<group>.dat
 # and _curve.dat (granbeam-analyze friction-fit: column 1 mu_p, 2 E_b, 3 Y_b; curve 1 mu_p,
 # 2 Y_b fit).
 load "figures/style.gp"

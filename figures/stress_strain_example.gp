@@ -1,4 +1,4 @@
-# Stress-strain curve with the E_b fit line, the Y_b marker and the cyclic inset (paper Fig. 4).
+# Stress-strain curve with the E_b fit line, the Y_b marker and the cyclic inset (paper fig:stressStrainExample).
 # Tables: stress_strain_example.dat and _summary.dat (granbeam-analyze stress-strain --summary),
 # optional stress_strain_cyclic.dat (columns epsilon, sigma).
 load "figures/style.gp"

@@ -17,10 +17,12 @@ ANALYZE_BIN ?= $(BIN)/granbeam-analyze
 STRAIN_INCREMENT ?= 5e-4
 # Width of the sigma windows of the D_min analyses (physics.md).
 SIGMA_WINDOW ?= 25e3
-# Stresses of the low- and high-strain snapshots (paper Figs. 8 and 9), Pa.
+# Stresses of the low- and high-strain snapshots (paper: fig:coarseGrainedDisplacement,
+# fig:d2MinSnapshot), Pa.
 SIGMA_LOW ?= 15e3
 SIGMA_HIGH ?= 100e3
-# Stress window of d2min_vs_height_friction (paper Fig. 13: 175-200 kPa); the figure takes the
+# Stress window of d2min_vs_height_friction (paper fig:d2MinHeightStressMu: 175-200 kPa, window 7
+# of 25 kPa); the figure takes the
 # highest window every case reaches when a case does not reach this one.
 FRICTION_WINDOW ?= 7
 # Cases of the force-per-contact and D_min-versus-friction figures: protocol B at the largest
@@ -50,8 +52,6 @@ GALLERY = $(FIGS)/index.html
 
 REF := $(ROLE_reference)
 CYCLIC := $(ROLE_cyclic)
-D2MIN_CASES := $(sort $(REF) $(FORCE_CASES) \
-  $(foreach g,$(DPHI_GROUPS),$(foreach p,$(PROTOCOLS),$(SWEEP_$(p)_$(g)))))
 # Run file of a case: bending.h5 where it has a bending stage, else jammed.h5.
 run_file = $(if $(filter $(1),$(CASES_BEND)),$(RUNS)/$(1)/bending.h5,$(RUNS)/$(1)/jammed.h5)
 ALL_RUN_FILES := $(foreach c,$(CASES),$(RUNS)/$(c)/packing.h5 $(RUNS)/$(c)/jammed.h5) \
