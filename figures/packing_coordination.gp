@@ -1,5 +1,5 @@
 # Coordination number z versus phi_init (a) and versus dp (b), one curve per mu_init (paper
-# Fig. 2). Tables: coordination_phi_init_<group>.dat and coordination_dp_<group>.dat, one per
+# fig:packing:packingPressureContact). Tables: coordination_phi_init_<group>.dat and coordination_dp_<group>.dat, one per
 # mu_init group (granbeam-analyze coordination --key <varied key> --key grains.mu_init: column 1
 # the varied key, 2 mu_init, 5 z, 7 z without rattlers).
 load "figures/style.gp"
