@@ -113,6 +113,9 @@ BeamConfig read(Config& c) {
     b.bend_damping_rate = bt->number("damping_rate", 0.0, 0.0, 1.0e7, "1/s");
     b.inertial_number_warning =
         bt->number("inertial_number_warning", b.inertial_number_warning, 1.0e-9, 1.0, "-");
+    b.bend_relax_speed = bt->number("relax_speed", 0.0, 0.0, 10.0, "m/s");
+    b.bend_relax_force_balance = bt->number("relax_force_balance", 0.0, 0.0, 1.0, "-");
+    b.bend_max_relax_time = bt->number("max_relax_time", b.bend_max_relax_time, 1.0e-6, 1.0e3, "s");
     if (b.cyclic && b.cyclic_epsilon >= b.epsilon_max)
       bt->fail("cyclic_epsilon", fmt::format("{} is not below bend.epsilon_max = {}",
                                              b.cyclic_epsilon, b.epsilon_max));

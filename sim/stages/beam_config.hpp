@@ -65,6 +65,10 @@ struct BeamConfig {
   double cyclic_epsilon = 2.0e-3;
   double bend_damping_rate = 0.0;  // 1/s
   double inertial_number_warning = 1.0e-3;
+  // Relaxation before loading (mold removed, supports fixed, rods not yet placed).
+  double bend_relax_speed = 0.0;          // m/s, rms grain speed threshold; 0: jam_speed
+  double bend_relax_force_balance = 0.0;  // force balance threshold; 0: jam_force_balance
+  double bend_max_relax_time = 0.1;       // s
 
   // [run]
   double dt_factor = 0.02;  // dt = dt_factor min(T_R, t_c)
@@ -73,6 +77,11 @@ struct BeamConfig {
 
   // Derived
   std::int64_t particle_count() const;  // count, or from mean_radius and phi_init
+  // Thresholds of the bend relaxation (0: the jam's).
+  double relax_speed() const { return bend_relax_speed > 0.0 ? bend_relax_speed : jam_speed; }
+  double relax_force_balance() const {
+    return bend_relax_force_balance > 0.0 ? bend_relax_force_balance : jam_force_balance;
+  }
   double initial_mean_radius() const { return 0.5 * (radius_min + radius_max); }
   double final_mean_radius() const;  // from particle_count and phi_init
   double membrane_edge() const { return edge_length > 0.0 ? edge_length : final_mean_radius(); }

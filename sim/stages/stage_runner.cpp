@@ -109,6 +109,11 @@ std::function<bool(Simulation&)> criterion(const std::string& stage, const BeamC
       return done = m.rms_speed < b.jam_speed && m.force_balance < b.jam_force_balance;
     };
   }
+  if (stage == "bend.relax")
+    return [&b, &done](Simulation& sim) {
+      const BeamMeasures m = measure_beam(sim.state(), find_monitor(sim)->settings(), false);
+      return done = m.rms_speed < b.relax_speed() && m.force_balance < b.relax_force_balance();
+    };
   const StageInfo info = read_stage_info(scene_text, b.source);
   const double z0 = rod_start_z(scene_text);
   return [&b, &done, info, z0, warned = false](Simulation& sim) mutable {
@@ -336,9 +341,11 @@ int run(StageKind kind, int argc, char** argv) {
   if (!a.resume.empty()) {
     LoadedCheckpoint cp = read_checkpoint(a.resume);
     info = read_stage_info(cp.config_toml, a.resume);
-    const bool mine = kind == StageKind::Prepare
-                          ? info.name.rfind("prepare", 0) == 0
-                          : info.name == (kind == StageKind::Jam ? "jam" : "bend");
+    const bool mine =
+        kind == StageKind::Prepare
+            ? info.name.rfind("prepare", 0) == 0
+            : (kind == StageKind::Jam ? info.name == "jam"
+                                      : info.name == "bend" || info.name == "bend.relax");
     if (!mine)
       throw InputError(
           fmt::format("{}: is a '{}' checkpoint, not one of {}", a.resume, info.name, name));
@@ -362,13 +369,11 @@ int run(StageKind kind, int argc, char** argv) {
       LoadedCheckpoint cp = read_checkpoint(a.in);
       check_compatible(cp, a.in, kind == StageKind::Jam ? "prepare" : "jam", b, kind);
       input = std::move(cp.state);
-      text = kind == StageKind::Jam ? jam_scene(b, input) : bend_scene(b, input);
+      text = kind == StageKind::Jam ? jam_scene(b, input) : bend_relax_scene(b, input);
     }
     info = read_stage_info(text, b.source);
     scene = load_scene_text(text, b.source, {}, ".", kind == StageKind::Prepare ? nullptr : &input);
     find_monitor(*scene.simulation)->attach(scene.simulation->effects());
-    // The first bending frame is a contact snapshot: record the initial force evaluation.
-    if (info.name == "bend") find_pair_contacts(*scene.simulation)->set_recording(true);
     scene.simulation->initialize(std::nullopt, false);
   }
 
@@ -399,6 +404,40 @@ int run(StageKind kind, int argc, char** argv) {
     scene.simulation->initialize(std::nullopt, false);
     std::filesystem::remove(grow_out);
     std::filesystem::remove(grow_out + ".xdmf");
+    resumed_note.clear();
+    a.resume.clear();
+  }
+  // bend runs two scenes: relaxation on the supports (no rods), then loading.
+  if (info.name == "bend.relax") {
+    const std::string relax_out = sibling_path(a.out, "relax");
+    const StageRun g = run_scene(scene, info, b, a, relax_out, resumed_note, a.resume);
+    if (g.exit_code != kExitOk) return g.exit_code;
+    State& st = scene.simulation->state();
+    const BeamMeasures m = measure_beam(st, find_monitor(*scene.simulation)->settings(), false);
+    if (!g.done && st.step < info.end_step(st.dt)) {
+      // Stopped by --until: the relaxation's checkpoint is the --out asked for.
+      std::filesystem::rename(relax_out, a.out);
+      std::filesystem::remove(relax_out + ".xdmf");
+      rewrite_sidecar(a.out);
+      std::fprintf(stderr,
+                   "%s: stopped during relaxation; checkpoint %s; continue with --resume %s\n",
+                   name.c_str(), a.out.c_str(), a.out.c_str());
+      return kExitOk;
+    }
+    spdlog::info(
+        "bend: relaxed on the supports at t = {:.5g} s (rms speed {:.3g} m/s, force "
+        "balance {:.3g}){}",
+        st.time, m.rms_speed, m.force_balance, g.done ? "" : ", at the time limit");
+    State relaxed = st;
+    const std::string text = bend_scene(b, relaxed);
+    info = read_stage_info(text, b.source);
+    scene = load_scene_text(text, b.source, {}, ".", &relaxed);
+    find_monitor(*scene.simulation)->attach(scene.simulation->effects());
+    // The first bending frame is a contact snapshot: record the initial force evaluation.
+    find_pair_contacts(*scene.simulation)->set_recording(true);
+    scene.simulation->initialize(std::nullopt, false);
+    std::filesystem::remove(relax_out);
+    std::filesystem::remove(relax_out + ".xdmf");
     resumed_note.clear();
     a.resume.clear();
   }

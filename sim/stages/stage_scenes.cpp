@@ -1,5 +1,6 @@
 #include "sim/stages/stage_scenes.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 
@@ -293,22 +294,35 @@ std::vector<std::uint32_t> bottom_vertices(const BeamConfig& b, double x_from, d
   return out;
 }
 
-std::string bend_scene(const BeamConfig& b, State& state) {
+namespace {
+
+std::vector<std::uint32_t> deflection_vertices(const BeamConfig& b) {
+  const double db = b.deflection_width();
+  std::vector<std::uint32_t> defl =
+      bottom_vertices(b, 0.5 * b.length - 0.5 * db, 0.5 * b.length + 0.5 * db);
+  if (defl.empty())
+    throw InputError(
+        fmt::format("{}: key 'bend.deflection_band': {} m holds no membrane vertex", b.source, db));
+  return defl;
+}
+
+}  // namespace
+
+std::string bend_relax_scene(const BeamConfig& b, State& state) {
   if (state.planes.size() != 6)
     throw InputError(fmt::format("{}: the jammed beam has {} mold planes, expected 6", b.source,
                                  state.planes.size()));
-  // The beam as the mold left it: plane positions less the vertex radius.
   const double vr = b.vertex_radius;
-  const double x_lo = state.planes[0].point.x + vr, x_hi = state.planes[1].point.x - vr;
-  const double y_lo = state.planes[2].point.y + vr, y_hi = state.planes[3].point.y - vr;
-  const double z_lo = state.planes[4].point.z + vr, z_hi = state.planes[5].point.z - vr;
-  const double len = x_hi - x_lo, dep = y_hi - y_lo, hei = z_hi - z_lo;
-  if (!(len > 0.0 && dep > 0.0 && hei > 0.0))
+  if (!(state.planes[1].point.x - state.planes[0].point.x > 2.0 * vr &&
+        state.planes[3].point.y - state.planes[2].point.y > 2.0 * vr &&
+        state.planes[5].point.z - state.planes[4].point.z > 2.0 * vr))
     throw InputError(fmt::format("{}: the jammed beam's mold has collapsed", b.source));
 
   // Remove the mold; fix the supports (bottom-face bands at both ends of the original mesh).
   state.planes.clear();
   state.plane_history.clear();
+  state.cylinders.clear();
+  state.cylinder_history.clear();
   MembraneState& m = state.membrane;
   const double band = b.support_width();
   std::vector<std::uint32_t> fixed = bottom_vertices(b, 0.0, band);
@@ -321,23 +335,59 @@ std::string bend_scene(const BeamConfig& b, State& state) {
     m.inv_mass[v] = 0.0;
     m.velocity[v] = Vec3{};
   }
-  const double db = b.deflection_width();
-  const std::vector<std::uint32_t> defl =
-      bottom_vertices(b, 0.5 * b.length - 0.5 * db, 0.5 * b.length + 0.5 * db);
-  if (defl.empty())
-    throw InputError(
-        fmt::format("{}: key 'bend.deflection_band': {} m holds no membrane vertex", b.source, db));
+  (void)deflection_vertices(b);  // refuse an empty deflection band before relaxing
+
+  // No rods yet: the beam relaxes on its supports under dp with the jam's background damping.
+  const double duration = b.bend_max_relax_time;
+  std::string s = run_table(b, state.time + duration, output_interval(b, duration));
+  s += stage_table(b, "bend.relax", state.step, duration);
+  s += materials(b, b.mu_p, b.membrane_friction);
+  s += fmt::format("[effects.background_damping]\nrate = {}\n\n",
+                   num(auto_rate(b.jam_damping_rate, b)));
+  s += monitor_table(b.dp_target, 0.0);
+  s += membrane_table(b);
+  s += fmt::format("[membrane.pressure]\ndp_target = {}\ndp_initial = {}\n\n", num(b.dp_target),
+                   num(b.dp_target));
+  return s;
+}
+
+std::string bend_scene(const BeamConfig& b, State& state) {
+  // The relaxed beam: extents of the membrane vertex centres.
+  const MembraneState& m = state.membrane;
+  if (m.size() == 0)
+    throw InputError(fmt::format("{}: the relaxed beam has no membrane", b.source));
+  Vec3 lo = m.position[0], hi = m.position[0];
+  for (const Vec3& x : m.position) {
+    lo = {std::min(lo.x, x.x), std::min(lo.y, x.y), std::min(lo.z, x.z)};
+    hi = {std::max(hi.x, x.x), std::max(hi.y, x.y), std::max(hi.z, x.z)};
+  }
+  const double len = hi.x - lo.x, dep = hi.y - lo.y, hei = hi.z - lo.z;
+  if (!(len > 0.0 && dep > 0.0 && hei > 0.0))
+    throw InputError(fmt::format("{}: the relaxed beam has collapsed", b.source));
+  const std::vector<std::uint32_t> defl = deflection_vertices(b);
   double z_ref = 0.0;
   for (std::uint32_t v : defl) z_ref += m.position[v].z;
   z_ref /= static_cast<double>(defl.size());
 
-  // Rods along y touching the top face (vertex spheres) at the rod positions.
+  // Rods along y at x_lo + x_k L', each as low as it can be without overlapping a vertex sphere:
+  // axis z = max over vertices with |dx| < R + r_v of z_v + sqrt((R + r_v)^2 - dx^2).
   const double speed = b.rod_speed * b.speed_up;
+  const double reach = b.rod_radius + b.vertex_radius;
   state.cylinders.assign(2, CylinderState{});
   state.cylinder_history.clear();
   const double fr[2] = {b.rod_position_1, b.rod_position_2};
   for (int k = 0; k < 2; ++k) {
-    state.cylinders[k].point = {x_lo + fr[k] * len, 0.0, z_hi + vr + b.rod_radius};
+    const double x = lo.x + fr[k] * len;
+    double z = hi.z + reach;  // no vertex within reach in x: cannot happen on a closed membrane
+    bool any = false;
+    for (const Vec3& p : m.position) {
+      const double dx = p.x - x;
+      if (std::abs(dx) >= reach) continue;
+      const double zt = p.z + std::sqrt(reach * reach - dx * dx);
+      z = any ? std::max(z, zt) : zt;
+      any = true;
+    }
+    state.cylinders[k].point = {x, 0.0, z};
     state.cylinders[k].axis = {0.0, 1.0, 0.0};
     state.cylinders[k].velocity = {0.0, 0.0, -speed};
   }

@@ -13,7 +13,7 @@ namespace granbeam {
 
 // What a stage records in the scene's [stage] table for its own resume logic.
 struct StageInfo {
-  std::string name;         // prepare.grow | prepare | jam | bend
+  std::string name;         // prepare.grow | prepare | jam | bend.relax | bend
   std::string beam_config;  // the beam TOML text
   std::string beam_source;  // its file name
   std::int64_t start_step = 0;
@@ -31,7 +31,11 @@ std::string prepare_grow_scene(const BeamConfig& b);
 std::string prepare_relax_scene(const BeamConfig& b, State& state, std::int64_t start_step);
 // Mold servos + pressure ramp; starts at the packing's time.
 std::string jam_scene(const BeamConfig& b, const State& packing);
-// Removes the mold, fixes the supports and adds the rods in `state` (the jammed beam).
+// Bending, first phase: removes the mold and fixes the supports in `state` (the jammed beam);
+// no rods. Runs until the beam is quasi-static on its supports (docs/stages.md, "bend").
+std::string bend_relax_scene(const BeamConfig& b, State& state);
+// Bending, loading: L', h', d' and the deflection reference from `state` (the relaxed beam),
+// the rods placed touching its top surface and moving down.
 std::string bend_scene(const BeamConfig& b, State& state);
 
 // Membrane vertices of the original cuboid mesh on the bottom face selected by x ranges.

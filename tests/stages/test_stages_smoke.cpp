@@ -1,9 +1,11 @@
 // The smoke beam (experiments/smoke/beam.toml) through granbeam-prepare, -jam and -bend
 // (issue 5). The three outputs are made once per build (cached next to the binaries).
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 #include <hdf5.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -109,24 +111,82 @@ TEST(StagesSmoke, Jam_DensifiesAndJamsWithCoordinationAboveFour) {
   EXPECT_GT(2.0 * static_cast<double>(c.contacts) / cp.state.particles.size(), 4.0);
 }
 
+namespace {
+
+// E_b: least-squares slope of sigma(epsilon) over 0 <= epsilon <= 0.002 (physics.md).
+double bending_modulus(const std::vector<double>& eps, const std::vector<double>& sigma, int& n) {
+  double sx = 0, sy = 0, sxx = 0, sxy = 0;
+  n = 0;
+  for (std::size_t k = 0; k < eps.size(); ++k)
+    if (eps[k] >= 0.0 && eps[k] <= 0.002) {
+      sx += eps[k], sy += sigma[k], sxx += eps[k] * eps[k], sxy += eps[k] * sigma[k];
+      ++n;
+    }
+  return (n * sxy - sx * sy) / (n * sxx - sx * sx);
+}
+
+// Loading starts from the relaxed beam with the rods just touching it: epsilon and sigma are 0
+// at the first frame, the rods carry load from the second frame on (nominal strain 2 output
+// strains) in every later frame, and the measured strain never goes negative.
+void expect_loading_from_rest(const fs::path& file) {
+  const auto eps = observable(file, "epsilon"), sigma = observable(file, "sigma");
+  ASSERT_GE(eps.size(), 3u);
+  const double s_max = *std::max_element(sigma.begin(), sigma.end());
+  EXPECT_LE(std::abs(eps[0]), 1e-12) << file;
+  EXPECT_LE(std::abs(sigma[0]), 1e-6 * s_max) << file;
+  for (std::size_t k = 2; k < eps.size(); ++k) {
+    EXPECT_GT(sigma[k], 0.0) << file << " frame " << k;
+    EXPECT_GE(eps[k], 0.0) << file << " frame " << k;
+  }
+}
+
+}  // namespace
+
 TEST(StagesSmoke, Bend_PositiveInitialSlopeAndReachesEpsilonMax) {
   const BeamConfig b = smoke_config();
   const auto eps = observable(smoke_outputs() / "bending.h5", "epsilon");
   const auto sigma = observable(smoke_outputs() / "bending.h5", "sigma");
   ASSERT_EQ(eps.size(), sigma.size());
   EXPECT_GE(eps.back(), b.epsilon_max);
-  // Least-squares slope of sigma(epsilon) for 0 <= epsilon <= 0.002 (the E_b window).
-  double sx = 0, sy = 0, sxx = 0, sxy = 0;
   int n = 0;
-  for (std::size_t k = 0; k < eps.size(); ++k)
-    if (eps[k] >= 0.0 && eps[k] <= 0.002) {
-      sx += eps[k], sy += sigma[k], sxx += eps[k] * eps[k], sxy += eps[k] * sigma[k];
-      ++n;
-    }
+  const double slope = bending_modulus(eps, sigma, n);
   ASSERT_GE(n, 4);
-  const double slope = (n * sxy - sx * sy) / (n * sxx - sx * sx);
-  EXPECT_GT(slope, 1.0e5);  // Pa: a jammed beam, not a loose bag (smoke beam: ~6 MPa)
+  EXPECT_GT(slope, 1.0e5);  // Pa: a jammed beam, not a loose bag (smoke beam: ~7.5 MPa)
   EXPECT_EQ(observable(smoke_outputs() / "bending.h5", "rod_force").size(), eps.size());
+  expect_loading_from_rest(smoke_outputs() / "bending.h5");
+}
+
+TEST(StagesSmoke, Bend_FrictionlessBeamCarriesTheRodsFromTheStart) {
+  // mu = 0 (jam and bend) with E_p = 100 MPa: before the relaxation phase, the rods hung above
+  // the relaxing beam until epsilon ~ 0.0024 and E_b came out 0.
+  const fs::path cfg =
+      smoke_variant("mu0", "mu_init = 0.3\nmu_p = 0.3", "mu_init = 0.0\nmu_p = 0.0");
+  const std::string base =
+      (fs::temp_directory_path() / ("gb_mu0_" + std::to_string(::getpid()))).string();
+  CommandResult r = run_command(stage_cmd("jam", "--config " + cfg.string() + " --in " +
+                                                     (smoke_outputs() / "packing.h5").string() +
+                                                     " --out " + base + ".jam.h5"));
+  ASSERT_EQ(r.code, 0) << r.output;
+  r = run_command(stage_cmd(
+      "bend", "--config " + cfg.string() + " --in " + base + ".jam.h5 --out " + base + ".h5"));
+  ASSERT_EQ(r.code, 0) << r.output;
+  expect_loading_from_rest(base + ".h5");
+  int n0 = 0, n3 = 0;
+  const double e0 =
+      bending_modulus(observable(base + ".h5", "epsilon"), observable(base + ".h5", "sigma"), n0);
+  const double e3 = bending_modulus(observable(smoke_outputs() / "bending.h5", "epsilon"),
+                                    observable(smoke_outputs() / "bending.h5", "sigma"), n3);
+  ASSERT_GE(n0, 4);
+  ASSERT_GE(n3, 4);
+  // Measured: 5.1 MPa at mu = 0, 7.5 MPa at mu = 0.3. Both beams are held by the same dp and
+  // membrane; friction changes the packing's stiffness by a factor of order one, not by ten. A
+  // mis-placed rod or a non-equilibrium reference shows up as E_b near 0 (or far off): a factor
+  // of 3 either way separates the two.
+  EXPECT_GT(e0, 0.0);
+  EXPECT_GT(e0, e3 / 3.0) << "E_b(mu=0) " << e0 << " E_b(mu=0.3) " << e3;
+  EXPECT_LT(e0, 3.0 * e3) << "E_b(mu=0) " << e0 << " E_b(mu=0.3) " << e3;
+  for (const char* s : {".jam.h5", ".jam.h5.xdmf", ".h5", ".h5.xdmf"}) fs::remove(base + s);
+  fs::remove(cfg);
 }
 
 TEST(StagesSmoke, Prepare_SameSeedGivesBitIdenticalCheckpoint) {
@@ -142,26 +202,56 @@ TEST(StagesSmoke, Prepare_SameSeedGivesBitIdenticalCheckpoint) {
   fs::remove(again.string() + ".xdmf");
 }
 
-TEST(StagesSmoke, Bend_ResumedHalfWayGivesSameFinalBits) {
-  const LoadedCheckpoint full = read_checkpoint((smoke_outputs() / "bending.h5").string());
-  const LoadedCheckpoint jammed = read_checkpoint((smoke_outputs() / "jammed.h5").string());
-  const double half = 0.5 * (jammed.state.time + full.state.time);
+namespace {
+
+// Time of the first bending frame (loading starts after the relaxation on the supports).
+double loading_start_time(const fs::path& bending) {
+  return doubles(bending, "/particles/grains/position/time").front();
+}
+
+std::string stage_of(const std::string& checkpoint) {
+  const LoadedCheckpoint cp = read_checkpoint(checkpoint);
+  return read_stage_info(cp.config_toml, checkpoint).name;
+}
+
+// --until at `until`, --resume: the same final state and the same file as the uninterrupted run.
+void expect_resume_gives_same_file(double until, const std::string& phase, const std::string& tag) {
+  const fs::path full_file = smoke_outputs() / "bending.h5";
+  const LoadedCheckpoint full = read_checkpoint(full_file.string());
   const std::string base =
-      (fs::temp_directory_path() / ("gb_bend_" + std::to_string(::getpid()))).string();
+      (fs::temp_directory_path() / ("gb_bend_" + tag + std::to_string(::getpid()))).string();
   const std::string in = (smoke_outputs() / "jammed.h5").string();
   CommandResult r =
       run_command(stage_cmd("bend", "--config " + kSmoke + " --in " + in + " --out " + base +
-                                        ".half.h5 --until " + std::to_string(half)));
+                                        ".half.h5 --until " + fmt::format("{:.17g}", until)));
   ASSERT_EQ(r.code, 0) << r.output;
+  ASSERT_TRUE(fs::exists(base + ".half.h5"));
+  EXPECT_FALSE(fs::exists(base + ".half.relax.h5"));
+  EXPECT_EQ(stage_of(base + ".half.h5"), phase);
   r = run_command(stage_cmd("bend", "--resume " + base + ".half.h5 --out " + base + ".h5"));
   ASSERT_EQ(r.code, 0) << r.output;
+  EXPECT_FALSE(fs::exists(base + ".relax.h5"));
   const LoadedCheckpoint resumed = read_checkpoint(base + ".h5");
   EXPECT_GT(resumed.state.step, 0);
   EXPECT_EQ(state_difference(full.state, resumed.state), "");
   // Frames, observables and contact snapshots too: the resumed file carries the first half over.
-  EXPECT_EQ(file_difference(smoke_outputs() / "bending.h5", base + ".h5", provenance_or_travel),
-            "");
+  EXPECT_EQ(file_difference(full_file, base + ".h5", provenance_or_travel), "");
   for (const char* s : {".half.h5", ".half.h5.xdmf", ".h5", ".h5.xdmf"}) fs::remove(base + s);
+}
+
+}  // namespace
+
+TEST(StagesSmoke, Bend_ResumedHalfWayGivesSameFinalBits) {
+  const fs::path f = smoke_outputs() / "bending.h5";
+  const double half = 0.5 * (loading_start_time(f) + read_checkpoint(f.string()).state.time);
+  expect_resume_gives_same_file(half, "bend", "load");
+}
+
+TEST(StagesSmoke, Bend_ResumedDuringRelaxationGivesSameFinalBits) {
+  const double t_jam = read_checkpoint((smoke_outputs() / "jammed.h5").string()).state.time;
+  const double t0 = loading_start_time(smoke_outputs() / "bending.h5");
+  ASSERT_GT(t0, t_jam);  // the relaxation takes time
+  expect_resume_gives_same_file(0.5 * (t_jam + t0), "bend.relax", "relax");
 }
 
 TEST(StagesSmoke, Jam_RefusesPackingOfAnotherParticleCount) {
