@@ -43,7 +43,7 @@ THREADS ?= 1
 ANALYZE = $(LAUNCH) $(BIN)/granbeam-analyze
 
 .PHONY: all deps build test test-unit test-validation test-slurm bench bench-deps bench-effects \
-  clean format runs packings jams bends status cost deps-slurm check-dag
+  clean format runs packings jams bends status cost deps-slurm check-dag accuracy
 # The default goal; its prerequisites (every run, figure, table and the gallery) follow the
 # included fragments below.
 all:
@@ -97,7 +97,7 @@ test-validation: build
 # experiments/<profile>/{beam,sweep}.toml -> runs/<profile>/cases.mk (cases, resolved stage
 # configs named by their hash, one rule per stage output) -> runs -> results -> figures, tables.
 NON_PIPELINE_GOALS := deps build test test-unit test-validation test-slurm deps-slurm bench \
-  bench-deps bench-effects clean format
+  bench-deps bench-effects clean format accuracy
 PIPELINE_GOALS := $(filter-out $(NON_PIPELINE_GOALS),$(or $(MAKECMDGOALS),all))
 CASES_MK := $(RUNS)/cases.mk
 SWEEP_CMD = $(BIN)/granbeam-sweep --profile $(PROFILE_DIR) --runs $(RUNS) --makefile $(CASES_MK)
@@ -106,7 +106,12 @@ ifeq ($(wildcard $(PROFILE_DIR)/sweep.toml),)
 $(error PROFILE=$(PROFILE): no $(PROFILE_DIR)/sweep.toml (profiles: $(notdir $(patsubst %/sweep.toml,%,$(wildcard experiments/*/sweep.toml)))))
 endif
 include $(CASES_MK)
--include pipeline/analysis.mk
+# The accuracy study (docs/accuracy.md) is a profile whose outputs are its own table and figure.
+ifeq ($(PROFILE),accuracy)
+include pipeline/accuracy.mk
+else
+include pipeline/analysis.mk
+endif
 endif
 
 $(CASES_MK): $(wildcard $(PROFILE_DIR)/*.toml) $(BIN)/granbeam-sweep
@@ -163,6 +168,10 @@ cost: | $(BIN)/granbeam-inspect
 	@pipeline/cost.sh "$(PROFILE)" $(BIN)/granbeam-inspect "$(MAKE)" \
 	  "$(OWNED_FILES_prepare) $(OWNED_FILES_jam) $(OWNED_FILES_bend)" \
 	  "$(addprefix $(FIGS)/,$(addsuffix .pdf,$(FIGURE_NAMES)))"
+
+# What accuracy costs in time: one knob at a time around the quick reference case (docs/accuracy.md).
+accuracy:
+	$(MAKE) PROFILE=accuracy accuracy-outputs
 
 # --- benchmarks --------------------------------------------------------------------------------
 # Peer scene (10,000 dense frictional spheres): granbeam at 1 and 2 threads and, when the Debian
