@@ -43,7 +43,7 @@ THREADS ?= 1
 ANALYZE = $(LAUNCH) $(BIN)/granbeam-analyze
 
 .PHONY: all deps build test test-unit test-validation test-slurm bench bench-deps bench-effects \
-  clean format runs packings jams bends status cost deps-slurm check-dag accuracy
+  clean format runs packings jams bends status cost deps-slurm check-dag accuracy publish-gallery
 # The default goal; its prerequisites (every run, figure, table and the gallery) follow the
 # included fragments below.
 all:
@@ -139,6 +139,15 @@ all: runs $(EXPECTED_OUTPUTS)
 
 check-dag:
 	MAKE="$(MAKE)" pipeline/check_dag.sh $(PROFILE)
+
+# The README shows the quick profile's gallery from a committed copy (figures/out/ is generated).
+GALLERY_COPY := docs/gallery/$(PROFILE)
+publish-gallery: $(EXPECTED_OUTPUTS)
+	rm -rf $(GALLERY_COPY).tmp && mkdir -p $(GALLERY_COPY).tmp/tables
+	cp $(FIGS)/*.png $(FIGS)/*.pdf $(GALLERY) $(GALLERY_COPY).tmp/
+	cp $(TABLES)/*.md $(TABLES)/*.tex $(GALLERY_COPY).tmp/tables/
+	sed -i 's|\.\./\.\./\.\./tables/$(PROFILE)/|tables/|g' $(GALLERY_COPY).tmp/index.html
+	rm -rf $(GALLERY_COPY) && mv $(GALLERY_COPY).tmp $(GALLERY_COPY)
 
 # make print-VAR: the value of a pipeline variable (e.g. print-CASES, print-ROLE_reference).
 print-%:
