@@ -23,17 +23,34 @@ printf '%-58s %10.1f %10.1f\n' "total ($n stages, $missing not run yet)" "$total
 [ -z "$figures" ] && exit 0
 echo
 printf '%-58s %10s %10s %8s\n' "figure" "wall [s]" "CPU [s]" "stages"
-# Make's database: "target: prerequisites" lines of the rules it read (no recipe is run: -q).
-$make -pq --no-print-directory PROFILE="$profile" runs 2>/dev/null | awk -v figs="$figures" '
-  /^# Files/ { infiles = 1 }
-  infiles && /^[^#\t .][^=]*:([^=]|$)/ {
+# Make's database: "target: prerequisites" lines of the rules it read (no recipe is run: -q;
+# its exit status says whether something is out of date, which does not matter here).
+{ $make -pq --no-print-directory PROFILE="$profile" runs 2>/dev/null || true; } | awk -v figs="$figures" '
+  # Explicit rules ("# Files") and pattern rules ("# Implicit Rules"): target: prerequisites.
+  /^# Implicit Rules/ { sect = "implicit" }
+  /^# Files/ { sect = "files" }
+  sect != "" && /^[^#\t .][^=]*:([^=]|$)/ {
     t = $0; sub(/:.*/, "", t); p = $0; sub(/^[^:]*:+/, "", p); sub(/\|/, " ", p)
-    deps[t] = deps[t] " " p }
-  function walk(t, f,   n, a, i) { if (seen[f, t]++) return; if (t ~ /\.h5$/) print f, t
-    n = split(deps[t], a, " "); for (i = 1; i <= n; i++) walk(a[i], f) }
+    n = split(t, T, " ")
+    for (i = 1; i <= n; i++) {
+      if (sect == "implicit" && T[i] ~ /%/) { np++; pat[np] = T[i]; pdeps[np] = p }
+      else deps[T[i]] = deps[T[i]] " " p
+    } }
+  # Prerequisites of a file made by a pattern rule: the rule whose pattern matches, stem substituted.
+  function pattern_deps(t,   k, pre, suf, stem, d) {
+    for (k = 1; k <= np; k++) {
+      pre = pat[k]; sub(/%.*/, "", pre); suf = pat[k]; sub(/.*%/, "", suf)
+      if (length(t) > length(pre) + length(suf) && substr(t, 1, length(pre)) == pre &&
+          substr(t, length(t) - length(suf) + 1) == suf) {
+        stem = substr(t, length(pre) + 1, length(t) - length(pre) - length(suf))
+        d = pdeps[k]; gsub(/%/, stem, d); return d } }
+    return "" }
+  function walk(t, f,   n, a, i, d) { if (seen[f, t]++) return; if (t ~ /\.h5$/) print f, t
+    d = deps[t]; if (d !~ /[^ ]/) d = pattern_deps(t)
+    n = split(d, a, " "); for (i = 1; i <= n; i++) walk(a[i], f) }
   END { n = split(figs, F, " "); for (i = 1; i <= n; i++) walk(F[i], F[i]) }' |
 while read -r fig h5; do
-  [ -e "$h5" ] && echo "$fig $(readlink -f "$h5")"
+  if [ -e "$h5" ]; then echo "$fig $(readlink -f "$h5")"; fi
 done | sort -u | {
   declare -A fw fc fn
   order=()
