@@ -167,6 +167,21 @@ TEST(GranbeamAnalyzeBending, D2minWindows_DisplacedParticleAndAffineFrames) {
   EXPECT_TRUE(std::isnan(v.rows[0][2]));  // no Y_b in a linear curve: regime unknown
   const Dat c = read_dat(ac);
   EXPECT_FALSE(c.rows.empty());
+  // --at-sigma: of the pairs (k, k + 2), (1, 3) has the mean sigma (20 kPa) nearest 21 kPa.
+  const fs::path one = dir / "dw_at.dat", disp = dir / "dw_disp.dat";
+  auto q =
+      run_command(cli(fmt::format("d2min --in {} --out {} --at-sigma 21e3 --strain-increment 2e-4",
+                                  in.string(), one.string())));
+  ASSERT_EQ(q.code, 0) << q.output;
+  const Dat o = read_dat(one);
+  EXPECT_TRUE(o.has("# reference_frame = 1 (")) << o.header[2];
+  EXPECT_TRUE(o.has("# frame = 3 ("));
+  EXPECT_NEAR(o.rows[p][4], norm2(delta), 1e-9 * norm2(delta));  // frame 3 holds the displaced one
+  q = run_command(
+      cli(fmt::format("displacement --in {} --out {} --at-sigma 35e3 --strain-increment 2e-4",
+                      in.string(), disp.string())));
+  ASSERT_EQ(q.code, 0) << q.output;
+  EXPECT_TRUE(read_dat(disp).has("# reference_frame = 2 ("));  // pair (2, 4): 30 kPa
 }
 
 TEST(GranbeamAnalyzeBending, BeamPropertiesAndStrengthTable_FromSixRuns) {
