@@ -5,6 +5,7 @@
 #include <stdexcept>
 
 #include "analysis/pairs.hpp"
+#include "sim/membrane/membrane_geometry.hpp"
 
 namespace granbeam::analysis {
 
@@ -71,6 +72,60 @@ std::vector<int> plane_contact_counts(const std::vector<Vec3>& position,
     const Vec3 n = normalized(plane_normal[w]);
     for (std::size_t k = 0; k < position.size(); ++k)
       if (radius[k] - dot(n, position[k] - plane_point[w]) > 0.0) ++count[k];
+  }
+  return count;
+}
+
+std::vector<int> membrane_contact_counts(
+    const std::vector<Vec3>& position, const std::vector<double>& radius,
+    const std::vector<Vec3>& vertex, const std::vector<std::array<std::uint32_t, 3>>& triangle) {
+  std::vector<int> count(position.size(), 0);
+  if (triangle.empty()) return count;
+  // Triangles around each vertex (fans) and across each edge; the longest edge bounds which
+  // triangles can touch a grain (centre within R + edge of the triangle's first vertex).
+  std::vector<std::vector<std::uint32_t>> fan(vertex.size());
+  double edge = 0.0;
+  for (std::uint32_t t = 0; t < triangle.size(); ++t)
+    for (int k = 0; k < 3; ++k) {
+      if (triangle[t][k] >= vertex.size())
+        throw std::invalid_argument("membrane triangle: vertex index out of range");
+      fan[triangle[t][k]].push_back(t);
+      edge = std::max(edge, norm(vertex[triangle[t][k]] - vertex[triangle[t][(k + 1) % 3]]));
+    }
+  auto closest = [&](const Vec3& x, std::uint32_t t) {
+    return closest_point_on_triangle(x, vertex[triangle[t][0]], vertex[triangle[t][1]],
+                                     vertex[triangle[t][2]]);
+  };
+  std::vector<Vec3> hits;
+  for (std::size_t i = 0; i < position.size(); ++i) {
+    const Vec3& x = position[i];
+    const double r = radius[i], reach = r + edge, tol2 = 1e-18 * r * r;
+    hits.clear();
+    for (std::uint32_t t = 0; t < triangle.size(); ++t) {
+      if (norm2(vertex[triangle[t][0]] - x) > reach * reach) continue;
+      const TrianglePoint q = closest(x, t);
+      if (norm2(x - q.point) >= r * r) continue;
+      // A closest point on an edge or a vertex is a local minimum of the distance only when
+      // every triangle sharing that edge or vertex has it as its closest point too (otherwise a
+      // neighbour's interior point is closer).
+      const int zeros = (q.w[0] == 0.0) + (q.w[1] == 0.0) + (q.w[2] == 0.0);
+      bool valid = true;
+      if (zeros >= 1) {
+        std::vector<std::uint32_t> corners;
+        for (int k = 0; k < 3; ++k)
+          if (q.w[k] != 0.0) corners.push_back(triangle[t][k]);
+        for (std::uint32_t u : fan[corners[0]]) {
+          if (u == t || !valid) continue;
+          bool shares = true;
+          for (std::uint32_t c : corners)
+            shares = shares && (triangle[u][0] == c || triangle[u][1] == c || triangle[u][2] == c);
+          if (shares) valid = norm2(closest(x, u).point - q.point) <= tol2;
+        }
+      }
+      for (const Vec3& h : hits) valid = valid && norm2(h - q.point) > tol2;
+      if (valid) hits.push_back(q.point);
+    }
+    count[i] = static_cast<int>(hits.size());
   }
   return count;
 }

@@ -1,4 +1,6 @@
 #pragma once
+#include <array>
+#include <cstdint>
 // Contact numbers: particle-particle contacts, rattler removal, wall contacts counted apart
 // (physics.md, "Analysis definitions"), and force-per-contact statistics.
 #include <cstddef>
@@ -39,6 +41,16 @@ std::vector<int> plane_contact_counts(const std::vector<Vec3>& position,
                                       const std::vector<double>& radius,
                                       const std::vector<Vec3>& plane_point,
                                       const std::vector<Vec3>& plane_normal);
+
+// Grain-membrane contacts per particle: the membrane's triangles (vertex indices into `vertex`)
+// closer to the centre than the radius, counted as the engine does (sim/membrane): each local
+// minimum of the distance once (a closest point on an edge or vertex counts only when all the
+// triangles sharing it agree), so a grain on a flat sheet has one contact and a grain in a corner
+// of the beam one per face it touches. Closest points within 1e-9 R are the same contact.
+std::vector<int> membrane_contact_counts(const std::vector<Vec3>& position,
+                                         const std::vector<double>& radius,
+                                         const std::vector<Vec3>& vertex,
+                                         const std::vector<std::array<std::uint32_t, 3>>& triangle);
 
 struct ContactForceStats {
   std::size_t contacts = 0;

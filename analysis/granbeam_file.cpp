@@ -211,4 +211,28 @@ void GranbeamFile::final_planes(std::vector<Vec3>& point, std::vector<Vec3>& nor
   }
 }
 
+void GranbeamFile::final_membrane(std::vector<Vec3>& vertex,
+                                  std::vector<std::array<std::uint32_t, 3>>& triangle) const {
+  vertex.clear(), triangle.clear();
+  if (!h5::exists(file_, "/checkpoint/membrane/position")) return;
+  try {
+    vertex = to_vec3(h5::read_doubles(file_, "/checkpoint/membrane/position", {0, 3}));
+    const auto nt = h5::dataset_shape(file_, "/checkpoint/membrane/triangles");
+    if (nt.size() != 2 || nt[1] != 3) fail("/checkpoint/membrane/triangles is not [T][3]");
+    const auto t = h5::read_u32s(file_, "/checkpoint/membrane/triangles", {nt[0], 3});
+    triangle.resize(nt[0]);
+    for (std::size_t k = 0; k < nt[0]; ++k) {
+      for (int j = 0; j < 3; ++j) {
+        if (t[3 * k + j] >= vertex.size())
+          fail("/checkpoint/membrane/triangles index out of range");
+        triangle[k][j] = t[3 * k + j];
+      }
+    }
+  } catch (const InputError&) {
+    throw;
+  } catch (const std::exception& e) {
+    fail(e.what());
+  }
+}
+
 }  // namespace granbeam::analysis

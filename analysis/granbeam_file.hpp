@@ -1,6 +1,8 @@
 #pragma once
 // Read access to a granbeam HDF5 file for the analyses: frames, observables, provenance and
 // config values (docs/checkpoint-format.md). Every problem throws InputError naming the file.
+#include <array>
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -55,6 +57,10 @@ class GranbeamFile {
 
   // Plane walls of the final state (/checkpoint/walls/planes), empty when there are none.
   void final_planes(std::vector<Vec3>& point, std::vector<Vec3>& normal) const;
+  // The membrane of the final state (/checkpoint/membrane: vertex positions, triangles), empty
+  // when there is none.
+  void final_membrane(std::vector<Vec3>& vertex,
+                      std::vector<std::array<std::uint32_t, 3>>& triangle) const;
 
  private:
   std::string beam_config_value(const std::string& key) const;  // "" when absent

@@ -213,15 +213,23 @@ int coordination_cmd(const std::vector<std::string>& ins, const std::string& out
       {"z_without_rattlers", "1"}, {"wall_contacts", "1"}, {"z_wall", "1"}};
   t.columns.insert(t.columns.end(), cols.begin(), cols.end());
   t.note("frame", std::to_string(frame));
-  t.note("wall_contacts", "plane walls of the final state (frame -1 only); 0 otherwise");
+  t.note("wall_contacts",
+         "grain-membrane (local minima of the distance, as the engine) and grain-plane contacts "
+         "of the final state (frame -1 only); 0 otherwise");
   for (const std::string& in : ins) {
     const GranbeamFile f(in);
     const auto x = f.positions(frame);
     const auto r = f.radii(frame);
-    std::vector<Vec3> pp, pn;
-    if (f.frame_index(frame) + 1 == f.frame_count()) f.final_planes(pp, pn);
-    const Coordination c =
-        coordination(x.size(), find_contacts(x, r), plane_contact_counts(x, r, pp, pn));
+    std::vector<Vec3> pp, pn, mv;
+    std::vector<std::array<std::uint32_t, 3>> mt;
+    if (f.frame_index(frame) + 1 == f.frame_count()) {
+      f.final_planes(pp, pn);
+      f.final_membrane(mv, mt);
+    }
+    std::vector<int> walls = plane_contact_counts(x, r, pp, pn);
+    const std::vector<int> membrane = membrane_contact_counts(x, r, mv, mt);
+    for (std::size_t k = 0; k < walls.size(); ++k) walls[k] += membrane[k];
+    const Coordination c = coordination(x.size(), find_contacts(x, r), walls);
     std::vector<double> row;
     for (const std::string& k : keys) row.push_back(f.config_number(k));
     const std::vector<double> vals = {

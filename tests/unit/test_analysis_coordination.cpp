@@ -1,6 +1,7 @@
 // Contact numbers, rattler removal and force-per-contact statistics (analysis/coordination.hpp).
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
 
 #include "analysis/coordination.hpp"
@@ -76,4 +77,38 @@ TEST(AnalysisCoordination, ContactForceStats_MatchHandValues) {
   EXPECT_DOUBLE_EQ(s.mean_force,
                    (std::hypot(2.0, 1.0) + std::hypot(1.0, 0.48) + std::hypot(4.0, 1.0)) / 3);
   EXPECT_DOUBLE_EQ(s.coulomb_fraction, 2.0 / 3);
+}
+
+// A flat n x n grid of squares split into two triangles each, in the plane z = z0 (or x = 0
+// when `wall`), appended to vertex/triangle lists.
+static void add_sheet(std::vector<Vec3>& v, std::vector<std::array<std::uint32_t, 3>>& t, int n,
+                      double size, bool wall) {
+  const auto base = static_cast<std::uint32_t>(v.size());
+  for (int j = 0; j <= n; ++j)
+    for (int i = 0; i <= n; ++i) {
+      const double a = size * i / n, b = size * j / n - 0.5 * size;
+      v.push_back(wall ? Vec3{0.0, b, a} : Vec3{a, b, 0.0});
+    }
+  auto id = [&](int i, int j) { return base + static_cast<std::uint32_t>(j * (n + 1) + i); };
+  for (int j = 0; j < n; ++j)
+    for (int i = 0; i < n; ++i) {
+      t.push_back({id(i, j), id(i + 1, j), id(i + 1, j + 1)});
+      t.push_back({id(i, j), id(i + 1, j + 1), id(i, j + 1)});
+    }
+}
+
+TEST(AnalysisCoordination, MembraneContacts_OneLocalMinimumPerFaceTouched) {
+  std::vector<Vec3> v;
+  std::vector<std::array<std::uint32_t, 3>> t;
+  add_sheet(v, t, 8, 4.0, false);  // floor z = 0 over x in [0, 4], y in [-2, 2], edges 0.5
+  // On a flat sheet a grain pressed into it touches many triangles (edge 0.5 < R = 1) but has one
+  // contact wherever its foot point lies: inside a triangle, on a diagonal, on a grid vertex.
+  const std::vector<Vec3> flat = {
+      {1.3, 0.1, 0.6}, {1.25, 0.25, 0.6}, {1.5, 0.0, 0.6}, {2.0, 0.0, 1.2}};
+  const std::vector<double> r(flat.size(), 1.0);
+  EXPECT_EQ(membrane_contact_counts(flat, r, v, t), (std::vector<int>{1, 1, 1, 0}));
+  // A grain in the corner between the floor and a wall x = 0 touches both faces: two contacts.
+  add_sheet(v, t, 8, 4.0, true);
+  const std::vector<Vec3> corner = {{0.6, 0.1, 0.7}, {2.0, 0.0, 0.7}};
+  EXPECT_EQ(membrane_contact_counts(corner, {1.0, 1.0}, v, t), (std::vector<int>{2, 1}));
 }
