@@ -8,12 +8,13 @@ cyclic = RESULTS."/stress_strain_cyclic.dat"
 # The inset: the cyclic run's first loading, the unloading and the reloading up to the strain where
 # the unloading began (column 7 loading_direction); the rest of the reloading is left out.
 inset = "< awk '!/^#/ && NF { if ($7 < 0) down = 1; if (!down && $1 > m) m = $1; if (down && $7 > 0 && $1 > m) exit; print }' '".cyclic."'"
-stats summary using 1 nooutput
-E_b = STATS_min
-stats summary using 3 nooutput
-c_b = STATS_min
-stats summary using 4 nooutput
-Y_b = STATS_min
+# The summary's values (read with awk: gnuplot's stats fails on a column that is NaN, which
+# Y_b is when the curve has no inflection within its strain range).
+summary_field(col) = system(sprintf("awk '!/^#/ && NF { print $%d; exit }' '%s'", col, summary))
+number(t) = (t eq "NaN" || t eq "nan" || t eq "") ? NaN : real(t)
+E_b = number(summary_field(1))
+c_b = number(summary_field(3))
+Y_b = number(summary_field(4))
 do for [t in TERMINALS] {
   call "figures/terminal.gp" t "stress_strain_example"
   set multiplot
@@ -30,7 +31,7 @@ do for [t in TERMINALS] {
   }
   plot curve using 1:($2/1e3) with lines ls 1 title "simulation", \
        (x <= 0.005 ? (E_b * x + c_b) / 1e3 : NaN) with lines ls 9 title sprintf("E_b = %.3g MPa", E_b / 1e6), \
-       Y_b / 1e3 with lines ls 2 dt 3 title sprintf("Y_b = %.3g kPa", Y_b / 1e3)
+       Y_b / 1e3 with lines ls 2 dt 3 title (Y_b == Y_b ? sprintf("Y_b = %.3g kPa", Y_b / 1e3) : "no Y_b in range")
   if (file_exists(cyclic)) {
     set origin 0.2, 0.5; set size 0.4, 0.42
     unset xlabel; unset ylabel; unset key
