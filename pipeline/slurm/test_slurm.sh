@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
 # make test-slurm (docs/pipeline.md): starts a single-node SLURM cluster on localhost, runs smoke
 # simulations through LAUNCH="srun ..." both ways a cluster user would, and checks that every
-# output is bit-identical (all datasets and attributes but /parameters/provenance) to a local
-# run made by the same executables; stops the cluster on exit.
+# output is bit-identical to a local run made by the same executables (all datasets and
+# attributes; /parameters without its provenance and with the run root, which the stored config
+# path names, replaced); stops the cluster on exit.
 #   1. inside one allocation: sbatch -n 2 --wrap 'make -j2 LAUNCH="srun --exclusive -n1 -c1" ...'
 #   2. one job per recipe from a login node: make LAUNCH="srun -n1 -c1 ..."; the jam stage gets
 #      a 1-minute limit with --signal=USR1@58, so SLURM interrupts it, make fails, and a second
@@ -49,15 +50,35 @@ mk RUNS_ROOT=runs-slurm-jobs LAUNCH="srun -n1 -c1" "$jobs_root/bending.h5" > "$s
 grep -q "resuming from" "runs-slurm-jobs/logs/$profile/$other/jam.log" || { echo "test-slurm: jam did not resume"; exit 1; }
 [ ! -e "$jobs_root/jammed.interrupted.h5" ] || { echo "test-slurm: interrupted checkpoint left behind"; exit 1; }
 
+# Bit-identity: every dataset and attribute outside /parameters with h5diff; /parameters (the
+# resolved config, the effective values, dt and effects) as text with the run root replaced (the
+# stored config file path names it) and without /parameters/provenance (host, times, job id).
+params() {  # <file> <run root>
+  h5dump -g /parameters "$1" | tail -n +2 | awk '
+    /GROUP "provenance" \{|ATTRIBUTE "dt_mode" \{|ATTRIBUTE "dt_limited_by" \{/ { skip = 1; depth = 0 }
+    skip { depth += gsub(/\{/, "{"); depth -= gsub(/\}/, "}"); if (depth <= 0) skip = 0; next }
+    /STRSIZE/ { next }
+    { print }' | sed "s|$2/|ROOT/|g"
+}
+# What a resume records about itself is not state and is left out: /checkpoint's note ("resumed
+# from ..."), /parameters' dt_mode and dt_limited_by (the resumed run takes the stored dt, which
+# is compared) and /checkpoint/walls/planes/travel (the distance a plane moved since the run or the
+# resume began, a diagnostic). /checkpoint's step, time and status are compared as text.
+DIFF_EXCLUDE=(--exclude-path /parameters --exclude-path /checkpoint/walls/planes/travel
+  --exclude-attribute /checkpoint)
+state_attrs() { for a in step time status; do h5dump -a "/checkpoint/$a" "$1" | grep '(0)'; done; }
 status=0
 for pair in "runs-slurm/$profile/$ref:runs-local/$profile/$ref" "$jobs_root:runs-local/$profile/$other"; do
   a=${pair%%:*} b=${pair#*:}
   for f in packing.h5 jammed.h5 bending.h5; do
-    if h5diff -q --exclude-path /parameters/provenance "$a/$f" "$b/$f" > /dev/null 2>&1; then
+    if h5diff -q "${DIFF_EXCLUDE[@]}" "$a/$f" "$b/$f" > /dev/null 2>&1 &&
+       [ "$(params "$a/$f" "${a%%/*}")" = "$(params "$b/$f" "${b%%/*}")" ] &&
+       [ "$(state_attrs "$a/$f")" = "$(state_attrs "$b/$f")" ]; then
       echo "ok   $a/$f = $b/$f"
     else
       echo "FAIL $a/$f differs from $b/$f:"
-      h5diff -r --exclude-path /parameters/provenance "$a/$f" "$b/$f" | grep -v '^0 differences' | head -40 || true
+      h5diff -r "${DIFF_EXCLUDE[@]}" "$a/$f" "$b/$f" | grep -v '^0 differences' | head -40 || true
+      diff <(params "$a/$f" "${a%%/*}") <(params "$b/$f" "${b%%/*}") | head -20 || true
       status=1
     fi
   done
