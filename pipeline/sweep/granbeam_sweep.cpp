@@ -25,6 +25,7 @@
 #include <string>
 #include <vector>
 
+#include "sim/core/config.hpp"
 #include "sim/io/sha256.hpp"
 
 namespace fs = std::filesystem;
@@ -95,17 +96,7 @@ void write_file(const fs::path& p, const std::string& text, bool always) {
 }
 
 std::vector<std::string> split_key(const std::string& key, const std::string& where) {
-  std::vector<std::string> parts;
-  std::string cur;
-  for (char c : key) {
-    if (c == '.') {
-      parts.push_back(cur);
-      cur.clear();
-    } else {
-      cur += c;
-    }
-  }
-  parts.push_back(cur);
+  const std::vector<std::string> parts = granbeam::split_dotted(key);
   if (parts.size() != 2 || parts[0].empty() || parts[1].empty() || !kTables.count(parts[0]))
     throw SweepError(where + ": key '" + key +
                      "' must be <table>.<key> with table one of beam, grains, membrane, tools, "

@@ -14,6 +14,12 @@ namespace granbeam {
 
 namespace {
 
+bool is_index(const std::string& s) {
+  return !s.empty() && s.find_first_not_of("0123456789") == std::string::npos;
+}
+
+}  // namespace
+
 std::vector<std::string> split_dotted(const std::string& key) {
   std::vector<std::string> parts;
   std::string cur;
@@ -28,12 +34,6 @@ std::vector<std::string> split_dotted(const std::string& key) {
   parts.push_back(cur);
   return parts;
 }
-
-bool is_index(const std::string& s) {
-  return !s.empty() && s.find_first_not_of("0123456789") == std::string::npos;
-}
-
-}  // namespace
 
 std::string ConfigTable::key_path(const std::string& key) const {
   return path_.empty() ? key : path_ + "." + key;

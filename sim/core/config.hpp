@@ -14,6 +14,9 @@
 
 namespace granbeam {
 
+// "a.b.c" -> {"a", "b", "c"} (empty parts kept: callers check them).
+std::vector<std::string> split_dotted(const std::string& key);
+
 class ConfigTable {
  public:
   ConfigTable(const toml::table* t, std::string path, std::string source,
