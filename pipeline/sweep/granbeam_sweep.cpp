@@ -14,6 +14,8 @@
 #include <CLI/CLI.hpp>
 
 #include <unistd.h>
+#include <algorithm>
+#include <cctype>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -323,9 +325,7 @@ Profile expand(const fs::path& dir) {
       const std::string body = to_text(stage_config(c.config, s));
       c.stage_hash[s] = granbeam::sha256_hex(body).substr(0, 12);
       c.stage_text[s] = body;
-      auto [it, fresh] = owner[s].emplace(c.stage_hash[s], c.name);
-      c.stage_owner[s] = it->second;
-      (void)fresh;
+      c.stage_owner[s] = owner[s].emplace(c.stage_hash[s], c.name).first->second;
     }
   return p;
 }
