@@ -150,3 +150,9 @@ if(TARGET granbeam_stage_tests)
   target_link_libraries(granbeam_stage_tests PRIVATE granbeam_stages)
   add_dependencies(granbeam_stage_tests granbeam-prepare granbeam-jam granbeam-bend)
 endif()
+# The pipeline's sweep expansion on the shipped profiles and on broken ones (docs/pipeline.md).
+add_test(NAME PipelineSweep
+         COMMAND sh ${CMAKE_SOURCE_DIR}/tests/pipeline/sweep_expansion.sh $<TARGET_FILE:granbeam-sweep>
+                 ${CMAKE_BINARY_DIR}/pipeline-sweep-check
+         WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
+set_tests_properties(PipelineSweep PROPERTIES LABELS unit TIMEOUT 120)
