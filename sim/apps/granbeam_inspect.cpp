@@ -133,7 +133,7 @@ int inspect(int argc, char** argv) {
         if (h5::has_attribute(g, k)) prov[k] = h5::read_string_attribute(g, k);
       for (const char* k : {"wall_time", "cpu_time", "particle_steps_per_second"})
         if (h5::has_attribute(g, k)) prov[k] = json_number(h5::read_double_attribute(g, k));
-      for (const char* k : {"threads", "steps"})
+      for (const char* k : {"threads", "steps", "segments"})
         if (h5::has_attribute(g, k)) prov[k] = std::to_string(h5::read_int_attribute(g, k));
     }
   }
@@ -152,7 +152,7 @@ int inspect(int argc, char** argv) {
 
   auto is_numeric = [](const std::string& k) {
     return k == "wall_time" || k == "cpu_time" || k == "particle_steps_per_second" ||
-           k == "threads" || k == "steps";
+           k == "threads" || k == "steps" || k == "segments";
   };
   if (json) {
     std::string o = "{";

@@ -63,8 +63,11 @@ int run(int argc, char** argv) {
   // Build the scene: from a file, or from the config and state stored in a checkpoint.
   Scene scene;
   std::string resumed_note;
+  RunCost carried;  // a resumed run's output records the cost of every segment
   if (!resume_path.empty()) {
     LoadedCheckpoint cp = read_checkpoint(resume_path);
+    carried = cp.cost;
+    ++carried.segments;
     std::string base = std::filesystem::path(cp.config_source).parent_path().string();
     scene = load_scene_text(cp.config_toml, cp.config_source, sets, base.empty() ? "." : base,
                             &cp.state);
@@ -111,6 +114,7 @@ int run(int argc, char** argv) {
   o.bench_warmup_steps = rs.bench_warmup_steps;
   o.bench_timed_steps = rs.bench_timed_steps;
   o.resumed_note = resumed_note;
+  o.carried = carried;
   o.output.resolved_config = scene.resolved_toml;
   o.output.effective_config = scene.effective_config;
   o.output.config_source = scene.source;

@@ -262,6 +262,14 @@ LoadedCheckpoint read_checkpoint(const std::string& path) {
     if (h5::exists(file, "/parameters/provenance")) {
       h5::Id prov(H5Gopen2(file, "/parameters/provenance", H5P_DEFAULT));
       out.config_sha256 = h5::read_string_attribute(prov, "config_sha256");
+      // Files written before the cost covered all segments have no "segments": they count as one.
+      if (h5::has_attribute(prov, "wall_time"))
+        out.cost.wall_time = h5::read_double_attribute(prov, "wall_time");
+      if (h5::has_attribute(prov, "cpu_time"))
+        out.cost.cpu_time = h5::read_double_attribute(prov, "cpu_time");
+      if (h5::has_attribute(prov, "steps")) out.cost.steps = h5::read_int_attribute(prov, "steps");
+      if (h5::has_attribute(prov, "segments"))
+        out.cost.segments = static_cast<int>(h5::read_int_attribute(prov, "segments"));
     }
   } catch (const InputError&) {
     throw;

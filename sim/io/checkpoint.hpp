@@ -7,6 +7,7 @@
 #include <string>
 
 #include "sim/core/state.hpp"
+#include "sim/io/provenance.hpp"
 
 namespace granbeam {
 
@@ -27,6 +28,7 @@ struct LoadedCheckpoint {
   std::string config_toml;    // /parameters/config_toml
   std::string config_source;  // the scene file it came from
   std::string config_sha256;  // provenance of the run that wrote it
+  RunCost cost;               // provenance: what the run that wrote it had cost so far
 };
 
 // Reads a checkpoint; any problem (missing, truncated, corrupt, foreign or wrong-schema file)

@@ -58,7 +58,6 @@ Provenance start_provenance(const std::string& resolved_config, const std::strin
 
 void finish_provenance(Provenance& p) {
   p.end_time = utc_now_iso8601();
-  p.cpu_time = process_cpu_seconds();
 }
 
 }  // namespace granbeam

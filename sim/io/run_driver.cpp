@@ -50,6 +50,8 @@ std::string sibling_path(const std::string& out, const std::string& suffix) {
 }
 
 DriveResult drive(Simulation& sim, const DriveOptions& o) {
+  const auto t0 = std::chrono::steady_clock::now();
+  const double cpu0 = process_cpu_seconds();
   TrajectoryWriter writer(o.out_path, sim, o.output);
   Provenance prov = start_provenance(o.output.resolved_config, o.command_line, o.threads);
   auto frame = [&] {
@@ -64,7 +66,6 @@ DriveResult drive(Simulation& sim, const DriveOptions& o) {
   meta.stage = o.output.stage;
   DriveResult r;
   r.written_to = o.out_path;
-  const auto t0 = std::chrono::steady_clock::now();
   auto last_log = t0;
   auto timed_start = t0;
   const bool tty = isatty(fileno(stderr));
@@ -84,6 +85,12 @@ DriveResult drive(Simulation& sim, const DriveOptions& o) {
         meta.note = *bad;
         const std::string pm = sibling_path(o.out_path, "postmortem");
         writer.write_frame(sim);
+        prov.wall_time =
+            o.carried.wall_time +
+            std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        prov.cpu_time = o.carried.cpu_time + process_cpu_seconds() - cpu0;
+        prov.steps = o.carried.steps + sim.state().step - first_step;
+        prov.segments = o.carried.segments;
         finish_provenance(prov);
         writer.finish(last_good, meta, prov, pm);
         throw std::runtime_error(fmt::format(
@@ -120,8 +127,11 @@ DriveResult drive(Simulation& sim, const DriveOptions& o) {
   const auto t1 = std::chrono::steady_clock::now();
   r.wall_time = std::chrono::duration<double>(t1 - t0).count();
   r.steps = sim.state().step - first_step;
+  r.cost = {o.carried.wall_time + r.wall_time, o.carried.cpu_time + process_cpu_seconds() - cpu0,
+            o.carried.steps + r.steps, o.carried.segments};
+  // Element-steps per second of wall time over the whole cost (all phases and segments).
   r.particle_steps_per_second =
-      r.wall_time > 0 ? n * static_cast<double>(r.steps) / r.wall_time : 0.0;
+      r.cost.wall_time > 0 ? n * static_cast<double>(r.cost.steps) / r.cost.wall_time : 0.0;
   if (o.bench && r.exit_code == kExitOk) {
     const double timed = std::chrono::duration<double>(t1 - timed_start).count();
     r.particle_steps_per_second = n * static_cast<double>(o.bench_timed_steps) / timed;
@@ -129,8 +139,10 @@ DriveResult drive(Simulation& sim, const DriveOptions& o) {
                 o.bench_timed_steps, n, o.threads, timed);
     std::printf("particle-steps/s: %.6g\n", r.particle_steps_per_second);
   }
-  prov.wall_time = r.wall_time;
-  prov.steps = r.steps;
+  prov.wall_time = r.cost.wall_time;
+  prov.cpu_time = r.cost.cpu_time;
+  prov.steps = r.cost.steps;
+  prov.segments = r.cost.segments;
   prov.particle_steps_per_second = r.particle_steps_per_second;
   if (meta.note.empty() && stage_done)
     meta.note = fmt::format("stage finished at step {}", sim.state().step);

@@ -5,6 +5,7 @@
 #include <string>
 
 #include "sim/core/simulation.hpp"
+#include "sim/io/provenance.hpp"
 #include "sim/io/trajectory_writer.hpp"
 
 namespace granbeam {
@@ -25,6 +26,9 @@ struct DriveOptions {
   bool bench = false;
   long long bench_warmup_steps = 0, bench_timed_steps = 0;
   std::string resumed_note;  // added to the checkpoint note
+  // The cost of everything before this loop (earlier phases of the stage, earlier segments of a
+  // resumed run); the output records it plus this loop's wall time, CPU time and steps.
+  RunCost carried;
   OutputOptions output;
   // Optional stage logic, checked every check_interval steps (and at the end): returns true when
   // the stage is done before end_step (e.g. a target volume fraction reached).
@@ -45,9 +49,10 @@ struct DriveOptions {
 struct DriveResult {
   int exit_code = kExitOk;
   std::string written_to;
-  long long steps = 0;
-  double wall_time = 0.0;
+  long long steps = 0;     // of this loop
+  double wall_time = 0.0;  // s, of this loop
   double particle_steps_per_second = 0.0;
+  RunCost cost;  // carried + this loop: what the output records
 };
 
 // Throws InputError for bad input and std::runtime_error("watchdog: ...") when unstable (after

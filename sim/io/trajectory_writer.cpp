@@ -178,6 +178,7 @@ std::string TrajectoryWriter::finish(const State& state, const CheckpointMeta& m
     h5::write_double_attribute(g, "wall_time", pv.wall_time);
     h5::write_double_attribute(g, "cpu_time", pv.cpu_time);
     h5::write_int_attribute(g, "steps", pv.steps);
+    h5::write_int_attribute(g, "segments", pv.segments);
     h5::write_double_attribute(g, "particle_steps_per_second", pv.particle_steps_per_second);
   }
   observable_series_.clear();

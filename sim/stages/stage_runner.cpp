@@ -154,9 +154,11 @@ struct StageRun {
 };
 
 // resumed_from: the checkpoint this scene continues (its frames and snapshots are carried over).
+// cost: what the stage has cost before this scene (earlier phases and segments); on return, with
+// this scene's loop added.
 StageRun run_scene(Scene& scene, const StageInfo& info, const BeamConfig& b, const Args& a,
                    const std::string& out, const std::string& resumed_note,
-                   const std::string& resumed_from) {
+                   const std::string& resumed_from, RunCost& cost) {
   Simulation& sim = *scene.simulation;
   const double dt = sim.state().dt;
   const auto& choice = sim.time_step();
@@ -185,6 +187,7 @@ StageRun run_scene(Scene& scene, const StageInfo& info, const BeamConfig& b, con
   o.watchdog_interval = scene.run.watchdog_interval;
   o.max_speed = scene.run.max_speed;
   o.resumed_note = resumed_note;
+  o.carried = cost;
   o.output.stage = info.name;
   o.output.resolved_config = scene.resolved_toml;
   o.output.effective_config = scene.effective_config;
@@ -239,6 +242,7 @@ StageRun run_scene(Scene& scene, const StageInfo& info, const BeamConfig& b, con
     if (pairs) write_snapshots(file, snaps, b.mu_p);
   };
   const DriveResult d = drive(sim, o);
+  cost = d.cost;
   if (resumed) rewrite_sidecar(d.written_to);
   r.exit_code = d.exit_code;
   r.written_to = d.written_to;
@@ -338,8 +342,11 @@ int run(StageKind kind, int argc, char** argv) {
   StageInfo info;
   BeamConfig b;
   std::string resumed_note;
+  RunCost cost;  // of every phase and segment: what the output's provenance records
   if (!a.resume.empty()) {
     LoadedCheckpoint cp = read_checkpoint(a.resume);
+    cost = cp.cost;
+    ++cost.segments;
     info = read_stage_info(cp.config_toml, a.resume);
     const bool mine =
         kind == StageKind::Prepare
@@ -380,7 +387,7 @@ int run(StageKind kind, int argc, char** argv) {
   // prepare runs two scenes: growth to phi_init, then relaxation at fixed radii.
   if (info.name == "prepare.grow") {
     const std::string grow_out = sibling_path(a.out, "grow");
-    const StageRun g = run_scene(scene, info, b, a, grow_out, resumed_note, a.resume);
+    const StageRun g = run_scene(scene, info, b, a, grow_out, resumed_note, a.resume, cost);
     if (g.exit_code != kExitOk) return g.exit_code;
     if (!g.done) {
       if (a.until >= 0.0 && scene.simulation->state().time < a.until + scene.simulation->state().dt)
@@ -410,7 +417,7 @@ int run(StageKind kind, int argc, char** argv) {
   // bend runs two scenes: relaxation on the supports (no rods), then loading.
   if (info.name == "bend.relax") {
     const std::string relax_out = sibling_path(a.out, "relax");
-    const StageRun g = run_scene(scene, info, b, a, relax_out, resumed_note, a.resume);
+    const StageRun g = run_scene(scene, info, b, a, relax_out, resumed_note, a.resume, cost);
     if (g.exit_code != kExitOk) return g.exit_code;
     State& st = scene.simulation->state();
     const BeamMeasures m = measure_beam(st, find_monitor(*scene.simulation)->settings(), false);
@@ -441,7 +448,7 @@ int run(StageKind kind, int argc, char** argv) {
     resumed_note.clear();
     a.resume.clear();
   }
-  const StageRun r = run_scene(scene, info, b, a, a.out, resumed_note, a.resume);
+  const StageRun r = run_scene(scene, info, b, a, a.out, resumed_note, a.resume, cost);
   if (r.exit_code == kExitOk) summarize(*scene.simulation, info.name);
   return r.exit_code;
 }

@@ -236,6 +236,17 @@ void expect_resume_gives_same_file(double until, const std::string& phase, const
   EXPECT_EQ(state_difference(full.state, resumed.state), "");
   // Frames, observables and contact snapshots too: the resumed file carries the first half over.
   EXPECT_EQ(file_difference(full_file, base + ".h5", provenance_or_travel), "");
+  // The cost it records covers both segments and both phases: the same steps as the
+  // uninterrupted run (step counts are exact), two segments, at least the first half's CPU time.
+  const LoadedCheckpoint half = read_checkpoint(base + ".half.h5");
+  EXPECT_EQ(full.cost.segments, 1);
+  EXPECT_EQ(half.cost.segments, 1);
+  EXPECT_EQ(resumed.cost.segments, 2);
+  EXPECT_EQ(full.cost.steps, full.state.step - read_checkpoint(in).state.step);
+  EXPECT_EQ(half.cost.steps, half.state.step - read_checkpoint(in).state.step);
+  EXPECT_EQ(resumed.cost.steps, full.cost.steps);
+  EXPECT_GT(resumed.cost.cpu_time, half.cost.cpu_time);
+  EXPECT_GT(resumed.cost.wall_time, half.cost.wall_time);
   for (const char* s : {".half.h5", ".half.h5.xdmf", ".h5", ".h5.xdmf"}) fs::remove(base + s);
 }
 
