@@ -140,13 +140,14 @@ all: runs $(EXPECTED_OUTPUTS)
 check-dag:
 	MAKE="$(MAKE)" pipeline/check_dag.sh $(PROFILE)
 
-# The README shows the quick profile's gallery from a committed copy (figures/out/ is generated).
+# The README shows the quick profile's gallery and the accuracy study from committed copies
+# (figures/out/ is generated): make publish-gallery, make PROFILE=accuracy publish-gallery.
 GALLERY_COPY := docs/gallery/$(PROFILE)
 publish-gallery: $(EXPECTED_OUTPUTS)
 	rm -rf $(GALLERY_COPY).tmp && mkdir -p $(GALLERY_COPY).tmp/tables
 	cp $(FIGS)/*.png $(FIGS)/*.pdf $(GALLERY) $(GALLERY_COPY).tmp/
 	cp $(TABLES)/*.md $(TABLES)/*.tex $(GALLERY_COPY).tmp/tables/
-	sed -i 's|\.\./\.\./\.\./tables/$(PROFILE)/|tables/|g' $(GALLERY_COPY).tmp/index.html
+	$(if $(GALLERY),sed -i 's|\.\./\.\./\.\./tables/$(PROFILE)/|tables/|g' $(GALLERY_COPY).tmp/index.html)
 	rm -rf $(GALLERY_COPY) && mv $(GALLERY_COPY).tmp $(GALLERY_COPY)
 
 # make print-VAR: the value of a pipeline variable (e.g. print-CASES, print-ROLE_reference).
