@@ -245,23 +245,32 @@ TEST(StagesOutputs, Bend_RecordingSnapshotsDoesNotChangeTheRun) {
   (void)b;
 }
 
-TEST(StagesOutputs, Bend_SigtermThenResumeGivesTheUninterruptedFile) {
-  // The make pipeline's rule: if <out>.interrupted.h5 exists, rerun the stage with
-  // --resume <out>.interrupted.h5 --out <out>.
+namespace {
+
+// The make pipeline's rule: if <out>.interrupted.h5 exists, rerun the stage with
+// --resume <out>.interrupted.h5 --out <out>. Starts `stage` (input `in`, none for prepare),
+// sends SIGTERM once its run loop writes `running` (a temporary file) and has run a little,
+// resumes on 2 threads and compares with the smoke fixture's uninterrupted `reference`.
+void expect_sigterm_then_resume_gives(const std::string& stage, const std::string& in,
+                                      const std::string& running_suffix,
+                                      const std::string& reference) {
   const std::string base =
-      (fs::temp_directory_path() / ("gb_sig_" + std::to_string(::getpid()))).string();
+      (fs::temp_directory_path() / ("gb_sig_" + stage + std::to_string(::getpid()))).string();
   remove_outputs(base);
-  const std::string in = (smoke_outputs() / "jammed.h5").string();
   const pid_t pid = ::fork();
   ASSERT_GE(pid, 0);
   if (pid == 0) {
-    const std::string prog = exe("granbeam-bend"), out = base + ".h5";
-    ::execl(prog.c_str(), prog.c_str(), "--config", kSmoke.c_str(), "--in", in.c_str(), "--out",
-            out.c_str(), "--log-level", "warn", static_cast<char*>(nullptr));
+    const std::string prog = exe("granbeam-" + stage), out = base + ".h5";
+    if (in.empty())
+      ::execl(prog.c_str(), prog.c_str(), "--config", kSmoke.c_str(), "--out", out.c_str(),
+              "--log-level", "warn", static_cast<char*>(nullptr));
+    else
+      ::execl(prog.c_str(), prog.c_str(), "--config", kSmoke.c_str(), "--in", in.c_str(), "--out",
+              out.c_str(), "--log-level", "warn", static_cast<char*>(nullptr));
     ::_exit(127);
   }
   // Once the output's temporary file exists the run loop is going; let it run a little.
-  const std::string tmp = base + ".h5.tmp." + std::to_string(pid);
+  const std::string tmp = base + running_suffix + std::to_string(pid);
   const auto t0 = std::chrono::steady_clock::now();
   while (!fs::exists(tmp) && std::chrono::steady_clock::now() - t0 < std::chrono::seconds(60))
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
@@ -270,17 +279,35 @@ TEST(StagesOutputs, Bend_SigtermThenResumeGivesTheUninterruptedFile) {
   int status = 0;
   ::waitpid(pid, &status, 0);
   ASSERT_TRUE(WIFEXITED(status));
-  ASSERT_EQ(WEXITSTATUS(status), 3) << "bend finished before the signal (machine too fast?)";
+  ASSERT_EQ(WEXITSTATUS(status), 3) << stage << " finished before the signal (machine too fast?)";
   ASSERT_TRUE(fs::exists(base + ".interrupted.h5"));
   EXPECT_FALSE(fs::exists(base + ".h5"));
   const LoadedCheckpoint part = read_checkpoint(base + ".interrupted.h5");
   EXPECT_EQ(part.meta.status, "interrupted");
   const CommandResult r = run_command(
-      stage_cmd("bend", "--resume " + base + ".interrupted.h5 --out " + base + ".h5 --threads 2"));
+      stage_cmd(stage, "--resume " + base + ".interrupted.h5 --out " + base + ".h5 --threads 2"));
   ASSERT_EQ(r.code, 0) << r.output;
-  EXPECT_EQ(file_difference(smoke_outputs() / "bending.h5", base + ".h5", provenance_or_travel),
-            "");
+  EXPECT_EQ(file_difference(smoke_outputs() / reference, base + ".h5", provenance_or_travel), "");
+  EXPECT_EQ(read_checkpoint(base + ".h5").cost.segments, 2);
   remove_outputs(base);
+  fs::remove(base + ".grow.h5");
+  fs::remove(base + ".grow.h5.xdmf");
+}
+
+}  // namespace
+
+TEST(StagesOutputs, Prepare_SigtermDuringGrowthThenResumeGivesTheUninterruptedFile) {
+  expect_sigterm_then_resume_gives("prepare", "", ".grow.h5.tmp.", "packing.h5");
+}
+
+TEST(StagesOutputs, Jam_SigtermThenResumeGivesTheUninterruptedFile) {
+  expect_sigterm_then_resume_gives("jam", (smoke_outputs() / "packing.h5").string(), ".h5.tmp.",
+                                   "jammed.h5");
+}
+
+TEST(StagesOutputs, Bend_SigtermThenResumeGivesTheUninterruptedFile) {
+  expect_sigterm_then_resume_gives("bend", (smoke_outputs() / "jammed.h5").string(), ".h5.tmp.",
+                                   "bending.h5");
 }
 
 TEST(StagesOutputs, Bend_CyclicUnloadsAndReloadsToEpsilonMax) {
