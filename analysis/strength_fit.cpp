@@ -3,6 +3,7 @@
 #include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
+#include <iterator>
 #include <set>
 #include <stdexcept>
 #include <unsupported/Eigen/NonLinearOptimization>
@@ -107,6 +108,12 @@ ExponentialFit fit_exponential(const std::vector<double>& mu, const std::vector<
   f.y0_stderr = std::sqrt(cov(0, 0));
   f.y_inf_stderr = std::sqrt(cov(1, 1));
   f.rate_stderr = std::sqrt(cov(2, 2));
+  const std::set<double> distinct(mu.begin(), mu.end());
+  f.mu_first = *distinct.begin();
+  f.mu_second = *std::next(distinct.begin());
+  const double gap = f.mu_second - f.mu_first;
+  f.rate_resolved = std::isfinite(f.rate) && f.rate * gap < std::log(100.0);
+  if (!f.rate_resolved) f.rate_lower_bound = std::log(100.0) / gap;
   return f;
 }
 

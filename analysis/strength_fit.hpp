@@ -14,6 +14,13 @@ struct ExponentialFit {
   double rss = 0.0;                                   // residual sum of squares
   std::size_t points = 0;
   int lm_status = 0;  // Eigen LevenbergMarquardt status code
+  // The decay is resolved only when the data sample it. If exp(-a (m2 - m1)) < 1/100 between the
+  // two smallest distinct mu (m1 < m2), every point but those at m1 lies on the plateau: the fit
+  // is a step, a is only bounded below (by ln(100) / (m2 - m1)) and Y0 is one point's
+  // extrapolation to mu = 0, its covariance singular. Then rate_resolved is false.
+  bool rate_resolved = true;
+  double rate_lower_bound = 0.0;           // ln(100) / (m2 - m1), when not resolved
+  double mu_first = 0.0, mu_second = 0.0;  // m1, m2
 };
 
 // Model value at mu.

@@ -173,6 +173,18 @@ int friction_fit(const std::vector<std::string>& ins, const std::string& out,
     fit.y0 = fit.y_inf = fit.rate = fit.y0_stderr = fit.y_inf_stderr = fit.rate_stderr = fit.rss =
         kNaN;
   }
+  // A step (the decay completes between the two smallest mu_p): the curve drawn is the fitted
+  // step, but the table reports a's lower bound, and Y0 only where the first point is at mu_p = 0.
+  ExponentialFit reported = fit;
+  if (status == "ok" && !fit.rate_resolved) {
+    status = fmt::format(
+        "decay not resolved: Y_b steps between mu_p = {:g} and {:g}, so a > {:.3g} (ln 100 / "
+        "step) and Y0 {}",
+        fit.mu_first, fit.mu_second, fit.rate_lower_bound,
+        fit.mu_first == 0.0 ? "is the value at mu_p = 0" : "(at mu_p = 0) is not measured");
+    reported.rate = reported.rate_stderr = reported.y0_stderr = kNaN;
+    if (fit.mu_first != 0.0) reported.y0 = kNaN;
+  }
   if (!label.empty()) t.note("label", label);
   t.note("E_p", e_p, "Pa");
   t.note("mu_key", mu_key);
@@ -180,12 +192,13 @@ int friction_fit(const std::vector<std::string>& ins, const std::string& out,
   t.note("model", "Y_b = (Y0 - Yinf) exp(-a mu_p) + Yinf");
   t.note("fit_status", status);
   t.note("runs_with_Y_b", std::to_string(mu.size()));
-  t.note("Y0", fit.y0, "Pa");
-  t.note("Y0_stderr", fit.y0_stderr, "Pa");
-  t.note("Yinf", fit.y_inf, "Pa");
-  t.note("Yinf_stderr", fit.y_inf_stderr, "Pa");
-  t.note("a", fit.rate, "1");
-  t.note("a_stderr", fit.rate_stderr, "1");
+  t.note("Y0", reported.y0, "Pa");
+  t.note("Y0_stderr", reported.y0_stderr, "Pa");
+  t.note("Yinf", reported.y_inf, "Pa");
+  t.note("Yinf_stderr", reported.y_inf_stderr, "Pa");
+  t.note("a", reported.rate, "1");
+  t.note("a_stderr", reported.rate_stderr, "1");
+  t.note("a_lower_bound", fit.rate_resolved ? kNaN : fit.rate_lower_bound, "1");
   t.note("rss", fit.rss, "Pa^2");
   for (std::size_t k = 0; k < mu_all.size(); ++k)
     t.add_row({mu_all[k], eb_all[k], yb_all[k],
@@ -852,7 +865,11 @@ int strength_table_cmd(const std::vector<std::string>& ins, const std::string& m
     if (first && k > 0) t.group_starts.push_back(k);
     auto pm = [&](const std::string& key, double scale) {
       const double v = d.note(key), e = d.note(key + "_stderr");
+      if (key == "a" && !std::isfinite(v) && !d.note_text("a_lower_bound").empty() &&
+          std::isfinite(d.note("a_lower_bound")))
+        return fmt::format("> {:.3g}", d.note("a_lower_bound"));
       if (!std::isfinite(v)) return std::string("n/a");
+      if (!std::isfinite(e)) return fmt::format("{:.2f}", v / scale);
       // Two decimals as the paper's table; a degenerate fit's huge values in 3 digits.
       const char* spec = std::abs(v / scale) < 1e4 && std::abs(e / scale) < 1e4
                              ? "{:.2f} \u00b1 {:.2f}"

@@ -33,6 +33,21 @@ TEST(AnalysisStrengthFit, ExactData_RecoversParameters) {
   EXPECT_NEAR(f.y_inf, kYinf, 1e-6 * kYinf);
   EXPECT_NEAR(f.rate, kRate, 1e-6 * kRate);
   EXPECT_LT(f.rss, 1e-6);
+  EXPECT_TRUE(f.rate_resolved);  // a (mu_2 - mu_1) = 0.32, far below ln 100
+}
+
+TEST(AnalysisStrengthFit, StepData_ReportsTheRateAsUnresolvedWithItsLowerBound) {
+  // Y_b jumps between the first two mu_p and stays flat: any a above ln(100)/0.3 fits as well, so
+  // the fit must say the decay is not resolved (instead of printing a huge a and Y0).
+  const std::vector<double> mu = {0.3, 0.6, 0.9, 1.2}, y = {10e3, 50e3, 50.4e3, 49.8e3};
+  const ExponentialFit f = fit_exponential(mu, y);
+  EXPECT_FALSE(f.rate_resolved);
+  EXPECT_DOUBLE_EQ(f.rate_lower_bound, std::log(100.0) / 0.3);
+  EXPECT_DOUBLE_EQ(f.mu_first, 0.3);
+  EXPECT_DOUBLE_EQ(f.mu_second, 0.6);
+  // The plateau is still measured: Yinf is the mean of the three flat points to within their
+  // spread (the step leaves a residual of at most exp(-ln 100) of the jump on them).
+  EXPECT_NEAR(f.y_inf, (50e3 + 50.4e3 + 49.8e3) / 3.0, 0.5e3);
 }
 
 TEST(AnalysisStrengthFit, NoisyData_WithinThreeStandardErrors) {
