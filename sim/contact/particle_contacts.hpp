@@ -1,8 +1,12 @@
 #pragma once
 // Particle-particle contacts: the pair loop, written once as a template over the normal and
-// tangential laws. Forces go to per-pair buffers, then an ordered per-particle gather sums them,
-// so the result has the same bits for any thread count.
+// tangential laws. Particles are split into fixed blocks of kBlock consecutive slots; the pairs
+// of a block's owners are evaluated in pair order and summed at once into per-particle rows,
+// except the reactions on partners in another block, which go to a slot of their own and are
+// added after all blocks, in pair order. Nothing of this depends on the thread count, so the
+// result has the same bits for any number of threads.
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <numbers>
@@ -36,26 +40,22 @@ struct ContactTimeStepPolicy {
   bool radii_fixed = true;  // no radius growth: per-pair sqrt(R_eff) and m_eff are cached
 };
 
-// Per-pair results as rows of 4 doubles, so the gather reads each contribution with one
-// 32-byte load: `fj` holds [f 0 | torque_j 0] per pair (what the reverse gather, which jumps
-// around memory, needs: one cache line), `ti` holds [torque_i 0] per pair (read in order).
-// f is the force on the owner i; the partner j gets -f. Frictionless laws store f only.
-struct PairBuffers {
-  std::vector<double> fj, ti;
-  std::size_t stride = 4;  // doubles per pair in fj: 4 (force) or 8 (force, torque_j)
-  void resize(std::size_t n, bool torques) {
-    stride = torques ? 8 : 4;
-    fj.assign(stride * n + 8, 0.0);
-    ti.assign(torques ? 4 * n + 4 : 0, 0.0);
-  }
-  std::size_t bytes() const { return (fj.capacity() + ti.capacity()) * sizeof(double); }
-};
-
 template <class Normal, class Tangential>
 class ParticleContacts final : public Effect, public ContactReport {
   static constexpr bool kT = Tangential::kHasHistory;
   // The explicitly vectorised kernel implements exactly the Hertz-Brilliantov normal law.
   static constexpr bool kHasVectorKernel = std::is_same_v<Normal, HertzBrilliantovNormal>;
+  using V = simd::Vd;  // 8 lanes with AVX-512, else 4
+  static constexpr int kW = V::kWidth;
+  // Doubles per accumulator row: [f 0 torque 0], or [f 0] without torques.
+  static constexpr std::size_t kRow = kT ? 8 : 4;
+  // Particles per block: a fixed constant (part of the summation order), large enough that few
+  // pairs cross blocks, small enough for two threads to share the blocks evenly.
+  static constexpr std::uint32_t kBlock = 1024;
+  // The Love-Weber trace is summed in 8 lanes per block (pair q of a block's touching pairs in
+  // lane q % 8) whatever the vector width, so that it has the same bits in every build.
+  static constexpr int kLw = 8;
+  static_assert(kLw % kW == 0);
 
  public:
   ParticleContacts(MaterialTable table, ContactTimeStepPolicy policy)
@@ -66,7 +66,7 @@ class ParticleContacts final : public Effect, public ContactReport {
 
   void on_rebuild(State& s, const Workspace& w) override {
     const std::size_t npairs = w.neighbors.pair_count();
-    buffer_.resize(npairs, kT);
+    plan_blocks(s.particles.size(), w.neighbors);
     evaluated_ = nullptr;  // until the next force evaluation
     recorded_ = false;
     const ParticleArrays& p = s.particles;
@@ -95,52 +95,44 @@ class ParticleContacts final : public Effect, public ContactReport {
   void add_forces(State& s, Workspace& w) override {
     ParticleArrays& p = s.particles;
     const NeighborList& nl = w.neighbors;
-    const long long npairs = static_cast<long long>(nl.pair_count());
+    const std::size_t npairs = nl.pair_count();
     recorded_ = recording_;
     evaluated_ = &nl;
     if (recording_) {
-      // The reference path (same bits as the vector kernel), keeping F_n,cap and |F_t| per pair.
-      record_cap_.assign(static_cast<std::size_t>(npairs),
-                         std::numeric_limits<double>::quiet_NaN());
-      record_ft_.assign(static_cast<std::size_t>(npairs), 0.0);
+      // The reference path (same bits as the vector kernel), keeping F_n,cap, |F_t| and the force
+      // per pair.
+      record_cap_.assign(npairs, std::numeric_limits<double>::quiet_NaN());
+      record_ft_.assign(npairs, 0.0);
+      record_f_.assign(npairs, Vec3{});
     }
-    if constexpr (kHasVectorKernel) {
-      if (policy_.kernel == ContactKernel::Vectorized && uniform_material_ && p.size() > 0 &&
-          !recording_) {
-        resize_rows(p.size());
-        compacted_.resize(static_cast<std::size_t>(omp_get_max_threads()));
-        // One parallel region for the whole pair loop: pack rows, then each thread takes a fixed
-        // slice of the pair list: pairs out of contact get zero rows (and springs) at once; those
-        // in contact are compacted and run through the vector kernel four at a time; then the
-        // ordered gather. Every pair's result is a pure function of its own inputs, so the
-        // grouping into lanes cannot change any bit.
-#pragma omp parallel
-        {
-          const int nt = omp_get_num_threads(), t = omp_get_thread_num();
-          pack_rows(p);  // orphaned `omp for`, ends with a barrier
-          std::vector<std::uint32_t>& list = compacted_[static_cast<std::size_t>(t)];
-          const long long lo = npairs * t / nt, hi = npairs * (t + 1) / nt;
-          filter_contacts(s, nl, lo, hi, list);
-          if (!list.empty()) {
-            while (list.size() % 4) list.push_back(list.back());  // repeat a lane: same result
-            for (std::size_t q = 0; q < list.size(); q += 4) {
-              if (policy_.radii_fixed)
-                contacts4<true>(s, nl, &list[q]);
-              else
-                contacts4<false>(s, nl, &list[q]);
-            }
-          }
-#pragma omp barrier
-          gather(p, nl);  // orphaned `omp for`
-        }
-        return;
-      }
+    bool vec = false;
+    if constexpr (kHasVectorKernel)
+      vec = policy_.kernel == ContactKernel::Vectorized && uniform_material_ && p.size() > 0 &&
+            !recording_;
+    if (vec) {
+      resize_rows(p.size());
+      const std::size_t nt = static_cast<std::size_t>(omp_get_max_threads());
+      if (scratch_.size() < nt) scratch_.resize(nt);
+      for (Scratch& sc : scratch_) sc.reserve(max_block_pairs_ + kW);
     }
+    const long long nblocks = static_cast<long long>(block_pairs_.size()) - 1;
+    // One parallel region: pack rows (vector kernel), then the blocks, then the fold of the
+    // cross-block slots into the particles. Every pair's result is a pure function of its own
+    // inputs, so the grouping of pairs into lanes cannot change any bit.
 #pragma omp parallel
     {
+      if (vec) pack_rows(p);  // orphaned `omp for`, ends with a barrier
 #pragma omp for schedule(static)
-      for (long long k = 0; k < npairs; ++k) pair_scalar(s, nl, k);
-      gather(p, nl);
+      for (long long b = 0; b < nblocks; ++b) {
+        if constexpr (kHasVectorKernel) {
+          if (vec) {
+            block_vector(s, nl, b, scratch_[static_cast<std::size_t>(omp_get_thread_num())]);
+            continue;
+          }
+        }
+        block_scalar(s, nl, b);
+      }
+      finalize(p);  // orphaned `omp for`
     }
   }
 
@@ -197,8 +189,14 @@ class ParticleContacts final : public Effect, public ContactReport {
   }
 
   std::size_t allocated_bytes(const State& s) const override {
-    return buffer_.bytes() + s.pair_history.bytes() +
-           (rows_x_.capacity() + rows_v_.capacity() + rows_w_.capacity()) * sizeof(double);
+    std::size_t b = s.pair_history.bytes() +
+                    (rows_x_.capacity() + acc_.capacity() + lw_.capacity() +
+                     pair_sqrt_reff_.capacity() + pair_m_eff_.capacity()) *
+                        sizeof(double) +
+                    (target_.capacity() + cross_offset_.capacity() + block_pairs_.capacity()) *
+                        sizeof(std::uint32_t);
+    for (const Scratch& sc : scratch_) b += sc.bytes();
+    return b;
   }
 
   const MaterialTable& materials() const {
@@ -206,18 +204,13 @@ class ParticleContacts final : public Effect, public ContactReport {
   }
 
   double love_weber_trace(const State& s) const override {
-    // f_i . (x_c - x_i) + f_j . (x_c - x_j) = -f_i . (x_i - x_j) for f_j = -f_i.
+    // f_i . (x_c - x_i) + f_j . (x_c - x_j) = -f_i . (x_i - x_j) for f_j = -f_i; the pair loop
+    // sums f_i . (x_i - x_j) per block and lane (lw_), in a fixed order.
+    (void)s;
     if (!evaluated_) return 0.0;
-    const ParticleArrays& p = s.particles;
-    const std::uint32_t* own = evaluated_->owner().data();
-    const std::uint32_t* par = evaluated_->partner().data();
     double t = 0.0;
-    for (std::size_t k = 0; k < evaluated_->pair_count(); ++k) {
-      const double* f = &buffer_.fj[buffer_.stride * k];
-      const Vec3 d = p.position[own[k]] - p.position[par[k]];
-      t -= f[0] * d.x + f[1] * d.y + f[2] * d.z;
-    }
-    return t;
+    for (double x : lw_) t += x;
+    return -t;
   }
   void set_recording(bool on) override {
     recording_ = on;
@@ -231,35 +224,84 @@ class ParticleContacts final : public Effect, public ContactReport {
     const ParticleArrays& p = s.particles;
     for (std::size_t k = 0; k < evaluated_->pair_count(); ++k) {
       if (std::isnan(record_cap_[k])) continue;  // not touching
-      const double* f = &buffer_.fj[buffer_.stride * k];
       const std::uint32_t i = evaluated_->owner()[k], j = evaluated_->partner()[k];
-      out.push_back({i, j, Vec3{f[0], f[1], f[2]}, record_cap_[k], record_ft_[k],
+      out.push_back({i, j, record_f_[k], record_cap_[k], record_ft_[k],
                      table_.pair(p.material[i], p.material[j]).friction});
     }
   }
 
  private:
-  // Reference implementation: one pair, plain scalar code (physics.md formulas).
-  void pair_scalar(State& s, const NeighborList& nl, long long k) {
+  static_assert(sizeof(Vec3) == 3 * sizeof(double), "the kernel reads Vec3 arrays as doubles");
+#if defined(GRANBEAM_SIMD_V8)
+  // Lane mask of 8 pairs -> mask of their 24 spring doubles (3 per lane).
+  static constexpr auto kSpread = [] {
+    std::array<std::uint32_t, 256> t{};
+    for (unsigned m = 0; m < 256; ++m)
+      for (unsigned l = 0; l < 8; ++l)
+        if (m >> l & 1u) t[m] |= 7u << (3 * l);
+    return t;
+  }();
+#endif
+  // One pair's results: force on i, torques on i and j, and d = x_i - x_j.
+  struct PairResult {
+    Vec3 f, ti, tj, d;
+  };
+  // Per thread: the touching pairs of the block at hand (pair, owner, partner, target).
+  struct Scratch {
+    std::vector<std::uint32_t> k, own, par, tgt;
+    void reserve(std::size_t n) {
+      if (k.size() >= n) return;
+      k.resize(n), own.resize(n), par.resize(n), tgt.resize(n);
+    }
+    std::size_t bytes() const {
+      return (k.capacity() + own.capacity() + par.capacity() + tgt.capacity()) *
+             sizeof(std::uint32_t);
+    }
+  };
+
+  // Blocks, targets and cross-block slots of a new pair list. Pair k (owner i, partner j) adds
+  // its reaction to j's row when i and j share a block, else to row n + slot, where the slots
+  // of partner j are consecutive, in ascending pair order (cross_offset_ is their CSR).
+  void plan_blocks(std::size_t n, const NeighborList& nl) {
+    const std::uint32_t* off = nl.offset().data();
+    const std::uint32_t* own = nl.owner().data();
+    const std::uint32_t* roff = nl.reverse_offset().data();
+    const std::uint32_t* rpair = nl.reverse_pair().data();
+    const std::size_t nblocks = (n + kBlock - 1) / kBlock;
+    block_pairs_.resize(nblocks + 1);
+    max_block_pairs_ = 0;
+    for (std::size_t b = 0; b <= nblocks; ++b) {
+      block_pairs_[b] = n == 0 ? 0 : off[std::min<std::size_t>(b * kBlock, n)];
+      if (b > 0)
+        max_block_pairs_ =
+            std::max<std::size_t>(max_block_pairs_, block_pairs_[b] - block_pairs_[b - 1]);
+    }
+    target_.resize(nl.pair_count());
+    cross_offset_.assign(n + 1, 0);
+    std::uint32_t slot = 0;
+    for (std::size_t j = 0; j < n; ++j) {
+      for (std::uint32_t m = roff[j]; m < roff[j + 1]; ++m) {
+        const std::uint32_t k = rpair[m];
+        target_[k] = own[k] / kBlock == j / kBlock ? static_cast<std::uint32_t>(j)
+                                                   : static_cast<std::uint32_t>(n) + slot++;
+      }
+      cross_offset_[j + 1] = slot;
+    }
+    acc_.assign(kRow * (n + slot), 0.0);
+    lw_.assign(nblocks * kLw, 0.0);
+  }
+
+  // Reference implementation: one pair, plain scalar code (physics.md formulas). Returns whether
+  // the pair touches; a pair out of contact loses its spring.
+  bool pair_scalar(State& s, const NeighborList& nl, std::size_t k, PairResult& out) {
     const ParticleArrays& p = s.particles;
     const std::uint32_t i = nl.owner()[k], j = nl.partner()[k];
-    PairBuffers& out = buffer_;
-    auto store = [&](const Vec3& f, const Vec3& ti, const Vec3& tj) {
-      double* row = &out.fj[out.stride * k];
-      row[0] = f.x, row[1] = f.y, row[2] = f.z, row[3] = 0.0;
-      if constexpr (kT) {
-        row[4] = tj.x, row[5] = tj.y, row[6] = tj.z, row[7] = 0.0;
-        double* t = &out.ti[4 * k];
-        t[0] = ti.x, t[1] = ti.y, t[2] = ti.z, t[3] = 0.0;
-      }
-    };
     const Vec3 d = p.position[i] - p.position[j];
     const double rsum = p.radius[i] + p.radius[j];
     const double r2 = norm2(d);
     if (r2 >= rsum * rsum) {
-      store({}, {}, {});
       if constexpr (kT) s.pair_history.spring[k] = Vec3{};
-      return;
+      return false;
     }
     const double r = std::sqrt(r2);
     const Vec3 n = d * (1.0 / r);  // from j to i
@@ -286,14 +328,138 @@ class ParticleContacts final : public Effect, public ContactReport {
       ti = n_x_ft * (-l_i);
       tj = n_x_ft * (-l_j);
     }
-    store(f, ti, tj);
+    if (recording_) record_f_[k] = f;
+    out = {f, ti, tj, d};
+    return true;
   }
 
-  // Particle rows [x y z R], [vx vy vz m], [wx wy wz 0]: one 4-wide load per particle.
+  // Row a += [f 0 t 0] (or [f 0]), component by component: the vector kernel's adds.
+  static void add_row(double* a, const Vec3& f, const Vec3& t) {
+    a[0] += f.x, a[1] += f.y, a[2] += f.z, a[3] += 0.0;
+    if constexpr (kT) a[4] += t.x, a[5] += t.y, a[6] += t.z, a[7] += 0.0;
+  }
+
+  // The pairs of block b through the reference path, summed in the vector kernel's order.
+  void block_scalar(State& s, const NeighborList& nl, long long b) {
+    const std::uint32_t* own = nl.owner().data();
+    double* acc = acc_.data();
+    double lw[kLw] = {};
+    int lane = 0;
+    for (std::uint32_t k = block_pairs_[b]; k < block_pairs_[b + 1]; ++k) {
+      PairResult r;
+      if (!pair_scalar(s, nl, k, r)) continue;
+      add_row(acc + kRow * own[k], r.f, r.ti);
+      add_row(acc + kRow * target_[k], -r.f, r.tj);
+      lw[lane] += r.f.x * r.d.x + r.f.y * r.d.y + r.f.z * r.d.z;
+      lane = (lane + 1) % kLw;
+    }
+    std::copy_n(lw, kLw, &lw_[static_cast<std::size_t>(b) * kLw]);
+  }
+
+  // Lists block b's touching pairs (springs of the others are zeroed), then runs them through
+  // the vector kernel kW at a time; the last group repeats its last pair in the unused lanes,
+  // which store the same spring twice and add nothing.
+  void block_vector(State& s, const NeighborList& nl, long long b, Scratch& sc) {
+    const std::uint32_t* own = nl.owner().data();
+    const std::uint32_t* par = nl.partner().data();
+    const std::uint32_t* tgt = target_.data();
+    [[maybe_unused]] Vec3* spring = kT ? s.pair_history.spring.data() : nullptr;
+    [[maybe_unused]] Vec3 sink;
+    std::uint32_t* lk = sc.k.data();
+    std::uint32_t* lo = sc.own.data();
+    std::uint32_t* lp = sc.par.data();
+    std::uint32_t* lt = sc.tgt.data();
+    std::size_t count = 0;
+    std::uint32_t k = block_pairs_[b];
+    const std::uint32_t k_end = block_pairs_[b + 1];
+#if defined(GRANBEAM_SIMD_V8)
+    // Eight pairs at a time: the same touch test, lane by lane; the lists are compressed in
+    // registers (each store may write up to 8 entries past the count: the scratch has room).
+    const __m256i iota = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7);
+    auto ld = [](const std::uint32_t* a) {
+      return _mm256_loadu_si256(reinterpret_cast<const __m256i*>(a));
+    };
+    auto put = [](std::uint32_t* a, __mmask8 m, __m256i v) {
+      _mm256_storeu_si256(reinterpret_cast<__m256i*>(a), _mm256_maskz_compress_epi32(m, v));
+    };
+    for (; k + 8 <= k_end; k += 8) {
+      V xa, ya, za, ra, xb, yb, zb, rb;
+      simd::load_rows(rows_x_.data(), own + k, xa, ya, za, ra);
+      simd::load_rows(rows_x_.data(), par + k, xb, yb, zb, rb);
+      const V dx = xa - xb, dy = ya - yb, dz = za - zb, rs = ra + rb;
+      const __mmask8 touch = (dx * dx + dy * dy + dz * dz < rs * rs).m;
+      put(lk + count, touch, _mm256_add_epi32(_mm256_set1_epi32(static_cast<int>(k)), iota));
+      put(lo + count, touch, ld(own + k));
+      put(lp + count, touch, ld(par + k));
+      put(lt + count, touch, ld(tgt + k));
+      count += static_cast<std::size_t>(__builtin_popcount(touch));
+      if constexpr (kT) {
+        // Zero the springs of the lanes out of contact: 8 springs are 24 consecutive doubles.
+        const std::uint32_t off = kSpread[static_cast<__mmask8>(~touch)];
+        if (off) {
+          double* sp = &spring[k].x;
+          const __m512d z = _mm512_setzero_pd();
+          _mm512_mask_storeu_pd(sp, static_cast<__mmask8>(off), z);
+          _mm512_mask_storeu_pd(sp + 8, static_cast<__mmask8>(off >> 8), z);
+          _mm512_mask_storeu_pd(sp + 16, static_cast<__mmask8>(off >> 16), z);
+        }
+      }
+    }
+#endif
+    for (; k < k_end; ++k) {
+      const std::uint32_t i = own[k], j = par[k];
+      const double* a = &rows_x_[4 * std::size_t{i}];
+      const double* c = &rows_x_[4 * std::size_t{j}];
+      const double dx = a[0] - c[0], dy = a[1] - c[1], dz = a[2] - c[2], rs = a[3] + c[3];
+      const bool touch = dx * dx + dy * dy + dz * dz < rs * rs;
+      // Branch-free: a quarter of the listed pairs do not touch, in no predictable pattern.
+      lk[count] = k, lo[count] = i, lp[count] = j, lt[count] = tgt[k];
+      count += touch;
+      if constexpr (kT) *(touch ? &sink : &spring[k]) = Vec3{};
+    }
+    if (count == 0) {
+      std::fill_n(&lw_[static_cast<std::size_t>(b) * kLw], kLw, 0.0);
+      return;
+    }
+    for (std::size_t q = count; q % kW; ++q)
+      lk[q] = lk[count - 1], lo[q] = lo[count - 1], lp[q] = lp[count - 1], lt[q] = lt[count - 1];
+    V lw[kLw / kW];
+    for (V& l : lw) l = V(0.0);
+    for (std::size_t q = 0; q < count; q += kW) {
+      const int valid = static_cast<int>(std::min<std::size_t>(kW, count - q));
+      V& l = lw[q / kW % (kLw / kW)];
+      if (policy_.radii_fixed)
+        contacts<true>(s, lk + q, lo + q, lp + q, lt + q, valid, l);
+      else
+        contacts<false>(s, lk + q, lo + q, lp + q, lt + q, valid, l);
+    }
+    for (int h = 0; h < kLw / kW; ++h)
+      lw[h].store(&lw_[static_cast<std::size_t>(b) * kLw + h * kW]);
+  }
+
+  // Adds every particle's cross-block slots (ascending pair order) to its row, the row to the
+  // particle's force and torque, and clears both for the next evaluation. Called inside a
+  // parallel region: the loop is shared among its threads.
+  void finalize(ParticleArrays& p) {
+    const long long n = static_cast<long long>(p.size());
+    double* acc = acc_.data();
+    const std::uint32_t* co = cross_offset_.data();
+#pragma omp for schedule(static)
+    for (long long i = 0; i < n; ++i) {
+      double* a = acc + kRow * i;
+      for (std::uint32_t m = co[i]; m < co[i + 1]; ++m) {
+        double* c = acc + kRow * (n + m);
+        for (std::size_t e = 0; e < kRow; ++e) a[e] += c[e], c[e] = 0.0;
+      }
+      p.force[i] += Vec3{a[0], a[1], a[2]};
+      if constexpr (kT) p.torque[i] += Vec3{a[4], a[5], a[6]};
+      for (std::size_t e = 0; e < kRow; ++e) a[e] = 0.0;
+    }
+  }
+
+  // Particle rows [x y z R]: one 4-wide load per particle (velocities are read in place).
   void resize_rows(std::size_t n) {
     rows_x_.resize(4 * n);
-    rows_v_.resize(4 * n);
-    if constexpr (kT) rows_w_.resize(4 * n);
   }
   // Called inside a parallel region: the loop is shared among its threads.
   void pack_rows(const ParticleArrays& p) {
@@ -302,190 +468,106 @@ class ParticleContacts final : public Effect, public ContactReport {
     for (long long i = 0; i < n; ++i) {
       double* x = &rows_x_[4 * i];
       x[0] = p.position[i].x, x[1] = p.position[i].y, x[2] = p.position[i].z, x[3] = p.radius[i];
-      double* v = &rows_v_[4 * i];
-      v[0] = p.velocity[i].x, v[1] = p.velocity[i].y, v[2] = p.velocity[i].z, v[3] = p.mass[i];
-      if constexpr (kT) {
-        double* w = &rows_w_[4 * i];
-        w[0] = p.angular_velocity[i].x, w[1] = p.angular_velocity[i].y;
-        w[2] = p.angular_velocity[i].z, w[3] = 0.0;
-      }
     }
   }
 
-  // Loads the rows of the 4 particles idx[0..3] and transposes them into 4 lane vectors.
-  [[gnu::always_inline]] static inline void load4(const std::vector<double>& rows,
-                                                  const std::uint32_t* idx, simd::V4& a,
-                                                  simd::V4& b, simd::V4& c, simd::V4& d) {
-    using simd::V4;
-    simd::transpose(V4::load(&rows[4 * idx[0]]), V4::load(&rows[4 * idx[1]]),
-                    V4::load(&rows[4 * idx[2]]), V4::load(&rows[4 * idx[3]]), a, b, c, d);
-  }
-
-  // Writes zero results for the pairs in [lo, hi) that do not touch and lists those that do.
-  void filter_contacts(State& s, const NeighborList& nl, long long lo, long long hi,
-                       std::vector<std::uint32_t>& list) {
-    list.clear();
-    const std::uint32_t* own = nl.owner().data();
-    const std::uint32_t* par = nl.partner().data();
-    PairBuffers& out = buffer_;
-    for (long long k = lo; k < hi; ++k) {
-      const double* a = &rows_x_[4 * own[k]];
-      const double* b = &rows_x_[4 * par[k]];
-      const double dx = a[0] - b[0], dy = a[1] - b[1], dz = a[2] - b[2], rs = a[3] + b[3];
-      if (dx * dx + dy * dy + dz * dz < rs * rs) {
-        list.push_back(static_cast<std::uint32_t>(k));
-        continue;
-      }
-      std::fill_n(&out.fj[out.stride * k], out.stride, 0.0);
-      if constexpr (kT) {
-        std::fill_n(&out.ti[4 * k], 4, 0.0);
-        s.pair_history.spring[k] = Vec3{};
-      }
-    }
-  }
-
-  // Four listed pairs (ks[0..3]) at once: the same IEEE operations, in the same order, as
-  // pair_scalar with HertzBrilliantovNormal and KruggelEmdenTangential, so every lane has the
-  // reference path's bits (tested). A lane out of contact is computed and masked to zero.
+  // kW listed touching pairs at once (ks: pair, own/par: particles, tgt: row of the reaction):
+  // the same IEEE operations, in the same order, as pair_scalar with HertzBrilliantovNormal
+  // and KruggelEmdenTangential, so every lane has the reference path's bits (tested). Lanes
+  // l < valid add their results to the rows in lane order and f . d to lw.
   template <bool kCached>
-  [[gnu::always_inline]] inline void contacts4(State& s, const NeighborList& nl,
-                                               const std::uint32_t* ks) {
-    using simd::V4;
-    const std::uint32_t own[4] = {nl.owner()[ks[0]], nl.owner()[ks[1]], nl.owner()[ks[2]],
-                                  nl.owner()[ks[3]]};
-    const std::uint32_t par[4] = {nl.partner()[ks[0]], nl.partner()[ks[1]], nl.partner()[ks[2]],
-                                  nl.partner()[ks[3]]};
-    V4 xi_, yi, zi, ri, xj, yj, zj, rj;
-    load4(rows_x_, own, xi_, yi, zi, ri);
-    load4(rows_x_, par, xj, yj, zj, rj);
-    const V4 zero(0.0);
-    const V4 dx = xi_ - xj, dy = yi - yj, dz = zi - zj;
-    const V4 rsum = ri + rj;
-    const V4 r2 = dx * dx + dy * dy + dz * dz;
-    const simd::M4 contact = r2 < rsum * rsum;
-    PairBuffers& out = buffer_;
-    [[maybe_unused]] Vec3* spring = kT ? s.pair_history.spring.data() : nullptr;
+  [[gnu::always_inline]] inline void contacts(State& s, const std::uint32_t* ks,
+                                              const std::uint32_t* own, const std::uint32_t* par,
+                                              const std::uint32_t* tgt, int valid, V& lw) {
+    V xi_, yi, zi, ri, xj, yj, zj, rj;
+    simd::load_rows(rows_x_.data(), own, xi_, yi, zi, ri);
+    simd::load_rows(rows_x_.data(), par, xj, yj, zj, rj);
+    const V zero(0.0);
+    const V dx = xi_ - xj, dy = yi - yj, dz = zi - zj;
+    const V rsum = ri + rj;
+    const V r2 = dx * dx + dy * dy + dz * dz;
+    [[maybe_unused]] double* spring = kT ? &s.pair_history.spring.data()->x : nullptr;
     const int m0 = s.particles.material[0];
     const ContactParameters& cp = table_.pair(m0, m0);
-    V4 vxi, vyi, vzi, mi, vxj, vyj, vzj, mj;
-    load4(rows_v_, own, vxi, vyi, vzi, mi);
-    load4(rows_v_, par, vxj, vyj, vzj, mj);
-    const V4 r = simd::sqrt(r2);
-    const V4 inv_r = V4(1.0) / r;
-    const V4 nx = dx * inv_r, ny = dy * inv_r, nz = dz * inv_r;
-    const V4 xi = rsum - r;
-    const V4 sqrt_xi = simd::sqrt(xi);
-    const V4 sqrt_reff =
-        kCached ? V4::gather(pair_sqrt_reff_.data(), ks) : simd::sqrt(ri * rj / rsum);
-    const V4 vx = vxi - vxj, vy = vyi - vyj, vz = vzi - vzj;
-    const V4 xi_dot = -(vx * nx + vy * ny + vz * nz);
+    const ParticleArrays& p = s.particles;
+    V vxi, vyi, vzi, vxj, vyj, vzj;
+    simd::load_vec3s(&p.velocity.data()->x, own, vxi, vyi, vzi);
+    simd::load_vec3s(&p.velocity.data()->x, par, vxj, vyj, vzj);
+    const V r = simd::sqrt(r2);
+    const V inv_r = V(1.0) / r;
+    const V nx = dx * inv_r, ny = dy * inv_r, nz = dz * inv_r;
+    const V xi = rsum - r;
+    const V sqrt_xi = simd::sqrt(xi);
+    const V sqrt_reff =
+        kCached ? V::gather(pair_sqrt_reff_.data(), ks) : simd::sqrt(ri * rj / rsum);
+    const V vx = vxi - vxj, vy = vyi - vyj, vz = vzi - vzj;
+    const V xi_dot = -(vx * nx + vy * ny + vz * nz);
     // Normal: HertzBrilliantovNormal::force, lane by lane.
-    const V4 fn_raw =
-        V4(cp.hertz_factor) * sqrt_reff * sqrt_xi * (xi + V4(1.5 * cp.dissipation_A) * xi_dot);
-    const V4 f_n = simd::select(fn_raw > zero, fn_raw, zero);
-    V4 fx = nx * f_n, fy = ny * f_n, fz = nz * f_n;
+    const V fn_raw =
+        V(cp.hertz_factor) * sqrt_reff * sqrt_xi * (xi + V(1.5 * cp.dissipation_A) * xi_dot);
+    const V f_n = simd::select(fn_raw > zero, fn_raw, zero);
+    V fx = nx * f_n, fy = ny * f_n, fz = nz * f_n;
+    double* acc = acc_.data();
     if constexpr (kT) {
-      V4 wxi, wyi, wzi, pad_i, wxj, wyj, wzj, pad_j;
-      load4(rows_w_, own, wxi, wyi, wzi, pad_i);
-      load4(rows_w_, par, wxj, wyj, wzj, pad_j);
-      const V4 half(0.5);
-      const V4 l_i = ri - half * xi, l_j = rj - half * xi;
-      const V4 ax = wxi * l_i + wxj * l_j, ay = wyi * l_i + wyj * l_j, az = wzi * l_i + wzj * l_j;
-      const V4 vcx = vx - (ay * nz - az * ny), vcy = vy - (az * nx - ax * nz),
-               vcz = vz - (ax * ny - ay * nx);
-      const V4 dn = nx * vcx + ny * vcy + nz * vcz;
-      const V4 vtx = vcx - nx * dn, vty = vcy - ny * dn, vtz = vcz - nz * dn;
-      const V4 m_eff = kCached ? V4::gather(pair_m_eff_.data(), ks) : mi * mj / (mi + mj);
+      V wxi, wyi, wzi, wxj, wyj, wzj;
+      simd::load_vec3s(&p.angular_velocity.data()->x, own, wxi, wyi, wzi);
+      simd::load_vec3s(&p.angular_velocity.data()->x, par, wxj, wyj, wzj);
+      const V half(0.5);
+      const V l_i = ri - half * xi, l_j = rj - half * xi;
+      const V ax = wxi * l_i + wxj * l_j, ay = wyi * l_i + wyj * l_j, az = wzi * l_i + wzj * l_j;
+      const V vcx = vx - (ay * nz - az * ny), vcy = vy - (az * nx - ax * nz),
+              vcz = vz - (ax * ny - ay * nx);
+      const V dn = nx * vcx + ny * vcy + nz * vcz;
+      const V vtx = vcx - nx * dn, vty = vcy - ny * dn, vtz = vcz - nz * dn;
+      V m_eff;
+      if constexpr (kCached) {
+        m_eff = V::gather(pair_m_eff_.data(), ks);
+      } else {
+        const V mi = V::gather(p.mass.data(), own), mj = V::gather(p.mass.data(), par);
+        m_eff = mi * mj / (mi + mj);
+      }
       // Tangential: KruggelEmdenTangential::force, lane by lane.
-      V4 sx, sy, sz, pad;
-      simd::transpose(simd::load3(&spring[ks[0]].x), simd::load3(&spring[ks[1]].x),
-                      simd::load3(&spring[ks[2]].x), simd::load3(&spring[ks[3]].x), sx, sy, sz,
-                      pad);
-      const V4 s2 = sx * sx + sy * sy + sz * sz;
-      const V4 ns = nx * sx + ny * sy + nz * sz;
-      const V4 px = sx - nx * ns, py = sy - ny * ns, pz = sz - nz * ns;
-      const V4 p2 = px * px + py * py + pz * pz;
-      const V4 scale = simd::sqrt(s2 / p2);
-      const simd::M4 has_spring = s2 > zero, has_proj = p2 > zero;
+      V sx, sy, sz;
+      simd::load_vec3s(spring, ks, sx, sy, sz);
+      const V s2 = sx * sx + sy * sy + sz * sz;
+      const V ns = nx * sx + ny * sy + nz * sz;
+      const V px = sx - nx * ns, py = sy - ny * ns, pz = sz - nz * ns;
+      const V p2 = px * px + py * py + pz * pz;
+      const V scale = simd::sqrt(s2 / p2);
+      const auto has_spring = s2 > zero, has_proj = p2 > zero;
       sx = simd::select(has_spring, simd::select(has_proj, px * scale, zero), sx);
       sy = simd::select(has_spring, simd::select(has_proj, py * scale, zero), sy);
       sz = simd::select(has_spring, simd::select(has_proj, pz * scale, zero), sz);
-      const V4 dt(s.dt);
+      const V dt(s.dt);
       sx = sx + vtx * dt, sy = sy + vty * dt, sz = sz + vtz * dt;
-      const V4 k_t = V4(cp.tangential_factor) * sqrt_reff * sqrt_xi;
-      const V4 k_spring = V4(-2.0 / 3.0) * k_t;
-      const V4 damp = V4(cp.tangential_damping) * simd::sqrt(m_eff * k_t);
-      V4 ftx = sx * k_spring - vtx * damp, fty = sy * k_spring - vty * damp,
-         ftz = sz * k_spring - vtz * damp;
-      const V4 f2 = ftx * ftx + fty * fty + ftz * ftz;
-      const V4 cap = V4(cp.friction) * f_n;
-      const simd::M4 slip = f2 > cap * cap;
-      if (!simd::none(slip && contact)) {  // most blocks of a jammed packing stick
-        const V4 factor = cap / simd::sqrt(f2);
+      const V k_t = V(cp.tangential_factor) * sqrt_reff * sqrt_xi;
+      const V k_spring = V(-2.0 / 3.0) * k_t;
+      const V damp = V(cp.tangential_damping) * simd::sqrt(m_eff * k_t);
+      V ftx = sx * k_spring - vtx * damp, fty = sy * k_spring - vty * damp,
+        ftz = sz * k_spring - vtz * damp;
+      const V f2 = ftx * ftx + fty * fty + ftz * ftz;
+      const V cap = V(cp.friction) * f_n;
+      const auto slip = f2 > cap * cap;
+      if (!simd::none(slip)) {  // most groups of a jammed packing stick
+        const V factor = cap / simd::sqrt(f2);
         ftx = simd::select(slip, ftx * factor, ftx);
         fty = simd::select(slip, fty * factor, fty);
         ftz = simd::select(slip, ftz * factor, ftz);
-        const V4 reset = V4(-1.5) / k_t;
+        const V reset = V(-1.5) / k_t;
         sx = simd::select(slip, ftx * reset, sx);
         sy = simd::select(slip, fty * reset, sy);
         sz = simd::select(slip, ftz * reset, sz);
       }
-      {
-        V4 r0, r1, r2_, r3;
-        simd::transpose(simd::select(contact, sx, zero), simd::select(contact, sy, zero),
-                        simd::select(contact, sz, zero), zero, r0, r1, r2_, r3);
-        simd::store3(&spring[ks[0]].x, r0), simd::store3(&spring[ks[1]].x, r1);
-        simd::store3(&spring[ks[2]].x, r2_), simd::store3(&spring[ks[3]].x, r3);
-      }
+      simd::store_vec3s(spring, ks, sx, sy, sz);
       fx = fx + ftx, fy = fy + fty, fz = fz + ftz;
-      const V4 cx = ny * ftz - nz * fty, cy = nz * ftx - nx * ftz, cz = nx * fty - ny * ftx;
-      const V4 mli = -l_i, mlj = -l_j;
-      store_rows(out.ti.data(), 4, 0, ks, simd::select(contact, cx * mli, zero),
-                 simd::select(contact, cy * mli, zero), simd::select(contact, cz * mli, zero));
-      store_rows(out.fj.data(), 8, 4, ks, simd::select(contact, cx * mlj, zero),
-                 simd::select(contact, cy * mlj, zero), simd::select(contact, cz * mlj, zero));
+      const V cx = ny * ftz - nz * fty, cy = nz * ftx - nx * ftz, cz = nx * fty - ny * ftx;
+      const V mli = -l_i, mlj = -l_j;
+      simd::add_pair_rows8(acc, own, tgt, valid, fx, fy, fz, cx * mli, cy * mli, cz * mli, cx * mlj,
+                           cy * mlj, cz * mlj);
+    } else {
+      simd::add_pair_rows4(acc, own, tgt, valid, fx, fy, fz);
     }
-    store_rows(out.fj.data(), out.stride, 0, ks, simd::select(contact, fx, zero),
-               simd::select(contact, fy, zero), simd::select(contact, fz, zero));
-  }
-
-  // Lanes (x, y, z) of the pairs ks[0..3] -> rows [x y z 0] at base + stride * k + offset.
-  [[gnu::always_inline]] static inline void store_rows(double* base, std::size_t stride,
-                                                       std::size_t offset, const std::uint32_t* ks,
-                                                       simd::V4 x, simd::V4 y, simd::V4 z) {
-    simd::V4 r0, r1, r2, r3;
-    simd::transpose(x, y, z, simd::V4(0.0), r0, r1, r2, r3);
-    r0.store(base + stride * ks[0] + offset), r1.store(base + stride * ks[1] + offset);
-    r2.store(base + stride * ks[2] + offset), r3.store(base + stride * ks[3] + offset);
-  }
-
-  // Ordered gather: own pairs by partner, then reverse pairs by owner. Lane-wise vector adds
-  // in this fixed order give the same bits as a scalar sum per component. Called inside a
-  // parallel region: the loop is shared among its threads.
-  void gather(ParticleArrays& p, const NeighborList& nl) const {
-    using simd::V4;
-    const std::uint32_t* off = nl.offset().data();
-    const std::uint32_t* roff = nl.reverse_offset().data();
-    const std::uint32_t* rpair = nl.reverse_pair().data();
-    const double* fj = buffer_.fj.data();
-    [[maybe_unused]] const double* ti = buffer_.ti.data();
-    const std::size_t stride = buffer_.stride;
-    const long long n = static_cast<long long>(p.size());
-#pragma omp for schedule(static)
-    for (long long i = 0; i < n; ++i) {
-      V4 f(0.0), t(0.0);
-      for (std::uint32_t k = off[i]; k < off[i + 1]; ++k) {
-        f = f + V4::load(fj + stride * k);
-        if constexpr (kT) t = t + V4::load(ti + 4 * k);
-      }
-      for (std::uint32_t m = roff[i]; m < roff[i + 1]; ++m) {
-        const std::size_t k = rpair[m];
-        f = f - V4::load(fj + stride * k);
-        if constexpr (kT) t = t + V4::load(fj + stride * k + 4);
-      }
-      p.force[i] += Vec3{f.lane(0), f.lane(1), f.lane(2)};
-      if constexpr (kT) p.torque[i] += Vec3{t.lane(0), t.lane(1), t.lane(2)};
-    }
+    lw = lw + simd::select(simd::lanes_below(zero, valid), fx * dx + fy * dy + fz * dz, zero);
   }
 
   MaterialTable table_;
@@ -495,9 +577,15 @@ class ParticleContacts final : public Effect, public ContactReport {
   std::vector<double> record_cap_, record_ft_;       // per pair, while recording (NaN: no contact)
   const NeighborList* evaluated_ = nullptr;          // the pair list of the last force evaluation
   std::vector<double> pair_sqrt_reff_, pair_m_eff_;  // per pair, when radii are fixed
-  std::vector<std::vector<std::uint32_t>> compacted_;  // per thread: pairs in contact
-  PairBuffers buffer_;
-  std::vector<double> rows_x_, rows_v_, rows_w_;
+  std::vector<Scratch> scratch_;                     // per thread
+  std::vector<Vec3> record_f_;                       // per pair, while recording
+  std::vector<std::uint32_t> block_pairs_;           // first pair of block b; last: pair count
+  std::size_t max_block_pairs_ = 0;
+  std::vector<std::uint32_t> target_;        // per pair: j, or n + cross slot
+  std::vector<std::uint32_t> cross_offset_;  // per particle: CSR of its cross slots
+  std::vector<double> acc_;                  // (n + slots) rows of kRow doubles
+  std::vector<double> lw_;                   // per block and lane: sum of f_i . d
+  std::vector<double> rows_x_;
 };
 
 }  // namespace granbeam

@@ -1,12 +1,24 @@
 #pragma once
-// A small portable 4-lane double vector for the contact kernels. With AVX2 it maps onto
-// __m256d; elsewhere it is four scalars. Operations are exactly the IEEE operations of the
-// scalar code (no FMA contraction: the build uses -ffp-contract=off), so a kernel written with
-// it gives the same bits as the scalar reference path, lane by lane.
+// Small portable double vectors for the contact kernels: V4 (4 lanes: __m256d with AVX2, else
+// four scalars) and, when the compiler targets AVX-512 (x86-64-v4 or -march=native on such a
+// CPU), V8 (__m512d). `Vd` is the widest one available. Operations are exactly the IEEE
+// operations of the scalar code (no FMA contraction: the build uses -ffp-contract=off), so a
+// kernel written with them gives the same bits as the scalar reference path, lane by lane.
+//
+// Besides arithmetic, each width provides the data movement of the pair kernel, with the same
+// names so that the kernel is written once:
+//   load_rows(rows, idx, a, b, c, d)   lanes l <- the 4-double row rows[4 idx[l] ..] (transposed)
+//   load_vec3s(base, idx, x, y, z)     lanes l <- the 3-vector base[3 idx[l] ..]
+//   store_vec3s(base, idx, x, y, z)    the inverse (writes exactly three doubles per lane)
+//   add_pair_rows8(acc, i, j, n, f, ti, tj)  for lanes l < n in order: acc[8 i_l ..] +=
+//                                       [f 0 ti 0]_l, then acc[8 j_l ..] += [-f 0 tj 0]_l
+//   add_pair_rows4(acc, i, j, n, f)    the same with rows [f 0] of 4 doubles
+//   lanes_below(n)                     the mask of lanes l < n
 #include <cmath>
+#include <cstddef>
 #include <cstdint>
 
-#if defined(__AVX2__)
+#if defined(__AVX2__) || defined(__AVX512F__)
 #include <immintrin.h>
 #endif
 
@@ -15,6 +27,7 @@ namespace granbeam::simd {
 #if defined(__AVX2__)
 
 struct V4 {
+  static constexpr int kWidth = 4;
   __m256d v;
   V4() = default;
   V4(__m256d x) : v(x) {}
@@ -35,32 +48,36 @@ struct M4 {
   __m256d m;  // all-ones lanes are true
 };
 
-inline V4 operator+(V4 a, V4 b) {
+[[gnu::always_inline]] inline V4 operator+(V4 a, V4 b) {
   return _mm256_add_pd(a.v, b.v);
 }
-inline V4 operator-(V4 a, V4 b) {
+[[gnu::always_inline]] inline V4 operator-(V4 a, V4 b) {
   return _mm256_sub_pd(a.v, b.v);
 }
-inline V4 operator*(V4 a, V4 b) {
+[[gnu::always_inline]] inline V4 operator*(V4 a, V4 b) {
   return _mm256_mul_pd(a.v, b.v);
 }
-inline V4 operator/(V4 a, V4 b) {
+[[gnu::always_inline]] inline V4 operator/(V4 a, V4 b) {
   return _mm256_div_pd(a.v, b.v);
 }
-inline V4 operator-(V4 a) {
+[[gnu::always_inline]] inline V4 operator-(V4 a) {
   return _mm256_xor_pd(a.v, _mm256_set1_pd(-0.0));
 }
-inline V4 sqrt(V4 a) {
+[[gnu::always_inline]] inline V4 sqrt(V4 a) {
   return _mm256_sqrt_pd(a.v);
 }
-inline M4 operator<(V4 a, V4 b) {
+[[gnu::always_inline]] inline M4 operator<(V4 a, V4 b) {
   return {_mm256_cmp_pd(a.v, b.v, _CMP_LT_OQ)};
 }
-inline M4 operator>(V4 a, V4 b) {
+[[gnu::always_inline]] inline M4 operator>(V4 a, V4 b) {
   return {_mm256_cmp_pd(a.v, b.v, _CMP_GT_OQ)};
 }
+// !(a <= b): true where a > b or either is NaN, as the scalar `if (!(a <= b))`.
+[[gnu::always_inline]] inline M4 not_le(V4 a, V4 b) {
+  return {_mm256_cmp_pd(a.v, b.v, _CMP_NLE_UQ)};
+}
 // select(m, a, b): a where m, else b.
-inline V4 select(M4 m, V4 a, V4 b) {
+[[gnu::always_inline]] inline V4 select(M4 m, V4 a, V4 b) {
   return _mm256_blendv_pd(b.v, a.v, m.m);
 }
 inline bool none(M4 m) {
@@ -68,7 +85,8 @@ inline bool none(M4 m) {
 }
 
 // Rows r0..r3 of 4 doubles -> columns c0..c3 (a 4x4 transpose in registers).
-inline void transpose(V4 r0, V4 r1, V4 r2, V4 r3, V4& c0, V4& c1, V4& c2, V4& c3) {
+[[gnu::always_inline]] inline void transpose(V4 r0, V4 r1, V4 r2, V4 r3, V4& c0, V4& c1, V4& c2,
+                                             V4& c3) {
   const __m256d t0 = _mm256_unpacklo_pd(r0.v, r1.v);  // r0[0] r1[0] r0[2] r1[2]
   const __m256d t1 = _mm256_unpackhi_pd(r0.v, r1.v);  // r0[1] r1[1] r0[3] r1[3]
   const __m256d t2 = _mm256_unpacklo_pd(r2.v, r3.v);
@@ -80,7 +98,7 @@ inline void transpose(V4 r0, V4 r1, V4 r2, V4 r3, V4& c0, V4& c1, V4& c2, V4& c3
 }
 
 // A 3-vector as a row [x y z 0] and back, touching exactly three doubles.
-inline V4 load3(const double* p) {
+[[gnu::always_inline]] inline V4 load3(const double* p) {
   return _mm256_maskload_pd(p, _mm256_setr_epi64x(-1, -1, -1, 0));
 }
 inline void store3(double* p, V4 row) {
@@ -106,6 +124,7 @@ inline void store_xyz4(double* p, V4 x, V4 y, V4 z) {
 #else  // portable fallback: four scalars
 
 struct V4 {
+  static constexpr int kWidth = 4;
   double v[4];
   V4() = default;
   explicit V4(double s) : v{s, s, s, s} {}
@@ -131,32 +150,36 @@ GRANBEAM_V4_BINOP(-)
 GRANBEAM_V4_BINOP(*)
 GRANBEAM_V4_BINOP(/)
 #undef GRANBEAM_V4_BINOP
-inline V4 operator-(V4 a) {
+[[gnu::always_inline]] inline V4 operator-(V4 a) {
   return {-a.v[0], -a.v[1], -a.v[2], -a.v[3]};
 }
-inline V4 sqrt(V4 a) {
+[[gnu::always_inline]] inline V4 sqrt(V4 a) {
   return {std::sqrt(a.v[0]), std::sqrt(a.v[1]), std::sqrt(a.v[2]), std::sqrt(a.v[3])};
 }
-inline M4 operator<(V4 a, V4 b) {
+[[gnu::always_inline]] inline M4 operator<(V4 a, V4 b) {
   return {{a.v[0] < b.v[0], a.v[1] < b.v[1], a.v[2] < b.v[2], a.v[3] < b.v[3]}};
 }
-inline M4 operator>(V4 a, V4 b) {
+[[gnu::always_inline]] inline M4 operator>(V4 a, V4 b) {
   return b < a;
 }
-inline V4 select(M4 m, V4 a, V4 b) {
+[[gnu::always_inline]] inline M4 not_le(V4 a, V4 b) {
+  return {{!(a.v[0] <= b.v[0]), !(a.v[1] <= b.v[1]), !(a.v[2] <= b.v[2]), !(a.v[3] <= b.v[3])}};
+}
+[[gnu::always_inline]] inline V4 select(M4 m, V4 a, V4 b) {
   return {m.m[0] ? a.v[0] : b.v[0], m.m[1] ? a.v[1] : b.v[1], m.m[2] ? a.v[2] : b.v[2],
           m.m[3] ? a.v[3] : b.v[3]};
 }
 inline bool none(M4 m) {
   return !(m.m[0] || m.m[1] || m.m[2] || m.m[3]);
 }
-inline void transpose(V4 r0, V4 r1, V4 r2, V4 r3, V4& c0, V4& c1, V4& c2, V4& c3) {
+[[gnu::always_inline]] inline void transpose(V4 r0, V4 r1, V4 r2, V4 r3, V4& c0, V4& c1, V4& c2,
+                                             V4& c3) {
   c0 = {r0.v[0], r1.v[0], r2.v[0], r3.v[0]};
   c1 = {r0.v[1], r1.v[1], r2.v[1], r3.v[1]};
   c2 = {r0.v[2], r1.v[2], r2.v[2], r3.v[2]};
   c3 = {r0.v[3], r1.v[3], r2.v[3], r3.v[3]};
 }
-inline V4 load3(const double* p) {
+[[gnu::always_inline]] inline V4 load3(const double* p) {
   return {p[0], p[1], p[2], 0.0};
 }
 inline void store3(double* p, V4 row) {
@@ -173,12 +196,252 @@ inline void store_xyz4(double* p, V4 x, V4 y, V4 z) {
 
 #endif
 
-inline M4 operator&&(M4 a, M4 b) {
+[[gnu::always_inline]] inline M4 operator&&(M4 a, M4 b) {
 #if defined(__AVX2__)
   return {_mm256_and_pd(a.m, b.m)};
 #else
   return {{a.m[0] && b.m[0], a.m[1] && b.m[1], a.m[2] && b.m[2], a.m[3] && b.m[3]}};
 #endif
 }
+
+// --- the kernel's data movement, 4 lanes ---
+[[gnu::always_inline]] inline M4 lanes_below(V4, int n) {
+#if defined(__AVX2__)
+  const V4 iota(_mm256_setr_pd(0.0, 1.0, 2.0, 3.0));
+#else
+  const V4 iota{0.0, 1.0, 2.0, 3.0};
+#endif
+  return iota < V4(static_cast<double>(n));
+}
+[[gnu::always_inline]] inline void load_rows(const double* rows, const std::uint32_t* idx, V4& a,
+                                             V4& b, V4& c, V4& d) {
+  transpose(V4::load(rows + 4 * idx[0]), V4::load(rows + 4 * idx[1]), V4::load(rows + 4 * idx[2]),
+            V4::load(rows + 4 * idx[3]), a, b, c, d);
+}
+[[gnu::always_inline]] inline void load_vec3s(const double* base, const std::uint32_t* idx, V4& x,
+                                              V4& y, V4& z) {
+  V4 pad;
+  transpose(load3(base + 3 * idx[0]), load3(base + 3 * idx[1]), load3(base + 3 * idx[2]),
+            load3(base + 3 * idx[3]), x, y, z, pad);
+}
+[[gnu::always_inline]] inline void store_vec3s(double* base, const std::uint32_t* idx, V4 x, V4 y,
+                                               V4 z) {
+  V4 r0, r1, r2, r3;
+  transpose(x, y, z, V4(0.0), r0, r1, r2, r3);
+  store3(base + 3 * idx[0], r0), store3(base + 3 * idx[1], r1);
+  store3(base + 3 * idx[2], r2), store3(base + 3 * idx[3], r3);
+}
+// Pair results of lanes l < n, in lane order: acc[8 i_l ..] += [f_l 0 ti_l 0] and then
+// acc[8 j_l ..] += [-f_l 0 tj_l 0] (rows of 8 doubles: force, torque).
+[[gnu::always_inline]] inline void add_pair_rows8(double* acc, const std::uint32_t* i,
+                                                  const std::uint32_t* j, int n, V4 fx, V4 fy,
+                                                  V4 fz, V4 tix, V4 tiy, V4 tiz, V4 tjx, V4 tjy,
+                                                  V4 tjz) {
+  V4 f[4], g[4], ti[4], tj[4];
+  transpose(fx, fy, fz, V4(0.0), f[0], f[1], f[2], f[3]);
+  transpose(-fx, -fy, -fz, V4(0.0), g[0], g[1], g[2], g[3]);
+  transpose(tix, tiy, tiz, V4(0.0), ti[0], ti[1], ti[2], ti[3]);
+  transpose(tjx, tjy, tjz, V4(0.0), tj[0], tj[1], tj[2], tj[3]);
+  for (int l = 0; l < 4; ++l) {
+    if (l >= n) break;
+    double* p = acc + 8 * std::size_t{i[l]};
+    (V4::load(p) + f[l]).store(p);
+    (V4::load(p + 4) + ti[l]).store(p + 4);
+    double* q = acc + 8 * std::size_t{j[l]};
+    (V4::load(q) + g[l]).store(q);
+    (V4::load(q + 4) + tj[l]).store(q + 4);
+  }
+}
+// The same with rows of 4 doubles (force only).
+[[gnu::always_inline]] inline void add_pair_rows4(double* acc, const std::uint32_t* i,
+                                                  const std::uint32_t* j, int n, V4 fx, V4 fy,
+                                                  V4 fz) {
+  V4 f[4], g[4];
+  transpose(fx, fy, fz, V4(0.0), f[0], f[1], f[2], f[3]);
+  transpose(-fx, -fy, -fz, V4(0.0), g[0], g[1], g[2], g[3]);
+  for (int l = 0; l < 4; ++l) {
+    if (l >= n) break;
+    double* p = acc + 4 * std::size_t{i[l]};
+    (V4::load(p) + f[l]).store(p);
+    double* q = acc + 4 * std::size_t{j[l]};
+    (V4::load(q) + g[l]).store(q);
+  }
+}
+
+#if defined(__AVX512F__) && defined(__AVX512VL__)
+
+#define GRANBEAM_SIMD_V8 1
+
+// GCC 12's plain forms of several AVX-512 intrinsics (sqrt, gather, unpack, insert, extract)
+// pass an uninitialised "undefined" register and trip -Wuninitialized where they are inlined;
+// the zero-masked forms with all lanes selected compile to the same instructions.
+
+struct V8 {
+  static constexpr int kWidth = 8;
+  __m512d v;
+  V8() = default;
+  V8(__m512d x) : v(x) {}
+  explicit V8(double s) : v(_mm512_set1_pd(s)) {}
+  static V8 load(const double* p) { return _mm512_loadu_pd(p); }
+  // {p[i0], ..., p[i7]}
+  static V8 gather(const double* p, const std::uint32_t* i) {
+    return _mm512_mask_i32gather_pd(_mm512_setzero_pd(), 0xff,
+                                    _mm256_loadu_si256(reinterpret_cast<const __m256i*>(i)), p, 8);
+  }
+  void store(double* p) const { _mm512_storeu_pd(p, v); }
+  double lane(int i) const {
+    alignas(64) double t[8];
+    _mm512_store_pd(t, v);
+    return t[i];
+  }
+};
+struct M8 {
+  __mmask8 m;  // bit l: lane l is true
+};
+
+[[gnu::always_inline]] inline V8 operator+(V8 a, V8 b) {
+  return _mm512_add_pd(a.v, b.v);
+}
+[[gnu::always_inline]] inline V8 operator-(V8 a, V8 b) {
+  return _mm512_sub_pd(a.v, b.v);
+}
+[[gnu::always_inline]] inline V8 operator*(V8 a, V8 b) {
+  return _mm512_mul_pd(a.v, b.v);
+}
+[[gnu::always_inline]] inline V8 operator/(V8 a, V8 b) {
+  return _mm512_div_pd(a.v, b.v);
+}
+[[gnu::always_inline]] inline V8 operator-(V8 a) {  // flips the sign bit, as scalar negation does
+  return _mm512_castsi512_pd(
+      _mm512_xor_si512(_mm512_castpd_si512(a.v), _mm512_set1_epi64(INT64_MIN)));
+}
+[[gnu::always_inline]] inline V8 sqrt(V8 a) {
+  return _mm512_maskz_sqrt_pd(0xff, a.v);
+}
+[[gnu::always_inline]] inline M8 operator<(V8 a, V8 b) {
+  return {_mm512_cmp_pd_mask(a.v, b.v, _CMP_LT_OQ)};
+}
+[[gnu::always_inline]] inline M8 operator>(V8 a, V8 b) {
+  return {_mm512_cmp_pd_mask(a.v, b.v, _CMP_GT_OQ)};
+}
+[[gnu::always_inline]] inline M8 not_le(V8 a, V8 b) {
+  return {_mm512_cmp_pd_mask(a.v, b.v, _CMP_NLE_UQ)};
+}
+[[gnu::always_inline]] inline M8 operator&&(M8 a, M8 b) {
+  return {static_cast<__mmask8>(a.m & b.m)};
+}
+// select(m, a, b): a where m, else b.
+[[gnu::always_inline]] inline V8 select(M8 m, V8 a, V8 b) {
+  return _mm512_mask_blend_pd(m.m, b.v, a.v);
+}
+inline bool none(M8 m) {
+  return m.m == 0;
+}
+[[gnu::always_inline]] inline M8 lanes_below(V8, int n) {
+  return {static_cast<__mmask8>(n >= 8 ? 0xff : (1u << n) - 1u)};
+}
+
+namespace detail {
+// [p0|p4], [p1|p5], [p2|p6], [p3|p7] (two 4-double rows per register) <-> the 8-lane columns
+// of the rows p0..p7. The same shuffles transpose either way.
+[[gnu::always_inline]] inline void transpose_pairs(__m512d A, __m512d B, __m512d C, __m512d D,
+                                                   __m512d& a, __m512d& b, __m512d& c, __m512d& d) {
+  const __m512i lo = _mm512_setr_epi64(0, 1, 8, 9, 4, 5, 12, 13);
+  const __m512i hi = _mm512_setr_epi64(2, 3, 10, 11, 6, 7, 14, 15);
+  const __m512d t0 = _mm512_maskz_unpacklo_pd(0xff, A, B),
+                t1 = _mm512_maskz_unpackhi_pd(0xff, A, B);
+  const __m512d t2 = _mm512_maskz_unpacklo_pd(0xff, C, D),
+                t3 = _mm512_maskz_unpackhi_pd(0xff, C, D);
+  a = _mm512_permutex2var_pd(t0, lo, t2);
+  b = _mm512_permutex2var_pd(t1, lo, t3);
+  c = _mm512_permutex2var_pd(t0, hi, t2);
+  d = _mm512_permutex2var_pd(t1, hi, t3);
+}
+[[gnu::always_inline]] inline __m512d two_rows(__m256d lo, __m256d hi) {
+  return _mm512_maskz_insertf64x4(0xff, _mm512_castpd256_pd512(lo), hi, 1);
+}
+// Rows [x_l y_l z_l 0] of lanes l as four registers [row_l | row_{l+4}], l = 0..3.
+[[gnu::always_inline]] inline void rows_of(V8 x, V8 y, V8 z, __m512d r[4]) {
+  transpose_pairs(x.v, y.v, z.v, _mm512_setzero_pd(), r[0], r[1], r[2], r[3]);
+}
+[[gnu::always_inline]] inline __m256d row(const __m512d r[4], int l) {
+  return l < 4 ? _mm512_maskz_extractf64x4_pd(0xf, r[l], 0)
+               : _mm512_maskz_extractf64x4_pd(0xf, r[l - 4], 1);
+}
+}  // namespace detail
+
+namespace detail {
+[[gnu::always_inline]] inline __m512d rows_at(const double* rows, const std::uint32_t* idx, int l) {
+  return two_rows(_mm256_loadu_pd(rows + 4 * idx[l]), _mm256_loadu_pd(rows + 4 * idx[l + 4]));
+}
+[[gnu::always_inline]] inline __m512d vec3s_at(const double* base, const std::uint32_t* idx,
+                                               int l) {
+  return two_rows(_mm256_maskz_loadu_pd(0x7, base + 3 * idx[l]),
+                  _mm256_maskz_loadu_pd(0x7, base + 3 * idx[l + 4]));
+}
+// [a_l | b_l]: the low halves of a[l], b[l] for l < 4, the high halves of a[l-4], b[l-4].
+[[gnu::always_inline]] inline __m512d join(const __m512d* a, const __m512d* b, int l) {
+  return l < 4 ? _mm512_maskz_shuffle_f64x2(0xff, a[l], b[l], 0x44)
+               : _mm512_maskz_shuffle_f64x2(0xff, a[l - 4], b[l - 4], 0xEE);
+}
+}  // namespace detail
+
+[[gnu::always_inline]] inline void load_rows(const double* rows, const std::uint32_t* idx, V8& a,
+                                             V8& b, V8& c, V8& d) {
+  detail::transpose_pairs(detail::rows_at(rows, idx, 0), detail::rows_at(rows, idx, 1),
+                          detail::rows_at(rows, idx, 2), detail::rows_at(rows, idx, 3), a.v, b.v,
+                          c.v, d.v);
+}
+[[gnu::always_inline]] inline void load_vec3s(const double* base, const std::uint32_t* idx, V8& x,
+                                              V8& y, V8& z) {
+  __m512d pad;
+  detail::transpose_pairs(detail::vec3s_at(base, idx, 0), detail::vec3s_at(base, idx, 1),
+                          detail::vec3s_at(base, idx, 2), detail::vec3s_at(base, idx, 3), x.v, y.v,
+                          z.v, pad);
+}
+[[gnu::always_inline]] inline void store_vec3s(double* base, const std::uint32_t* idx, V8 x, V8 y,
+                                               V8 z) {
+  __m512d r[4];
+  detail::rows_of(x, y, z, r);
+  for (int l = 0; l < 8; ++l) _mm256_mask_storeu_pd(base + 3 * idx[l], 0x7, detail::row(r, l));
+}
+[[gnu::always_inline]] inline void add_pair_rows8(double* acc, const std::uint32_t* i,
+                                                  const std::uint32_t* j, int n, V8 fx, V8 fy,
+                                                  V8 fz, V8 tix, V8 tiy, V8 tiz, V8 tjx, V8 tjy,
+                                                  V8 tjz) {
+  __m512d f[4], g[4], ti[4], tj[4];
+  detail::rows_of(fx, fy, fz, f);
+  detail::rows_of(-fx, -fy, -fz, g);
+  detail::rows_of(tix, tiy, tiz, ti);
+  detail::rows_of(tjx, tjy, tjz, tj);
+  for (int l = 0; l < 8; ++l) {
+    if (l >= n) break;
+    double* p = acc + 8 * std::size_t{i[l]};
+    _mm512_storeu_pd(p, _mm512_add_pd(_mm512_loadu_pd(p), detail::join(f, ti, l)));
+    double* q = acc + 8 * std::size_t{j[l]};
+    _mm512_storeu_pd(q, _mm512_add_pd(_mm512_loadu_pd(q), detail::join(g, tj, l)));
+  }
+}
+[[gnu::always_inline]] inline void add_pair_rows4(double* acc, const std::uint32_t* i,
+                                                  const std::uint32_t* j, int n, V8 fx, V8 fy,
+                                                  V8 fz) {
+  __m512d f[4], g[4];
+  detail::rows_of(fx, fy, fz, f);
+  detail::rows_of(-fx, -fy, -fz, g);
+  for (int l = 0; l < 8; ++l) {
+    if (l >= n) break;
+    double* p = acc + 4 * std::size_t{i[l]};
+    _mm256_storeu_pd(p, _mm256_add_pd(_mm256_loadu_pd(p), detail::row(f, l)));
+    double* q = acc + 4 * std::size_t{j[l]};
+    _mm256_storeu_pd(q, _mm256_add_pd(_mm256_loadu_pd(q), detail::row(g, l)));
+  }
+}
+
+using Vd = V8;
+using Md = M8;
+#else
+using Vd = V4;
+using Md = M4;
+#endif
 
 }  // namespace granbeam::simd
