@@ -23,6 +23,14 @@ namespace granbeam {
 
 template <class Spec, class Normal, class Tangential>
 class WallContacts final : public Effect, public ContactReport {
+  // Planes with the Hertz-Brilliantov law have an explicitly vectorised kernel (plane_vector).
+  static constexpr bool kVectorPlane =
+      std::is_same_v<Spec, PlaneSpec> && std::is_same_v<Normal, HertzBrilliantovNormal>;
+  struct Contribution {
+    Vec3 f, torque;
+  };
+  static_assert(sizeof(Contribution) == 6 * sizeof(double), "plane_vector stores Vec3 pairs");
+
  public:
   WallContacts(std::vector<Spec> specs, MaterialTable table, double skin,
                ContactTimeStepPolicy policy)
@@ -31,7 +39,8 @@ class WallContacts final : public Effect, public ContactReport {
         skin_(skin),
         policy_(policy),
         candidates_(specs_.size()),
-        buffer_(specs_.size()) {}
+        buffer_(specs_.size()),
+        candidate_material_(specs_.size(), -1) {}
 
   std::string name() const override { return Spec::kFamily; }
   const std::vector<Spec>& specs() const { return specs_; }
@@ -74,6 +83,10 @@ class WallContacts final : public Effect, public ContactReport {
         if (specs_[w].overlap(walls[w], p.position[i], p.radius[i], n) > -skin_)
           c.push_back(static_cast<std::uint32_t>(i));
       buffer_[w].assign(c.size(), Contribution{});
+      // The material of every candidate when they share one (the vector kernel's case), else -1.
+      candidate_material_[w] = c.empty() ? -1 : p.material[c[0]];
+      for (std::uint32_t i : c)
+        if (p.material[i] != candidate_material_[w]) candidate_material_[w] = -1;
       if constexpr (Tangential::kHasHistory) {
         std::vector<std::uint64_t> keys(c.size());
         for (std::size_t k = 0; k < c.size(); ++k) keys[k] = p.id[c[k]];
@@ -86,6 +99,9 @@ class WallContacts final : public Effect, public ContactReport {
     ParticleArrays& p = s.particles;
     auto& walls = Spec::walls(s);
     const double dt = s.dt;
+    // One parallel region for all walls (their loops share out without waiting for each other),
+    // then the serial, ordered accumulation wall by wall.
+#pragma omp parallel
     for (std::size_t w = 0; w < specs_.size(); ++w) {
       const Spec& sp = specs_[w];
       const auto& wall = walls[w];
@@ -94,34 +110,50 @@ class WallContacts final : public Effect, public ContactReport {
       [[maybe_unused]] Vec3* spring =
           Tangential::kHasHistory ? Spec::history(s)[w].spring.data() : nullptr;
       const long long nc = static_cast<long long>(c.size());
-#pragma omp parallel for schedule(static)
-      for (long long k = 0; k < nc; ++k) {
-        const std::uint32_t i = c[k];
-        Vec3 n;
-        const double xi = sp.overlap(wall, p.position[i], p.radius[i], n);
-        if (xi <= 0.0) {
-          buf[k] = Contribution{};
-          if constexpr (Tangential::kHasHistory) spring[k] = Vec3{};
-          continue;
+      bool vec = false;
+      if constexpr (kVectorPlane)
+        vec = policy_.kernel == ContactKernel::Vectorized && candidate_material_[w] >= 0;
+      if (vec) {
+        if constexpr (kVectorPlane)
+          plane_vector(s, sp, wall, c, buf, spring,
+                       table_.pair(candidate_material_[w], sp.material));
+      } else {
+#pragma omp for schedule(static) nowait
+        for (long long k = 0; k < nc; ++k) {
+          const std::uint32_t i = c[k];
+          Vec3 n;
+          const double xi = sp.overlap(wall, p.position[i], p.radius[i], n);
+          if (xi <= 0.0) {
+            buf[k] = Contribution{};
+            if constexpr (Tangential::kHasHistory) spring[k] = Vec3{};
+            continue;
+          }
+          const ContactParameters& cp = table_.pair(p.material[i], sp.material);
+          // A rigid wall has infinite radius and mass: R_eff = R_i, m_eff = m_i.
+          const double sqrt_xi = std::sqrt(xi), sqrt_reff = std::sqrt(p.radius[i]);
+          const Vec3 v_rel = p.velocity[i] - wall.velocity;
+          const double f_n = Normal::force(cp, sqrt_reff, xi, sqrt_xi, -dot(v_rel, n));
+          Contribution b;
+          b.f = n * f_n;
+          if constexpr (Tangential::kHasHistory) {
+            const double l = p.radius[i] - 0.5 * xi;  // lever arm to the middle of the overlap
+            const Vec3 v_c = v_rel - cross(p.angular_velocity[i] * l, n);
+            const Vec3 v_t = v_c - n * dot(n, v_c);
+            const Vec3 f_t =
+                Tangential::force(cp, sqrt_reff, sqrt_xi, p.mass[i], f_n, n, v_t, dt, spring[k]);
+            b.f += f_t;
+            b.torque = cross(n, f_t) * (-l);
+          }
+          buf[k] = b;
         }
-        const ContactParameters& cp = table_.pair(p.material[i], sp.material);
-        // A rigid wall has infinite radius and mass: R_eff = R_i, m_eff = m_i.
-        const double sqrt_xi = std::sqrt(xi), sqrt_reff = std::sqrt(p.radius[i]);
-        const Vec3 v_rel = p.velocity[i] - wall.velocity;
-        const double f_n = Normal::force(cp, sqrt_reff, xi, sqrt_xi, -dot(v_rel, n));
-        Contribution b;
-        b.f = n * f_n;
-        if constexpr (Tangential::kHasHistory) {
-          const double l = p.radius[i] - 0.5 * xi;  // lever arm to the middle of the overlap
-          const Vec3 v_c = v_rel - cross(p.angular_velocity[i] * l, n);
-          const Vec3 v_t = v_c - n * dot(n, v_c);
-          const Vec3 f_t =
-              Tangential::force(cp, sqrt_reff, sqrt_xi, p.mass[i], f_n, n, v_t, dt, spring[k]);
-          b.f += f_t;
-          b.torque = cross(n, f_t) * (-l);
-        }
-        buf[k] = b;
       }
+    }
+    for (std::size_t w = 0; w < specs_.size(); ++w) {
+      const Spec& sp = specs_[w];
+      const auto& wall = walls[w];
+      const std::vector<std::uint32_t>& c = candidates_[w];
+      const Contribution* buf = buffer_[w].data();
+      const long long nc = static_cast<long long>(c.size());
       // Serial, ordered accumulation: deterministic for any thread count.
       Vec3 total;
       for (long long k = 0; k < nc; ++k) {
@@ -241,6 +273,116 @@ class WallContacts final : public Effect, public ContactReport {
   }
 
  private:
+  // The candidates of one plane, kW at a time (an orphaned `omp for nowait`): the same IEEE
+  // operations, in the same order, as the scalar loop of add_forces with HertzBrilliantovNormal
+  // (and KruggelEmdenTangential), so every lane has its bits
+  // (tests/validation/test_vectorized_kernel.cpp). The last group repeats its last candidate in the
+  // unused lanes, which store the same results twice.
+  template <class S = Spec>
+  void plane_vector(State& s, const Spec& sp, const typename S::WallState& wall,
+                    const std::vector<std::uint32_t>& c, Contribution* buf,
+                    [[maybe_unused]] Vec3* spring, const ContactParameters& cp) {
+    using V = simd::Vd;
+    constexpr int kW = V::kWidth;
+    (void)sp;
+    const ParticleArrays& p = s.particles;
+    const long long nc = static_cast<long long>(c.size());
+    const long long groups = (nc + kW - 1) / kW;
+    const double dt = s.dt;
+#pragma omp for schedule(static) nowait
+    for (long long q = 0; q < groups; ++q) {
+      std::uint32_t ks[kW], is[kW];
+      const long long k0 = q * kW;
+      const long long last = std::min<long long>(nc, k0 + kW) - 1;
+      for (int l = 0; l < kW; ++l) {
+        ks[l] = static_cast<std::uint32_t>(std::min<long long>(k0 + l, last));
+        is[l] = c[ks[l]];
+      }
+      std::uint32_t kf[kW], kt[kW];  // buf[k].f and buf[k].torque as Vec3 indices
+      for (int l = 0; l < kW; ++l) kf[l] = 2 * ks[l], kt[l] = 2 * ks[l] + 1;
+      const V zero(0.0);
+      const V nx(wall.normal.x), ny(wall.normal.y), nz(wall.normal.z);
+      V x, y, z;
+      simd::load_vec3s(&p.position.data()->x, is, x, y, z);
+      const V r = V::gather(p.radius.data(), is);
+      const V xi = r - ((x - V(wall.point.x)) * nx + (y - V(wall.point.y)) * ny +
+                        (z - V(wall.point.z)) * nz);
+      const auto touch = simd::not_le(xi, zero);
+      double* out = &buf->f.x;
+      if (simd::none(touch)) {
+        simd::store_vec3s(out, kf, zero, zero, zero);
+        if constexpr (Tangential::kHasHistory) {
+          simd::store_vec3s(out, kt, zero, zero, zero);
+          simd::store_vec3s(&spring->x, ks, zero, zero, zero);
+        }
+        continue;
+      }
+      const V sqrt_xi = simd::sqrt(xi), sqrt_reff = simd::sqrt(r);
+      V vx, vy, vz;
+      simd::load_vec3s(&p.velocity.data()->x, is, vx, vy, vz);
+      const V vrx = vx - V(wall.velocity.x), vry = vy - V(wall.velocity.y),
+              vrz = vz - V(wall.velocity.z);
+      const V xi_dot = -(vrx * nx + vry * ny + vrz * nz);
+      const V fn_raw =
+          V(cp.hertz_factor) * sqrt_reff * sqrt_xi * (xi + V(1.5 * cp.dissipation_A) * xi_dot);
+      const V f_n = simd::select(fn_raw > zero, fn_raw, zero);
+      V fx = nx * f_n, fy = ny * f_n, fz = nz * f_n;
+      if constexpr (Tangential::kHasHistory) {
+        const V l = r - V(0.5) * xi;
+        V wx, wy, wz;
+        simd::load_vec3s(&p.angular_velocity.data()->x, is, wx, wy, wz);
+        const V ax = wx * l, ay = wy * l, az = wz * l;
+        const V vcx = vrx - (ay * nz - az * ny), vcy = vry - (az * nx - ax * nz),
+                vcz = vrz - (ax * ny - ay * nx);
+        const V dn = nx * vcx + ny * vcy + nz * vcz;
+        const V vtx = vcx - nx * dn, vty = vcy - ny * dn, vtz = vcz - nz * dn;
+        const V m = V::gather(p.mass.data(), is);
+        // KruggelEmdenTangential::force, lane by lane (as in ParticleContacts::contacts).
+        V sx, sy, sz;
+        simd::load_vec3s(&spring->x, ks, sx, sy, sz);
+        const V s2 = sx * sx + sy * sy + sz * sz;
+        const V ns = nx * sx + ny * sy + nz * sz;
+        const V px = sx - nx * ns, py = sy - ny * ns, pz = sz - nz * ns;
+        const V p2 = px * px + py * py + pz * pz;
+        const V scale = simd::sqrt(s2 / p2);
+        const auto has_spring = s2 > zero, has_proj = p2 > zero;
+        sx = simd::select(has_spring, simd::select(has_proj, px * scale, zero), sx);
+        sy = simd::select(has_spring, simd::select(has_proj, py * scale, zero), sy);
+        sz = simd::select(has_spring, simd::select(has_proj, pz * scale, zero), sz);
+        const V vdt(dt);
+        sx = sx + vtx * vdt, sy = sy + vty * vdt, sz = sz + vtz * vdt;
+        const V k_t = V(cp.tangential_factor) * sqrt_reff * sqrt_xi;
+        const V k_spring = V(-2.0 / 3.0) * k_t;
+        const V damp = V(cp.tangential_damping) * simd::sqrt(m * k_t);
+        V ftx = sx * k_spring - vtx * damp, fty = sy * k_spring - vty * damp,
+          ftz = sz * k_spring - vtz * damp;
+        const V f2 = ftx * ftx + fty * fty + ftz * ftz;
+        const V cap = V(cp.friction) * f_n;
+        const auto slip = f2 > cap * cap;
+        if (!simd::none(slip)) {
+          const V factor = cap / simd::sqrt(f2);
+          ftx = simd::select(slip, ftx * factor, ftx);
+          fty = simd::select(slip, fty * factor, fty);
+          ftz = simd::select(slip, ftz * factor, ftz);
+          const V reset = V(-1.5) / k_t;
+          sx = simd::select(slip, ftx * reset, sx);
+          sy = simd::select(slip, fty * reset, sy);
+          sz = simd::select(slip, ftz * reset, sz);
+        }
+        simd::store_vec3s(&spring->x, ks, simd::select(touch, sx, zero),
+                          simd::select(touch, sy, zero), simd::select(touch, sz, zero));
+        fx = fx + ftx, fy = fy + fty, fz = fz + ftz;
+        const V ml = -l;
+        const V tx = (ny * ftz - nz * fty) * ml, ty = (nz * ftx - nx * ftz) * ml,
+                tz = (nx * fty - ny * ftx) * ml;
+        simd::store_vec3s(out, kt, simd::select(touch, tx, zero), simd::select(touch, ty, zero),
+                          simd::select(touch, tz, zero));
+      }
+      simd::store_vec3s(out, kf, simd::select(touch, fx, zero), simd::select(touch, fy, zero),
+                        simd::select(touch, fz, zero));
+    }
+  }
+
   // Frictionless normal contacts of the membrane vertices (serial, in vertex order); returns
   // the total force on the vertices.
   Vec3 membrane_vertex_forces(const Spec& sp, const typename Spec::WallState& wall,
@@ -260,15 +402,13 @@ class WallContacts final : public Effect, public ContactReport {
     return total;
   }
 
-  struct Contribution {
-    Vec3 f, torque;
-  };
   std::vector<Spec> specs_;
   MaterialTable table_;
   double skin_;
   ContactTimeStepPolicy policy_;
   std::vector<std::vector<std::uint32_t>> candidates_;
   std::vector<std::vector<Contribution>> buffer_;
+  std::vector<int> candidate_material_;  // per wall: the candidates' common material, or -1
 };
 
 }  // namespace granbeam
