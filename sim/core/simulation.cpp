@@ -64,10 +64,8 @@ void Simulation::compute_forces() {
 void Simulation::step() {
   const double dt = state_.dt;
   ParticleArrays& p = state_.particles;
-  half_kick(p, dt);
-  half_kick(state_.membrane, dt);
-  drift(p, dt);
-  drift(state_.membrane, dt);
+  kick_drift(p, dt);
+  kick_drift(state_.membrane, dt);
   // Forces below belong to the end of the step (time-dependent loads such as the pressure ramp).
   state_.time += dt;
   for (const auto& e : effects_) e->advance(state_, dt);

@@ -23,6 +23,19 @@ inline void drift(ParticleArrays& p, double dt) {
   for (long long i = 0; i < n; ++i) p.position[i] += p.velocity[i] * dt;
 }
 
+// The first half kick and the drift in one pass (the same operations per particle as half_kick
+// then drift, so the same bits, with one sweep over the arrays instead of two).
+inline void kick_drift(ParticleArrays& p, double dt) {
+  const double h = 0.5 * dt;
+  const long long n = static_cast<long long>(p.size());
+#pragma omp parallel for schedule(static)
+  for (long long i = 0; i < n; ++i) {
+    p.velocity[i] += p.force[i] * (h * p.inv_mass[i]);
+    p.angular_velocity[i] += p.torque[i] * (h * p.inv_inertia[i]);
+    p.position[i] += p.velocity[i] * dt;
+  }
+}
+
 // Membrane vertices: translation only; a fixed vertex has inv_mass = 0 and zero velocity, so the
 // same loops leave it in place (no branch), and loops over zero vertices cost nothing.
 inline void half_kick(MembraneState& m, double dt) {
@@ -32,6 +45,14 @@ inline void half_kick(MembraneState& m, double dt) {
 
 inline void drift(MembraneState& m, double dt) {
   for (std::size_t i = 0; i < m.size(); ++i) m.position[i] += m.velocity[i] * dt;
+}
+
+inline void kick_drift(MembraneState& m, double dt) {
+  const double h = 0.5 * dt;
+  for (std::size_t i = 0; i < m.size(); ++i) {
+    m.velocity[i] += m.force[i] * (h * m.inv_mass[i]);
+    m.position[i] += m.velocity[i] * dt;
+  }
 }
 
 }  // namespace granbeam
