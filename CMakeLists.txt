@@ -15,14 +15,37 @@ add_compile_options(-Wall -Wextra)
 # kernel gives the bits of the scalar reference path and results do not depend on the compiler's
 # choice of contractions.
 add_compile_options(-ffp-contract=off)
-# AVX2 is the portable baseline of the explicitly vectorised kernels; GRANBEAM_NATIVE tunes for
-# the build machine; GRANBEAM_ARCH= (empty) builds the portable scalar fallback.
+# The explicitly vectorised kernels (sim/contact/simd.hpp) use 8 lanes with AVX-512 and 4 with
+# AVX2. GRANBEAM_ARCH=auto (the default) builds for x86-64-v4 (AVX-512) when the build machine
+# runs it and for the portable AVX2 baseline x86-64-v3 otherwise; a binary meant for other
+# machines: -DGRANBEAM_ARCH=x86-64-v3. GRANBEAM_NATIVE tunes for the build machine;
+# GRANBEAM_ARCH= (empty) builds the portable scalar fallback. Every choice gives the same bits.
 option(GRANBEAM_NATIVE "Compile with -march=native" OFF)
-set(GRANBEAM_ARCH "x86-64-v3" CACHE STRING "-march baseline (x86-64-v3 = AVX2; empty = compiler default)")
+set(GRANBEAM_ARCH "auto" CACHE STRING
+    "-march baseline: auto (x86-64-v4 where the build machine has AVX-512, else x86-64-v3), x86-64-v3 (AVX2), x86-64-v4, or empty (compiler default)")
+if(GRANBEAM_ARCH STREQUAL "auto")
+  # Ask the CPU (once per build folder), not the compiler: the result must run here.
+  if(NOT DEFINED GRANBEAM_HOST_V4)
+    try_run(GRANBEAM_V4_RUN GRANBEAM_V4_COMPILE SOURCES ${CMAKE_SOURCE_DIR}/cmake/check_x86_64_v4.cpp)
+    if(GRANBEAM_V4_COMPILE AND GRANBEAM_V4_RUN EQUAL 0)
+      set(GRANBEAM_HOST_V4 ON CACHE INTERNAL "build machine runs x86-64-v4")
+    else()
+      set(GRANBEAM_HOST_V4 OFF CACHE INTERNAL "build machine runs x86-64-v4")
+    endif()
+  endif()
+  if(GRANBEAM_HOST_V4)
+    set(GRANBEAM_ARCH_RESOLVED "x86-64-v4")
+  else()
+    set(GRANBEAM_ARCH_RESOLVED "x86-64-v3")
+  endif()
+  message(STATUS "granbeam: GRANBEAM_ARCH=auto -> -march=${GRANBEAM_ARCH_RESOLVED}")
+else()
+  set(GRANBEAM_ARCH_RESOLVED "${GRANBEAM_ARCH}")
+endif()
 if(GRANBEAM_NATIVE)
   add_compile_options(-march=native)
-elseif(GRANBEAM_ARCH)
-  add_compile_options(-march=${GRANBEAM_ARCH})
+elseif(GRANBEAM_ARCH_RESOLVED)
+  add_compile_options(-march=${GRANBEAM_ARCH_RESOLVED})
 endif()
 set(CMAKE_CXX_FLAGS_RELEASE "-O3 -DNDEBUG")
 
@@ -128,6 +151,14 @@ endif()
 
 # --- analysis library, granbeam-analyze and their tests (issue 7; docs/analysis.md) ---
 file(GLOB GRANBEAM_ANALYSIS_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/analysis/*.cpp)
+# Eigen's dense AVX-512 code trips GCC 12's -Wmaybe-uninitialized inside GCC's own intrinsics
+# (GCC bug 105593, fixed in GCC 13); the analysis sources that use Eigen's dense algebra are built
+# for the AVX2 baseline instead (they include no explicitly vectorised kernel).
+if(GRANBEAM_ARCH_RESOLVED STREQUAL "x86-64-v4" AND NOT GRANBEAM_NATIVE)
+  set_source_files_properties(${CMAKE_SOURCE_DIR}/analysis/d2min.cpp
+                              ${CMAKE_SOURCE_DIR}/analysis/strength_fit.cpp
+                              PROPERTIES COMPILE_OPTIONS "-march=x86-64-v3")
+endif()
 add_library(granbeam_analysis STATIC ${GRANBEAM_ANALYSIS_SOURCES})
 target_link_libraries(granbeam_analysis PUBLIC granbeam_sim voro++)  # voro++ has no CMake config
 add_executable(granbeam-analyze analysis/apps/granbeam_analyze.cpp)

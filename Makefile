@@ -13,6 +13,9 @@ MAKEFLAGS += --no-builtin-rules
 
 BUILD_DIR ?= build
 BUILD_TYPE ?= Release
+# -march of the build (CMake GRANBEAM_ARCH): auto = x86-64-v4 (AVX-512) where this machine has it,
+# else x86-64-v3 (AVX2). For binaries that must run on other machines: ARCH=x86-64-v3.
+ARCH ?= auto
 JOBS ?= $(shell nproc)
 BIN := $(BUILD_DIR)/bin
 
@@ -63,7 +66,7 @@ deps:
 # Configuring needs the packages: a fresh machine gets them from here (make deps is idempotent).
 $(BUILD_DIR)/CMakeCache.txt: CMakeLists.txt
 	@$(MAKE) --no-print-directory deps
-	cmake -S . -B $(BUILD_DIR) -DCMAKE_BUILD_TYPE=$(BUILD_TYPE)
+	cmake -S . -B $(BUILD_DIR) -DCMAKE_BUILD_TYPE=$(BUILD_TYPE) -DGRANBEAM_ARCH=$(ARCH)
 	@touch $@
 
 build: deps $(BUILD_DIR)/CMakeCache.txt
