@@ -46,7 +46,8 @@ THREADS ?= 1
 ANALYZE = $(LAUNCH) $(BIN)/granbeam-analyze
 
 .PHONY: all deps build test test-unit test-validation test-slurm bench bench-deps bench-effects \
-  clean format runs packings jams bends status cost deps-slurm check-dag accuracy publish-gallery
+  bench-beam clean format runs packings jams bends status cost deps-slurm check-dag accuracy \
+  publish-gallery
 # The default goal; its prerequisites (every run, figure, table and the gallery) follow the
 # included fragments below.
 all:
@@ -100,7 +101,7 @@ test-validation: build
 # experiments/<profile>/{beam,sweep}.toml -> runs/<profile>/cases.mk (cases, resolved stage
 # configs named by their hash, one rule per stage output) -> runs -> results -> figures, tables.
 NON_PIPELINE_GOALS := deps build test test-unit test-validation test-slurm deps-slurm bench \
-  bench-deps bench-effects clean format accuracy
+  bench-deps bench-effects bench-beam clean format accuracy
 PIPELINE_GOALS := $(filter-out $(NON_PIPELINE_GOALS),$(or $(MAKECMDGOALS),all))
 CASES_MK := $(RUNS)/cases.mk
 SWEEP_CMD = $(BIN)/granbeam-sweep --profile $(PROFILE_DIR) --runs $(RUNS) --makefile $(CASES_MK)
@@ -198,6 +199,11 @@ bench: build
 # The same packing with effects switched on one at a time: time per step and memory they hold.
 bench-effects: build
 	pipeline/bench/effects_bench.sh $(BIN) 2000
+
+# The beam stages (quick profile's beam, shortened jam and bend, 1 thread): grain-steps/s and
+# membrane-vertex-steps/s per phase. Writes results/bench/beam.json and results/bench/beam.md.
+bench-beam: build
+	pipeline/bench/beam_bench.sh $(BIN) $(BENCH_REPEATS)
 
 bench-deps:
 	@for p in lammps openmpi-bin time; do \
