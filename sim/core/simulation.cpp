@@ -55,8 +55,9 @@ void Simulation::rebuild_if_needed(bool force) {
 
 void Simulation::compute_forces() {
   ParticleArrays& p = state_.particles;
-  std::fill(p.force.begin(), p.force.end(), Vec3{});
-  std::fill(p.torque.begin(), p.torque.end(), Vec3{});
+  const long long n = static_cast<long long>(p.size());
+#pragma omp parallel for schedule(static)
+  for (long long i = 0; i < n; ++i) p.force[i] = Vec3{}, p.torque[i] = Vec3{};
   std::fill(state_.membrane.force.begin(), state_.membrane.force.end(), Vec3{});
   for (const auto& e : effects_) e->add_forces(state_, ws_);
 }

@@ -143,22 +143,15 @@ void NeighborList::build_reference_only(const ParticleArrays& p) {
 
 double NeighborList::max_motion_since_build(const ParticleArrays& p) const {
   if (position_at_build_.size() != p.size()) return std::numeric_limits<double>::infinity();
-  // Four independent running maxima (a maximum does not depend on the order it is taken in):
-  // one long dependency chain through std::max would bound this loop by its latency.
-  double d2[4] = {0.0, 0.0, 0.0, 0.0}, grow[4] = {0.0, 0.0, 0.0, 0.0};
-  const std::size_t n = p.size(), n4 = n - n % 4;
-  for (std::size_t i = 0; i < n4; i += 4) {
-    for (std::size_t l = 0; l < 4; ++l) {
-      d2[l] = std::max(d2[l], norm2(p.position[i + l] - position_at_build_[i + l]));
-      grow[l] = std::max(grow[l], p.radius[i + l] - radius_at_build_[i + l]);
-    }
+  // A maximum does not depend on the order it is taken in: the threads' partial maxima give the
+  // serial loop's value exactly (std::max ignores a NaN second argument, in either form).
+  double d2max = 0.0, grow_max = 0.0;
+  const long long n = static_cast<long long>(p.size());
+#pragma omp parallel for schedule(static) reduction(max : d2max, grow_max)
+  for (long long i = 0; i < n; ++i) {
+    d2max = std::max(d2max, norm2(p.position[i] - position_at_build_[i]));
+    grow_max = std::max(grow_max, p.radius[i] - radius_at_build_[i]);
   }
-  for (std::size_t i = n4; i < n; ++i) {
-    d2[0] = std::max(d2[0], norm2(p.position[i] - position_at_build_[i]));
-    grow[0] = std::max(grow[0], p.radius[i] - radius_at_build_[i]);
-  }
-  const double d2max = std::max(std::max(d2[0], d2[1]), std::max(d2[2], d2[3]));
-  const double grow_max = std::max(std::max(grow[0], grow[1]), std::max(grow[2], grow[3]));
   return std::sqrt(d2max) + grow_max;
 }
 
