@@ -60,14 +60,16 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(TOMLPP REQUIRED IMPORTED_TARGET tomlplusplus)
 find_package(GTest REQUIRED)
 
-# Version baked in at build time for provenance.
-execute_process(COMMAND git describe --always --dirty --tags
-                WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}
-                OUTPUT_VARIABLE GRANBEAM_GIT_DESCRIBE OUTPUT_STRIP_TRAILING_WHITESPACE
-                ERROR_QUIET)
-if(NOT GRANBEAM_GIT_DESCRIBE)
-  set(GRANBEAM_GIT_DESCRIBE "unknown")
-endif()
+# Version for provenance: `git describe` read at every build, not only at configure time (a
+# pull followed by a build without a reconfigure recorded the old commit), into a generated
+# header that changes only when the version does.
+set(GRANBEAM_GENERATED_DIR ${CMAKE_BINARY_DIR}/generated)
+add_custom_target(granbeam_git_version
+                  COMMAND ${CMAKE_COMMAND} -DSRC=${CMAKE_SOURCE_DIR}
+                          -DOUT=${GRANBEAM_GENERATED_DIR}/granbeam_git_version.hpp
+                          -P ${CMAKE_SOURCE_DIR}/cmake/git_version.cmake
+                  BYPRODUCTS ${GRANBEAM_GENERATED_DIR}/granbeam_git_version.hpp
+                  VERBATIM)
 
 # --- the engine library ---
 file(GLOB_RECURSE GRANBEAM_SIM_SOURCES CONFIGURE_DEPENDS
@@ -76,9 +78,10 @@ file(GLOB_RECURSE GRANBEAM_SIM_SOURCES CONFIGURE_DEPENDS
      ${CMAKE_SOURCE_DIR}/sim/integrate/*.cpp ${CMAKE_SOURCE_DIR}/sim/effects/*.cpp
      ${CMAKE_SOURCE_DIR}/sim/membrane/*.cpp ${CMAKE_SOURCE_DIR}/sim/io/*.cpp)
 add_library(granbeam_sim STATIC ${GRANBEAM_SIM_SOURCES})
-target_include_directories(granbeam_sim PUBLIC ${CMAKE_SOURCE_DIR} ${HDF5_INCLUDE_DIRS})
-target_compile_definitions(granbeam_sim PUBLIC GRANBEAM_GIT_DESCRIBE="${GRANBEAM_GIT_DESCRIBE}"
-                           GRANBEAM_VERSION="${PROJECT_VERSION}")
+target_include_directories(granbeam_sim PUBLIC ${CMAKE_SOURCE_DIR} ${HDF5_INCLUDE_DIRS}
+                                                ${GRANBEAM_GENERATED_DIR})
+add_dependencies(granbeam_sim granbeam_git_version)
+target_compile_definitions(granbeam_sim PUBLIC GRANBEAM_VERSION="${PROJECT_VERSION}")
 target_link_libraries(granbeam_sim PUBLIC OpenMP::OpenMP_CXX ${HDF5_C_LIBRARIES} Eigen3::Eigen
                       fmt::fmt spdlog::spdlog PkgConfig::TOMLPP)
 
@@ -161,6 +164,7 @@ if(GRANBEAM_ARCH_RESOLVED STREQUAL "x86-64-v4" AND NOT GRANBEAM_NATIVE)
 endif()
 add_library(granbeam_analysis STATIC ${GRANBEAM_ANALYSIS_SOURCES})
 target_link_libraries(granbeam_analysis PUBLIC granbeam_sim voro++)  # voro++ has no CMake config
+add_dependencies(granbeam_analysis granbeam_git_version)  # analysis/table.cpp
 add_executable(granbeam-analyze analysis/apps/granbeam_analyze.cpp)
 target_link_libraries(granbeam-analyze PRIVATE granbeam_analysis CLI11::CLI11)
 target_link_libraries(granbeam_unit_tests PRIVATE granbeam_analysis)  # tests/unit/test_analysis_*

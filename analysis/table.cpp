@@ -1,4 +1,5 @@
 #include "analysis/table.hpp"
+#include "granbeam_git_version.hpp"
 
 #include <fmt/format.h>
 #include <unistd.h>

@@ -10,6 +10,7 @@
 
 #include <fmt/format.h>
 
+#include "granbeam_git_version.hpp"
 #include "sim/io/sha256.hpp"
 
 namespace granbeam {

@@ -8,6 +8,7 @@
 
 #include <fmt/format.h>
 
+#include "granbeam_git_version.hpp"
 #include "sim/core/error.hpp"
 #include "sim/io/xdmf.hpp"
 
