@@ -17,14 +17,8 @@ inline void half_kick(ParticleArrays& p, double dt) {
   }
 }
 
-inline void drift(ParticleArrays& p, double dt) {
-  const long long n = static_cast<long long>(p.size());
-#pragma omp parallel for schedule(static)
-  for (long long i = 0; i < n; ++i) p.position[i] += p.velocity[i] * dt;
-}
-
-// The first half kick and the drift in one pass (the same operations per particle as half_kick
-// then drift, so the same bits, with one sweep over the arrays instead of two).
+// The first half kick and the drift (x += v dt) in one pass: the same operations per particle as
+// a half kick then a drift, so the same bits, with one sweep over the arrays instead of two.
 inline void kick_drift(ParticleArrays& p, double dt) {
   const double h = 0.5 * dt;
   const long long n = static_cast<long long>(p.size());
@@ -41,10 +35,6 @@ inline void kick_drift(ParticleArrays& p, double dt) {
 inline void half_kick(MembraneState& m, double dt) {
   const double h = 0.5 * dt;
   for (std::size_t i = 0; i < m.size(); ++i) m.velocity[i] += m.force[i] * (h * m.inv_mass[i]);
-}
-
-inline void drift(MembraneState& m, double dt) {
-  for (std::size_t i = 0; i < m.size(); ++i) m.position[i] += m.velocity[i] * dt;
 }
 
 inline void kick_drift(MembraneState& m, double dt) {
