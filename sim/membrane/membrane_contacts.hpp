@@ -12,6 +12,13 @@
 // Tangential springs are stored in MembraneState by particle id and contact point; each step a
 // contact takes the spring of the grain's previous contact nearest to it (within half the
 // grain radius), so the spring survives as the contact slides from one triangle to the next.
+//
+// Candidates: the triangles within R_i + s_m of grain i, s_m = a quarter of the neighbour skin.
+// The effect rebuilds them itself when the largest grain displacement plus radius growth plus
+// the largest vertex displacement since its last build reaches s_m (the distance from a grain
+// centre to a triangle changes by at most the two displacements), and on every global rebuild.
+// A candidate that is not hit contributes nothing, so the results do not depend on when the
+// candidates were rebuilt, nor on s_m: only what a step costs does.
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
@@ -33,26 +40,119 @@ namespace granbeam {
 template <class Normal, class Tangential>
 class MembraneContacts final : public Effect, public ContactReport {
  public:
-  MembraneContacts(MaterialTable table, int membrane_material, double skin,
+  MembraneContacts(MaterialTable table, int membrane_material, double neighbor_skin,
                    ContactTimeStepPolicy policy)
-      : table_(std::move(table)), material_(membrane_material), skin_(skin), policy_(policy) {}
+      : table_(std::move(table)),
+        material_(membrane_material),
+        skin_(kSkinFraction * neighbor_skin),
+        policy_(policy) {}
+
+  // The candidate skin s_m as a fraction of the neighbour skin: the quasi-static stages move
+  // grains and vertices by ~1e-8 m per step, so a small s_m rebuilds rarely (a rebuild costs
+  // about two steps) and halves the candidates a step has to test (paper beam: 67,000 with
+  // s_m = the neighbour skin, for 13,600 live contacts).
+  static constexpr double kSkinFraction = 0.25;
 
   std::string name() const override { return "membrane_contacts"; }
 
-  double boundary_travel(const State& s) const override {
-    const MembraneState& m = s.membrane;
-    if (reference_.size() != m.size()) return std::numeric_limits<double>::infinity();
-    double d2 = 0.0;
-    for (std::size_t v = 0; v < m.size(); ++v)
-      d2 = std::max(d2, norm2(m.position[v] - reference_[v]));
-    return std::sqrt(d2);
+  // The candidate lists follow the motion themselves (stale()), so they ask nothing of the
+  // global rebuild criterion.
+  double boundary_travel(const State&) const override { return 0.0; }
+
+  void on_rebuild(State& s, const Workspace&) override { rebuild(s); }
+
+  // The number of candidate rebuilds so far (global and own); for tests and logs.
+  std::size_t rebuild_count() const { return rebuilds_; }
+  // Candidate triangles of the last rebuild, summed over grains.
+  std::size_t candidate_count() const { return triangle_.size(); }
+
+  void add_forces(State& s, Workspace&) override {
+    if (stale(s)) rebuild(s);
+    ParticleArrays& p = s.particles;
+    MembraneState& m = s.membrane;
+    const double dt = s.dt;
+    // Where each grain's springs of the previous step start (history is ordered by particle).
+    [[maybe_unused]] std::vector<std::uint32_t>& hb = history_begin_;
+    if constexpr (Tangential::kHasHistory) {
+      hb.assign(p.size() + 1, 0);
+      for (std::uint32_t i : m.contact_particle) ++hb[i + 1];
+      for (std::size_t i = 0; i < p.size(); ++i) hb[i + 1] += hb[i];
+    }
+    // Each grain's contacts and the forces on the grain itself, in candidate order.
+    const long long n = static_cast<long long>(grains_.size());
+#pragma omp parallel for schedule(dynamic, 32)
+    for (long long g = 0; g < n; ++g) grain_contacts(grains_[g], p, m, dt);
+
+    // Serial, ordered: the reactions on the vertices and the compaction of the spring history,
+    // over the live contacts only.
+    std::vector<std::uint32_t> h_particle, h_triangle;
+    std::vector<Vec3> h_point, h_spring;
+    if constexpr (Tangential::kHasHistory) {
+      h_particle.reserve(count_), h_triangle.reserve(count_);
+      h_point.reserve(count_), h_spring.reserve(count_);
+    }
+    Vec3 total;
+    double energy = 0.0;
+    std::size_t count = 0;
+    for (const std::uint32_t i : grains_) {
+      for (std::uint32_t k = offset_[i]; k < offset_[i + 1]; ++k) {
+        if (!(flags_[k] & kActive)) continue;
+        const Slot& c = slot_[k];
+        const std::uint32_t t = triangle_[k];
+        for (int j = 0; j < 3; ++j) m.force[m.triangles[3 * t + j]] -= c.f * c.w[j];
+        total -= c.f;
+        energy += c.energy;
+        ++count;
+        if constexpr (Tangential::kHasHistory) {
+          h_particle.push_back(p.id[i]);
+          h_triangle.push_back(t);
+          h_point.push_back(c.point);
+          h_spring.push_back(c.spring);
+        }
+      }
+    }
+    if constexpr (Tangential::kHasHistory) {
+      m.contact_particle = std::move(h_particle);
+      m.contact_triangle = std::move(h_triangle);
+      m.contact_point = std::move(h_point);
+      m.contact_spring = std::move(h_spring);
+    }
+    total_force_ = total;
+    energy_ = energy;
+    count_ = count;
   }
 
-  void on_rebuild(State& s, const Workspace&) override {
+ private:
+  // Whether a triangle that was no candidate may now be within reach of a grain.
+  bool stale(const State& s) const {
+    const ParticleArrays& p = s.particles;
+    const MembraneState& m = s.membrane;
+    if (grain_reference_.size() != p.size() || reference_.size() != m.size()) return true;
+    // Maxima do not depend on the order they are taken in: same value for any thread count.
+    double g2 = 0.0, grow = 0.0, v2 = 0.0;
+    const long long n = static_cast<long long>(p.size());
+    const long long nv = static_cast<long long>(m.size());
+#pragma omp parallel
+    {
+#pragma omp for schedule(static) reduction(max : g2, grow) nowait
+      for (long long i = 0; i < n; ++i) {
+        g2 = std::max(g2, norm2(p.position[i] - grain_reference_[i]));
+        grow = std::max(grow, p.radius[i] - radius_reference_[i]);
+      }
+#pragma omp for schedule(static) reduction(max : v2)
+      for (long long v = 0; v < nv; ++v) v2 = std::max(v2, norm2(m.position[v] - reference_[v]));
+    }
+    return !(std::sqrt(g2) + grow + std::sqrt(v2) < skin_);
+  }
+
+  void rebuild(const State& s) {
     const MembraneState& m = s.membrane;
     const ParticleArrays& p = s.particles;
+    ++rebuilds_;
     if (adjacent_.size() != m.triangles.size()) build_topology(m);
     reference_ = m.position;
+    grain_reference_ = p.position;
+    radius_reference_ = p.radius;
     // Candidates: triangles within R_i + skin of grain i, found through a grid of triangles.
     double r_max = 0.0;
     for (double r : p.radius) r_max = std::max(r_max, r);
@@ -105,6 +205,7 @@ class MembraneContacts final : public Effect, public ContactReport {
     }
     offset_.assign(p.size() + 1, 0);
     triangle_.clear();
+    grains_.clear();
     for (std::size_t i = 0; i < p.size(); ++i) {
       const Vec3& x = p.position[i];
       const std::size_t c =
@@ -119,61 +220,13 @@ class MembraneContacts final : public Effect, public ContactReport {
         if (norm2(x - q.point) < cut * cut) triangle_.push_back(t);
       }
       offset_[i + 1] = static_cast<std::uint32_t>(triangle_.size());
+      if (offset_[i + 1] > offset_[i]) grains_.push_back(static_cast<std::uint32_t>(i));
     }
     slot_.assign(triangle_.size(), Slot{});
+    flags_.assign(triangle_.size(), 0);
   }
 
-  void add_forces(State& s, Workspace&) override {
-    ParticleArrays& p = s.particles;
-    MembraneState& m = s.membrane;
-    const double dt = s.dt;
-    // Where each grain's springs of the previous step start (history is ordered by particle).
-    [[maybe_unused]] std::vector<std::uint32_t>& hb = history_begin_;
-    if constexpr (Tangential::kHasHistory) {
-      hb.assign(p.size() + 1, 0);
-      for (std::uint32_t i : m.contact_particle) ++hb[i + 1];
-      for (std::size_t i = 0; i < p.size(); ++i) hb[i + 1] += hb[i];
-    }
-    const long long n = static_cast<long long>(p.size());
-#pragma omp parallel for schedule(dynamic, 64)
-    for (long long ii = 0; ii < n; ++ii) grain_contacts(static_cast<std::uint32_t>(ii), p, m, dt);
-
-    // Serial, ordered gather and compaction of the new spring history.
-    std::vector<std::uint32_t> h_particle, h_triangle;
-    std::vector<Vec3> h_point, h_spring;
-    Vec3 total;
-    double energy = 0.0;
-    std::size_t count = 0;
-    for (std::size_t i = 0; i < p.size(); ++i) {
-      for (std::uint32_t k = offset_[i]; k < offset_[i + 1]; ++k) {
-        const Slot& c = slot_[k];
-        if (!c.active) continue;
-        p.force[i] += c.f;
-        if constexpr (Tangential::kHasHistory) p.torque[i] += c.torque;
-        const std::uint32_t t = triangle_[k];
-        for (int j = 0; j < 3; ++j) m.force[m.triangles[3 * t + j]] -= c.f * c.w[j];
-        total -= c.f;
-        energy += c.energy;
-        ++count;
-        if constexpr (Tangential::kHasHistory) {
-          h_particle.push_back(p.id[i]);
-          h_triangle.push_back(t);
-          h_point.push_back(c.point);
-          h_spring.push_back(c.spring);
-        }
-      }
-    }
-    if constexpr (Tangential::kHasHistory) {
-      m.contact_particle = std::move(h_particle);
-      m.contact_triangle = std::move(h_triangle);
-      m.contact_point = std::move(h_point);
-      m.contact_spring = std::move(h_spring);
-    }
-    total_force_ = total;
-    energy_ = energy;
-    count_ = count;
-  }
-
+ public:
   std::vector<StabilityLimit> stability_limits(const State& s) const override {
     const ParticleArrays& p = s.particles;
     const MembraneState& m = s.membrane;
@@ -213,8 +266,10 @@ class MembraneContacts final : public Effect, public ContactReport {
   std::size_t allocated_bytes(const State& s) const override {
     const MembraneState& m = s.membrane;
     return offset_.capacity() * 4 + triangle_.capacity() * 4 + slot_.capacity() * sizeof(Slot) +
-           adjacent_.capacity() * 4 + fan_offset_.capacity() * 4 + fan_.capacity() * 4 +
-           reference_.capacity() * sizeof(Vec3) + history_begin_.capacity() * 4 +
+           flags_.capacity() + grains_.capacity() * 4 + adjacent_.capacity() * 4 +
+           fan_offset_.capacity() * 4 + fan_.capacity() * 4 +
+           (reference_.capacity() + grain_reference_.capacity()) * sizeof(Vec3) +
+           radius_reference_.capacity() * sizeof(double) + history_begin_.capacity() * 4 +
            m.contact_particle.capacity() * 4 + m.contact_triangle.capacity() * 4 +
            (m.contact_point.capacity() + m.contact_spring.capacity()) * sizeof(Vec3);
   }
@@ -231,17 +286,18 @@ class MembraneContacts final : public Effect, public ContactReport {
     if (offset_.size() != p.size() + 1 || slot_.size() != triangle_.size()) return 0.0;
     for (std::size_t i = 0; i < p.size(); ++i)
       for (std::uint32_t k = offset_[i]; k < offset_[i + 1]; ++k)
-        if (slot_[k].active) t += dot(slot_[k].f, slot_[k].point - p.position[i]);
+        if (flags_[k] & kActive) t += dot(slot_[k].f, slot_[k].point - p.position[i]);
     return t;
   }
 
  private:
+  // A candidate's closest point (written when it is hit) and force (when it is live).
   struct Slot {
     Vec3 f, torque, point, spring;
     double w[3] = {0.0, 0.0, 0.0};
     double distance = 0.0, energy = 0.0;
-    std::uint32_t hit = 0, active = 0;
   };
+  static constexpr std::uint8_t kHit = 1, kActive = 2;
 
   void build_topology(const MembraneState& m) {
     const std::size_t nt = m.triangle_count();
@@ -271,38 +327,48 @@ class MembraneContacts final : public Effect, public ContactReport {
   const Slot* find(std::uint32_t i, std::uint32_t t) const {
     const auto b = triangle_.begin() + offset_[i], e = triangle_.begin() + offset_[i + 1];
     const auto it = std::lower_bound(b, e, t);
-    return it != e && *it == t ? &slot_[it - triangle_.begin()] : nullptr;
+    if (it == e || *it != t) return nullptr;
+    const std::size_t k = static_cast<std::size_t>(it - triangle_.begin());
+    return flags_[k] & kHit ? &slot_[k] : nullptr;
   }
 
-  // Whether triangle t (a hit) agrees that q is its closest point.
+  // Whether triangle t agrees that q (a hit) is its closest point: t is no hit, or its closest
+  // point coincides with q.
   bool agrees(std::uint32_t i, std::uint32_t t, const Vec3& q, double tol2) const {
     const Slot* o = find(i, t);
-    return !o || !o->hit || norm2(o->point - q) <= tol2;
+    return !o || norm2(o->point - q) <= tol2;
   }
 
-  void grain_contacts(std::uint32_t i, const ParticleArrays& p, const MembraneState& m, double dt) {
+  void grain_contacts(std::uint32_t i, ParticleArrays& p, const MembraneState& m, double dt) {
     const Vec3 x = p.position[i];
     const double r = p.radius[i];
     const std::uint32_t k0 = offset_[i], k1 = offset_[i + 1];
     // 1. Closest point on every candidate triangle.
     for (std::uint32_t k = k0; k < k1; ++k) {
-      Slot& c = slot_[k];
       const std::uint32_t t = triangle_[k];
       const TrianglePoint q = closest_point_on_triangle(x, m.position[m.triangles[3 * t]],
                                                         m.position[m.triangles[3 * t + 1]],
                                                         m.position[m.triangles[3 * t + 2]]);
+      // Most candidates are far: sqrt(d2) < r is impossible when d2 exceeds r^2 by more than
+      // the rounding of either side, so the square root is taken for the near ones only.
+      const double d2 = norm2(x - q.point);
+      flags_[k] = 0;
+      if (d2 > r * r * (1.0 + 1e-12)) continue;
+      const double distance = std::sqrt(d2);
+      if (!(distance < r)) continue;
+      flags_[k] = kHit;
+      Slot& c = slot_[k];
       c = Slot{};
       c.point = q.point;
       for (int j = 0; j < 3; ++j) c.w[j] = q.w[j];
-      c.distance = norm(x - q.point);
-      c.hit = c.distance < r;
+      c.distance = distance;
     }
     // 2. Local minima only, each once. Coincidence tolerance: far above round-off of the closest
     // point, far below any distance between two distinct contacts of one grain.
     const double tol = 1e-9 * r, tol2 = tol * tol;
     for (std::uint32_t k = k0; k < k1; ++k) {
+      if (!(flags_[k] & kHit)) continue;
       Slot& c = slot_[k];
-      if (!c.hit) continue;
       const std::uint32_t t = triangle_[k];
       const int zeros = (c.w[0] == 0.0) + (c.w[1] == 0.0) + (c.w[2] == 0.0);
       bool valid = true;
@@ -317,14 +383,14 @@ class MembraneContacts final : public Effect, public ContactReport {
           if (fan_[f] != t) valid = agrees(i, fan_[f], c.point, tol2);
       }
       for (std::uint32_t l = k0; l < k && valid; ++l)
-        if (slot_[l].active && norm2(slot_[l].point - c.point) <= tol2) valid = false;
-      c.active = valid;
+        if ((flags_[l] & kActive) && norm2(slot_[l].point - c.point) <= tol2) valid = false;
+      if (valid) flags_[k] |= kActive;
     }
     // 3. Forces of the live contacts.
     [[maybe_unused]] std::uint64_t used = 0;  // previous springs already taken (bit per entry)
     for (std::uint32_t k = k0; k < k1; ++k) {
+      if (!(flags_[k] & kActive)) continue;
       Slot& c = slot_[k];
-      if (!c.active) continue;
       const std::uint32_t t = triangle_[k];
       const std::uint32_t v[3] = {m.triangles[3 * t], m.triangles[3 * t + 1],
                                   m.triangles[3 * t + 2]};
@@ -371,6 +437,12 @@ class MembraneContacts final : public Effect, public ContactReport {
         c.torque = cross(nrm, f_t) * (-l);
       }
     }
+    // 4. The forces on the grain, in candidate order (only this grain's thread writes them).
+    for (std::uint32_t k = k0; k < k1; ++k) {
+      if (!(flags_[k] & kActive)) continue;
+      p.force[i] += slot_[k].f;
+      if constexpr (Tangential::kHasHistory) p.torque[i] += slot_[k].torque;
+    }
   }
 
   static constexpr std::uint32_t kNone = std::numeric_limits<std::uint32_t>::max();
@@ -379,11 +451,16 @@ class MembraneContacts final : public Effect, public ContactReport {
   double skin_;
   ContactTimeStepPolicy policy_;
   // Derived data, rebuilt from the state (never checkpointed).
-  std::vector<std::uint32_t> adjacent_;           // triangle across edge (k, k+1) of t
-  std::vector<std::uint32_t> fan_offset_, fan_;   // triangles around each vertex
-  std::vector<Vec3> reference_;                   // vertex positions at the last rebuild
+  std::vector<std::uint32_t> adjacent_;          // triangle across edge (k, k+1) of t
+  std::vector<std::uint32_t> fan_offset_, fan_;  // triangles around each vertex
+  std::vector<Vec3> reference_;                  // vertex positions at the last rebuild
+  std::vector<Vec3> grain_reference_;            // grain positions and radii at the last rebuild
+  std::vector<double> radius_reference_;
   std::vector<std::uint32_t> offset_, triangle_;  // candidates per grain (CSR, ascending t)
+  std::vector<std::uint32_t> grains_;             // grains with candidates, ascending
   std::vector<Slot> slot_;
+  std::vector<std::uint8_t> flags_;  // per candidate: kHit, kActive
+  std::size_t rebuilds_ = 0;
   std::vector<std::uint32_t> history_begin_;
   Vec3 total_force_;
   double energy_ = 0.0;

@@ -7,6 +7,7 @@
 
 #include <fmt/format.h>
 
+#include "sim/contact/simd.hpp"
 #include "sim/core/effect.hpp"
 #include "sim/membrane/membrane_geometry.hpp"
 
@@ -20,22 +21,62 @@ class MembraneEdgeSprings final : public Effect {
   void add_forces(State& s, Workspace&) override {
     MembraneState& m = s.membrane;
     const std::size_t ne = m.edge_count();
-    // Serial over edges in index order: a fixed summation order for any thread count.
-    for (std::size_t e = 0; e < ne; ++e) {
+    // Edge forces W at a time with the vector type of the contact kernels (the same IEEE
+    // operations as edge_force, lane by lane: same bits), then added to the vertices serially in
+    // edge order: a fixed summation order for any thread count and vector width. Holds no
+    // memory: the W forces live on the stack.
+    using V = simd::Vd;
+    constexpr int W = V::kWidth;
+    const V two_gamma(2.0 * damping_);
+    const double* x = &m.position.data()->x;
+    const double* v = &m.velocity.data()->x;
+    std::size_t e = 0;
+    for (; e + W <= ne; e += W) {
+      alignas(64) std::uint32_t ia[W], ib[W];
+      for (int l = 0; l < W; ++l) ia[l] = m.edges[2 * (e + l)], ib[l] = m.edges[2 * (e + l) + 1];
+      V ax, ay, az, bx, by, bz;
+      simd::load_vec3s(x, ia, ax, ay, az);
+      simd::load_vec3s(x, ib, bx, by, bz);
+      const V dx = bx - ax, dy = by - ay, dz = bz - az;
+      const V l = simd::sqrt(dx * dx + dy * dy + dz * dz);
+      const V inv_l = V(1.0) / l;
+      const V ex = dx * inv_l, ey = dy * inv_l, ez = dz * inv_l;
+      const V k = V::load(m.stiffness.data() + e);
+      const V ma = V::gather(m.mass.data(), ia), mb = V::gather(m.mass.data(), ib);
+      const V m_red = ma * mb / (ma + mb);
+      simd::load_vec3s(v, ia, ax, ay, az);
+      simd::load_vec3s(v, ib, bx, by, bz);
+      const V rate = (bx - ax) * ex + (by - ay) * ey + (bz - az) * ez;
+      const V f =
+          k * (l - V::load(m.rest_length.data() + e)) + two_gamma * simd::sqrt(m_red * k) * rate;
+      alignas(64) double fx[W], fy[W], fz[W];
+      (ex * f).store(fx), (ey * f).store(fy), (ez * f).store(fz);
+      for (int q = 0; q < W; ++q) {
+        const Vec3 fa{fx[q], fy[q], fz[q]};
+        m.force[ia[q]] += fa;
+        m.force[ib[q]] -= fa;
+      }
+    }
+    for (; e < ne; ++e) {
       const std::uint32_t a = m.edges[2 * e], b = m.edges[2 * e + 1];
-      const Vec3 d = m.position[b] - m.position[a];
-      const double l = norm(d);
-      const Vec3 e_hat = d * (1.0 / l);
-      const double k = m.stiffness[e];
-      const double m_red = m.mass[a] * m.mass[b] / (m.mass[a] + m.mass[b]);
-      const double stretch_rate = dot(m.velocity[b] - m.velocity[a], e_hat);
-      // Force on a: the spring pulls a towards b when stretched; damping opposes stretching.
-      const double f =
-          k * (l - m.rest_length[e]) + 2.0 * damping_ * std::sqrt(m_red * k) * stretch_rate;
-      const Vec3 fa = e_hat * f;
+      const Vec3 fa = edge_force(m, e, a, b);
       m.force[a] += fa;
       m.force[b] -= fa;
     }
+  }
+
+  // The force on vertex a of edge e = (a, b): the spring pulls a towards b when stretched;
+  // damping opposes stretching. The scalar reference of the vector loop above.
+  Vec3 edge_force(const MembraneState& m, std::size_t e, std::uint32_t a, std::uint32_t b) const {
+    const Vec3 d = m.position[b] - m.position[a];
+    const double l = norm(d);
+    const Vec3 e_hat = d * (1.0 / l);
+    const double k = m.stiffness[e];
+    const double m_red = m.mass[a] * m.mass[b] / (m.mass[a] + m.mass[b]);
+    const double stretch_rate = dot(m.velocity[b] - m.velocity[a], e_hat);
+    const double f =
+        k * (l - m.rest_length[e]) + 2.0 * damping_ * std::sqrt(m_red * k) * stretch_rate;
+    return e_hat * f;
   }
 
   // omega_max^2 = max over free vertices of (sum of incident k_e) / m_v, which is 6 k / m_v on
