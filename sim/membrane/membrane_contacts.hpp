@@ -149,7 +149,6 @@ class MembraneContacts final : public Effect, public ContactReport {
     const MembraneState& m = s.membrane;
     const ParticleArrays& p = s.particles;
     ++rebuilds_;
-    if (adjacent_.size() != m.triangles.size()) build_topology(m);
     reference_ = m.position;
     grain_reference_ = p.position;
     radius_reference_ = p.radius;
@@ -266,8 +265,7 @@ class MembraneContacts final : public Effect, public ContactReport {
   std::size_t allocated_bytes(const State& s) const override {
     const MembraneState& m = s.membrane;
     return offset_.capacity() * 4 + triangle_.capacity() * 4 + slot_.capacity() * sizeof(Slot) +
-           flags_.capacity() + grains_.capacity() * 4 + adjacent_.capacity() * 4 +
-           fan_offset_.capacity() * 4 + fan_.capacity() * 4 +
+           flags_.capacity() + grains_.capacity() * 4 +
            (reference_.capacity() + grain_reference_.capacity()) * sizeof(Vec3) +
            radius_reference_.capacity() * sizeof(double) + history_begin_.capacity() * 4 +
            m.contact_particle.capacity() * 4 + m.contact_triangle.capacity() * 4 +
@@ -299,44 +297,8 @@ class MembraneContacts final : public Effect, public ContactReport {
   };
   static constexpr std::uint8_t kHit = 1, kActive = 2;
 
-  void build_topology(const MembraneState& m) {
-    const std::size_t nt = m.triangle_count();
-    adjacent_.assign(3 * nt, kNone);
-    std::vector<std::pair<std::pair<std::uint32_t, std::uint32_t>, std::uint32_t>> half;
-    for (std::uint32_t t = 0; t < nt; ++t)
-      for (int k = 0; k < 3; ++k) {
-        const std::uint32_t a = m.triangles[3 * t + k], b = m.triangles[3 * t + (k + 1) % 3];
-        half.push_back({{std::min(a, b), std::max(a, b)}, 3 * t + k});
-      }
-    std::sort(half.begin(), half.end());
-    for (std::size_t h = 0; h + 1 < half.size(); ++h)
-      if (half[h].first == half[h + 1].first) {
-        adjacent_[half[h].second] = half[h + 1].second / 3;
-        adjacent_[half[h + 1].second] = half[h].second / 3;
-      }
-    fan_offset_.assign(m.size() + 1, 0);
-    for (std::uint32_t v : m.triangles) ++fan_offset_[v + 1];
-    for (std::size_t v = 0; v < m.size(); ++v) fan_offset_[v + 1] += fan_offset_[v];
-    fan_.resize(m.triangles.size());
-    std::vector<std::uint32_t> fill(fan_offset_.begin(), fan_offset_.end() - 1);
-    for (std::uint32_t t = 0; t < nt; ++t)
-      for (int k = 0; k < 3; ++k) fan_[fill[m.triangles[3 * t + k]]++] = t;
-  }
-
-  // The slot of triangle t among grain i's candidates, or nullptr.
-  const Slot* find(std::uint32_t i, std::uint32_t t) const {
-    const auto b = triangle_.begin() + offset_[i], e = triangle_.begin() + offset_[i + 1];
-    const auto it = std::lower_bound(b, e, t);
-    if (it == e || *it != t) return nullptr;
-    const std::size_t k = static_cast<std::size_t>(it - triangle_.begin());
-    return flags_[k] & kHit ? &slot_[k] : nullptr;
-  }
-
-  // Whether triangle t agrees that q (a hit) is its closest point: t is no hit, or its closest
-  // point coincides with q.
-  bool agrees(std::uint32_t i, std::uint32_t t, const Vec3& q, double tol2) const {
-    const Slot* o = find(i, t);
-    return !o || norm2(o->point - q) <= tol2;
+  static bool has_vertex(const MembraneState& m, std::uint32_t t, std::uint32_t v) {
+    return m.triangles[3 * t] == v || m.triangles[3 * t + 1] == v || m.triangles[3 * t + 2] == v;
   }
 
   void grain_contacts(std::uint32_t i, ParticleArrays& p, const MembraneState& m, double dt) {
@@ -374,13 +336,20 @@ class MembraneContacts final : public Effect, public ContactReport {
       bool valid = true;
       if (zeros == 1) {  // on the edge opposite the vertex of zero weight
         const int j = c.w[0] == 0.0 ? 1 : (c.w[1] == 0.0 ? 2 : 0);  // edge (j, j+1)
-        const std::uint32_t other = adjacent_[3 * t + j];
-        if (other != kNone) valid = agrees(i, other, c.point, tol2);
-      } else if (zeros == 2) {  // on a vertex: every triangle of its fan must agree
+        const std::uint32_t ea = m.triangles[3 * t + j], eb = m.triangles[3 * t + (j + 1) % 3];
+        // The triangle across the edge (one, on a manifold mesh), if it is a hit.
+        for (std::uint32_t l = k0; l < k1; ++l)
+          if (l != k && (flags_[l] & kHit) && has_vertex(m, triangle_[l], ea) &&
+              has_vertex(m, triangle_[l], eb)) {
+            valid = norm2(slot_[l].point - c.point) <= tol2;
+            break;
+          }
+      } else if (zeros == 2) {  // on a vertex: every triangle of its fan that is hit must agree
         const int j = c.w[0] != 0.0 ? 0 : (c.w[1] != 0.0 ? 1 : 2);
         const std::uint32_t v = m.triangles[3 * t + j];
-        for (std::uint32_t f = fan_offset_[v]; f < fan_offset_[v + 1] && valid; ++f)
-          if (fan_[f] != t) valid = agrees(i, fan_[f], c.point, tol2);
+        for (std::uint32_t l = k0; l < k1 && valid; ++l)
+          if (l != k && (flags_[l] & kHit) && has_vertex(m, triangle_[l], v))
+            valid = norm2(slot_[l].point - c.point) <= tol2;
       }
       for (std::uint32_t l = k0; l < k && valid; ++l)
         if ((flags_[l] & kActive) && norm2(slot_[l].point - c.point) <= tol2) valid = false;
@@ -445,16 +414,13 @@ class MembraneContacts final : public Effect, public ContactReport {
     }
   }
 
-  static constexpr std::uint32_t kNone = std::numeric_limits<std::uint32_t>::max();
   MaterialTable table_;
   int material_;
   double skin_;
   ContactTimeStepPolicy policy_;
   // Derived data, rebuilt from the state (never checkpointed).
-  std::vector<std::uint32_t> adjacent_;          // triangle across edge (k, k+1) of t
-  std::vector<std::uint32_t> fan_offset_, fan_;  // triangles around each vertex
-  std::vector<Vec3> reference_;                  // vertex positions at the last rebuild
-  std::vector<Vec3> grain_reference_;            // grain positions and radii at the last rebuild
+  std::vector<Vec3> reference_;        // vertex positions at the last rebuild
+  std::vector<Vec3> grain_reference_;  // grain positions and radii at the last rebuild
   std::vector<double> radius_reference_;
   std::vector<std::uint32_t> offset_, triangle_;  // candidates per grain (CSR, ascending t)
   std::vector<std::uint32_t> grains_;             // grains with candidates, ascending
