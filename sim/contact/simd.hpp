@@ -72,6 +72,12 @@ struct M4 {
 [[gnu::always_inline]] inline M4 operator>(V4 a, V4 b) {
   return {_mm256_cmp_pd(a.v, b.v, _CMP_GT_OQ)};
 }
+[[gnu::always_inline]] inline M4 operator<=(V4 a, V4 b) {
+  return {_mm256_cmp_pd(a.v, b.v, _CMP_LE_OQ)};
+}
+[[gnu::always_inline]] inline M4 operator>=(V4 a, V4 b) {
+  return {_mm256_cmp_pd(a.v, b.v, _CMP_GE_OQ)};
+}
 // !(a <= b): true where a > b or either is NaN, as the scalar `if (!(a <= b))`.
 [[gnu::always_inline]] inline M4 not_le(V4 a, V4 b) {
   return {_mm256_cmp_pd(a.v, b.v, _CMP_NLE_UQ)};
@@ -161,6 +167,12 @@ GRANBEAM_V4_BINOP(/)
 }
 [[gnu::always_inline]] inline M4 operator>(V4 a, V4 b) {
   return b < a;
+}
+[[gnu::always_inline]] inline M4 operator<=(V4 a, V4 b) {
+  return {{a.v[0] <= b.v[0], a.v[1] <= b.v[1], a.v[2] <= b.v[2], a.v[3] <= b.v[3]}};
+}
+[[gnu::always_inline]] inline M4 operator>=(V4 a, V4 b) {
+  return b <= a;
 }
 [[gnu::always_inline]] inline M4 not_le(V4 a, V4 b) {
   return {{!(a.v[0] <= b.v[0]), !(a.v[1] <= b.v[1]), !(a.v[2] <= b.v[2]), !(a.v[3] <= b.v[3])}};
@@ -323,6 +335,12 @@ struct M8 {
 }
 [[gnu::always_inline]] inline M8 operator>(V8 a, V8 b) {
   return {_mm512_cmp_pd_mask(a.v, b.v, _CMP_GT_OQ)};
+}
+[[gnu::always_inline]] inline M8 operator<=(V8 a, V8 b) {
+  return {_mm512_cmp_pd_mask(a.v, b.v, _CMP_LE_OQ)};
+}
+[[gnu::always_inline]] inline M8 operator>=(V8 a, V8 b) {
+  return {_mm512_cmp_pd_mask(a.v, b.v, _CMP_GE_OQ)};
 }
 [[gnu::always_inline]] inline M8 not_le(V8 a, V8 b) {
   return {_mm512_cmp_pd_mask(a.v, b.v, _CMP_NLE_UQ)};

@@ -305,25 +305,40 @@ class MembraneContacts final : public Effect, public ContactReport {
     const Vec3 x = p.position[i];
     const double r = p.radius[i];
     const std::uint32_t k0 = offset_[i], k1 = offset_[i + 1];
-    // 1. Closest point on every candidate triangle.
-    for (std::uint32_t k = k0; k < k1; ++k) {
-      const std::uint32_t t = triangle_[k];
-      const TrianglePoint q = closest_point_on_triangle(x, m.position[m.triangles[3 * t]],
-                                                        m.position[m.triangles[3 * t + 1]],
-                                                        m.position[m.triangles[3 * t + 2]]);
-      // Most candidates are far: sqrt(d2) < r is impossible when d2 exceeds r^2 by more than
-      // the rounding of either side, so the square root is taken for the near ones only.
-      const double d2 = norm2(x - q.point);
-      flags_[k] = 0;
-      if (d2 > r * r * (1.0 + 1e-12)) continue;
-      const double distance = std::sqrt(d2);
-      if (!(distance < r)) continue;
-      flags_[k] = kHit;
-      Slot& c = slot_[k];
-      c = Slot{};
-      c.point = q.point;
-      for (int j = 0; j < 3; ++j) c.w[j] = q.w[j];
-      c.distance = distance;
+    // 1. Closest point on every candidate triangle, V::kWidth at a time (the last group repeats
+    // its last candidate in the unused lanes).
+    using V = simd::Vd;
+    constexpr int W = V::kWidth;
+    const V px(x.x), py(x.y), pz(x.z);
+    const double* xv = &m.position.data()->x;
+    // sqrt(d2) < r is impossible when d2 exceeds r^2 by more than the rounding of either side:
+    // the square root is taken for the near candidates only.
+    const double r2_far = r * r * (1.0 + 1e-12);
+    for (std::uint32_t k = k0; k < k1; k += W) {
+      const int valid = static_cast<int>(std::min<std::uint32_t>(W, k1 - k));
+      alignas(64) std::uint32_t ia[W], ib[W], ic[W];
+      for (int l = 0; l < W; ++l) {
+        const std::uint32_t t = triangle_[k + static_cast<std::uint32_t>(std::min(l, valid - 1))];
+        ia[l] = m.triangles[3 * t], ib[l] = m.triangles[3 * t + 1], ic[l] = m.triangles[3 * t + 2];
+      }
+      const TrianglePoints<V> q = closest_points_on_triangles(px, py, pz, xv, ia, ib, ic);
+      const V dx = px - q.x, dy = py - q.y, dz = pz - q.z;
+      alignas(64) double d2[W], w0[W], w1[W], w2[W], qx[W], qy[W], qz[W];
+      (dx * dx + dy * dy + dz * dz).store(d2);
+      q.w0.store(w0), q.w1.store(w1), q.w2.store(w2);
+      q.x.store(qx), q.y.store(qy), q.z.store(qz);
+      for (int l = 0; l < valid; ++l) {
+        flags_[k + l] = 0;
+        if (d2[l] > r2_far) continue;
+        const double distance = std::sqrt(d2[l]);
+        if (!(distance < r)) continue;
+        flags_[k + l] = kHit;
+        Slot& c = slot_[k + l];
+        c = Slot{};
+        c.point = {qx[l], qy[l], qz[l]};
+        c.w[0] = w0[l], c.w[1] = w1[l], c.w[2] = w2[l];
+        c.distance = distance;
+      }
     }
     // 2. Local minima only, each once. Coincidence tolerance: far above round-off of the closest
     // point, far below any distance between two distinct contacts of one grain.
