@@ -191,3 +191,9 @@ add_test(NAME PipelineSweep
                  ${CMAKE_BINARY_DIR}/pipeline-sweep-check
          WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
 set_tests_properties(PipelineSweep PROPERTIES LABELS unit TIMEOUT 120)
+# run_stage.sh's resume rules, with a stand-in stage (docs/pipeline.md, "Interrupted runs").
+add_test(NAME PipelineResumeKey
+         COMMAND sh ${CMAKE_SOURCE_DIR}/tests/pipeline/run_stage_resume.sh
+                 ${CMAKE_BINARY_DIR}/pipeline-resume-check
+         WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
+set_tests_properties(PipelineResumeKey PROPERTIES LABELS unit TIMEOUT 60)

@@ -5,7 +5,10 @@
 # never leaves a partial <output>. On SIGINT/SIGTERM/SIGUSR1 (SLURM's --signal=USR1@120 before
 # the time limit) the stage writes <output minus .h5>.interrupted.h5 and exits 3; the next run of this
 # script with the same config and the same input resumes from it (bit-identical to an
-# uninterrupted run). An interrupted checkpoint made from another config or input is discarded.
+# uninterrupted run). An interrupted checkpoint made from another config or input is discarded,
+# and so is one made by another build of the stage executable, unless GRANBEAM_RESUME_ANY_BUILD=1
+# is set (for a rebuild known to leave the bits unchanged, e.g. a faster kernel checked with
+# h5diff: the log says that the build changed, and the stage's provenance records each segment).
 set -uo pipefail
 # Forward the signals SLURM or the user send to this wrapper to the stage (it checkpoints); a
 # signal that arrives before the stage started is delivered to it once it runs.
@@ -22,13 +25,28 @@ mkdir -p "$(dirname "$out")" "$(dirname "$log")"
 
 # What the interrupted checkpoint must match: the config's content, the input's identity and the
 # executable (a checkpoint of another build may not resume bit-identically, or at all).
+# Key: "<config sha256> <exe size> <exe mtime> [<input size> <input mtime>]".
 key="$(sha256sum < "$cfg" | cut -d' ' -f1) $(stat -L -c '%s %Y' "$exe")"
 [ "$in" != - ] && key="$key $(stat -L -c '%s %Y' "$in")"
 resume="${out%.h5}.interrupted.h5" keyfile="$out.resume-key"
-if [ -f "$resume" ] && [ -f "$keyfile" ] && [ "$(cat "$keyfile")" = "$key" ]; then
+stored=""; [ -f "$keyfile" ] && stored=$(cat "$keyfile")
+without_exe() { echo "$1" | awk '{$2 = ""; $3 = ""; print}'; }
+other_build=0
+if [ -f "$resume" ] && [ -n "$stored" ] && [ "$stored" != "$key" ] &&
+   [ "${GRANBEAM_RESUME_ANY_BUILD:-0}" = 1 ] && [ "$(without_exe "$stored")" = "$(without_exe "$key")" ]; then
+  other_build=1
+fi
+if [ -f "$resume" ] && { [ "$stored" = "$key" ] || [ $other_build = 1 ]; }; then
   args=(--resume "$resume")
-  echo "[$(date -u +%FT%TZ)] $stage $out: resuming from $resume" | tee -a "$log"
+  if [ $other_build = 1 ]; then
+    echo "$key" > "$keyfile"
+    echo "[$(date -u +%FT%TZ)] $stage $out: resuming from $resume with another build of $exe (GRANBEAM_RESUME_ANY_BUILD=1)" | tee -a "$log"
+  else
+    echo "[$(date -u +%FT%TZ)] $stage $out: resuming from $resume" | tee -a "$log"
+  fi
 else
+  [ -f "$resume" ] && [ -n "$stored" ] && [ "$(without_exe "$stored")" = "$(without_exe "$key")" ] &&
+    echo "run_stage: $resume was made by another build of $exe: starting over (GRANBEAM_RESUME_ANY_BUILD=1 resumes it)" >&2
   rm -f "$resume"
   echo "$key" > "$keyfile"
   args=(--config "$cfg")

@@ -1,0 +1,63 @@
+#!/bin/sh
+# pipeline/run_stage.sh's resume rules (docs/pipeline.md, "Interrupted runs and resume"), with a
+# stand-in stage executable. ctest PipelineResumeKey. Usage: run_stage_resume.sh <scratch folder>
+# Claims: an interrupted stage resumes on the next run with the same config, input and build; a
+# rebuilt executable discards the checkpoint (and says how to keep it) unless
+# GRANBEAM_RESUME_ANY_BUILD=1, which resumes and logs the change of build; a changed config
+# discards the checkpoint even then.
+set -u
+tmp=$1
+rm -rf "$tmp" && mkdir -p "$tmp"
+status=0
+fail() { echo "FAIL $*"; status=1; }
+wrapper=$(pwd)/pipeline/run_stage.sh
+cd "$tmp" || exit 1
+# The stand-in: interrupted (exit 3, writes the checkpoint) while the file 'interrupt' exists,
+# else writes its output, recording how it started.
+cat > granbeam-fake <<'FAKE'
+#!/bin/sh
+out="" how=""
+while [ $# -gt 0 ]; do
+  case $1 in
+    --out) out=$2; shift ;;
+    --config) how="config $2"; shift ;;
+    --resume) how="resume $(cat "$2")"; shift ;;
+  esac
+  shift
+done
+if [ -e interrupt ]; then echo "segment of $how" > "${out%.h5}.interrupted.h5"; exit 3; fi
+echo "$how" > "$out"
+FAKE
+chmod +x granbeam-fake
+echo "a = 1" > cfg.toml
+echo "input" > in.h5
+run() { "$wrapper" ./granbeam-fake cfg.toml in.h5 out.h5 stage.log 1 > run.out 2>&1; echo $?; }
+
+touch interrupt
+[ "$(run)" = 3 ] || fail "1: the interrupted stage did not exit 3"
+[ -f out.interrupted.h5 ] && [ ! -e out.h5 ] || fail "1: no checkpoint, or an output, after the interruption"
+rm interrupt
+[ "$(run)" = 0 ] || fail "1: the resumed stage failed"
+grep -q "^resume segment of config" out.h5 || fail "1: same build did not resume: $(cat out.h5)"
+[ ! -e out.interrupted.h5 ] && [ ! -e out.h5.resume-key ] || fail "1: checkpoint or key left behind"
+
+rm -f out.h5; touch interrupt; run > /dev/null; rm interrupt
+touch -d '2 minutes ago' granbeam-fake  # another build: other mtime
+[ "$(run)" = 0 ] || fail "2: the restarted stage failed"
+grep -q "^config cfg.toml" out.h5 || fail "2: a checkpoint of another build was resumed: $(cat out.h5)"
+grep -q "GRANBEAM_RESUME_ANY_BUILD=1" run.out || fail "2: no hint at GRANBEAM_RESUME_ANY_BUILD: $(cat run.out)"
+
+rm -f out.h5; touch interrupt; run > /dev/null; rm interrupt
+touch -d '1 minute ago' granbeam-fake
+rc=$(GRANBEAM_RESUME_ANY_BUILD=1 run)
+[ "$rc" = 0 ] || fail "3: the stage resumed with the override failed"
+grep -q "^resume segment of config" out.h5 || fail "3: the override did not resume: $(cat out.h5)"
+grep -q "with another build" stage.log || fail "3: the change of build is not in the log"
+
+rm -f out.h5; touch interrupt; run > /dev/null; rm interrupt
+echo "a = 2" > cfg.toml
+rc=$(GRANBEAM_RESUME_ANY_BUILD=1 run)
+grep -q "^config cfg.toml" out.h5 || fail "4: a checkpoint of another config was resumed: $(cat out.h5)"
+
+[ $status = 0 ] && echo "run_stage resume rules: all claims hold"
+exit $status
