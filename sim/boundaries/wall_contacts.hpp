@@ -337,38 +337,11 @@ class WallContacts final : public Effect, public ContactReport {
         const V dn = nx * vcx + ny * vcy + nz * vcz;
         const V vtx = vcx - nx * dn, vty = vcy - ny * dn, vtz = vcz - nz * dn;
         const V m = V::gather(p.mass.data(), is);
-        // KruggelEmdenTangential::force, lane by lane (as in ParticleContacts::contacts).
-        V sx, sy, sz;
+        // KruggelEmdenTangential::force, lane by lane.
+        V sx, sy, sz, ftx, fty, ftz;
         simd::load_vec3s(&spring->x, ks, sx, sy, sz);
-        const V s2 = sx * sx + sy * sy + sz * sz;
-        const V ns = nx * sx + ny * sy + nz * sz;
-        const V px = sx - nx * ns, py = sy - ny * ns, pz = sz - nz * ns;
-        const V p2 = px * px + py * py + pz * pz;
-        const V scale = simd::sqrt(s2 / p2);
-        const auto has_spring = s2 > zero, has_proj = p2 > zero;
-        sx = simd::select(has_spring, simd::select(has_proj, px * scale, zero), sx);
-        sy = simd::select(has_spring, simd::select(has_proj, py * scale, zero), sy);
-        sz = simd::select(has_spring, simd::select(has_proj, pz * scale, zero), sz);
-        const V vdt(dt);
-        sx = sx + vtx * vdt, sy = sy + vty * vdt, sz = sz + vtz * vdt;
-        const V k_t = V(cp.tangential_factor) * sqrt_reff * sqrt_xi;
-        const V k_spring = V(-2.0 / 3.0) * k_t;
-        const V damp = V(cp.tangential_damping) * simd::sqrt(m * k_t);
-        V ftx = sx * k_spring - vtx * damp, fty = sy * k_spring - vty * damp,
-          ftz = sz * k_spring - vtz * damp;
-        const V f2 = ftx * ftx + fty * fty + ftz * ftz;
-        const V cap = V(cp.friction) * f_n;
-        const auto slip = f2 > cap * cap;
-        if (!simd::none(slip)) {
-          const V factor = cap / simd::sqrt(f2);
-          ftx = simd::select(slip, ftx * factor, ftx);
-          fty = simd::select(slip, fty * factor, fty);
-          ftz = simd::select(slip, ftz * factor, ftz);
-          const V reset = V(-1.5) / k_t;
-          sx = simd::select(slip, ftx * reset, sx);
-          sy = simd::select(slip, fty * reset, sy);
-          sz = simd::select(slip, ftz * reset, sz);
-        }
+        Tangential::force_lanes(cp, sqrt_reff, sqrt_xi, m, f_n, nx, ny, nz, vtx, vty, vtz, V(dt),
+                                sx, sy, sz, ftx, fty, ftz);
         simd::store_vec3s(&spring->x, ks, simd::select(touch, sx, zero),
                           simd::select(touch, sy, zero), simd::select(touch, sz, zero));
         fx = fx + ftx, fy = fy + fty, fz = fz + ftz;

@@ -527,37 +527,10 @@ class ParticleContacts final : public Effect, public ContactReport {
         m_eff = mi * mj / (mi + mj);
       }
       // Tangential: KruggelEmdenTangential::force, lane by lane.
-      V sx, sy, sz;
+      V sx, sy, sz, ftx, fty, ftz;
       simd::load_vec3s(spring, ks, sx, sy, sz);
-      const V s2 = sx * sx + sy * sy + sz * sz;
-      const V ns = nx * sx + ny * sy + nz * sz;
-      const V px = sx - nx * ns, py = sy - ny * ns, pz = sz - nz * ns;
-      const V p2 = px * px + py * py + pz * pz;
-      const V scale = simd::sqrt(s2 / p2);
-      const auto has_spring = s2 > zero, has_proj = p2 > zero;
-      sx = simd::select(has_spring, simd::select(has_proj, px * scale, zero), sx);
-      sy = simd::select(has_spring, simd::select(has_proj, py * scale, zero), sy);
-      sz = simd::select(has_spring, simd::select(has_proj, pz * scale, zero), sz);
-      const V dt(s.dt);
-      sx = sx + vtx * dt, sy = sy + vty * dt, sz = sz + vtz * dt;
-      const V k_t = V(cp.tangential_factor) * sqrt_reff * sqrt_xi;
-      const V k_spring = V(-2.0 / 3.0) * k_t;
-      const V damp = V(cp.tangential_damping) * simd::sqrt(m_eff * k_t);
-      V ftx = sx * k_spring - vtx * damp, fty = sy * k_spring - vty * damp,
-        ftz = sz * k_spring - vtz * damp;
-      const V f2 = ftx * ftx + fty * fty + ftz * ftz;
-      const V cap = V(cp.friction) * f_n;
-      const auto slip = f2 > cap * cap;
-      if (!simd::none(slip)) {  // most groups of a jammed packing stick
-        const V factor = cap / simd::sqrt(f2);
-        ftx = simd::select(slip, ftx * factor, ftx);
-        fty = simd::select(slip, fty * factor, fty);
-        ftz = simd::select(slip, ftz * factor, ftz);
-        const V reset = V(-1.5) / k_t;
-        sx = simd::select(slip, ftx * reset, sx);
-        sy = simd::select(slip, fty * reset, sy);
-        sz = simd::select(slip, ftz * reset, sz);
-      }
+      Tangential::force_lanes(cp, sqrt_reff, sqrt_xi, m_eff, f_n, nx, ny, nz, vtx, vty, vtz,
+                              V(s.dt), sx, sy, sz, ftx, fty, ftz);
       simd::store_vec3s(spring, ks, sx, sy, sz);
       fx = fx + ftx, fy = fy + fty, fz = fz + ftz;
       const V cx = ny * ftz - nz * fty, cy = nz * ftx - nx * ftz, cz = nx * fty - ny * ftx;

@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "sim/contact/materials.hpp"
+#include "sim/contact/simd.hpp"
 #include "sim/core/vec3.hpp"
 
 namespace granbeam {
@@ -43,6 +44,45 @@ struct KruggelEmdenTangential {
       spring = f_t * (-1.5 / k_t);
     }
     return f_t;
+  }
+
+  // force() for V::kWidth contacts at once (the particle and wall kernels): the same IEEE
+  // operations lane by lane, so every lane has the scalar bits. The caller loads the springs
+  // (s) and stores them back; f_t receives the force on i.
+  template <class V>
+  [[gnu::always_inline]] static inline void force_lanes(const ContactParameters& p, V sqrt_reff,
+                                                        V sqrt_xi, V m_eff, V f_n, V nx, V ny, V nz,
+                                                        V vtx, V vty, V vtz, V dt, V& sx, V& sy,
+                                                        V& sz, V& ftx, V& fty, V& ftz) {
+    const V zero(0.0);
+    const V s2 = sx * sx + sy * sy + sz * sz;
+    const V ns = nx * sx + ny * sy + nz * sz;
+    const V px = sx - nx * ns, py = sy - ny * ns, pz = sz - nz * ns;
+    const V p2 = px * px + py * py + pz * pz;
+    const V scale = simd::sqrt(s2 / p2);
+    const auto has_spring = s2 > zero, has_proj = p2 > zero;
+    sx = simd::select(has_spring, simd::select(has_proj, px * scale, zero), sx);
+    sy = simd::select(has_spring, simd::select(has_proj, py * scale, zero), sy);
+    sz = simd::select(has_spring, simd::select(has_proj, pz * scale, zero), sz);
+    sx = sx + vtx * dt, sy = sy + vty * dt, sz = sz + vtz * dt;
+    const V k_t = V(p.tangential_factor) * sqrt_reff * sqrt_xi;
+    const V k_spring = V(-2.0 / 3.0) * k_t;
+    const V damp = V(p.tangential_damping) * simd::sqrt(m_eff * k_t);
+    ftx = sx * k_spring - vtx * damp, fty = sy * k_spring - vty * damp,
+    ftz = sz * k_spring - vtz * damp;
+    const V f2 = ftx * ftx + fty * fty + ftz * ftz;
+    const V cap = V(p.friction) * f_n;
+    const auto slip = f2 > cap * cap;
+    if (!simd::none(slip)) {  // most groups of a jammed packing stick
+      const V factor = cap / simd::sqrt(f2);
+      ftx = simd::select(slip, ftx * factor, ftx);
+      fty = simd::select(slip, fty * factor, fty);
+      ftz = simd::select(slip, ftz * factor, ftz);
+      const V reset = V(-1.5) / k_t;
+      sx = simd::select(slip, ftx * reset, sx);
+      sy = simd::select(slip, fty * reset, sy);
+      sz = simd::select(slip, ftz * reset, sz);
+    }
   }
 };
 
