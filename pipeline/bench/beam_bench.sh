@@ -46,7 +46,11 @@ for rep in $(seq "$repeats"); do
 done
 
 median() { sort -g | awk '{a[NR]=$1} END {print (NR%2) ? a[(NR+1)/2] : (a[NR/2]+a[NR/2+1])/2}'; }
-commit=$(cd "$root" && git describe --always --dirty 2>/dev/null || echo unknown)
+# The build measured, from the provenance of one of its outputs (not the tree's commit: BIN may
+# hold another build).
+commit=$("$bin/granbeam-inspect" --json "$work/jam_1.h5" 2>/dev/null | grep -o '"git_describe":"[^"]*"' |
+  head -1 | cut -d'"' -f4)
+[ -n "$commit" ] || commit=unknown
 cpu=$(lscpu | awk -F: '/Model name/ {gsub(/^ +/, "", $2); print $2; exit}')
 date=$(date -u +%Y-%m-%dT%H:%M:%SZ)
 {

@@ -48,7 +48,11 @@ if [ $have_lammps = 1 ]; then
 else l1=null; l2=null; lm1=null; lm2=null; fi
 ratio() { if [ "$2" = null ]; then echo null; else awk -v a="$1" -v b="$2" 'BEGIN {printf "%.3f", a/b}'; fi; }
 cpu=$(lscpu | awk -F: '/Model name/ {gsub(/^ +/, "", $2); print $2; exit}')
-commit=$(cd "$root" && git describe --always --dirty 2>/dev/null || echo unknown)
+# The build measured, from the provenance of one of its outputs (not the tree's commit: BIN may
+# hold another build).
+commit=$("$bin/granbeam-inspect" --json "$work/gb_1.h5" 2>/dev/null | grep -o '"git_describe":"[^"]*"' |
+  head -1 | cut -d'"' -f4)
+[ -n "$commit" ] || commit=unknown
 date=$(date -u +%Y-%m-%dT%H:%M:%SZ)
 cat > "$out/peer.json.tmp" <<JSON
 {"scene": "experiments/bench/dense_packing_10k.toml", "particles": $n, "timed_steps": $steps,
