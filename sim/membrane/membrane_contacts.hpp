@@ -61,10 +61,8 @@ class MembraneContacts final : public Effect, public ContactReport {
 
   void on_rebuild(State& s, const Workspace&) override { rebuild(s); }
 
-  // The number of candidate rebuilds so far (global and own); for tests and logs.
+  // The number of candidate rebuilds so far (global and own); for tests.
   std::size_t rebuild_count() const { return rebuilds_; }
-  // Candidate triangles of the last rebuild, summed over grains.
-  std::size_t candidate_count() const { return triangle_.size(); }
 
   void add_forces(State& s, Workspace&) override {
     if (stale(s)) rebuild(s);

@@ -3,6 +3,7 @@
 // force and the tangential spring continuous.
 #include <gtest/gtest.h>
 
+#include <array>
 #include <bit>
 #include <cstdint>
 #include <map>
@@ -230,4 +231,46 @@ TEST(MembraneGeometry, VectorClosestPoints_HaveTheScalarBits_InAllSevenRegions) 
   }
   for (const char* key : {"face", "edgeab", "edgeac", "edgebc", "vertexa", "vertexb", "vertexc"})
     EXPECT_GT(regions[key], 100) << key;
+}
+
+// The effect rebuilds its candidate triangles itself (skin s_m = a quarter of the neighbour
+// skin) when grain plus vertex motion reaches s_m. A grain that approaches the patch from beyond
+// R + s_m and slides across many triangles, evaluated without any global rebuild, gets the same
+// bits of force, torque and vertex reactions as one whose candidates are rebuilt at every
+// evaluation; and the own criterion fired, but not at every evaluation.
+TEST(MembraneContacts, OwnCandidateRebuilds_GiveTheBitsOfRebuildingEveryStep) {
+  using Contacts = MembraneContacts<HertzBrilliantovNormal, KruggelEmdenTangential>;
+  PatchSetup own(0.5, true), every(0.5, true);
+  const double s_m = Contacts::kSkinFraction * 0.2 * kR;
+  const double row = std::sqrt(3.0) / 2.0 * kL;
+  const Vec3 start{4 * kL, 8 * row, kR + 3 * s_m}, end{12 * kL, 9 * row, kR - 1e-4};
+  const int n = 600;  // ~2.7e-5 m per evaluation, about s_m / 4
+  for (PatchSetup* p : {&own, &every}) {
+    p->state.particles.position[0] = start;
+    p->state.particles.velocity[0] = (end - start) * (1.0 / (n * p->state.dt));
+    p->forces(true);  // the one global rebuild of `own`
+  }
+  auto bits = [](const Vec3& v) {
+    return std::array<std::uint64_t, 3>{std::bit_cast<std::uint64_t>(v.x),
+                                        std::bit_cast<std::uint64_t>(v.y),
+                                        std::bit_cast<std::uint64_t>(v.z)};
+  };
+  int touching = 0;
+  for (int k = 1; k <= n; ++k) {
+    const Vec3 x = start + (end - start) * (static_cast<double>(k) / n);
+    own.state.particles.position[0] = x;
+    every.state.particles.position[0] = x;
+    own.forces(false);
+    every.forces(true);
+    ASSERT_EQ(bits(own.state.particles.force[0]), bits(every.state.particles.force[0])) << k;
+    ASSERT_EQ(bits(own.state.particles.torque[0]), bits(every.state.particles.torque[0])) << k;
+    for (std::size_t v = 0; v < own.state.membrane.size(); ++v)
+      ASSERT_EQ(bits(own.state.membrane.force[v]), bits(every.state.membrane.force[v])) << k;
+    touching += own.live() > 0;
+  }
+  EXPECT_GT(touching, n / 8);  // pressed into the patch over the last fifth of the path
+  const std::size_t rebuilds = dynamic_cast<const Contacts&>(*own.contacts).rebuild_count();
+  // Motion per evaluation 2.7e-5 m against s_m = 1.2e-4 m: one own rebuild per ~4-5 steps.
+  EXPECT_GT(rebuilds, static_cast<std::size_t>(n / 10));
+  EXPECT_LT(rebuilds, static_cast<std::size_t>(n / 2));
 }
