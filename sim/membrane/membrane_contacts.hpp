@@ -82,13 +82,13 @@ class MembraneContacts final : public Effect, public ContactReport {
     for (long long g = 0; g < n; ++g) grain_contacts(grains_[g], p, m, dt);
 
     // Serial, ordered: the reactions on the vertices and the compaction of the spring history,
-    // over the live contacts only.
-    std::vector<std::uint32_t> h_particle, h_triangle;
-    std::vector<Vec3> h_point, h_spring;
-    if constexpr (Tangential::kHasHistory) {
-      h_particle.reserve(count_), h_triangle.reserve(count_);
-      h_point.reserve(count_), h_spring.reserve(count_);
-    }
+    // over the live contacts only. The new history goes to buffers that are swapped with the
+    // state's (no allocation once their capacity suffices).
+    std::vector<std::uint32_t>& h_particle = next_particle_;
+    std::vector<std::uint32_t>& h_triangle = next_triangle_;
+    std::vector<Vec3>& h_point = next_point_;
+    std::vector<Vec3>& h_spring = next_spring_;
+    h_particle.clear(), h_triangle.clear(), h_point.clear(), h_spring.clear();
     Vec3 total;
     double energy = 0.0;
     std::size_t count = 0;
@@ -110,10 +110,10 @@ class MembraneContacts final : public Effect, public ContactReport {
       }
     }
     if constexpr (Tangential::kHasHistory) {
-      m.contact_particle = std::move(h_particle);
-      m.contact_triangle = std::move(h_triangle);
-      m.contact_point = std::move(h_point);
-      m.contact_spring = std::move(h_spring);
+      m.contact_particle.swap(h_particle);
+      m.contact_triangle.swap(h_triangle);
+      m.contact_point.swap(h_point);
+      m.contact_spring.swap(h_spring);
     }
     total_force_ = total;
     energy_ = energy;
@@ -266,6 +266,8 @@ class MembraneContacts final : public Effect, public ContactReport {
            flags_.capacity() + grains_.capacity() * 4 +
            (reference_.capacity() + grain_reference_.capacity()) * sizeof(Vec3) +
            radius_reference_.capacity() * sizeof(double) + history_begin_.capacity() * 4 +
+           (next_particle_.capacity() + next_triangle_.capacity()) * 4 +
+           (next_point_.capacity() + next_spring_.capacity()) * sizeof(Vec3) +
            m.contact_particle.capacity() * 4 + m.contact_triangle.capacity() * 4 +
            (m.contact_point.capacity() + m.contact_spring.capacity()) * sizeof(Vec3);
   }
@@ -441,6 +443,9 @@ class MembraneContacts final : public Effect, public ContactReport {
   std::vector<std::uint8_t> flags_;  // per candidate: kHit, kActive
   std::size_t rebuilds_ = 0;
   std::vector<std::uint32_t> history_begin_;
+  // The spring history being compacted (swapped with MembraneState's each step).
+  std::vector<std::uint32_t> next_particle_, next_triangle_;
+  std::vector<Vec3> next_point_, next_spring_;
   Vec3 total_force_;
   double energy_ = 0.0;
   std::size_t count_ = 0;
