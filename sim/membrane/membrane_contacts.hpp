@@ -34,6 +34,7 @@
 #include "sim/contact/time_scales.hpp"
 #include "sim/core/effect.hpp"
 #include "sim/membrane/membrane_geometry.hpp"
+#include "sim/neighbors/neighbor_list.hpp"
 
 namespace granbeam {
 
@@ -123,24 +124,15 @@ class MembraneContacts final : public Effect, public ContactReport {
  private:
   // Whether a triangle that was no candidate may now be within reach of a grain.
   bool stale(const State& s) const {
-    const ParticleArrays& p = s.particles;
     const MembraneState& m = s.membrane;
-    if (grain_reference_.size() != p.size() || reference_.size() != m.size()) return true;
-    // Maxima do not depend on the order they are taken in: same value for any thread count.
-    double g2 = 0.0, grow = 0.0, v2 = 0.0;
-    const long long n = static_cast<long long>(p.size());
+    if (reference_.size() != m.size()) return true;
+    const double grains = max_motion_since(s.particles, grain_reference_, radius_reference_);
+    // A maximum does not depend on the order it is taken in: same value for any thread count.
+    double v2 = 0.0;
     const long long nv = static_cast<long long>(m.size());
-#pragma omp parallel
-    {
-#pragma omp for schedule(static) reduction(max : g2, grow) nowait
-      for (long long i = 0; i < n; ++i) {
-        g2 = std::max(g2, norm2(p.position[i] - grain_reference_[i]));
-        grow = std::max(grow, p.radius[i] - radius_reference_[i]);
-      }
-#pragma omp for schedule(static) reduction(max : v2)
-      for (long long v = 0; v < nv; ++v) v2 = std::max(v2, norm2(m.position[v] - reference_[v]));
-    }
-    return !(std::sqrt(g2) + grow + std::sqrt(v2) < skin_);
+#pragma omp parallel for schedule(static) reduction(max : v2)
+    for (long long v = 0; v < nv; ++v) v2 = std::max(v2, norm2(m.position[v] - reference_[v]));
+    return !(grains + std::sqrt(v2) < skin_);
   }
 
   void rebuild(const State& s) {

@@ -141,18 +141,24 @@ void NeighborList::build_reference_only(const ParticleArrays& p) {
   ++builds_;
 }
 
-double NeighborList::max_motion_since_build(const ParticleArrays& p) const {
-  if (position_at_build_.size() != p.size()) return std::numeric_limits<double>::infinity();
+double max_motion_since(const ParticleArrays& p, const std::vector<Vec3>& position_ref,
+                        const std::vector<double>& radius_ref) {
+  if (position_ref.size() != p.size() || radius_ref.size() != p.size())
+    return std::numeric_limits<double>::infinity();
   // A maximum does not depend on the order it is taken in: the threads' partial maxima give the
   // serial loop's value exactly (std::max ignores a NaN second argument, in either form).
   double d2max = 0.0, grow_max = 0.0;
   const long long n = static_cast<long long>(p.size());
 #pragma omp parallel for schedule(static) reduction(max : d2max, grow_max)
   for (long long i = 0; i < n; ++i) {
-    d2max = std::max(d2max, norm2(p.position[i] - position_at_build_[i]));
-    grow_max = std::max(grow_max, p.radius[i] - radius_at_build_[i]);
+    d2max = std::max(d2max, norm2(p.position[i] - position_ref[i]));
+    grow_max = std::max(grow_max, p.radius[i] - radius_ref[i]);
   }
   return std::sqrt(d2max) + grow_max;
+}
+
+double NeighborList::max_motion_since_build(const ParticleArrays& p) const {
+  return max_motion_since(p, position_at_build_, radius_at_build_);
 }
 
 bool NeighborList::needs_rebuild(const ParticleArrays& p, double max_wall_travel) const {

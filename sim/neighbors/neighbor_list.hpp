@@ -41,6 +41,12 @@ class NeighborList {
   std::size_t builds_ = 0;
 };
 
+// The largest particle displacement plus the largest radius growth relative to reference
+// positions and radii (infinite when the sizes differ): what a list built at the reference may
+// have missed. Threads give the serial value exactly (a maximum does not depend on the order).
+double max_motion_since(const ParticleArrays& p, const std::vector<Vec3>& position_ref,
+                        const std::vector<double>& radius_ref);
+
 // Pair key from two stable ids, independent of order.
 inline std::uint64_t pair_key(std::uint32_t a, std::uint32_t b) {
   return a < b ? (std::uint64_t{a} << 32 | b) : (std::uint64_t{b} << 32 | a);
