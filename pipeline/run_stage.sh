@@ -9,6 +9,8 @@
 # and so is one made by another build of the stage executable, unless GRANBEAM_RESUME_ANY_BUILD=1
 # is set (for a rebuild known to leave the bits unchanged, e.g. a faster kernel checked with
 # h5diff: the log says that the build changed, and the stage's provenance records each segment).
+# The stage also writes that checkpoint every GRANBEAM_CHECKPOINT_MINUTES minutes of wall time
+# (default 30; 0: only on signals), so a SIGKILL, an OOM kill or a node failure loses at most that.
 set -uo pipefail
 # Forward the signals SLURM or the user send to this wrapper to the stage (it checkpoints); a
 # signal that arrives before the stage started is delivered to it once it runs.
@@ -54,7 +56,8 @@ else
   echo "[$(date -u +%FT%TZ)] $stage $out" > "$log"
   echo "[$(date -u +%FT%TZ)] $stage $out"
 fi
-"$exe" "${args[@]}" --out "$out" --threads "$threads" --log-level info >> "$log" 2>&1 &
+"$exe" "${args[@]}" --out "$out" --threads "$threads" \
+  --checkpoint-minutes "${GRANBEAM_CHECKPOINT_MINUTES:-30}" --log-level info >> "$log" 2>&1 &
 pid=$!
 [ -n "$pending" ] && kill -"$pending" $pid 2>/dev/null
 while true; do
@@ -66,6 +69,8 @@ done
 case $rc in
   0) rm -f "$keyfile" "$resume" ;;
   3) echo "run_stage: $out interrupted; checkpoint $resume kept, rerun make to resume" >&2 ;;
-  *) echo "run_stage: $stage failed (exit $rc) for $out; last lines of $log:" >&2; tail -n 5 "$log" >&2 ;;
+  *) echo "run_stage: $stage failed (exit $rc) for $out; last lines of $log:" >&2; tail -n 5 "$log" >&2
+     # Killed (137: SIGKILL, OOM) or crashed after a periodic checkpoint: the next make resumes it.
+     [ -f "$resume" ] && echo "run_stage: periodic checkpoint $resume kept, rerun make to resume" >&2 ;;
 esac
 exit $rc

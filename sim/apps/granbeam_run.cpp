@@ -34,7 +34,7 @@ int run(int argc, char** argv) {
   CLI::App app{"granbeam-run: run a DEM scene (docs/scene-format.md) and write H5MD output"};
   std::string config_path, resume_path, out_path, log_level = "info";
   int threads = 1;
-  double until = -1.0;
+  double until = -1.0, checkpoint_minutes = kDefaultCheckpointMinutes;
   std::vector<std::string> sets;
   auto* config_opt = app.add_option("--config", config_path, "scene TOML file");
   auto* resume_opt = app.add_option("--resume", resume_path,
@@ -45,6 +45,8 @@ int run(int argc, char** argv) {
   app.add_option("--until", until, "stop at this simulated time (s), before run.duration");
   app.add_option("--threads", threads, "OpenMP threads (results are identical for any count)")
       ->check(CLI::Range(1, 1024));
+  app.add_option("--checkpoint-minutes", checkpoint_minutes, kCheckpointMinutesHelp)
+      ->check(CLI::NonNegativeNumber);
   app.add_option("--set", sets, "override a scene key: --set run.duration=0.01 (repeatable)");
   app.add_option("--log-level", log_level, "trace, debug, info, warn, error")
       ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error"}));
@@ -115,6 +117,7 @@ int run(int argc, char** argv) {
   o.bench_timed_steps = rs.bench_timed_steps;
   o.resumed_note = resumed_note;
   o.carried = carried;
+  o.checkpoint_minutes = rs.bench ? 0.0 : checkpoint_minutes;  // a copy would spoil the timing
   o.output.resolved_config = scene.resolved_toml;
   o.output.effective_config = scene.effective_config;
   o.output.config_source = scene.source;

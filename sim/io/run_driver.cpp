@@ -49,6 +49,11 @@ std::string sibling_path(const std::string& out, const std::string& suffix) {
   return p.string() + "." + suffix + ext;
 }
 
+void remove_output(const std::string& path) {
+  std::filesystem::remove(path);
+  std::filesystem::remove(path + ".xdmf");
+}
+
 DriveResult drive(Simulation& sim, const DriveOptions& o) {
   const auto t0 = std::chrono::steady_clock::now();
   const double cpu0 = process_cpu_seconds();
@@ -61,6 +66,19 @@ DriveResult drive(Simulation& sim, const DriveOptions& o) {
   frame();
   install_checkpoint_signals();  // a signal received during set-up stays pending in g_signal
 
+  const long long first_step = sim.state().step;
+  // The provenance's cost fields: everything before this loop plus this loop so far.
+  auto record_cost = [&] {
+    prov.wall_time = o.carried.wall_time +
+                     std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    prov.cpu_time = o.carried.cpu_time + process_cpu_seconds() - cpu0;
+    prov.steps = o.carried.steps + sim.state().step - first_step;
+    prov.segments = o.carried.segments;
+  };
+  const std::string interrupted =
+      o.interrupted_path.empty() ? sibling_path(o.out_path, "interrupted") : o.interrupted_path;
+  const auto checkpoint_period = std::chrono::duration<double>(60.0 * o.checkpoint_minutes);
+  auto last_checkpoint = t0;
   State last_good = sim.state();
   CheckpointMeta meta;
   meta.stage = o.output.stage;
@@ -70,7 +88,6 @@ DriveResult drive(Simulation& sim, const DriveOptions& o) {
   auto timed_start = t0;
   const bool tty = isatty(fileno(stderr));
   const double n = static_cast<double>(sim.state().particles.size());
-  const long long first_step = sim.state().step;
   bool stage_done = false;
   while (sim.state().step < o.stop_step && !stage_done) {
     if (o.bench && sim.state().step == o.bench_warmup_steps)
@@ -85,12 +102,7 @@ DriveResult drive(Simulation& sim, const DriveOptions& o) {
         meta.note = *bad;
         const std::string pm = sibling_path(o.out_path, "postmortem");
         writer.write_frame(sim);
-        prov.wall_time =
-            o.carried.wall_time +
-            std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-        prov.cpu_time = o.carried.cpu_time + process_cpu_seconds() - cpu0;
-        prov.steps = o.carried.steps + sim.state().step - first_step;
-        prov.segments = o.carried.segments;
+        record_cost();
         finish_provenance(prov);
         writer.finish(last_good, meta, prov, pm);
         throw std::runtime_error(fmt::format(
@@ -100,12 +112,31 @@ DriveResult drive(Simulation& sim, const DriveOptions& o) {
     }
     if (o.finished && (s % o.check_interval == 0 || s == o.stop_step)) stage_done = o.finished(sim);
     if (on_grid || s == o.stop_step || stage_done) frame();
+    if (o.checkpoint_minutes > 0.0 && on_grid && !g_signal && s < o.stop_step && !stage_done &&
+        std::chrono::steady_clock::now() - last_checkpoint >= checkpoint_period) {
+      // The last frame is this state: the checkpoint resumes like a signal's.
+      CheckpointMeta periodic = meta;
+      periodic.status = "interrupted";
+      periodic.note = fmt::format("periodic checkpoint at step {} (every {} min of wall time)", s,
+                                  o.checkpoint_minutes);
+      if (!o.resumed_note.empty()) periodic.note += "; " + o.resumed_note;
+      record_cost();
+      finish_provenance(prov);
+      try {
+        writer.write_copy(sim.state(), periodic, prov, o.before_close, interrupted);
+        ++r.periodic_checkpoints;
+        spdlog::debug("{}: periodic checkpoint {} at step {}", meta.stage, interrupted, s);
+      } catch (const std::exception& e) {
+        // The run goes on, the previous checkpoint (if any) intact; the next try is a period on.
+        spdlog::warn("{}: periodic checkpoint failed, run continues: {}", meta.stage, e.what());
+      }
+      last_checkpoint = std::chrono::steady_clock::now();
+    }
     if (g_signal) {
       meta.status = "interrupted";
       meta.note = fmt::format("{} received at step {}", signal_name(g_signal), s);
       if (!(on_grid || s == o.stop_step || stage_done)) frame();
-      r.written_to =
-          o.interrupted_path.empty() ? sibling_path(o.out_path, "interrupted") : o.interrupted_path;
+      r.written_to = interrupted;
       r.exit_code = kExitInterrupted;
       break;
     }

@@ -14,6 +14,12 @@ namespace granbeam {
 inline constexpr int kExitOk = 0, kExitError = 1, kExitBadInput = 2, kExitInterrupted = 3,
                      kExitUnstable = 4;
 
+// --checkpoint-minutes of every executable: the default period of DriveOptions::checkpoint_minutes.
+inline constexpr double kDefaultCheckpointMinutes = 30.0;
+inline constexpr const char* kCheckpointMinutesHelp =
+    "write a resumable <out stem>.interrupted.h5 every this many minutes of wall time (0: only "
+    "on SIGINT/SIGTERM/SIGUSR1)";
+
 struct DriveOptions {
   std::string out_path;
   std::string command_line;
@@ -44,6 +50,10 @@ struct DriveOptions {
   // Where a signal checkpoint goes (default <out stem>.interrupted.h5) and the --out its
   // continuation should name (default out_path): a stage's intermediate output sets both.
   std::string interrupted_path, resume_out;
+  // Periodic checkpoints: at the first on-grid frame after this much wall time (since the start
+  // or the last one) a complete copy of the output so far goes to interrupted_path, so that a
+  // SIGKILL, OOM kill or node failure loses at most that much work. 0: never.
+  double checkpoint_minutes = 0.0;
 };
 
 struct DriveResult {
@@ -52,7 +62,8 @@ struct DriveResult {
   long long steps = 0;     // of this loop
   double wall_time = 0.0;  // s, of this loop
   double particle_steps_per_second = 0.0;
-  RunCost cost;  // carried + this loop: what the output records
+  RunCost cost;                  // carried + this loop: what the output records
+  int periodic_checkpoints = 0;  // written to interrupted_path by this loop
 };
 
 // Throws InputError for bad input and std::runtime_error("watchdog: ...") when unstable (after
@@ -65,5 +76,8 @@ void install_checkpoint_signals();
 
 // "runs/x/bending.h5" -> "runs/x/bending.<suffix>.h5"
 std::string sibling_path(const std::string& out, const std::string& suffix);
+
+// Removes an output file and its ParaView sidecar <path>.xdmf (either may be absent).
+void remove_output(const std::string& path);
 
 }  // namespace granbeam

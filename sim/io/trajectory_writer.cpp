@@ -38,6 +38,42 @@ std::string leaf(const std::string& path) {
   return slash == std::string::npos ? path : path.substr(slash + 1);
 }
 
+// /parameters/provenance: what made the file and what it cost.
+void write_provenance(hid_t file, const Provenance& pv) {
+  h5::Id params(H5Gopen2(file, "parameters", H5P_DEFAULT));
+  h5::Id g = h5::create_group(params, "provenance");
+  h5::write_string_attribute(g, "git_describe", pv.git_describe);
+  h5::write_string_attribute(g, "version", pv.version);
+  h5::write_string_attribute(g, "config_sha256", pv.config_sha256);
+  h5::write_string_attribute(g, "compiler", pv.compiler);
+  h5::write_string_attribute(g, "hdf5_version", pv.hdf5_version);
+  h5::write_string_attribute(g, "eigen_version", pv.eigen_version);
+  h5::write_string_attribute(g, "command_line", pv.command_line);
+  h5::write_string_attribute(g, "host", pv.host);
+  h5::write_string_attribute(g, "slurm_job_id", pv.slurm_job_id);
+  h5::write_string_attribute(g, "start_time", pv.start_time);
+  h5::write_string_attribute(g, "end_time", pv.end_time);
+  h5::write_int_attribute(g, "threads", pv.threads);
+  h5::write_double_attribute(g, "wall_time", pv.wall_time);
+  h5::write_double_attribute(g, "cpu_time", pv.cpu_time);
+  h5::write_int_attribute(g, "steps", pv.steps);
+  h5::write_int_attribute(g, "segments", pv.segments);
+  h5::write_double_attribute(g, "particle_steps_per_second", pv.particle_steps_per_second);
+}
+
+// Durable before visible: fsync the closed file's data, then rename it over the final name.
+void durable_rename(const std::string& tmp, const std::string& target) {
+  if (const int fd = ::open(tmp.c_str(), O_RDONLY); fd >= 0) {
+    ::fsync(fd);
+    ::close(fd);
+  }
+  std::error_code ec;
+  std::filesystem::rename(tmp, target, ec);
+  if (ec)
+    throw std::runtime_error(
+        fmt::format("{}: cannot rename from {}: {}", target, tmp, ec.message()));
+}
+
 }  // namespace
 
 TrajectoryWriter::TrajectoryWriter(const std::string& path, const Simulation& sim,
@@ -161,27 +197,7 @@ std::string TrajectoryWriter::finish(const State& state, const CheckpointMeta& m
                                      const Provenance& pv, const std::string& final_path) {
   const std::string target = final_path.empty() ? path_ : final_path;
   write_checkpoint(file_, state, meta);
-  {
-    h5::Id params(H5Gopen2(file_, "parameters", H5P_DEFAULT));
-    h5::Id g = h5::create_group(params, "provenance");
-    h5::write_string_attribute(g, "git_describe", pv.git_describe);
-    h5::write_string_attribute(g, "version", pv.version);
-    h5::write_string_attribute(g, "config_sha256", pv.config_sha256);
-    h5::write_string_attribute(g, "compiler", pv.compiler);
-    h5::write_string_attribute(g, "hdf5_version", pv.hdf5_version);
-    h5::write_string_attribute(g, "eigen_version", pv.eigen_version);
-    h5::write_string_attribute(g, "command_line", pv.command_line);
-    h5::write_string_attribute(g, "host", pv.host);
-    h5::write_string_attribute(g, "slurm_job_id", pv.slurm_job_id);
-    h5::write_string_attribute(g, "start_time", pv.start_time);
-    h5::write_string_attribute(g, "end_time", pv.end_time);
-    h5::write_int_attribute(g, "threads", pv.threads);
-    h5::write_double_attribute(g, "wall_time", pv.wall_time);
-    h5::write_double_attribute(g, "cpu_time", pv.cpu_time);
-    h5::write_int_attribute(g, "steps", pv.steps);
-    h5::write_int_attribute(g, "segments", pv.segments);
-    h5::write_double_attribute(g, "particle_steps_per_second", pv.particle_steps_per_second);
-  }
+  write_provenance(file_, pv);
   observable_series_.clear();
   position_ = {};
   velocity_ = {};
@@ -196,17 +212,13 @@ std::string TrajectoryWriter::finish(const State& state, const CheckpointMeta& m
   observables_.reset();
   h5::check(H5Fflush(file_, H5F_SCOPE_GLOBAL), "flush " + tmp_path_);
   file_.reset();
-  // Durable before visible: fsync the data, then rename over the final name.
-  if (const int fd = ::open(tmp_path_.c_str(), O_RDONLY); fd >= 0) {
-    ::fsync(fd);
-    ::close(fd);
-  }
-  std::error_code ec;
-  std::filesystem::rename(tmp_path_, target, ec);
-  if (ec)
-    throw std::runtime_error(
-        fmt::format("{}: cannot rename from {}: {}", target, tmp_path_, ec.message()));
+  durable_rename(tmp_path_, target);
   finished_ = true;
+  write_sidecar(target);
+  return target;
+}
+
+void TrajectoryWriter::write_sidecar(const std::string& target) const {
   XdmfLayout layout;
   layout.h5_file = std::filesystem::path(target).filename().string();
   layout.particle_count = particle_count_;
@@ -216,7 +228,33 @@ std::string TrajectoryWriter::finish(const State& state, const CheckpointMeta& m
   layout.membrane_vertex_count = membrane_vertices_;
   layout.membrane_triangle_count = membrane_triangles_;
   write_xdmf_sidecar(target + ".xdmf", layout);
-  return target;
+}
+
+void TrajectoryWriter::write_copy(const State& state, const CheckpointMeta& meta,
+                                  const Provenance& pv,
+                                  const std::function<void(hid_t)>& before_close,
+                                  const std::string& final_path) {
+  const std::string tmp = fmt::format("{}.tmp.{}", final_path, static_cast<long long>(getpid()));
+  try {
+    h5::Id fapl = h5::file_access_plist();
+    h5::Id copy(H5Fcreate(tmp.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, fapl));
+    if (!copy.valid()) throw std::runtime_error(fmt::format("{}: cannot create checkpoint", tmp));
+    // The frames so far, object by object from the open output (H5Ocopy reads through the
+    // library's caches, so the output needs no flush and stays as it is).
+    for (const char* group : {"h5md", "particles", "observables", "parameters"})
+      h5::check(H5Ocopy(file_, group, copy, group, H5P_DEFAULT, H5P_DEFAULT),
+                fmt::format("copy /{} to {}", group, tmp));
+    write_checkpoint(copy, state, meta);
+    write_provenance(copy, pv);
+    if (before_close) before_close(copy);
+    h5::check(H5Fflush(copy, H5F_SCOPE_GLOBAL), "flush " + tmp);
+    copy.reset();
+    durable_rename(tmp, final_path);
+  } catch (...) {
+    std::remove(tmp.c_str());  // the previous checkpoint at final_path stays as it was
+    throw;
+  }
+  write_sidecar(final_path);
 }
 
 }  // namespace granbeam

@@ -4,6 +4,7 @@
 // (kinetic energy, wall forces, ...) and /parameters (resolved config, provenance).
 // The file is written under a temporary name and renamed by finish(): an interrupted run never
 // leaves a file under the final name.
+#include <functional>
 #include <map>
 #include <string>
 #include <vector>
@@ -40,10 +41,18 @@ class TrajectoryWriter {
   std::string finish(const State& state, const CheckpointMeta& meta, const Provenance& provenance,
                      const std::string& final_path = "");
 
+  // Writes what finish() would write for `state` (the state of the last frame written), with
+  // `before_close` applied to the copy, to final_path through a temporary file and rename, and
+  // leaves this output open: a periodic checkpoint that a later run can resume from.
+  void write_copy(const State& state, const CheckpointMeta& meta, const Provenance& provenance,
+                  const std::function<void(hid_t)>& before_close, const std::string& final_path);
+
   const std::string& temporary_path() const { return tmp_path_; }
   hid_t file() const { return file_; }  // the open output (until finish)
 
  private:
+  void write_sidecar(const std::string& target) const;
+
   std::string path_, tmp_path_;
   OutputOptions options_;
   h5::Id file_, grains_, observables_;

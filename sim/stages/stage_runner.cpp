@@ -44,7 +44,9 @@ struct Args {
   std::string config, in, out, resume, log_level = "info";
   int threads = 1;
   double until = -1.0;
+  double checkpoint_minutes = kDefaultCheckpointMinutes;
   std::string command_line;
+  int periodic_checkpoints = 0;  // written by this process, over all scenes of the stage
 };
 
 double volume_fraction(const State& s) {
@@ -158,7 +160,7 @@ struct StageRun {
 // this scene's loop added.
 StageRun run_scene(Scene& scene, const StageInfo& info, const BeamConfig& b, const Args& a,
                    const std::string& out, const std::string& resumed_note,
-                   const std::string& resumed_from, RunCost& cost) {
+                   const std::string& resumed_from, RunCost& cost, int& periodic_checkpoints) {
   Simulation& sim = *scene.simulation;
   const double dt = sim.state().dt;
   const auto& choice = sim.time_step();
@@ -201,6 +203,7 @@ StageRun run_scene(Scene& scene, const StageInfo& info, const BeamConfig& b, con
   // <out stem>.interrupted.h5, continued with --out <out> (docs/stages.md).
   o.interrupted_path = sibling_path(a.out, "interrupted");
   o.resume_out = a.out;
+  o.checkpoint_minutes = a.checkpoint_minutes;
 
   // Resumed: the previous file's frames (and snapshots) up to the resume point replace this
   // file's first frame, so the output equals that of an uninterrupted run.
@@ -243,6 +246,7 @@ StageRun run_scene(Scene& scene, const StageInfo& info, const BeamConfig& b, con
   };
   const DriveResult d = drive(sim, o);
   cost = d.cost;
+  periodic_checkpoints += d.periodic_checkpoints;
   if (resumed) rewrite_sidecar(d.written_to);
   r.exit_code = d.exit_code;
   r.written_to = d.written_to;
@@ -324,6 +328,8 @@ int run(StageKind kind, int argc, char** argv) {
   app.add_option("--until", a.until, "stop at this simulated time (s); continue with --resume");
   app.add_option("--threads", a.threads, "OpenMP threads (results are identical for any count)")
       ->check(CLI::Range(1, 1024));
+  app.add_option("--checkpoint-minutes", a.checkpoint_minutes, kCheckpointMinutesHelp)
+      ->check(CLI::NonNegativeNumber);
   app.add_option("--log-level", a.log_level, "trace, debug, info, warn, error")
       ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error"}));
   try {
@@ -387,7 +393,8 @@ int run(StageKind kind, int argc, char** argv) {
   // prepare runs two scenes: growth to phi_init, then relaxation at fixed radii.
   if (info.name == "prepare.grow") {
     const std::string grow_out = sibling_path(a.out, "grow");
-    const StageRun g = run_scene(scene, info, b, a, grow_out, resumed_note, a.resume, cost);
+    const StageRun g = run_scene(scene, info, b, a, grow_out, resumed_note, a.resume, cost,
+                                 a.periodic_checkpoints);
     if (g.exit_code != kExitOk) return g.exit_code;
     if (!g.done) {
       if (a.until >= 0.0 && scene.simulation->state().time < a.until + scene.simulation->state().dt)
@@ -409,22 +416,22 @@ int run(StageKind kind, int argc, char** argv) {
     scene = load_scene_text(text, b.source, {}, ".", &grown);
     find_monitor(*scene.simulation)->attach(scene.simulation->effects());
     scene.simulation->initialize(std::nullopt, false);
-    std::filesystem::remove(grow_out);
-    std::filesystem::remove(grow_out + ".xdmf");
+    remove_output(grow_out);
     resumed_note.clear();
     a.resume.clear();
   }
   // bend runs two scenes: relaxation on the supports (no rods), then loading.
   if (info.name == "bend.relax") {
     const std::string relax_out = sibling_path(a.out, "relax");
-    const StageRun g = run_scene(scene, info, b, a, relax_out, resumed_note, a.resume, cost);
+    const StageRun g = run_scene(scene, info, b, a, relax_out, resumed_note, a.resume, cost,
+                                 a.periodic_checkpoints);
     if (g.exit_code != kExitOk) return g.exit_code;
     State& st = scene.simulation->state();
     const BeamMeasures m = measure_beam(st, find_monitor(*scene.simulation)->settings(), false);
     if (!g.done && st.step < info.end_step(st.dt)) {
       // Stopped by --until: the relaxation's checkpoint is the --out asked for.
       std::filesystem::rename(relax_out, a.out);
-      std::filesystem::remove(relax_out + ".xdmf");
+      std::filesystem::remove(relax_out + ".xdmf");  // a.out gets its own
       rewrite_sidecar(a.out);
       std::fprintf(stderr,
                    "%s: stopped during relaxation; checkpoint %s; continue with --resume %s\n",
@@ -443,13 +450,17 @@ int run(StageKind kind, int argc, char** argv) {
     // The first bending frame is a contact snapshot: record the initial force evaluation.
     find_pair_contacts(*scene.simulation)->set_recording(true);
     scene.simulation->initialize(std::nullopt, false);
-    std::filesystem::remove(relax_out);
-    std::filesystem::remove(relax_out + ".xdmf");
+    remove_output(relax_out);
     resumed_note.clear();
     a.resume.clear();
   }
-  const StageRun r = run_scene(scene, info, b, a, a.out, resumed_note, a.resume, cost);
-  if (r.exit_code == kExitOk) summarize(*scene.simulation, info.name);
+  const StageRun r =
+      run_scene(scene, info, b, a, a.out, resumed_note, a.resume, cost, a.periodic_checkpoints);
+  if (r.exit_code == kExitOk) {
+    summarize(*scene.simulation, info.name);
+    // The output supersedes the periodic checkpoints this process wrote.
+    if (a.periodic_checkpoints > 0) remove_output(sibling_path(a.out, "interrupted"));
+  }
   return r.exit_code;
 }
 

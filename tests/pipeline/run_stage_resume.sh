@@ -4,7 +4,8 @@
 # Claims: an interrupted stage resumes on the next run with the same config, input and build; a
 # rebuilt executable discards the checkpoint (and says how to keep it) unless
 # GRANBEAM_RESUME_ANY_BUILD=1, which resumes and logs the change of build; a changed config
-# discards the checkpoint even then.
+# discards the checkpoint even then; a stage killed outright (SIGKILL) after a periodic checkpoint
+# resumes from it, and GRANBEAM_CHECKPOINT_MINUTES sets the period the stage is given.
 set -u
 tmp=$1
 rm -rf "$tmp" && mkdir -p "$tmp"
@@ -13,20 +14,23 @@ fail() { echo "FAIL $*"; status=1; }
 wrapper=$(pwd)/pipeline/run_stage.sh
 cd "$tmp" || exit 1
 # The stand-in: interrupted (exit 3, writes the checkpoint) while the file 'interrupt' exists,
-# else writes its output, recording how it started.
+# killed by SIGKILL after a periodic checkpoint while 'kill' exists, else writes its output,
+# recording how it started and its checkpoint period.
 cat > granbeam-fake <<'FAKE'
 #!/bin/sh
-out="" how=""
+out="" how="" minutes=""
 while [ $# -gt 0 ]; do
   case $1 in
     --out) out=$2; shift ;;
     --config) how="config $2"; shift ;;
     --resume) how="resume $(cat "$2")"; shift ;;
+    --checkpoint-minutes) minutes=$2; shift ;;
   esac
   shift
 done
 if [ -e interrupt ]; then echo "segment of $how" > "${out%.h5}.interrupted.h5"; exit 3; fi
-echo "$how" > "$out"
+if [ -e kill ]; then echo "periodic of $how" > "${out%.h5}.interrupted.h5"; kill -9 $$; fi
+echo "$how every $minutes" > "$out"
 FAKE
 chmod +x granbeam-fake
 echo "a = 1" > cfg.toml
@@ -58,6 +62,15 @@ rm -f out.h5; touch interrupt; run > /dev/null; rm interrupt
 echo "a = 2" > cfg.toml
 rc=$(GRANBEAM_RESUME_ANY_BUILD=1 run)
 grep -q "^config cfg.toml" out.h5 || fail "4: a checkpoint of another config was resumed: $(cat out.h5)"
+
+rm -f out.h5; touch kill
+rc=$(GRANBEAM_CHECKPOINT_MINUTES=5 run); rm kill
+[ "$rc" = 137 ] || fail "5: the killed stage exited $rc, not 137"
+grep -q "periodic checkpoint out.interrupted.h5 kept" run.out || fail "5: no word of the kept checkpoint: $(cat run.out)"
+[ "$(GRANBEAM_CHECKPOINT_MINUTES=5 run)" = 0 ] || fail "5: the resumed stage failed"
+grep -q "^resume periodic of config cfg.toml every 5$" out.h5 || fail "5: the killed stage's checkpoint was not resumed with period 5: $(cat out.h5)"
+rm -f out.h5; run > /dev/null
+grep -q "every 30$" out.h5 || fail "6: the default checkpoint period is not 30 minutes: $(cat out.h5)"
 
 [ $status = 0 ] && echo "run_stage resume rules: all claims hold"
 exit $status

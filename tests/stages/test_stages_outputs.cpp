@@ -247,6 +247,22 @@ TEST(StagesOutputs, Bend_RecordingSnapshotsDoesNotChangeTheRun) {
 
 namespace {
 
+// Starts granbeam-<stage> with `args` (and --log-level warn) in a child process.
+pid_t spawn_stage(const std::string& stage, std::vector<std::string> args) {
+  const std::string prog = exe("granbeam-" + stage);
+  args.insert(args.begin(), prog);
+  args.insert(args.end(), {"--log-level", "warn"});
+  const pid_t pid = ::fork();
+  if (pid == 0) {
+    std::vector<char*> argv;
+    for (auto& a : args) argv.push_back(a.data());
+    argv.push_back(nullptr);
+    ::execv(prog.c_str(), argv.data());
+    ::_exit(127);
+  }
+  return pid;
+}
+
 // The make pipeline's rule: if <out>.interrupted.h5 exists, rerun the stage with
 // --resume <out>.interrupted.h5 --out <out>. Starts `stage` (input `in`, none for prepare),
 // sends SIGTERM once its run loop writes `running` (a temporary file) and has run a little,
@@ -257,18 +273,10 @@ void expect_sigterm_then_resume_gives(const std::string& stage, const std::strin
   const std::string base =
       (fs::temp_directory_path() / ("gb_sig_" + stage + std::to_string(::getpid()))).string();
   remove_outputs(base);
-  const pid_t pid = ::fork();
-  ASSERT_GE(pid, 0);
-  if (pid == 0) {
-    const std::string prog = exe("granbeam-" + stage), out = base + ".h5";
-    if (in.empty())
-      ::execl(prog.c_str(), prog.c_str(), "--config", kSmoke.c_str(), "--out", out.c_str(),
-              "--log-level", "warn", static_cast<char*>(nullptr));
-    else
-      ::execl(prog.c_str(), prog.c_str(), "--config", kSmoke.c_str(), "--in", in.c_str(), "--out",
-              out.c_str(), "--log-level", "warn", static_cast<char*>(nullptr));
-    ::_exit(127);
-  }
+  std::vector<std::string> args = {"--config", kSmoke, "--out", base + ".h5"};
+  if (!in.empty()) args.insert(args.end(), {"--in", in});
+  const pid_t pid = spawn_stage(stage, args);
+  ASSERT_GT(pid, 0);
   // Once the output's temporary file exists the run loop is going; let it run a little.
   const std::string tmp = base + running_suffix + std::to_string(pid);
   const auto t0 = std::chrono::steady_clock::now();
@@ -308,6 +316,59 @@ TEST(StagesOutputs, Jam_SigtermThenResumeGivesTheUninterruptedFile) {
 TEST(StagesOutputs, Bend_SigtermThenResumeGivesTheUninterruptedFile) {
   expect_sigterm_then_resume_gives("bend", (smoke_outputs() / "jammed.h5").string(), ".h5.tmp.",
                                    "bending.h5");
+}
+
+// A SIGKILL leaves no chance to checkpoint: what survives is the last periodic checkpoint
+// (--checkpoint-minutes, here at every frame). Killed once in the first segment and once in the
+// second, whose periodic checkpoints replace the very file it resumed from, the bend resumed a
+// third time ends with the bits of the uninterrupted run, and removes the checkpoint it superseded.
+TEST(StagesOutputs, Bend_SigkillAfterPeriodicCheckpointsThenResumeGivesTheUninterruptedFile) {
+  const std::string base =
+      (fs::temp_directory_path() / ("gb_kill_bend" + std::to_string(::getpid()))).string();
+  const std::string ckpt = base + ".interrupted.h5", out = base + ".h5";
+  const std::vector<std::string> every_frame = {"--checkpoint-minutes", "1e-9"};
+  remove_outputs(base);
+  // Runs until a periodic checkpoint of the loading phase (after the relaxation on the supports)
+  // differs in step from `before`, then kills.
+  auto kill_after_next_checkpoint = [&](std::vector<std::string> args, long long before) {
+    args.insert(args.end(), every_frame.begin(), every_frame.end());
+    const pid_t pid = spawn_stage("bend", args);
+    ASSERT_GT(pid, 0);
+    const auto t0 = std::chrono::steady_clock::now();
+    auto written = [&] {
+      if (!fs::exists(ckpt)) return false;
+      try {
+        const LoadedCheckpoint cp = read_checkpoint(ckpt);
+        return cp.meta.stage == "bend" && cp.state.step != before;
+      } catch (const std::exception&) {
+        return false;  // renamed away while read: look again
+      }
+    };
+    while (!written() && std::chrono::steady_clock::now() - t0 < std::chrono::seconds(120))
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    ::kill(pid, SIGKILL);
+    int status = 0;
+    ::waitpid(pid, &status, 0);
+    ASSERT_TRUE(WIFSIGNALED(status)) << "bend ended before SIGKILL (machine too fast?)";
+    EXPECT_FALSE(fs::exists(out));
+  };
+  kill_after_next_checkpoint(
+      {"--config", kSmoke, "--in", (smoke_outputs() / "jammed.h5").string(), "--out", out}, -1);
+  const LoadedCheckpoint first = read_checkpoint(ckpt);
+  EXPECT_EQ(first.meta.status, "interrupted");
+  EXPECT_NE(first.meta.note.find("periodic"), std::string::npos) << first.meta.note;
+  kill_after_next_checkpoint({"--resume", ckpt, "--out", out}, first.state.step);
+  EXPECT_GT(read_checkpoint(ckpt).state.step, first.state.step);
+  const CommandResult r = run_command(stage_cmd(
+      "bend", "--resume " + ckpt + " --out " + out + " --threads 2 --checkpoint-minutes 1e-9"));
+  ASSERT_EQ(r.code, 0) << r.output;
+  EXPECT_EQ(file_difference(smoke_outputs() / "bending.h5", out, provenance_or_travel), "");
+  EXPECT_EQ(read_checkpoint(out).cost.segments, 3);
+  EXPECT_FALSE(fs::exists(ckpt));
+  remove_outputs(base);
+  for (const auto& e : fs::directory_iterator(fs::temp_directory_path()))
+    if (e.path().filename().string().rfind(fs::path(base).filename().string(), 0) == 0)
+      fs::remove(e.path());  // the temporary files the kills left
 }
 
 TEST(StagesOutputs, Bend_CyclicUnloadsAndReloadsToEpsilonMax) {
