@@ -3,7 +3,9 @@
 // and every contact law. Each wall keeps a candidate list (particles within R + skin at the last
 // rebuild) with tangential history keyed by particle id, and reports the total force on it.
 // A wall may also (or only) act on membrane vertices, as frictionless spheres of radius
-// vertex_radius; their reaction enters the wall's force, hence the servo's measured load.
+// vertex_radius; their reaction enters the wall's force, hence the servo's measured load. The
+// vertices within reach keep a candidate list of their own, rebuilt when the vertices and the
+// walls have moved far enough (vertex_stale()), not at the grains' neighbour rebuilds.
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -18,6 +20,7 @@
 #include "sim/contact/particle_contacts.hpp"
 #include "sim/contact/time_scales.hpp"
 #include "sim/core/effect.hpp"
+#include "sim/neighbors/neighbor_list.hpp"
 
 namespace granbeam {
 
@@ -40,9 +43,14 @@ class WallContacts final : public Effect, public ContactReport {
         policy_(policy),
         candidates_(specs_.size()),
         buffer_(specs_.size()),
-        candidate_material_(specs_.size(), -1) {}
+        candidate_material_(specs_.size(), -1) {
+    for (const Spec& sp : specs_) on_membrane_ |= sp.acts_on.membrane;
+    if (on_membrane_) vertex_candidates_.resize(specs_.size());
+  }
 
   std::string name() const override { return Spec::kFamily; }
+  // Rebuilds of the membrane vertex candidates so far (own and at neighbour rebuilds); for tests.
+  std::size_t vertex_rebuild_count() const { return vertex_rebuilds_; }
   const std::vector<Spec>& specs() const { return specs_; }
 
   void advance(State& s, double dt) override {
@@ -71,6 +79,7 @@ class WallContacts final : public Effect, public ContactReport {
   }
 
   void on_rebuild(State& s, const Workspace&) override {
+    if (on_membrane_) rebuild_vertex_candidates(s);
     const ParticleArrays& p = s.particles;
     auto& walls = Spec::walls(s);
     for (std::size_t w = 0; w < specs_.size(); ++w) {
@@ -148,6 +157,7 @@ class WallContacts final : public Effect, public ContactReport {
         }
       }
     }
+    if (on_membrane_ && vertex_stale(s)) rebuild_vertex_candidates(s);
     for (std::size_t w = 0; w < specs_.size(); ++w) {
       const Spec& sp = specs_[w];
       const auto& wall = walls[w];
@@ -161,7 +171,8 @@ class WallContacts final : public Effect, public ContactReport {
         if constexpr (Tangential::kHasHistory) p.torque[c[k]] += buf[k].torque;
         total -= buf[k].f;
       }
-      if (sp.acts_on.membrane) total -= membrane_vertex_forces(sp, wall, s.membrane);
+      if (sp.acts_on.membrane)
+        total -= membrane_vertex_forces(sp, wall, vertex_candidates_[w], s.membrane);
       walls[w].force = total;
     }
   }
@@ -269,6 +280,13 @@ class WallContacts final : public Effect, public ContactReport {
            buffer_[w].capacity() * sizeof(Contribution);
       if constexpr (Tangential::kHasHistory) b += Spec::history(s)[w].bytes();
     }
+    return b + vertex_candidate_bytes();
+  }
+
+  // What the membrane-vertex candidates hold (0 when no wall acts on the membrane).
+  std::size_t vertex_candidate_bytes() const {
+    std::size_t b = (vertex_reference_.capacity() + wall_reference_.capacity()) * sizeof(Vec3);
+    for (const auto& c : vertex_candidates_) b += c.capacity() * sizeof(std::uint32_t);
     return b;
   }
 
@@ -356,14 +374,53 @@ class WallContacts final : public Effect, public ContactReport {
     }
   }
 
-  // Frictionless normal contacts of the membrane vertices (serial, in vertex order); returns
-  // the total force on the vertices.
+  // Whether a vertex that is no candidate of a wall may now touch it: the overlap of a vertex
+  // with a translating plane or cylinder changes by at most the vertex's displacement plus the
+  // wall's, and the non-candidates were at least vertex_skin() away at the rebuild.
+  bool vertex_stale(const State& s) const {
+    const auto& walls = Spec::walls(s);
+    if (wall_reference_.size() != walls.size()) return true;
+    double wall_motion = 0.0;
+    for (std::size_t w = 0; w < walls.size(); ++w)
+      wall_motion = std::max(wall_motion, norm(walls[w].point - wall_reference_[w]));
+    return !(max_displacement_since(s.membrane.position, vertex_reference_) + wall_motion <
+             0.5 * vertex_skin());
+  }
+  // The grains' skin: a rebuild is one pass over the vertices per wall (what every step cost
+  // before the candidate lists), needed once per half skin of motion.
+  double vertex_skin() const {
+    return skin_;
+  }
+
+  void rebuild_vertex_candidates(const State& s) {
+    const MembraneState& m = s.membrane;
+    const auto& walls = Spec::walls(s);
+    ++vertex_rebuilds_;
+    vertex_reference_ = m.position;
+    wall_reference_.resize(walls.size());
+    for (std::size_t w = 0; w < walls.size(); ++w) wall_reference_[w] = walls[w].point;
+    for (std::size_t w = 0; w < specs_.size(); ++w) {
+      std::vector<std::uint32_t>& c = vertex_candidates_[w];
+      c.clear();
+      if (!specs_[w].acts_on.membrane) continue;
+      const double r_v = specs_[w].acts_on.vertex_radius;
+      Vec3 n;
+      for (std::size_t v = 0; v < m.size(); ++v)
+        if (specs_[w].overlap(walls[w], m.position[v], r_v, n) > -vertex_skin())
+          c.push_back(static_cast<std::uint32_t>(v));
+    }
+  }
+
+  // Frictionless normal contacts of the membrane vertices (serial, in vertex order: the
+  // candidates ascend, and a vertex that is none does not touch); returns the total force on
+  // the vertices.
   Vec3 membrane_vertex_forces(const Spec& sp, const typename Spec::WallState& wall,
+                              const std::vector<std::uint32_t>& candidates,
                               MembraneState& m) const {
     const ContactParameters& cp = table_.pair(sp.acts_on.membrane_material, sp.material);
     const double r_v = sp.acts_on.vertex_radius, sqrt_r = std::sqrt(r_v);
     Vec3 total;
-    for (std::size_t v = 0; v < m.size(); ++v) {
+    for (const std::uint32_t v : candidates) {
       Vec3 n;
       const double xi = sp.overlap(wall, m.position[v], r_v, n);
       if (xi <= 0.0) continue;
@@ -382,6 +439,12 @@ class WallContacts final : public Effect, public ContactReport {
   std::vector<std::vector<std::uint32_t>> candidates_;
   std::vector<std::vector<Contribution>> buffer_;
   std::vector<int> candidate_material_;  // per wall: the candidates' common material, or -1
+  // Membrane vertices (only when a wall acts on them): per wall the vertices within
+  // vertex_skin() at the last vertex rebuild, and the vertex and wall positions then.
+  bool on_membrane_ = false;
+  std::vector<std::vector<std::uint32_t>> vertex_candidates_;
+  std::vector<Vec3> vertex_reference_, wall_reference_;
+  std::size_t vertex_rebuilds_ = 0;
 };
 
 }  // namespace granbeam

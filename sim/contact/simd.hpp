@@ -89,6 +89,10 @@ struct M4 {
 inline bool none(M4 m) {
   return _mm256_movemask_pd(m.m) == 0;
 }
+// Lane l of m as bit l.
+inline unsigned bits(M4 m) {
+  return static_cast<unsigned>(_mm256_movemask_pd(m.m));
+}
 
 // Rows r0..r3 of 4 doubles -> columns c0..c3 (a 4x4 transpose in registers).
 [[gnu::always_inline]] inline void transpose(V4 r0, V4 r1, V4 r2, V4 r3, V4& c0, V4& c1, V4& c2,
@@ -183,6 +187,9 @@ GRANBEAM_V4_BINOP(/)
 }
 inline bool none(M4 m) {
   return !(m.m[0] || m.m[1] || m.m[2] || m.m[3]);
+}
+inline unsigned bits(M4 m) {
+  return (m.m[0] ? 1u : 0u) | (m.m[1] ? 2u : 0u) | (m.m[2] ? 4u : 0u) | (m.m[3] ? 8u : 0u);
 }
 [[gnu::always_inline]] inline void transpose(V4 r0, V4 r1, V4 r2, V4 r3, V4& c0, V4& c1, V4& c2,
                                              V4& c3) {
@@ -354,6 +361,9 @@ struct M8 {
 }
 inline bool none(M8 m) {
   return m.m == 0;
+}
+inline unsigned bits(M8 m) {
+  return m.m;
 }
 [[gnu::always_inline]] inline M8 lanes_below(V8, int n) {
   return {static_cast<__mmask8>(n >= 8 ? 0xff : (1u << n) - 1u)};

@@ -80,7 +80,7 @@ class MembraneContacts final : public Effect, public ContactReport {
     // Each grain's contacts and the forces on the grain itself, in candidate order.
     const long long n = static_cast<long long>(grains_.size());
 #pragma omp parallel for schedule(dynamic, 32)
-    for (long long g = 0; g < n; ++g) grain_contacts(grains_[g], p, m, dt);
+    for (long long g = 0; g < n; ++g) grain_contacts(static_cast<std::uint32_t>(g), p, m, dt);
 
     // Serial, ordered: the reactions on the vertices and the compaction of the spring history,
     // over the live contacts only. The new history goes to buffers that are swapped with the
@@ -93,12 +93,14 @@ class MembraneContacts final : public Effect, public ContactReport {
     Vec3 total;
     double energy = 0.0;
     std::size_t count = 0;
-    for (const std::uint32_t i : grains_) {
-      for (std::uint32_t k = offset_[i]; k < offset_[i + 1]; ++k) {
+    for (std::size_t g = 0; g < grains_.size(); ++g) {
+      const std::uint32_t i = grains_[g];
+      for (std::uint32_t a = offset_[i]; a < hit_end_[g]; ++a) {
+        const std::uint32_t k = hit_[a];
         if (!(flags_[k] & kActive)) continue;
         const Slot& c = slot_[k];
         const std::uint32_t t = triangle_[k];
-        for (int j = 0; j < 3; ++j) m.force[m.triangles[3 * t + j]] -= c.f * c.w[j];
+        for (int j = 0; j < 3; ++j) m.force[tv_[3 * std::size_t{k} + j]] -= c.f * c.w[j];
         total -= c.f;
         energy += c.energy;
         ++count;
@@ -125,14 +127,8 @@ class MembraneContacts final : public Effect, public ContactReport {
   // Whether a triangle that was no candidate may now be within reach of a grain.
   bool stale(const State& s) const {
     const MembraneState& m = s.membrane;
-    if (reference_.size() != m.size()) return true;
     const double grains = max_motion_since(s.particles, grain_reference_, radius_reference_);
-    // A maximum does not depend on the order it is taken in: same value for any thread count.
-    double v2 = 0.0;
-    const long long nv = static_cast<long long>(m.size());
-#pragma omp parallel for schedule(static) reduction(max : v2)
-    for (long long v = 0; v < nv; ++v) v2 = std::max(v2, norm2(m.position[v] - reference_[v]));
-    return !(grains + std::sqrt(v2) < skin_);
+    return !(grains + max_displacement_since(m.position, reference_) < skin_);
   }
 
   void rebuild(const State& s) {
@@ -211,8 +207,13 @@ class MembraneContacts final : public Effect, public ContactReport {
       offset_[i + 1] = static_cast<std::uint32_t>(triangle_.size());
       if (offset_[i + 1] > offset_[i]) grains_.push_back(static_cast<std::uint32_t>(i));
     }
+    tv_.resize(3 * triangle_.size());
+    for (std::size_t k = 0; k < triangle_.size(); ++k)
+      for (int j = 0; j < 3; ++j) tv_[3 * k + j] = m.triangles[3 * triangle_[k] + j];
     slot_.assign(triangle_.size(), Slot{});
     flags_.assign(triangle_.size(), 0);
+    hit_.assign(triangle_.size(), 0);
+    hit_end_.assign(grains_.size(), 0);
   }
 
  public:
@@ -255,7 +256,8 @@ class MembraneContacts final : public Effect, public ContactReport {
   std::size_t allocated_bytes(const State& s) const override {
     const MembraneState& m = s.membrane;
     return offset_.capacity() * 4 + triangle_.capacity() * 4 + slot_.capacity() * sizeof(Slot) +
-           flags_.capacity() + grains_.capacity() * 4 +
+           flags_.capacity() + grains_.capacity() * 4 + tv_.capacity() * 4 +
+           (hit_.capacity() + hit_end_.capacity()) * 4 +
            (reference_.capacity() + grain_reference_.capacity()) * sizeof(Vec3) +
            radius_reference_.capacity() * sizeof(double) + history_begin_.capacity() * 4 +
            (next_particle_.capacity() + next_triangle_.capacity()) * 4 +
@@ -273,10 +275,13 @@ class MembraneContacts final : public Effect, public ContactReport {
   double love_weber_trace(const State& s) const override {
     const ParticleArrays& p = s.particles;
     double t = 0.0;
-    if (offset_.size() != p.size() + 1 || slot_.size() != triangle_.size()) return 0.0;
-    for (std::size_t i = 0; i < p.size(); ++i)
-      for (std::uint32_t k = offset_[i]; k < offset_[i + 1]; ++k)
-        if (flags_[k] & kActive) t += dot(slot_[k].f, slot_[k].point - p.position[i]);
+    if (offset_.size() != p.size() + 1 || hit_end_.size() != grains_.size()) return 0.0;
+    for (std::size_t g = 0; g < grains_.size(); ++g) {
+      const std::uint32_t i = grains_[g];
+      for (std::uint32_t a = offset_[i]; a < hit_end_[g]; ++a)
+        if (const std::uint32_t k = hit_[a]; flags_[k] & kActive)
+          t += dot(slot_[k].f, slot_[k].point - p.position[i]);
+    }
     return t;
   }
 
@@ -287,16 +292,25 @@ class MembraneContacts final : public Effect, public ContactReport {
     double w[3] = {0.0, 0.0, 0.0};
     double distance = 0.0, energy = 0.0;
   };
-  static constexpr std::uint8_t kHit = 1, kActive = 2;
+  static constexpr std::uint8_t kActive = 2;
 
-  static bool has_vertex(const MembraneState& m, std::uint32_t t, std::uint32_t v) {
-    return m.triangles[3 * t] == v || m.triangles[3 * t + 1] == v || m.triangles[3 * t + 2] == v;
+  // Whether candidate l's triangle has vertex v.
+  bool has_vertex(std::uint32_t l, std::uint32_t v) const {
+    const std::uint32_t* t = &tv_[3 * static_cast<std::size_t>(l)];
+    return t[0] == v || t[1] == v || t[2] == v;
   }
 
-  void grain_contacts(std::uint32_t i, ParticleArrays& p, const MembraneState& m, double dt) {
+  // Grain grains_[g]: its hits (candidates closer than its radius) go to hit_[offset_[i]..) in
+  // candidate order, hit_end_[g] marks their end; the live contacts among them get kActive.
+  void grain_contacts(std::uint32_t g, ParticleArrays& p, const MembraneState& m, double dt) {
+    const std::uint32_t i = grains_[g];
     const Vec3 x = p.position[i];
     const double r = p.radius[i];
     const std::uint32_t k0 = offset_[i], k1 = offset_[i + 1];
+    Slot* const slot = slot_.data();
+    std::uint8_t* const flags = flags_.data();
+    std::uint32_t* const hits = hit_.data() + k0;
+    std::uint32_t nh = 0;
     // 1. Closest point on every candidate triangle, V::kWidth at a time (the last group repeats
     // its last candidate in the unused lanes).
     using V = simd::Vd;
@@ -306,70 +320,79 @@ class MembraneContacts final : public Effect, public ContactReport {
     // sqrt(d2) < r is impossible when d2 exceeds r^2 by more than the rounding of either side:
     // the square root is taken for the near candidates only.
     const double r2_far = r * r * (1.0 + 1e-12);
+    const V far(r2_far);
     for (std::uint32_t k = k0; k < k1; k += W) {
       const int valid = static_cast<int>(std::min<std::uint32_t>(W, k1 - k));
       alignas(64) std::uint32_t ia[W], ib[W], ic[W];
       for (int l = 0; l < W; ++l) {
-        const std::uint32_t t = triangle_[k + static_cast<std::uint32_t>(std::min(l, valid - 1))];
-        ia[l] = m.triangles[3 * t], ib[l] = m.triangles[3 * t + 1], ic[l] = m.triangles[3 * t + 2];
+        const std::size_t c = 3 * static_cast<std::size_t>(k + std::min(l, valid - 1));
+        ia[l] = tv_[c], ib[l] = tv_[c + 1], ic[l] = tv_[c + 2];
       }
       const TrianglePoints<V> q = closest_points_on_triangles(px, py, pz, xv, ia, ib, ic);
       const V dx = px - q.x, dy = py - q.y, dz = pz - q.z;
+      const V dd = dx * dx + dy * dy + dz * dz;
+      // Lanes that may be hits: not d2 > r2_far (a NaN goes on to the test below, which drops it).
+      unsigned near = ~simd::bits(dd > far) & ((1u << valid) - 1u);
+      if (near == 0) continue;
       alignas(64) double d2[W], w0[W], w1[W], w2[W], qx[W], qy[W], qz[W];
-      (dx * dx + dy * dy + dz * dz).store(d2);
+      dd.store(d2);
       q.w0.store(w0), q.w1.store(w1), q.w2.store(w2);
       q.x.store(qx), q.y.store(qy), q.z.store(qz);
-      for (int l = 0; l < valid; ++l) {
-        flags_[k + l] = 0;
-        if (d2[l] > r2_far) continue;
+      for (; near != 0; near &= near - 1) {
+        const int l = __builtin_ctz(near);
         const double distance = std::sqrt(d2[l]);
         if (!(distance < r)) continue;
-        flags_[k + l] = kHit;
-        Slot& c = slot_[k + l];
-        c = Slot{};
+        const std::uint32_t kl = k + static_cast<std::uint32_t>(l);
+        hits[nh++] = kl;
+        flags[kl] = 0;
+        Slot& c = slot[kl];
         c.point = {qx[l], qy[l], qz[l]};
         c.w[0] = w0[l], c.w[1] = w1[l], c.w[2] = w2[l];
         c.distance = distance;
       }
     }
+    hit_end_[g] = k0 + nh;
     // 2. Local minima only, each once. Coincidence tolerance: far above round-off of the closest
     // point, far below any distance between two distinct contacts of one grain.
     const double tol = 1e-9 * r, tol2 = tol * tol;
-    for (std::uint32_t k = k0; k < k1; ++k) {
-      if (!(flags_[k] & kHit)) continue;
-      Slot& c = slot_[k];
-      const std::uint32_t t = triangle_[k];
+    for (std::uint32_t a = 0; a < nh; ++a) {
+      const std::uint32_t k = hits[a];
+      Slot& c = slot[k];
+      const std::uint32_t* tk = &tv_[3 * static_cast<std::size_t>(k)];
       const int zeros = (c.w[0] == 0.0) + (c.w[1] == 0.0) + (c.w[2] == 0.0);
       bool valid = true;
       if (zeros == 1) {  // on the edge opposite the vertex of zero weight
         const int j = c.w[0] == 0.0 ? 1 : (c.w[1] == 0.0 ? 2 : 0);  // edge (j, j+1)
-        const std::uint32_t ea = m.triangles[3 * t + j], eb = m.triangles[3 * t + (j + 1) % 3];
+        const std::uint32_t ea = tk[j], eb = tk[(j + 1) % 3];
         // The triangle across the edge (one, on a manifold mesh), if it is a hit.
-        for (std::uint32_t l = k0; l < k1; ++l)
-          if (l != k && (flags_[l] & kHit) && has_vertex(m, triangle_[l], ea) &&
-              has_vertex(m, triangle_[l], eb)) {
-            valid = norm2(slot_[l].point - c.point) <= tol2;
+        for (std::uint32_t b = 0; b < nh; ++b) {
+          const std::uint32_t l = hits[b];
+          if (l != k && has_vertex(l, ea) && has_vertex(l, eb)) {
+            valid = norm2(slot[l].point - c.point) <= tol2;
             break;
           }
+        }
       } else if (zeros == 2) {  // on a vertex: every triangle of its fan that is hit must agree
         const int j = c.w[0] != 0.0 ? 0 : (c.w[1] != 0.0 ? 1 : 2);
-        const std::uint32_t v = m.triangles[3 * t + j];
-        for (std::uint32_t l = k0; l < k1 && valid; ++l)
-          if (l != k && (flags_[l] & kHit) && has_vertex(m, triangle_[l], v))
-            valid = norm2(slot_[l].point - c.point) <= tol2;
+        const std::uint32_t v = tk[j];
+        for (std::uint32_t b = 0; b < nh && valid; ++b) {
+          const std::uint32_t l = hits[b];
+          if (l != k && has_vertex(l, v)) valid = norm2(slot[l].point - c.point) <= tol2;
+        }
       }
-      for (std::uint32_t l = k0; l < k && valid; ++l)
-        if ((flags_[l] & kActive) && norm2(slot_[l].point - c.point) <= tol2) valid = false;
-      if (valid) flags_[k] |= kActive;
+      for (std::uint32_t b = 0; b < a && valid; ++b) {
+        const std::uint32_t l = hits[b];
+        if ((flags[l] & kActive) && norm2(slot[l].point - c.point) <= tol2) valid = false;
+      }
+      if (valid) flags[k] = kActive;
     }
     // 3. Forces of the live contacts.
     [[maybe_unused]] std::uint64_t used = 0;  // previous springs already taken (bit per entry)
-    for (std::uint32_t k = k0; k < k1; ++k) {
-      if (!(flags_[k] & kActive)) continue;
-      Slot& c = slot_[k];
-      const std::uint32_t t = triangle_[k];
-      const std::uint32_t v[3] = {m.triangles[3 * t], m.triangles[3 * t + 1],
-                                  m.triangles[3 * t + 2]};
+    for (std::uint32_t a = 0; a < nh; ++a) {
+      const std::uint32_t k = hits[a];
+      if (!(flags[k] & kActive)) continue;
+      Slot& c = slot[k];
+      const std::uint32_t* v = &tv_[3 * static_cast<std::size_t>(k)];
       Vec3 nrm;
       if (c.distance > 0.0) {
         nrm = (x - c.point) * (1.0 / c.distance);
@@ -399,6 +422,7 @@ class MembraneContacts final : public Effect, public ContactReport {
           const double d2 = norm2(ms.contact_point[h] - c.point);
           if (!(used >> (h - h0) & 1u) && d2 < best) best = d2, pick = h;
         }
+        c.spring = Vec3{};
         if (pick < h1) {
           c.spring = ms.contact_spring[pick];
           used |= std::uint64_t{1} << (pick - h0);
@@ -414,10 +438,11 @@ class MembraneContacts final : public Effect, public ContactReport {
       }
     }
     // 4. The forces on the grain, in candidate order (only this grain's thread writes them).
-    for (std::uint32_t k = k0; k < k1; ++k) {
-      if (!(flags_[k] & kActive)) continue;
-      p.force[i] += slot_[k].f;
-      if constexpr (Tangential::kHasHistory) p.torque[i] += slot_[k].torque;
+    for (std::uint32_t a = 0; a < nh; ++a) {
+      const std::uint32_t k = hits[a];
+      if (!(flags[k] & kActive)) continue;
+      p.force[i] += slot[k].f;
+      if constexpr (Tangential::kHasHistory) p.torque[i] += slot[k].torque;
     }
   }
 
@@ -431,8 +456,11 @@ class MembraneContacts final : public Effect, public ContactReport {
   std::vector<double> radius_reference_;
   std::vector<std::uint32_t> offset_, triangle_;  // candidates per grain (CSR, ascending t)
   std::vector<std::uint32_t> grains_;             // grains with candidates, ascending
-  std::vector<Slot> slot_;
-  std::vector<std::uint8_t> flags_;  // per candidate: kHit, kActive
+  std::vector<std::uint32_t> tv_;       // per candidate: its triangle's 3 vertices (fixed mesh)
+  std::vector<Slot> slot_;              // per candidate, valid while it is a hit
+  std::vector<std::uint8_t> flags_;     // per candidate, valid while it is a hit: kActive or 0
+  std::vector<std::uint32_t> hit_;      // per grain (CSR like the candidates): its hits, in order
+  std::vector<std::uint32_t> hit_end_;  // per entry of grains_: where its hits end in hit_
   std::size_t rebuilds_ = 0;
   std::vector<std::uint32_t> history_begin_;
   // The spring history being compacted (swapped with MembraneState's each step).

@@ -157,6 +157,16 @@ double max_motion_since(const ParticleArrays& p, const std::vector<Vec3>& positi
   return std::sqrt(d2max) + grow_max;
 }
 
+double max_displacement_since(const std::vector<Vec3>& position,
+                              const std::vector<Vec3>& position_ref) {
+  if (position_ref.size() != position.size()) return std::numeric_limits<double>::infinity();
+  double d2max = 0.0;
+  const long long n = static_cast<long long>(position.size());
+#pragma omp parallel for schedule(static) reduction(max : d2max)
+  for (long long i = 0; i < n; ++i) d2max = std::max(d2max, norm2(position[i] - position_ref[i]));
+  return std::sqrt(d2max);
+}
+
 double NeighborList::max_motion_since_build(const ParticleArrays& p) const {
   return max_motion_since(p, position_at_build_, radius_at_build_);
 }

@@ -47,6 +47,11 @@ class NeighborList {
 double max_motion_since(const ParticleArrays& p, const std::vector<Vec3>& position_ref,
                         const std::vector<double>& radius_ref);
 
+// The largest displacement of points (membrane vertices) since reference positions (infinite
+// when the sizes differ); the same value for any thread count.
+double max_displacement_since(const std::vector<Vec3>& position,
+                              const std::vector<Vec3>& position_ref);
+
 // Pair key from two stable ids, independent of order.
 inline std::uint64_t pair_key(std::uint32_t a, std::uint32_t b) {
   return a < b ? (std::uint64_t{a} << 32 | b) : (std::uint64_t{b} << 32 | a);

@@ -9,6 +9,9 @@
 #include <map>
 #include <regex>
 
+#include "sim/boundaries/wall_contacts.hpp"
+#include "sim/contact/hertz_brilliantov_normal.hpp"
+#include "sim/contact/tangential_laws.hpp"
 #include "sim/io/hdf5_util.hpp"
 #include "tests/cli.hpp"
 #include "tests/common.hpp"
@@ -98,12 +101,34 @@ TEST(EffectsCostNothing, NoMembraneNoWalls_NoStateNoEffectNoOutputAndRunReportsO
   fs::remove(out.string() + ".xdmf");
 }
 
-TEST(EffectsCostNothing, FrictionlessMoldOnTheMembraneOnly_PlanesHoldNoBytes) {
+TEST(EffectsCostNothing, FrictionlessMoldOnTheMembraneOnly_PlanesHoldOnlyTheirVertexCandidates) {
   // The mold planes act on membrane vertices only and frictionlessly: no particle candidates,
-  // no buffers, no tangential history, even though grains and planes coexist.
+  // no buffers, no tangential history, even though grains and planes coexist. What they hold
+  // is what acting on the membrane needs: the vertices within reach of each plane and the
+  // positions their rebuild criterion measures motion from, bounded by the membrane's size.
   Scene s = load_validation("membrane_jamming.toml");
   const auto b = bytes_after(s, 2000);
-  EXPECT_EQ(b.at("planes"), 0u);
+  std::size_t vertex_bytes = 0;
+  for (const auto& e : s.simulation->effects()) {
+    if (e->name() != "planes") continue;
+    if (auto* w = dynamic_cast<
+            const WallContacts<PlaneSpec, HertzBrilliantovNormal, KruggelEmdenTangential>*>(
+            e.get()))
+      vertex_bytes = w->vertex_candidate_bytes();
+    else if (auto* f =
+                 dynamic_cast<const WallContacts<PlaneSpec, HertzBrilliantovNormal, NoTangential>*>(
+                     e.get()))
+      vertex_bytes = f->vertex_candidate_bytes();
+    else
+      FAIL() << "planes: not a Hertz-Brilliantov WallContacts";
+  }
+  const std::size_t nv = s.simulation->state().membrane.size(),
+                    nw = s.simulation->state().planes.size();
+  EXPECT_GT(vertex_bytes, 0u);
+  EXPECT_EQ(b.at("planes"), vertex_bytes);
+  // Reference positions of vertices and planes, and per plane at most every vertex (push_back
+  // capacity below twice the size).
+  EXPECT_LE(vertex_bytes, 24 * (nv + nw) + 2 * 4 * nv * nw);
   EXPECT_EQ(b.at("membrane_springs"), 0u);
   EXPECT_EQ(b.at("membrane_pressure"), 0u);
   EXPECT_EQ(b.at("background_damping"), 0u);
