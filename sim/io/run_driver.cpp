@@ -123,9 +123,11 @@ DriveResult drive(Simulation& sim, const DriveOptions& o) {
       record_cost();
       finish_provenance(prov);
       try {
+        const auto c0 = std::chrono::steady_clock::now();
         writer.write_copy(sim.state(), periodic, prov, o.before_close, interrupted);
         ++r.periodic_checkpoints;
-        spdlog::debug("{}: periodic checkpoint {} at step {}", meta.stage, interrupted, s);
+        spdlog::info("{}: periodic checkpoint {} at step {} ({:.3g} s)", meta.stage, interrupted, s,
+                     std::chrono::duration<double>(std::chrono::steady_clock::now() - c0).count());
       } catch (const std::exception& e) {
         // The run goes on, the previous checkpoint (if any) intact; the next try is a period on.
         spdlog::warn("{}: periodic checkpoint failed, run continues: {}", meta.stage, e.what());

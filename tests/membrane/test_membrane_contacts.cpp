@@ -69,6 +69,12 @@ struct PatchSetup {
   }
 };
 
+// The bit patterns of a vector, for exact comparisons with readable failure output.
+std::array<std::uint64_t, 3> bits(const Vec3& v) {
+  return {std::bit_cast<std::uint64_t>(v.x), std::bit_cast<std::uint64_t>(v.y),
+          std::bit_cast<std::uint64_t>(v.z)};
+}
+
 double hertz(const MaterialTable& mats, double xi) {
   return mats.pair(0, 1).hertz_factor * std::sqrt(kR) * std::pow(xi, 1.5);
 }
@@ -251,11 +257,6 @@ TEST(MembraneContacts, OwnCandidateRebuilds_GiveTheBitsOfRebuildingEveryStep) {
     p->state.particles.velocity[0] = (end - start) * (1.0 / (n * p->state.dt));
     p->forces(true);  // the one global rebuild of `own`
   }
-  auto bits = [](const Vec3& v) {
-    return std::array<std::uint64_t, 3>{std::bit_cast<std::uint64_t>(v.x),
-                                        std::bit_cast<std::uint64_t>(v.y),
-                                        std::bit_cast<std::uint64_t>(v.z)};
-  };
   int touching = 0;
   for (int k = 1; k <= n; ++k) {
     const Vec3 x = start + (end - start) * (static_cast<double>(k) / n);
@@ -311,11 +312,6 @@ TEST(WallVertexCandidates, OwnRebuilds_GiveTheBitsOfTestingEveryVertexAtEverySte
                                      ContactTimeStepPolicy{});
   }
   const std::vector<Vec3> flat = own.state.membrane.position;
-  auto bits = [](const Vec3& v) {
-    return std::array<std::uint64_t, 3>{std::bit_cast<std::uint64_t>(v.x),
-                                        std::bit_cast<std::uint64_t>(v.y),
-                                        std::bit_cast<std::uint64_t>(v.z)};
-  };
   int touching = 0;
   for (int k = 0; k <= n; ++k) {
     const double f = static_cast<double>(k) / n;
