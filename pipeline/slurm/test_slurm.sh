@@ -6,8 +6,9 @@
 # path names, replaced); stops the cluster on exit.
 #   1. inside one allocation: sbatch -n 2 --wrap 'make -j2 LAUNCH="srun --exclusive -n1 -c1" ...'
 #   2. one job per recipe from a login node: make LAUNCH="srun -n1 -c1 ..."; the jam stage gets
-#      a 1-minute limit with --signal=USR1@58, so SLURM interrupts it, make fails, and a second
-#      make (the resubmission) resumes it from its checkpoint.
+#      a 1-minute limit with --signal=USR1@58 (and, since SLURM's timer is coarse, the same USR1
+#      through scancel once it runs), so SLURM interrupts it, make fails, and a second make (the
+#      resubmission) resumes it from its checkpoint.
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 profile=${PROFILE:-smoke}
@@ -40,7 +41,19 @@ grep -q "run_stage.sh" "$state/alloc.out" || { echo "test-slurm: make ran no sta
 echo "test-slurm: 2. one job per recipe: $other (jam interrupted by the pre-timeout signal, then resumed)"
 jobs_root=runs-slurm-jobs/$profile/$other
 mk RUNS_ROOT=runs-slurm-jobs LAUNCH="srun -n1 -c1" "$jobs_root/packing.h5"
-if mk RUNS_ROOT=runs-slurm-jobs LAUNCH="srun -n1 -c1 --time=1 --signal=USR1@58" "$jobs_root/jammed.h5" > "$state/jobs1.out" 2>&1; then
+mk RUNS_ROOT=runs-slurm-jobs LAUNCH="srun -n1 -c1 --time=1 --signal=USR1@58" "$jobs_root/jammed.h5" > "$state/jobs1.out" 2>&1 &
+mkpid=$!
+# slurmctld checks time limits about every 30 s, so the pre-timeout USR1 may arrive only after
+# this short jam (~25 s) has finished. Once the stage runs, send it the same signal through SLURM
+# as well (scancel -s USR1 signals the job's steps, as --signal does); whichever comes first
+# interrupts it.
+for _ in $(seq 600); do
+  compgen -G "$jobs_root/jammed.h5.tmp.*" > /dev/null && break
+  sleep 0.1
+done
+sleep 2
+for job in $(squeue -h -o %i); do scancel -s USR1 "$job" || true; done
+if wait "$mkpid"; then
   echo "test-slurm: the jam stage finished before SLURM's signal; expected an interruption"; cat "$state/jobs1.out"; exit 1
 fi
 [ -f "$jobs_root/jammed.interrupted.h5" ] || { echo "test-slurm: no interrupted checkpoint:"; cat "$state/jobs1.out"; exit 1; }
