@@ -491,8 +491,10 @@ class ParticleContacts final : public Effect, public ContactReport {
     const ContactParameters& cp = table_.pair(m0, m0);
     const ParticleArrays& p = s.particles;
     V vxi, vyi, vzi, vxj, vyj, vzj;
-    simd::load_vec3s(&p.velocity.data()->x, own, vxi, vyi, vzi);
-    simd::load_vec3s(&p.velocity.data()->x, par, vxj, vyj, vzj);
+    // Owners precede their partners (i < j), so the owner's full-width read stays within the
+    // array (i <= n - 2) and so does the partner's read from one double before (j >= 1).
+    simd::load_vec3s_ahead(&p.velocity.data()->x, own, vxi, vyi, vzi);
+    simd::load_vec3s_behind(&p.velocity.data()->x, par, vxj, vyj, vzj);
     const V r = simd::sqrt(r2);
     const V inv_r = V(1.0) / r;
     const V nx = dx * inv_r, ny = dy * inv_r, nz = dz * inv_r;
@@ -510,8 +512,8 @@ class ParticleContacts final : public Effect, public ContactReport {
     double* acc = acc_.data();
     if constexpr (kT) {
       V wxi, wyi, wzi, wxj, wyj, wzj;
-      simd::load_vec3s(&p.angular_velocity.data()->x, own, wxi, wyi, wzi);
-      simd::load_vec3s(&p.angular_velocity.data()->x, par, wxj, wyj, wzj);
+      simd::load_vec3s_ahead(&p.angular_velocity.data()->x, own, wxi, wyi, wzi);
+      simd::load_vec3s_behind(&p.angular_velocity.data()->x, par, wxj, wyj, wzj);
       const V half(0.5);
       const V l_i = ri - half * xi, l_j = rj - half * xi;
       const V ax = wxi * l_i + wxj * l_j, ay = wyi * l_i + wyj * l_j, az = wzi * l_i + wzj * l_j;
@@ -534,9 +536,10 @@ class ParticleContacts final : public Effect, public ContactReport {
       simd::store_vec3s(spring, ks, sx, sy, sz);
       fx = fx + ftx, fy = fy + fty, fz = fz + ftz;
       const V cx = ny * ftz - nz * fty, cy = nz * ftx - nx * ftz, cz = nx * fty - ny * ftx;
-      const V mli = -l_i, mlj = -l_j;
-      simd::add_pair_rows8(acc, own, tgt, valid, fx, fy, fz, cx * mli, cy * mli, cz * mli, cx * mlj,
-                           cy * mlj, cz * mlj);
+      // Torques -l_i c on i and -l_j c on j; j's row subtracts l_j c (the same bits).
+      const V mli = -l_i;
+      simd::add_pair_rows8(acc, own, tgt, valid, fx, fy, fz, cx * mli, cy * mli, cz * mli, cx * l_j,
+                           cy * l_j, cz * l_j);
     } else {
       simd::add_pair_rows4(acc, own, tgt, valid, fx, fy, fz);
     }

@@ -9,9 +9,13 @@
 // names so that the kernel is written once:
 //   load_rows(rows, idx, a, b, c, d)   lanes l <- the 4-double row rows[4 idx[l] ..] (transposed)
 //   load_vec3s(base, idx, x, y, z)     lanes l <- the 3-vector base[3 idx[l] ..]
+//   load_vec3s_ahead(base, idx, ...)   the same with full 4-double loads, reading one double
+//                                       after each vector (idx[l] must not be the last one)
+//   load_vec3s_behind(base, idx, ...)  the same reading one double before (idx[l] >= 1)
 //   store_vec3s(base, idx, x, y, z)    the inverse (writes exactly three doubles per lane)
-//   add_pair_rows8(acc, i, j, n, f, ti, tj)  for lanes l < n in order: acc[8 i_l ..] +=
-//                                       [f 0 ti 0]_l, then acc[8 j_l ..] += [-f 0 tj 0]_l
+//   add_pair_rows8(acc, i, j, n, f, ti, uj)  for lanes l < n in order: acc[8 i_l ..] +=
+//                                       [f 0 ti 0]_l, then acc[8 j_l ..] -= [f 0 uj 0]_l
+//                                       (uj = -tj: x - y is x + (-y) in IEEE arithmetic)
 //   add_pair_rows4(acc, i, j, n, f)    the same with rows [f 0] of 4 doubles
 //   lanes_below(n)                     the mask of lanes l < n
 #include <cmath>
@@ -243,6 +247,18 @@ inline void store_xyz4(double* p, V4 x, V4 y, V4 z) {
   transpose(load3(base + 3 * idx[0]), load3(base + 3 * idx[1]), load3(base + 3 * idx[2]),
             load3(base + 3 * idx[3]), x, y, z, pad);
 }
+[[gnu::always_inline]] inline void load_vec3s_ahead(const double* base, const std::uint32_t* idx,
+                                                    V4& x, V4& y, V4& z) {
+  V4 pad;
+  transpose(V4::load(base + 3 * idx[0]), V4::load(base + 3 * idx[1]), V4::load(base + 3 * idx[2]),
+            V4::load(base + 3 * idx[3]), x, y, z, pad);
+}
+[[gnu::always_inline]] inline void load_vec3s_behind(const double* base, const std::uint32_t* idx,
+                                                     V4& x, V4& y, V4& z) {
+  V4 pad;
+  transpose(V4::load(base + 3 * idx[0] - 1), V4::load(base + 3 * idx[1] - 1),
+            V4::load(base + 3 * idx[2] - 1), V4::load(base + 3 * idx[3] - 1), pad, x, y, z);
+}
 [[gnu::always_inline]] inline void store_vec3s(double* base, const std::uint32_t* idx, V4 x, V4 y,
                                                V4 z) {
   V4 r0, r1, r2, r3;
@@ -251,39 +267,37 @@ inline void store_xyz4(double* p, V4 x, V4 y, V4 z) {
   store3(base + 3 * idx[2], r2), store3(base + 3 * idx[3], r3);
 }
 // Pair results of lanes l < n, in lane order: acc[8 i_l ..] += [f_l 0 ti_l 0] and then
-// acc[8 j_l ..] += [-f_l 0 tj_l 0] (rows of 8 doubles: force, torque).
+// acc[8 j_l ..] -= [f_l 0 uj_l 0] (rows of 8 doubles: force, torque; uj = -tj).
 [[gnu::always_inline]] inline void add_pair_rows8(double* acc, const std::uint32_t* i,
                                                   const std::uint32_t* j, int n, V4 fx, V4 fy,
-                                                  V4 fz, V4 tix, V4 tiy, V4 tiz, V4 tjx, V4 tjy,
-                                                  V4 tjz) {
-  V4 f[4], g[4], ti[4], tj[4];
+                                                  V4 fz, V4 tix, V4 tiy, V4 tiz, V4 ujx, V4 ujy,
+                                                  V4 ujz) {
+  V4 f[4], ti[4], uj[4];
   transpose(fx, fy, fz, V4(0.0), f[0], f[1], f[2], f[3]);
-  transpose(-fx, -fy, -fz, V4(0.0), g[0], g[1], g[2], g[3]);
   transpose(tix, tiy, tiz, V4(0.0), ti[0], ti[1], ti[2], ti[3]);
-  transpose(tjx, tjy, tjz, V4(0.0), tj[0], tj[1], tj[2], tj[3]);
+  transpose(ujx, ujy, ujz, V4(0.0), uj[0], uj[1], uj[2], uj[3]);
   for (int l = 0; l < 4; ++l) {
     if (l >= n) break;
     double* p = acc + 8 * std::size_t{i[l]};
     (V4::load(p) + f[l]).store(p);
     (V4::load(p + 4) + ti[l]).store(p + 4);
     double* q = acc + 8 * std::size_t{j[l]};
-    (V4::load(q) + g[l]).store(q);
-    (V4::load(q + 4) + tj[l]).store(q + 4);
+    (V4::load(q) - f[l]).store(q);
+    (V4::load(q + 4) - uj[l]).store(q + 4);
   }
 }
-// The same with rows of 4 doubles (force only).
+// The same with rows of 4 doubles (force only): acc[4 i_l ..] += f_l, acc[4 j_l ..] -= f_l.
 [[gnu::always_inline]] inline void add_pair_rows4(double* acc, const std::uint32_t* i,
                                                   const std::uint32_t* j, int n, V4 fx, V4 fy,
                                                   V4 fz) {
-  V4 f[4], g[4];
+  V4 f[4];
   transpose(fx, fy, fz, V4(0.0), f[0], f[1], f[2], f[3]);
-  transpose(-fx, -fy, -fz, V4(0.0), g[0], g[1], g[2], g[3]);
   for (int l = 0; l < 4; ++l) {
     if (l >= n) break;
     double* p = acc + 4 * std::size_t{i[l]};
     (V4::load(p) + f[l]).store(p);
     double* q = acc + 4 * std::size_t{j[l]};
-    (V4::load(q) + g[l]).store(q);
+    (V4::load(q) - f[l]).store(q);
   }
 }
 
@@ -399,8 +413,11 @@ namespace detail {
 }  // namespace detail
 
 namespace detail {
-[[gnu::always_inline]] inline __m512d rows_at(const double* rows, const std::uint32_t* idx, int l) {
-  return two_rows(_mm256_loadu_pd(rows + 4 * idx[l]), _mm256_loadu_pd(rows + 4 * idx[l + 4]));
+// [row idx[l] | row idx[l + 4]], rows of 4 doubles `stride` doubles apart.
+[[gnu::always_inline]] inline __m512d rows_at(const double* rows, const std::uint32_t* idx, int l,
+                                              std::size_t stride = 4) {
+  return two_rows(_mm256_loadu_pd(rows + stride * idx[l]),
+                  _mm256_loadu_pd(rows + stride * idx[l + 4]));
 }
 [[gnu::always_inline]] inline __m512d vec3s_at(const double* base, const std::uint32_t* idx,
                                                int l) {
@@ -427,6 +444,21 @@ namespace detail {
                           detail::vec3s_at(base, idx, 2), detail::vec3s_at(base, idx, 3), x.v, y.v,
                           z.v, pad);
 }
+[[gnu::always_inline]] inline void load_vec3s_ahead(const double* base, const std::uint32_t* idx,
+                                                    V8& x, V8& y, V8& z) {
+  __m512d pad;
+  detail::transpose_pairs(detail::rows_at(base, idx, 0, 3), detail::rows_at(base, idx, 1, 3),
+                          detail::rows_at(base, idx, 2, 3), detail::rows_at(base, idx, 3, 3), x.v,
+                          y.v, z.v, pad);
+}
+[[gnu::always_inline]] inline void load_vec3s_behind(const double* base, const std::uint32_t* idx,
+                                                     V8& x, V8& y, V8& z) {
+  __m512d pad;
+  detail::transpose_pairs(detail::rows_at(base - 1, idx, 0, 3),
+                          detail::rows_at(base - 1, idx, 1, 3),
+                          detail::rows_at(base - 1, idx, 2, 3),
+                          detail::rows_at(base - 1, idx, 3, 3), pad, x.v, y.v, z.v);
+}
 [[gnu::always_inline]] inline void store_vec3s(double* base, const std::uint32_t* idx, V8 x, V8 y,
                                                V8 z) {
   __m512d r[4];
@@ -435,33 +467,31 @@ namespace detail {
 }
 [[gnu::always_inline]] inline void add_pair_rows8(double* acc, const std::uint32_t* i,
                                                   const std::uint32_t* j, int n, V8 fx, V8 fy,
-                                                  V8 fz, V8 tix, V8 tiy, V8 tiz, V8 tjx, V8 tjy,
-                                                  V8 tjz) {
-  __m512d f[4], g[4], ti[4], tj[4];
+                                                  V8 fz, V8 tix, V8 tiy, V8 tiz, V8 ujx, V8 ujy,
+                                                  V8 ujz) {
+  __m512d f[4], ti[4], uj[4];
   detail::rows_of(fx, fy, fz, f);
-  detail::rows_of(-fx, -fy, -fz, g);
   detail::rows_of(tix, tiy, tiz, ti);
-  detail::rows_of(tjx, tjy, tjz, tj);
+  detail::rows_of(ujx, ujy, ujz, uj);
   for (int l = 0; l < 8; ++l) {
     if (l >= n) break;
     double* p = acc + 8 * std::size_t{i[l]};
     _mm512_storeu_pd(p, _mm512_add_pd(_mm512_loadu_pd(p), detail::join(f, ti, l)));
     double* q = acc + 8 * std::size_t{j[l]};
-    _mm512_storeu_pd(q, _mm512_add_pd(_mm512_loadu_pd(q), detail::join(g, tj, l)));
+    _mm512_storeu_pd(q, _mm512_sub_pd(_mm512_loadu_pd(q), detail::join(f, uj, l)));
   }
 }
 [[gnu::always_inline]] inline void add_pair_rows4(double* acc, const std::uint32_t* i,
                                                   const std::uint32_t* j, int n, V8 fx, V8 fy,
                                                   V8 fz) {
-  __m512d f[4], g[4];
+  __m512d f[4];
   detail::rows_of(fx, fy, fz, f);
-  detail::rows_of(-fx, -fy, -fz, g);
   for (int l = 0; l < 8; ++l) {
     if (l >= n) break;
     double* p = acc + 4 * std::size_t{i[l]};
     _mm256_storeu_pd(p, _mm256_add_pd(_mm256_loadu_pd(p), detail::row(f, l)));
     double* q = acc + 4 * std::size_t{j[l]};
-    _mm256_storeu_pd(q, _mm256_add_pd(_mm256_loadu_pd(q), detail::row(g, l)));
+    _mm256_storeu_pd(q, _mm256_sub_pd(_mm256_loadu_pd(q), detail::row(f, l)));
   }
 }
 
