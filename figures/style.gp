@@ -21,6 +21,12 @@ set border lw 0.8
 set tics scale 0.6 nomirror
 set key samplen 2 spacing 1.1 box opaque
 set datafile missing "NaN"
+# A round tic step (1, 2 or 5 times a power of ten) near `span / n`, for about n labelled tics on
+# an axis of that span (autofreq's choice overcrowds the short axes of beam maps).
+tic_step(span, n) = (span > 0 ? (e_ = 10**floor(log10(span / n)), f_ = span / n / e_, \
+  (f_ < 1.5 ? 1 : (f_ < 3.5 ? 2 : (f_ < 7.5 ? 5 : 10))) * e_) : 1)
+max2(a, b) = a > b ? a : b
+min2(a, b) = a < b ? a : b
 # Panel label "(a)" etc. in the top-left corner of the current plot.
 panel(k) = sprintf("(%c)", 96 + k)
 file_exists(f) = system("test -f '".f."' && echo 1 || echo 0") + 0
