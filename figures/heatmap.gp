@@ -17,6 +17,7 @@ do for [t in TERMINALS] {
   set ytics ("5" 5, "10" 10, "20" 20, "50" 50, "100" 100, "200" 200)
   set format y "%g"
   set style fill solid 1.0 noborder
+  set tmargin 2  # room for the panel labels above the plots
   unset key
   do for [k = 1:2] {
     set label 1 panel(k) at graph 0.0, 1.06
