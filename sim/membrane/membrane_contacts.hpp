@@ -388,6 +388,7 @@ class MembraneContacts final : public Effect, public ContactReport {
     }
     // 3. Forces of the live contacts.
     [[maybe_unused]] std::uint64_t used = 0;  // previous springs already taken (bit per entry)
+    const double sqrt_reff = std::sqrt(r);    // R_eff = R against the membrane
     for (std::uint32_t a = 0; a < nh; ++a) {
       const std::uint32_t k = hits[a];
       if (!(flags[k] & kActive)) continue;
@@ -400,7 +401,7 @@ class MembraneContacts final : public Effect, public ContactReport {
         nrm = normalized(area_vector(m.position[v[0]], m.position[v[1]], m.position[v[2]])) * -1.0;
       }
       const double xi = r - c.distance;
-      const double sqrt_xi = std::sqrt(xi), sqrt_reff = std::sqrt(r);
+      const double sqrt_xi = std::sqrt(xi);
       Vec3 v_q;
       double inv_mc = 0.0;
       for (int j = 0; j < 3; ++j) {
