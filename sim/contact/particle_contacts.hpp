@@ -63,6 +63,9 @@ class ParticleContacts final : public Effect, public ContactReport {
 
   std::string name() const override { return "contacts"; }
   bool needs_pair_list() const override { return true; }
+  // The fold visits every particle, so it can set force and torque to 0.0 + the contact sum.
+  bool can_assign_particle_forces() const override { return true; }
+  void assign_particle_forces(bool on) override { assign_ = on; }
 
   void on_rebuild(State& s, const Workspace& w) override {
     const std::size_t npairs = w.neighbors.pair_count();
@@ -451,8 +454,13 @@ class ParticleContacts final : public Effect, public ContactReport {
         double* c = acc + kRow * (n + m);
         for (std::size_t e = 0; e < kRow; ++e) a[e] += c[e], c[e] = 0.0;
       }
-      p.force[i] += Vec3{a[0], a[1], a[2]};
-      if constexpr (kT) p.torque[i] += Vec3{a[4], a[5], a[6]};
+      if (assign_) {  // 0.0 + x: the bits of zeroing, then adding
+        p.force[i] = Vec3{0.0 + a[0], 0.0 + a[1], 0.0 + a[2]};
+        p.torque[i] = kT ? Vec3{0.0 + a[4], 0.0 + a[5], 0.0 + a[6]} : Vec3{};
+      } else {
+        p.force[i] += Vec3{a[0], a[1], a[2]};
+        if constexpr (kT) p.torque[i] += Vec3{a[4], a[5], a[6]};
+      }
       for (std::size_t e = 0; e < kRow; ++e) a[e] = 0.0;
     }
   }
@@ -550,6 +558,7 @@ class ParticleContacts final : public Effect, public ContactReport {
   ContactTimeStepPolicy policy_;
   bool uniform_material_ = false;
   bool recording_ = false, recorded_ = false;
+  bool assign_ = false;  // the fold sets the particle forces instead of adding (first effect)
   std::vector<double> record_cap_, record_ft_;       // per pair, while recording (NaN: no contact)
   const NeighborList* evaluated_ = nullptr;          // the pair list of the last force evaluation
   std::vector<double> pair_sqrt_reff_, pair_m_eff_;  // per pair, when radii are fixed

@@ -47,6 +47,12 @@ class Effect {
   virtual double boundary_travel(const State&) const { return 0.0; }
   // Adds this effect's forces and torques to the state's accumulators.
   virtual void add_forces(State&, Workspace&) {}
+  // Whether add_forces can instead set every particle's force and torque to 0.0 + its own
+  // contribution (the bits of zeroing them first and adding), which spares the simulation a
+  // pass over the particles when this effect is the first. assign_particle_forces(true) asks it
+  // to; it is only called for the first effect.
+  virtual bool can_assign_particle_forces() const { return false; }
+  virtual void assign_particle_forces(bool) {}
   virtual std::vector<StabilityLimit> stability_limits(const State&) const { return {}; }
   // Potential energy stored by this effect (for conservation checks); 0 if dissipative only.
   virtual double potential_energy(const State&, const Workspace&) const { return 0.0; }

@@ -11,6 +11,8 @@ Simulation::Simulation(State state, EffectList effects, double skin)
   ws_.neighbors = NeighborList(skin);
   ws_.has_neighbors = std::any_of(effects_.begin(), effects_.end(),
                                   [](const auto& e) { return e->needs_pair_list(); });
+  first_assigns_ = !effects_.empty() && effects_.front()->can_assign_particle_forces();
+  if (first_assigns_) effects_.front()->assign_particle_forces(true);
 }
 
 std::vector<StabilityLimit> Simulation::stability_limits() const {
@@ -56,8 +58,11 @@ void Simulation::rebuild_if_needed(bool force) {
 void Simulation::compute_forces() {
   ParticleArrays& p = state_.particles;
   const long long n = static_cast<long long>(p.size());
+  // The first effect may set the particles' forces itself (Effect::can_assign_particle_forces).
+  if (!first_assigns_) {
 #pragma omp parallel for schedule(static)
-  for (long long i = 0; i < n; ++i) p.force[i] = Vec3{}, p.torque[i] = Vec3{};
+    for (long long i = 0; i < n; ++i) p.force[i] = Vec3{}, p.torque[i] = Vec3{};
+  }
   std::fill(state_.membrane.force.begin(), state_.membrane.force.end(), Vec3{});
   for (const auto& e : effects_) e->add_forces(state_, ws_);
 }

@@ -42,6 +42,7 @@ class Simulation {
   EffectList effects_;
   Workspace ws_;
   TimeStepChoice dt_choice_;
+  bool first_assigns_ = false;  // the first effect sets the particle forces (no zeroing pass)
 };
 
 }  // namespace granbeam
