@@ -456,7 +456,10 @@ class ParticleContacts final : public Effect, public ContactReport {
       }
       if (assign_) {  // 0.0 + x: the bits of zeroing, then adding
         p.force[i] = Vec3{0.0 + a[0], 0.0 + a[1], 0.0 + a[2]};
-        p.torque[i] = kT ? Vec3{0.0 + a[4], 0.0 + a[5], 0.0 + a[6]} : Vec3{};
+        if constexpr (kT)
+          p.torque[i] = Vec3{0.0 + a[4], 0.0 + a[5], 0.0 + a[6]};
+        else
+          p.torque[i] = Vec3{};
       } else {
         p.force[i] += Vec3{a[0], a[1], a[2]};
         if constexpr (kT) p.torque[i] += Vec3{a[4], a[5], a[6]};
