@@ -66,6 +66,12 @@ class ParticleContacts final : public Effect, public ContactReport {
   // The fold visits every particle, so it can set force and torque to 0.0 + the contact sum.
   bool can_assign_particle_forces() const override { return true; }
   void assign_particle_forces(bool on) override { assign_ = on; }
+  double* position_rows(std::size_t n) override {
+    if (!kHasVectorKernel || policy_.kernel != ContactKernel::Vectorized) return nullptr;
+    resize_rows(n);
+    rows_filled_ = true;
+    return rows_x_.data();
+  }
 
   void on_rebuild(State& s, const Workspace& w) override {
     const std::size_t npairs = w.neighbors.pair_count();
@@ -124,7 +130,8 @@ class ParticleContacts final : public Effect, public ContactReport {
     // inputs, so the grouping of pairs into lanes cannot change any bit.
 #pragma omp parallel
     {
-      if (vec) pack_rows(p);  // orphaned `omp for`, ends with a barrier
+      // Rows the drift has not filled (position_rows): orphaned `omp for`, ends with a barrier.
+      if (vec && !rows_filled_) pack_rows(p);
 #pragma omp for schedule(static)
       for (long long b = 0; b < nblocks; ++b) {
         if constexpr (kHasVectorKernel) {
@@ -137,6 +144,7 @@ class ParticleContacts final : public Effect, public ContactReport {
       }
       finalize(p);  // orphaned `omp for`
     }
+    rows_filled_ = false;
   }
 
   std::vector<StabilityLimit> stability_limits(const State& s) const override {
@@ -561,7 +569,8 @@ class ParticleContacts final : public Effect, public ContactReport {
   ContactTimeStepPolicy policy_;
   bool uniform_material_ = false;
   bool recording_ = false, recorded_ = false;
-  bool assign_ = false;  // the fold sets the particle forces instead of adding (first effect)
+  bool assign_ = false;       // the fold sets the particle forces instead of adding (first effect)
+  bool rows_filled_ = false;  // the drift has written rows_x_ for the next add_forces
   std::vector<double> record_cap_, record_ft_;       // per pair, while recording (NaN: no contact)
   const NeighborList* evaluated_ = nullptr;          // the pair list of the last force evaluation
   std::vector<double> pair_sqrt_reff_, pair_m_eff_;  // per pair, when radii are fixed

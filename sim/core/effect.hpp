@@ -53,6 +53,14 @@ class Effect {
   // to; it is only called for the first effect.
   virtual bool can_assign_particle_forces() const { return false; }
   virtual void assign_particle_forces(bool) {}
+  // Whether advance() changes particle radii (radius growth).
+  virtual bool changes_radii() const { return false; }
+  // Rows [x y z R] of n particles (4 doubles each) that add_forces reads, or nullptr. When no
+  // effect changes radii, the simulation's drift writes the new positions and the radii there,
+  // in the same pass as the positions themselves, for the first effect that returns rows; that
+  // effect then uses them in its next add_forces instead of packing them (a call means "these
+  // rows will be filled before your next add_forces").
+  virtual double* position_rows(std::size_t /*n*/) { return nullptr; }
   virtual std::vector<StabilityLimit> stability_limits(const State&) const { return {}; }
   // Potential energy stored by this effect (for conservation checks); 0 if dissipative only.
   virtual double potential_energy(const State&, const Workspace&) const { return 0.0; }

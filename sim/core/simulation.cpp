@@ -13,6 +13,8 @@ Simulation::Simulation(State state, EffectList effects, double skin)
                                   [](const auto& e) { return e->needs_pair_list(); });
   first_assigns_ = !effects_.empty() && effects_.front()->can_assign_particle_forces();
   if (first_assigns_) effects_.front()->assign_particle_forces(true);
+  radii_change_ = std::any_of(effects_.begin(), effects_.end(),
+                              [](const auto& e) { return e->changes_radii(); });
 }
 
 std::vector<StabilityLimit> Simulation::stability_limits() const {
@@ -40,12 +42,13 @@ void Simulation::initialize_from_checkpoint(double dt) {
   rebuild_if_needed(true);
 }
 
-void Simulation::rebuild_if_needed(bool force) {
+void Simulation::rebuild_if_needed(bool force, double motion) {
   double travel = 0.0;
   for (const auto& e : effects_) travel = std::max(travel, e->boundary_travel(state_));
   if (!force) {
     // Without a pair list the wall lists still follow particle motion and wall travel.
-    const bool stale = ws_.neighbors.needs_rebuild(state_.particles, travel);
+    const bool stale = motion >= 0.0 ? ws_.neighbors.needs_rebuild_for(motion, travel)
+                                     : ws_.neighbors.needs_rebuild(state_.particles, travel);
     if (!stale) return;
   }
   if (ws_.has_neighbors)
@@ -70,12 +73,23 @@ void Simulation::compute_forces() {
 void Simulation::step() {
   const double dt = state_.dt;
   ParticleArrays& p = state_.particles;
-  kick_drift(p, dt);
+  double motion = -1.0;
+  if (radii_change_) {
+    kick_drift(p, dt);
+  } else {
+    // Radii stay as they are until the forces: the drift also measures the motion since the
+    // last neighbour build and writes the position rows an effect asks for (one pass).
+    double* rows = nullptr;
+    for (const auto& e : effects_)
+      if ((rows = e->position_rows(p.size()))) break;
+    motion = kick_drift_tracked(p, dt, ws_.neighbors.position_at_build(),
+                                ws_.neighbors.radius_at_build(), rows);
+  }
   kick_drift(state_.membrane, dt);
   // Forces below belong to the end of the step (time-dependent loads such as the pressure ramp).
   state_.time += dt;
   for (const auto& e : effects_) e->advance(state_, dt);
-  rebuild_if_needed(false);
+  rebuild_if_needed(false, motion);
   compute_forces();
   half_kick(p, dt);
   half_kick(state_.membrane, dt);

@@ -35,7 +35,8 @@ class Simulation {
   void set_threads(int n) { ws_.threads = n; }
 
  private:
-  void rebuild_if_needed(bool force);
+  // motion: the particles' max_motion_since the last build when the drift computed it, else < 0.
+  void rebuild_if_needed(bool force, double motion = -1.0);
   void compute_forces();
 
   State state_;
@@ -43,6 +44,7 @@ class Simulation {
   Workspace ws_;
   TimeStepChoice dt_choice_;
   bool first_assigns_ = false;  // the first effect sets the particle forces (no zeroing pass)
+  bool radii_change_ = false;   // some effect changes radii in advance(): no fused drift
 };
 
 }  // namespace granbeam

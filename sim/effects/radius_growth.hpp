@@ -14,6 +14,7 @@ class RadiusGrowth final : public Effect {
   RadiusGrowth(double rate, std::vector<double> density_by_material)
       : rate_(rate), density_(std::move(density_by_material)) {}
   std::string name() const override { return "radius_growth"; }
+  bool changes_radii() const override { return true; }
   void advance(State& s, double dt) override {
     ParticleArrays& p = s.particles;
     const double factor = 1.0 + rate_ * dt;

@@ -172,8 +172,7 @@ double NeighborList::max_motion_since_build(const ParticleArrays& p) const {
 }
 
 bool NeighborList::needs_rebuild(const ParticleArrays& p, double max_wall_travel) const {
-  const double m = max_motion_since_build(p);
-  return m > 0.5 * skin_ || m + max_wall_travel > skin_;
+  return needs_rebuild_for(max_motion_since_build(p), max_wall_travel);
 }
 
 }  // namespace granbeam

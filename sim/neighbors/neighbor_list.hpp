@@ -21,6 +21,13 @@ class NeighborList {
   bool needs_rebuild(const ParticleArrays& p, double max_wall_travel) const;
   // Largest particle displacement plus radius growth since the last build.
   double max_motion_since_build(const ParticleArrays& p) const;
+  // needs_rebuild for a motion (max_motion_since_build's value) computed elsewhere.
+  bool needs_rebuild_for(double motion, double max_wall_travel) const {
+    return motion > 0.5 * skin_ || motion + max_wall_travel > skin_;
+  }
+  // The positions and radii at the last build (the references of max_motion_since_build).
+  const std::vector<Vec3>& position_at_build() const { return position_at_build_; }
+  const std::vector<double>& radius_at_build() const { return radius_at_build_; }
 
   double skin() const { return skin_; }
   std::size_t pair_count() const { return partner_.size(); }
