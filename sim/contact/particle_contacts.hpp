@@ -5,6 +5,14 @@
 // except the reactions on partners in another block, which go to a slot of their own and are
 // added after all blocks, in pair order. Nothing of this depends on the thread count, so the
 // result has the same bits for any number of threads.
+//
+// The vector kernel runs over a block's "near" pairs: the listed pairs that were within a margin
+// (a fiftieth of the neighbour skin) of touching when they were last filtered. They are filtered
+// again only when some particle has moved (or grown) by 0.45 margins since, which the drift
+// measures (motion_reference), or after a neighbour rebuild; a pair that is not near cannot touch
+// before then, and its spring was zeroed when it was filtered out. Near pairs that do not touch
+// contribute exact zeros (adding a zero leaves a sum unchanged) and get their springs zeroed, so
+// the touching pairs' sums are those of a list of the touching pairs alone.
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -66,6 +74,10 @@ class ParticleContacts final : public Effect, public ContactReport {
   // The fold visits every particle, so it can set force and torque to 0.0 + the contact sum.
   bool can_assign_particle_forces() const override { return true; }
   void assign_particle_forces(bool on) override { assign_ = on; }
+  MotionReference motion_reference() const override {
+    if (!kHasVectorKernel || policy_.kernel != ContactKernel::Vectorized) return {};
+    return {&near_position_, &near_radius_};
+  }
   double* position_rows(std::size_t n) override {
     if (!kHasVectorKernel || policy_.kernel != ContactKernel::Vectorized) return nullptr;
     resize_rows(n);
@@ -74,23 +86,15 @@ class ParticleContacts final : public Effect, public ContactReport {
   }
 
   void on_rebuild(State& s, const Workspace& w) override {
-    const std::size_t npairs = w.neighbors.pair_count();
     plan_blocks(s.particles.size(), w.neighbors);
+    near_margin_ = kNearFraction * w.neighbors.skin();
+    near_stale_ = true;
     evaluated_ = nullptr;  // until the next force evaluation
     recorded_ = false;
     const ParticleArrays& p = s.particles;
     uniform_material_ = true;
     for (std::size_t i = 1; i < p.size(); ++i) uniform_material_ &= p.material[i] == p.material[0];
-    if (policy_.radii_fixed) {
-      // Pure functions of the two radii and masses, computed exactly as in pair_scalar.
-      pair_sqrt_reff_.resize(npairs);
-      pair_m_eff_.resize(npairs);
-      for (std::size_t k = 0; k < npairs; ++k) {
-        const std::uint32_t i = w.neighbors.owner()[k], j = w.neighbors.partner()[k];
-        pair_sqrt_reff_[k] = std::sqrt(p.radius[i] * p.radius[j] / (p.radius[i] + p.radius[j]));
-        pair_m_eff_[k] = p.mass[i] * p.mass[j] / (p.mass[i] + p.mass[j]);
-      }
-    }
+    if (policy_.radii_fixed) cache_pair_radii(p, w.neighbors);
     if constexpr (kT) {
       const auto& own = w.neighbors.owner();
       const auto& par = w.neighbors.partner();
@@ -118,11 +122,16 @@ class ParticleContacts final : public Effect, public ContactReport {
     if constexpr (kHasVectorKernel)
       vec = policy_.kernel == ContactKernel::Vectorized && uniform_material_ && p.size() > 0 &&
             !recording_;
+    bool refilter = false;
     if (vec) {
       resize_rows(p.size());
-      const std::size_t nt = static_cast<std::size_t>(omp_get_max_threads());
-      if (scratch_.size() < nt) scratch_.resize(nt);
-      for (Scratch& sc : scratch_) sc.reserve(max_block_pairs_ + kW);
+      // Radii changed outside an effect (a stage scaling them between steps).
+      if (policy_.radii_fixed && p.radius_version != cached_radius_version_)
+        cache_pair_radii(p, nl);
+      // NaN or a negative value (not measured) refilters too.
+      refilter = near_stale_ || !(w.motion_since_reference >= 0.0 &&
+                                  w.motion_since_reference < kNearValid * near_margin_);
+      if (refilter) near_position_.resize(p.size()), near_radius_.resize(p.size());
     }
     const long long nblocks = static_cast<long long>(block_pairs_.size()) - 1;
     // One parallel region: pack rows (vector kernel), then the blocks, then the fold of the
@@ -136,7 +145,7 @@ class ParticleContacts final : public Effect, public ContactReport {
       for (long long b = 0; b < nblocks; ++b) {
         if constexpr (kHasVectorKernel) {
           if (vec) {
-            block_vector(s, nl, b, scratch_[static_cast<std::size_t>(omp_get_thread_num())]);
+            block_vector(s, nl, b, refilter);
             continue;
           }
         }
@@ -145,6 +154,7 @@ class ParticleContacts final : public Effect, public ContactReport {
       finalize(p);  // orphaned `omp for`
     }
     rows_filled_ = false;
+    if (refilter) near_stale_ = false, ++near_refilters_;
   }
 
   std::vector<StabilityLimit> stability_limits(const State& s) const override {
@@ -206,8 +216,16 @@ class ParticleContacts final : public Effect, public ContactReport {
                         sizeof(double) +
                     (target_.capacity() + cross_offset_.capacity() + block_pairs_.capacity()) *
                         sizeof(std::uint32_t);
-    for (const Scratch& sc : scratch_) b += sc.bytes();
+    b += (near_k_.capacity() + near_own_.capacity() + near_par_.capacity() + near_tgt_.capacity() +
+          near_count_.capacity()) *
+             sizeof(std::uint32_t) +
+         near_position_.capacity() * sizeof(Vec3) + near_radius_.capacity() * sizeof(double);
     return b;
+  }
+
+  // Force evaluations that refiltered the near pairs (the others reused them).
+  std::size_t near_refilters() const {
+    return near_refilters_;
   }
 
   const MaterialTable& materials() const {
@@ -257,18 +275,20 @@ class ParticleContacts final : public Effect, public ContactReport {
   struct PairResult {
     Vec3 f, ti, tj, d;
   };
-  // Per thread: the touching pairs of the block at hand (pair, owner, partner, target).
-  struct Scratch {
-    std::vector<std::uint32_t> k, own, par, tgt;
-    void reserve(std::size_t n) {
-      if (k.size() >= n) return;
-      k.resize(n), own.resize(n), par.resize(n), tgt.resize(n);
+
+  // sqrt(R_eff) and m_eff per pair (radii_fixed): pure functions of the two radii and masses,
+  // computed exactly as in pair_scalar; recomputed when radii changed since (set_radius).
+  void cache_pair_radii(const ParticleArrays& p, const NeighborList& nl) {
+    const std::size_t npairs = nl.pair_count();
+    pair_sqrt_reff_.resize(npairs);
+    pair_m_eff_.resize(npairs);
+    for (std::size_t k = 0; k < npairs; ++k) {
+      const std::uint32_t i = nl.owner()[k], j = nl.partner()[k];
+      pair_sqrt_reff_[k] = std::sqrt(p.radius[i] * p.radius[j] / (p.radius[i] + p.radius[j]));
+      pair_m_eff_[k] = p.mass[i] * p.mass[j] / (p.mass[i] + p.mass[j]);
     }
-    std::size_t bytes() const {
-      return (k.capacity() + own.capacity() + par.capacity() + tgt.capacity()) *
-             sizeof(std::uint32_t);
-    }
-  };
+    cached_radius_version_ = p.radius_version;
+  }
 
   // Blocks, targets and cross-block slots of a new pair list. Pair k (owner i, partner j) adds
   // its reaction to j's row when i and j share a block, else to row n + slot, where the slots
@@ -280,13 +300,8 @@ class ParticleContacts final : public Effect, public ContactReport {
     const std::uint32_t* rpair = nl.reverse_pair().data();
     const std::size_t nblocks = (n + kBlock - 1) / kBlock;
     block_pairs_.resize(nblocks + 1);
-    max_block_pairs_ = 0;
-    for (std::size_t b = 0; b <= nblocks; ++b) {
+    for (std::size_t b = 0; b <= nblocks; ++b)
       block_pairs_[b] = n == 0 ? 0 : off[std::min<std::size_t>(b * kBlock, n)];
-      if (b > 0)
-        max_block_pairs_ =
-            std::max<std::size_t>(max_block_pairs_, block_pairs_[b] - block_pairs_[b - 1]);
-    }
     target_.resize(nl.pair_count());
     cross_offset_.assign(n + 1, 0);
     std::uint32_t slot = 0;
@@ -299,6 +314,12 @@ class ParticleContacts final : public Effect, public ContactReport {
       cross_offset_[j + 1] = slot;
     }
     acc_.assign(kRow * (n + slot), 0.0);
+    // Block b's near pairs start at block_pairs_[b] + kNearPad b (room for the padding of its
+    // last group and for the compressed stores' overrun).
+    const std::size_t near_size = nl.pair_count() + kNearPad * (nblocks + 1);
+    near_k_.resize(near_size), near_own_.resize(near_size), near_par_.resize(near_size),
+        near_tgt_.resize(near_size);
+    near_count_.assign(nblocks, 0);
     lw_.assign(nblocks * kLw, 0.0);
   }
 
@@ -367,25 +388,55 @@ class ParticleContacts final : public Effect, public ContactReport {
     std::copy_n(lw, kLw, &lw_[static_cast<std::size_t>(b) * kLw]);
   }
 
-  // Lists block b's touching pairs (springs of the others are zeroed), then runs them through
-  // the vector kernel kW at a time; the last group repeats its last pair in the unused lanes,
-  // which store the same spring twice and add nothing.
-  void block_vector(State& s, const NeighborList& nl, long long b, Scratch& sc) {
+  // Block b through the vector kernel: refilters its near pairs first when asked (the springs of
+  // the pairs that are not near are zeroed), then runs them kW at a time; the last group repeats
+  // its last pair in the unused lanes, which store the same spring twice and add nothing.
+  void block_vector(State& s, const NeighborList& nl, long long b, bool refilter) {
+    const std::size_t base = block_pairs_[b] + kNearPad * static_cast<std::size_t>(b);
+    std::uint32_t* lk = near_k_.data() + base;
+    std::uint32_t* lo = near_own_.data() + base;
+    std::uint32_t* lp = near_par_.data() + base;
+    std::uint32_t* lt = near_tgt_.data() + base;
+    std::size_t count = near_count_[b];
+    if (refilter) {
+      count = filter_near(s, nl, b, lk, lo, lp, lt);
+      near_count_[b] = static_cast<std::uint32_t>(count);
+      for (std::size_t q = count; count > 0 && q % kW; ++q)
+        lk[q] = lk[count - 1], lo[q] = lo[count - 1], lp[q] = lp[count - 1], lt[q] = lt[count - 1];
+      const ParticleArrays& p = s.particles;
+      const std::size_t i0 = static_cast<std::size_t>(b) * kBlock,
+                        i1 = std::min<std::size_t>(p.size(), i0 + kBlock);
+      std::copy(p.position.begin() + i0, p.position.begin() + i1, near_position_.begin() + i0);
+      std::copy(p.radius.begin() + i0, p.radius.begin() + i1, near_radius_.begin() + i0);
+    }
+    simd::Sums8 lw;
+    unsigned q_lw = 0;  // touching pairs so far: the next one's sum is q_lw % 8
+    for (std::size_t q = 0; q < count; q += kW) {
+      const int valid = static_cast<int>(std::min<std::size_t>(kW, count - q));
+      if (policy_.radii_fixed)
+        q_lw = contacts<true>(s, lk + q, lo + q, lp + q, lt + q, valid, lw, q_lw);
+      else
+        q_lw = contacts<false>(s, lk + q, lo + q, lp + q, lt + q, valid, lw, q_lw);
+    }
+    lw.store(&lw_[static_cast<std::size_t>(b) * kLw]);
+  }
+
+  // Lists block b's near pairs (within near_margin_ of touching) and zeroes the springs of the
+  // others; returns their number.
+  std::size_t filter_near(State& s, const NeighborList& nl, long long b, std::uint32_t* lk,
+                          std::uint32_t* lo, std::uint32_t* lp, std::uint32_t* lt) {
     const std::uint32_t* own = nl.owner().data();
     const std::uint32_t* par = nl.partner().data();
     const std::uint32_t* tgt = target_.data();
     [[maybe_unused]] Vec3* spring = kT ? s.pair_history.spring.data() : nullptr;
     [[maybe_unused]] Vec3 sink;
-    std::uint32_t* lk = sc.k.data();
-    std::uint32_t* lo = sc.own.data();
-    std::uint32_t* lp = sc.par.data();
-    std::uint32_t* lt = sc.tgt.data();
+    const double margin = near_margin_;
     std::size_t count = 0;
     std::uint32_t k = block_pairs_[b];
     const std::uint32_t k_end = block_pairs_[b + 1];
 #if defined(GRANBEAM_SIMD_V8)
-    // Eight pairs at a time: the same touch test, lane by lane; the lists are compressed in
-    // registers (each store may write up to 8 entries past the count: the scratch has room).
+    // Eight pairs at a time, lane by lane; the lists are compressed in registers (each store may
+    // write up to 8 entries past the count: the block's part of the lists has room).
     const __m256i iota = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7);
     auto ld = [](const std::uint32_t* a) {
       return _mm256_loadu_si256(reinterpret_cast<const __m256i*>(a));
@@ -397,16 +448,16 @@ class ParticleContacts final : public Effect, public ContactReport {
       V xa, ya, za, ra, xb, yb, zb, rb;
       simd::load_rows(rows_x_.data(), own + k, xa, ya, za, ra);
       simd::load_rows(rows_x_.data(), par + k, xb, yb, zb, rb);
-      const V dx = xa - xb, dy = ya - yb, dz = za - zb, rs = ra + rb;
-      const __mmask8 touch = (dx * dx + dy * dy + dz * dz < rs * rs).m;
-      put(lk + count, touch, _mm256_add_epi32(_mm256_set1_epi32(static_cast<int>(k)), iota));
-      put(lo + count, touch, ld(own + k));
-      put(lp + count, touch, ld(par + k));
-      put(lt + count, touch, ld(tgt + k));
-      count += static_cast<std::size_t>(__builtin_popcount(touch));
+      const V dx = xa - xb, dy = ya - yb, dz = za - zb, rm = ra + rb + V(margin);
+      const __mmask8 near = (dx * dx + dy * dy + dz * dz < rm * rm).m;
+      put(lk + count, near, _mm256_add_epi32(_mm256_set1_epi32(static_cast<int>(k)), iota));
+      put(lo + count, near, ld(own + k));
+      put(lp + count, near, ld(par + k));
+      put(lt + count, near, ld(tgt + k));
+      count += static_cast<std::size_t>(__builtin_popcount(near));
       if constexpr (kT) {
-        // Zero the springs of the lanes out of contact: 8 springs are 24 consecutive doubles.
-        const std::uint32_t off = kSpread[static_cast<__mmask8>(~touch)];
+        // Zero the springs of the lanes not near: 8 springs are 24 consecutive doubles.
+        const std::uint32_t off = kSpread[static_cast<__mmask8>(~near)];
         if (off) {
           double* sp = &spring[k].x;
           const __m512d z = _mm512_setzero_pd();
@@ -421,31 +472,14 @@ class ParticleContacts final : public Effect, public ContactReport {
       const std::uint32_t i = own[k], j = par[k];
       const double* a = &rows_x_[4 * std::size_t{i}];
       const double* c = &rows_x_[4 * std::size_t{j}];
-      const double dx = a[0] - c[0], dy = a[1] - c[1], dz = a[2] - c[2], rs = a[3] + c[3];
-      const bool touch = dx * dx + dy * dy + dz * dz < rs * rs;
-      // Branch-free: a quarter of the listed pairs do not touch, in no predictable pattern.
+      const double dx = a[0] - c[0], dy = a[1] - c[1], dz = a[2] - c[2], rm = a[3] + c[3] + margin;
+      const bool near = dx * dx + dy * dy + dz * dz < rm * rm;
+      // Branch-free: which listed pairs are near follows no predictable pattern.
       lk[count] = k, lo[count] = i, lp[count] = j, lt[count] = tgt[k];
-      count += touch;
-      if constexpr (kT) *(touch ? &sink : &spring[k]) = Vec3{};
+      count += near;
+      if constexpr (kT) *(near ? &sink : &spring[k]) = Vec3{};
     }
-    if (count == 0) {
-      std::fill_n(&lw_[static_cast<std::size_t>(b) * kLw], kLw, 0.0);
-      return;
-    }
-    for (std::size_t q = count; q % kW; ++q)
-      lk[q] = lk[count - 1], lo[q] = lo[count - 1], lp[q] = lp[count - 1], lt[q] = lt[count - 1];
-    V lw[kLw / kW];
-    for (V& l : lw) l = V(0.0);
-    for (std::size_t q = 0; q < count; q += kW) {
-      const int valid = static_cast<int>(std::min<std::size_t>(kW, count - q));
-      V& l = lw[q / kW % (kLw / kW)];
-      if (policy_.radii_fixed)
-        contacts<true>(s, lk + q, lo + q, lp + q, lt + q, valid, l);
-      else
-        contacts<false>(s, lk + q, lo + q, lp + q, lt + q, valid, l);
-    }
-    for (int h = 0; h < kLw / kW; ++h)
-      lw[h].store(&lw_[static_cast<std::size_t>(b) * kLw + h * kW]);
+    return count;
   }
 
   // Adds every particle's cross-block slots (ascending pair order) to its row, the row to the
@@ -490,14 +524,18 @@ class ParticleContacts final : public Effect, public ContactReport {
     }
   }
 
-  // kW listed touching pairs at once (ks: pair, own/par: particles, tgt: row of the reaction):
-  // the same IEEE operations, in the same order, as pair_scalar with HertzBrilliantovNormal
-  // and KruggelEmdenTangential, so every lane has the reference path's bits (tested). Lanes
-  // l < valid add their results to the rows in lane order and f . d to lw.
+  // kW near pairs at once (ks: pair, own/par: particles, tgt: row of the reaction): for the
+  // touching ones the same IEEE operations, in the same order, as pair_scalar with
+  // HertzBrilliantovNormal and KruggelEmdenTangential, so every lane has the reference path's
+  // bits (tested); the others get exact zeros (force, torques and spring). Lanes l < valid add
+  // their results to the rows in lane order, and the touching ones f . d to lw, the q_lw-th
+  // touching pair of the block to sum q_lw % 8; returns q_lw plus the touching lanes.
   template <bool kCached>
-  [[gnu::always_inline]] inline void contacts(State& s, const std::uint32_t* ks,
-                                              const std::uint32_t* own, const std::uint32_t* par,
-                                              const std::uint32_t* tgt, int valid, V& lw) {
+  [[gnu::always_inline]] inline unsigned contacts(State& s, const std::uint32_t* ks,
+                                                  const std::uint32_t* own,
+                                                  const std::uint32_t* par,
+                                                  const std::uint32_t* tgt, int valid,
+                                                  simd::Sums8& lw, unsigned q_lw) {
     V xi_, yi, zi, ri, xj, yj, zj, rj;
     simd::load_rows(rows_x_.data(), own, xi_, yi, zi, ri);
     simd::load_rows(rows_x_.data(), par, xj, yj, zj, rj);
@@ -505,6 +543,7 @@ class ParticleContacts final : public Effect, public ContactReport {
     const V dx = xi_ - xj, dy = yi - yj, dz = zi - zj;
     const V rsum = ri + rj;
     const V r2 = dx * dx + dy * dy + dz * dz;
+    const auto touch = r2 < rsum * rsum;  // the reference path's test
     [[maybe_unused]] double* spring = kT ? &s.pair_history.spring.data()->x : nullptr;
     const int m0 = s.particles.material[0];
     const ContactParameters& cp = table_.pair(m0, m0);
@@ -517,7 +556,9 @@ class ParticleContacts final : public Effect, public ContactReport {
     const V r = simd::sqrt(r2);
     const V inv_r = V(1.0) / r;
     const V nx = dx * inv_r, ny = dy * inv_r, nz = dz * inv_r;
-    const V xi = rsum - r;
+    // A lane out of contact takes xi = 0: its normal force, k_t and damping are then exact zeros,
+    // and so is its tangential force (its spring is zeroed below).
+    const V xi = simd::select(touch, rsum - r, zero);
     const V sqrt_xi = simd::sqrt(xi);
     const V sqrt_reff =
         kCached ? V::gather(pair_sqrt_reff_.data(), ks) : simd::sqrt(ri * rj / rsum);
@@ -552,7 +593,8 @@ class ParticleContacts final : public Effect, public ContactReport {
       simd::load_vec3s(spring, ks, sx, sy, sz);
       Tangential::force_lanes(cp, sqrt_reff, sqrt_xi, m_eff, f_n, nx, ny, nz, vtx, vty, vtz,
                               V(s.dt), sx, sy, sz, ftx, fty, ftz);
-      simd::store_vec3s(spring, ks, sx, sy, sz);
+      simd::store_vec3s(spring, ks, simd::select(touch, sx, zero), simd::select(touch, sy, zero),
+                        simd::select(touch, sz, zero));
       fx = fx + ftx, fy = fy + fty, fz = fz + ftz;
       const V cx = ny * ftz - nz * fty, cy = nz * ftx - nx * ftz, cz = nx * fty - ny * ftx;
       // Torques -l_i c on i and -l_j c on j; j's row subtracts l_j c (the same bits).
@@ -562,7 +604,8 @@ class ParticleContacts final : public Effect, public ContactReport {
     } else {
       simd::add_pair_rows4(acc, own, tgt, valid, fx, fy, fz);
     }
-    lw = lw + simd::select(simd::lanes_below(zero, valid), fx * dx + fy * dy + fz * dz, zero);
+    return simd::add_selected_rotating(lw, q_lw, touch && simd::lanes_below(zero, valid),
+                                       fx * dx + fy * dy + fz * dz);
   }
 
   MaterialTable table_;
@@ -574,10 +617,19 @@ class ParticleContacts final : public Effect, public ContactReport {
   std::vector<double> record_cap_, record_ft_;       // per pair, while recording (NaN: no contact)
   const NeighborList* evaluated_ = nullptr;          // the pair list of the last force evaluation
   std::vector<double> pair_sqrt_reff_, pair_m_eff_;  // per pair, when radii are fixed
-  std::vector<Scratch> scratch_;                     // per thread
-  std::vector<Vec3> record_f_;                       // per pair, while recording
-  std::vector<std::uint32_t> block_pairs_;           // first pair of block b; last: pair count
-  std::size_t max_block_pairs_ = 0;
+  std::uint64_t cached_radius_version_ = 0;          // ParticleArrays::radius_version of them
+  // The near pairs (see the top of this file): per block, from block_pairs_[b] + kNearPad b.
+  static constexpr double kNearFraction = 0.02;  // margin = kNearFraction x neighbour skin
+  static constexpr double kNearValid = 0.45;     // refilter once motion >= kNearValid x margin
+  static constexpr std::size_t kNearPad = 8;
+  double near_margin_ = 0.0;
+  bool near_stale_ = true;
+  std::size_t near_refilters_ = 0;
+  std::vector<std::uint32_t> near_k_, near_own_, near_par_, near_tgt_, near_count_;
+  std::vector<Vec3> near_position_;  // positions and radii at the last refilter
+  std::vector<double> near_radius_;
+  std::vector<Vec3> record_f_;               // per pair, while recording
+  std::vector<std::uint32_t> block_pairs_;   // first pair of block b; last: pair count
   std::vector<std::uint32_t> target_;        // per pair: j, or n + cross slot
   std::vector<std::uint32_t> cross_offset_;  // per particle: CSR of its cross slots
   std::vector<double> acc_;                  // (n + slots) rows of kRow doubles

@@ -502,4 +502,40 @@ using Vd = V4;
 using Md = M4;
 #endif
 
+// Eight running sums of selected lane values, in a fixed order whatever the vector width:
+// add_selected_rotating(acc, q, m, v) adds the t-th lane of v selected by m (lanes in order) to
+// sum (q + t) % 8 and returns q + (lanes selected), so that the q-th value ever selected goes to
+// sum q % 8 (the Love-Weber trace of the pair kernel: touching pair q of a block in sum q % 8).
+#if defined(GRANBEAM_SIMD_V8)
+struct Sums8 {
+  V8 v = V8(0.0);
+  void store(double* p) const { v.store(p); }
+};
+[[gnu::always_inline]] inline unsigned add_selected_rotating(Sums8& acc, unsigned q, M8 m, V8 v) {
+  // Sum L takes the compressed value (L - r) mod 8, r = q mod 8; the compression zero-fills the
+  // lanes past the selected ones, and adding +0.0 leaves a sum that started at +0.0 unchanged.
+  alignas(64) static constexpr std::int64_t kRotate[8][8] = {
+      {0, 1, 2, 3, 4, 5, 6, 7}, {7, 0, 1, 2, 3, 4, 5, 6}, {6, 7, 0, 1, 2, 3, 4, 5},
+      {5, 6, 7, 0, 1, 2, 3, 4}, {4, 5, 6, 7, 0, 1, 2, 3}, {3, 4, 5, 6, 7, 0, 1, 2},
+      {2, 3, 4, 5, 6, 7, 0, 1}, {1, 2, 3, 4, 5, 6, 7, 0}};
+  const __m512d c = _mm512_maskz_compress_pd(m.m, v.v);
+  const __m512i idx = _mm512_load_si512(kRotate[q & 7u]);
+  acc.v = _mm512_add_pd(acc.v.v, _mm512_maskz_permutexvar_pd(0xff, idx, c));
+  return q + static_cast<unsigned>(__builtin_popcount(m.m));
+}
+#else
+struct Sums8 {
+  double v[8] = {};
+  void store(double* p) const {
+    for (int l = 0; l < 8; ++l) p[l] = v[l];
+  }
+};
+[[gnu::always_inline]] inline unsigned add_selected_rotating(Sums8& acc, unsigned q, M4 m, V4 v) {
+  const unsigned b = bits(m);
+  for (int l = 0; l < 4; ++l)
+    if (b >> l & 1u) acc.v[q++ & 7u] += v.lane(l);
+  return q;
+}
+#endif
+
 }  // namespace granbeam::simd

@@ -24,6 +24,15 @@ struct Workspace {
   NeighborList neighbors;
   bool has_neighbors = false;
   int threads = 1;
+  // The particles' max_motion_since the positions and radii of Effect::motion_reference, as the
+  // drift of this step measured it; < 0 when it was not measured (the effect must assume any).
+  double motion_since_reference = -1.0;
+};
+
+// Positions and radii an effect measures its own lists against (see Effect::motion_reference).
+struct MotionReference {
+  const std::vector<Vec3>* position = nullptr;
+  const std::vector<double>* radius = nullptr;
 };
 
 // A named time series column an effect adds to every output frame.
@@ -61,6 +70,11 @@ class Effect {
   // effect then uses them in its next add_forces instead of packing them (a call means "these
   // rows will be filled before your next add_forces").
   virtual double* position_rows(std::size_t /*n*/) { return nullptr; }
+  // Reference positions and radii (one per particle) an effect's own lists were built at, or
+  // none. When no effect changes radii, the drift measures max_motion_since them in its pass,
+  // for the first effect that has one, and leaves it in Workspace::motion_since_reference for
+  // that effect's add_forces.
+  virtual MotionReference motion_reference() const { return {}; }
   virtual std::vector<StabilityLimit> stability_limits(const State&) const { return {}; }
   // Potential energy stored by this effect (for conservation checks); 0 if dissipative only.
   virtual double potential_energy(const State&, const Workspace&) const { return 0.0; }

@@ -25,6 +25,7 @@ void ParticleArrays::add(const Vec3& x, const Vec3& v, const Vec3& w, double r, 
 
 void ParticleArrays::set_radius(std::size_t i, double r, double density) {
   radius[i] = r;
+  ++radius_version;
   mass[i] = density * (4.0 / 3.0) * std::numbers::pi * r * r * r;
   inv_mass[i] = 1.0 / mass[i];
   inv_inertia[i] = 1.0 / (0.4 * mass[i] * r * r);

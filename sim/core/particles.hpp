@@ -21,6 +21,8 @@ struct ParticleArrays {
   std::vector<double> inv_inertia;     // 1/(kg m^2), solid sphere I = (2/5) m R^2
   std::vector<std::uint32_t> id;       // stable id
   std::vector<std::int32_t> material;  // index into the material table
+  // Counts set_radius calls: what caches of radius-derived quantities compare against.
+  std::uint64_t radius_version = 0;
 
   std::size_t size() const { return position.size(); }
 

@@ -79,11 +79,21 @@ void Simulation::step() {
   } else {
     // Radii stay as they are until the forces: the drift also measures the motion since the
     // last neighbour build and writes the position rows an effect asks for (one pass).
-    double* rows = nullptr;
+    DriftTracking t;
+    t.position_ref = &ws_.neighbors.position_at_build();
+    t.radius_ref = &ws_.neighbors.radius_at_build();
     for (const auto& e : effects_)
-      if ((rows = e->position_rows(p.size()))) break;
-    motion = kick_drift_tracked(p, dt, ws_.neighbors.position_at_build(),
-                                ws_.neighbors.radius_at_build(), rows);
+      if ((t.rows = e->position_rows(p.size()))) break;
+    for (const auto& e : effects_) {
+      const MotionReference r = e->motion_reference();
+      if (r.position && r.radius) {
+        t.position_ref2 = r.position, t.radius_ref2 = r.radius;
+        break;
+      }
+    }
+    kick_drift_tracked(p, dt, t);
+    motion = t.motion;
+    ws_.motion_since_reference = t.motion2;
   }
   kick_drift(state_.membrane, dt);
   // Forces below belong to the end of the step (time-dependent loads such as the pressure ramp).
@@ -91,6 +101,7 @@ void Simulation::step() {
   for (const auto& e : effects_) e->advance(state_, dt);
   rebuild_if_needed(false, motion);
   compute_forces();
+  ws_.motion_since_reference = -1.0;  // measured for this step's forces only
   half_kick(p, dt);
   half_kick(state_.membrane, dt);
   ++state_.step;

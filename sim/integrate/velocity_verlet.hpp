@@ -35,44 +35,73 @@ inline void kick_drift(ParticleArrays& p, double dt) {
   }
 }
 
-// kick_drift that also returns max_motion_since(p, position_ref, radius_ref) of the new
-// positions (the same maximum, so the same value) and, when rows is not null, writes the rows
-// [x y z R] of the new positions: one pass over the particles instead of three.
-template <bool kRows>
-inline double kick_drift_tracked_impl(ParticleArrays& p, double dt,
-                                      const std::vector<Vec3>& position_ref,
-                                      const std::vector<double>& radius_ref, double* rows) {
+// What kick_drift_tracked measures and writes besides the kick and the drift.
+struct DriftTracking {
+  const std::vector<Vec3>* position_ref = nullptr;  // the neighbour list's references
+  const std::vector<double>* radius_ref = nullptr;
+  const std::vector<Vec3>* position_ref2 = nullptr;  // a second pair, or null
+  const std::vector<double>* radius_ref2 = nullptr;
+  double* rows = nullptr;               // rows [x y z R] to write, or null
+  double motion = 0.0, motion2 = -1.0;  // out: max_motion_since each pair (-1: no second pair)
+};
+
+template <bool kRows, bool kSecond>
+inline void kick_drift_tracked_impl(ParticleArrays& p, double dt, DriftTracking& t) {
   const double h = 0.5 * dt;
   const long long n = static_cast<long long>(p.size());
-  double d2max = 0.0, grow_max = 0.0;
-#pragma omp parallel for schedule(static) reduction(max : d2max, grow_max)
+  const Vec3* xr = t.position_ref->data();
+  const double* rr = t.radius_ref->data();
+  [[maybe_unused]] const Vec3* xr2 = kSecond ? t.position_ref2->data() : nullptr;
+  [[maybe_unused]] const double* rr2 = kSecond ? t.radius_ref2->data() : nullptr;
+  double* rows = t.rows;
+  double d2max = 0.0, grow_max = 0.0, d2max2 = 0.0, grow_max2 = 0.0;
+#pragma omp parallel for schedule(static) reduction(max : d2max, grow_max, d2max2, grow_max2)
   for (long long i = 0; i < n; ++i) {
     p.velocity[i] += p.force[i] * (h * p.inv_mass[i]);
     p.angular_velocity[i] += p.torque[i] * (h * p.inv_inertia[i]);
     p.position[i] += p.velocity[i] * dt;
-    d2max = std::max(d2max, norm2(p.position[i] - position_ref[i]));
-    grow_max = std::max(grow_max, p.radius[i] - radius_ref[i]);
+    d2max = std::max(d2max, norm2(p.position[i] - xr[i]));
+    grow_max = std::max(grow_max, p.radius[i] - rr[i]);
+    if constexpr (kSecond) {
+      d2max2 = std::max(d2max2, norm2(p.position[i] - xr2[i]));
+      grow_max2 = std::max(grow_max2, p.radius[i] - rr2[i]);
+    }
     if constexpr (kRows) {
       double* x = rows + 4 * i;
       x[0] = p.position[i].x, x[1] = p.position[i].y, x[2] = p.position[i].z, x[3] = p.radius[i];
     }
   }
-  return std::sqrt(d2max) + grow_max;
+  t.motion = std::sqrt(d2max) + grow_max;
+  t.motion2 = kSecond ? std::sqrt(d2max2) + grow_max2 : -1.0;
 }
 
-inline double kick_drift_tracked(ParticleArrays& p, double dt,
-                                 const std::vector<Vec3>& position_ref,
-                                 const std::vector<double>& radius_ref, double* rows) {
-  if (position_ref.size() != p.size() || radius_ref.size() != p.size()) {
+// kick_drift that also measures max_motion_since(p, position_ref, radius_ref) of the new
+// positions (the same maximum, so the same value), the same for a second pair of references
+// when given, and writes the rows [x y z R] of the new positions when asked: one pass over the
+// particles instead of up to four. A reference of the wrong size gives an infinite motion.
+inline void kick_drift_tracked(ParticleArrays& p, double dt, DriftTracking& t) {
+  const std::size_t n = p.size();
+  const bool first = t.position_ref->size() == n && t.radius_ref->size() == n;
+  const bool second = t.position_ref2 && t.position_ref2->size() == n && t.radius_ref2 &&
+                      t.radius_ref2->size() == n;
+  if (!first) {
+    // Only before the first build: no fusion needed.
     kick_drift(p, dt);
-    for (std::size_t i = 0; rows && i < p.size(); ++i) {
-      double* x = rows + 4 * i;
+    for (std::size_t i = 0; t.rows && i < n; ++i) {
+      double* x = t.rows + 4 * i;
       x[0] = p.position[i].x, x[1] = p.position[i].y, x[2] = p.position[i].z, x[3] = p.radius[i];
     }
-    return std::numeric_limits<double>::infinity();
+    t.motion = std::numeric_limits<double>::infinity();
+    t.motion2 = t.position_ref2 ? std::numeric_limits<double>::infinity() : -1.0;
+    return;
   }
-  return rows ? kick_drift_tracked_impl<true>(p, dt, position_ref, radius_ref, rows)
-              : kick_drift_tracked_impl<false>(p, dt, position_ref, radius_ref, nullptr);
+  if (t.rows)
+    second ? kick_drift_tracked_impl<true, true>(p, dt, t)
+           : kick_drift_tracked_impl<true, false>(p, dt, t);
+  else
+    second ? kick_drift_tracked_impl<false, true>(p, dt, t)
+           : kick_drift_tracked_impl<false, false>(p, dt, t);
+  if (t.position_ref2 && !second) t.motion2 = std::numeric_limits<double>::infinity();
 }
 
 // Membrane vertices: translation only; a fixed vertex has inv_mass = 0 and zero velocity, so the

@@ -1,6 +1,12 @@
 // The explicitly vectorised contact kernel gives exactly the bits of the scalar reference path.
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <fstream>
+#include <iterator>
+
+#include "sim/contact/particle_contacts.hpp"
+#include "sim/contact/tangential_laws.hpp"
 #include "tests/cli.hpp"
 #include "tests/common.hpp"
 
@@ -18,16 +24,66 @@ State run_kernel(const std::string& scene, const std::string& kernel, long steps
   return sim.state();
 }
 
+using FrictionalContacts = ParticleContacts<HertzBrilliantovNormal, KruggelEmdenTangential>;
+
+const FrictionalContacts* frictional_contacts(const Simulation& sim) {
+  for (const auto& e : sim.effects())
+    if (const auto* c = dynamic_cast<const FrictionalContacts*>(e.get())) return c;
+  return nullptr;
+}
+
+// The settling column without its radius-growth effect (which makes every step refilter): the
+// grains fall and stir under gravity, so contacts form and break between refilters.
+std::string column_without_growth() {
+  std::ifstream in(validation_scene("settling_column.toml"));
+  std::string text(std::istreambuf_iterator<char>(in), {});
+  const auto at = text.find("[effects.radius_growth]");
+  const auto end = text.find("[effects.background_damping]");
+  if (at == std::string::npos || end == std::string::npos || end < at) return {};
+  text.erase(at, end - at);
+  const auto path = scratch("column_without_growth.toml");
+  std::ofstream(path) << text;
+  return path.string();
+}
+
+struct KernelRun {
+  State state;
+  std::size_t refilters = 0;
+  long steps = 0;
+  double growth = 1.0;      // final over initial radius of particle 0
+  double love_weber = 0.0;  // the contacts' Love-Weber trace of the last force evaluation
+};
+
+// Steps the scene; every `scale_every` steps (0: never) scales all radii by 1.002 between steps,
+// as the prepare stage's growth does (no effect changes radii: the drift measures the growth).
+KernelRun run_scene(const std::string& scene, const std::string& kernel, long steps,
+                    long scale_every) {
+  Scene s = load_scene_file(scene, {"effects.contacts.kernel=\"" + kernel + "\""});
+  Simulation& sim = start(s);
+  const double r0 = sim.state().particles.radius.at(0);
+  for (long k = 0; k < steps; ++k) {
+    if (scale_every > 0 && k % scale_every == scale_every - 1) {
+      ParticleArrays& p = sim.state().particles;
+      for (std::size_t i = 0; i < p.size(); ++i) p.set_radius(i, p.radius[i] * 1.002, 2000.0);
+    }
+    sim.step();
+  }
+  const FrictionalContacts* c = frictional_contacts(sim);
+  return {sim.state(), c ? c->near_refilters() : 0, steps, sim.state().particles.radius[0] / r0,
+          c ? c->love_weber_trace(sim.state()) : 0.0};
+}
+
 }  // namespace
 
 TEST(VectorizedKernel, DensePeerPacking_MatchesScalarReferenceBitForBit) {
   const std::string scene =
       std::string(GRANBEAM_SOURCE_DIR) + "/experiments/bench/dense_packing_10k.toml";
-  const State a = run_kernel(scene, "vectorized", 300);
-  const State b = run_kernel(scene, "scalar", 300);
-  EXPECT_EQ(state_difference(a, b), "");
+  const KernelRun a = run_scene(scene, "vectorized", 300, 0);
+  const KernelRun b = run_scene(scene, "scalar", 300, 0);
+  EXPECT_EQ(state_difference(a.state, b.state), "");
+  EXPECT_EQ(a.love_weber, b.love_weber);
   std::size_t live = 0;
-  for (const Vec3& sp : a.pair_history.spring) live += sp != Vec3{};
+  for (const Vec3& sp : a.state.pair_history.spring) live += sp != Vec3{};
   EXPECT_GT(live, 20000u);  // most of the ~31k contacts carry a spring
 }
 
@@ -42,4 +98,33 @@ TEST(VectorizedKernel, FrictionlessGas_MatchesScalarReferenceBitForBit) {
   const State a = run_kernel(validation_scene("elastic_gas_in_box.toml"), "vectorized", 3000);
   const State b = run_kernel(validation_scene("elastic_gas_in_box.toml"), "scalar", 3000);
   EXPECT_EQ(state_difference(a, b), "");
+}
+
+TEST(VectorizedKernel, SettlingColumnBetweenNearRefilters_MatchesScalarReferenceBitForBit) {
+  // Between refilters the kernel evaluates only the pairs that were near contact: a pair it
+  // missed, or a spring it kept after a separation, would change these bits.
+  const std::string scene = column_without_growth();
+  ASSERT_FALSE(scene.empty());
+  const KernelRun a = run_scene(scene, "vectorized", 3000, 0);
+  const KernelRun b = run_scene(scene, "scalar", 3000, 0);
+  EXPECT_EQ(state_difference(a.state, b.state), "");
+  // The trace sums touching pair q of a block in sum q % 8 on both paths: the same bits.
+  EXPECT_EQ(a.love_weber, b.love_weber);
+  EXPECT_NE(a.love_weber, 0.0);
+  // Both paths ran: refilters happened, and most force evaluations reused the near pairs.
+  EXPECT_GT(a.refilters, 1u);
+  EXPECT_LT(a.refilters, static_cast<std::size_t>(a.steps / 2));
+  std::filesystem::remove(scene);
+}
+
+TEST(VectorizedKernel, RadiiScaledBetweenSteps_NearPairsFollowTheGrowthBitForBit) {
+  // Radii changed outside any effect (the prepare stage's growth) move surfaces without moving
+  // centres: the near pairs must be refiltered by the radius growth the drift measures.
+  const std::string scene = column_without_growth();
+  ASSERT_FALSE(scene.empty());
+  const KernelRun a = run_scene(scene, "vectorized", 2000, 100);
+  const KernelRun b = run_scene(scene, "scalar", 2000, 100);
+  EXPECT_EQ(state_difference(a.state, b.state), "");
+  EXPECT_NEAR(a.growth, std::pow(1.002, 20), 1e-12);  // all 20 scalings applied
+  std::filesystem::remove(scene);
 }
