@@ -126,8 +126,9 @@ class ParticleContacts final : public Effect, public ContactReport {
     if (vec) {
       resize_rows(p.size());
       // Radii changed outside an effect (a stage scaling them between steps).
+      // The near pairs hold copies of the cache: refilter with a new one.
       if (policy_.radii_fixed && p.radius_version != cached_radius_version_)
-        cache_pair_radii(p, nl);
+        cache_pair_radii(p, nl), near_stale_ = true;
       // NaN or a negative value (not measured) refilters too.
       refilter = near_stale_ || !(w.motion_since_reference >= 0.0 &&
                                   w.motion_since_reference < kNearValid * near_margin_);
@@ -219,7 +220,9 @@ class ParticleContacts final : public Effect, public ContactReport {
     b += (near_k_.capacity() + near_own_.capacity() + near_par_.capacity() + near_tgt_.capacity() +
           near_count_.capacity()) *
              sizeof(std::uint32_t) +
-         near_position_.capacity() * sizeof(Vec3) + near_radius_.capacity() * sizeof(double);
+         near_position_.capacity() * sizeof(Vec3) +
+         (near_radius_.capacity() + near_sqrt_reff_.capacity() + near_m_eff_.capacity()) *
+             sizeof(double);
     return b;
   }
 
@@ -319,6 +322,7 @@ class ParticleContacts final : public Effect, public ContactReport {
     const std::size_t near_size = nl.pair_count() + kNearPad * (nblocks + 1);
     near_k_.resize(near_size), near_own_.resize(near_size), near_par_.resize(near_size),
         near_tgt_.resize(near_size);
+    if (policy_.radii_fixed) near_sqrt_reff_.resize(near_size), near_m_eff_.resize(near_size);
     near_count_.assign(nblocks, 0);
     lw_.assign(nblocks * kLw, 0.0);
   }
@@ -408,15 +412,24 @@ class ParticleContacts final : public Effect, public ContactReport {
                         i1 = std::min<std::size_t>(p.size(), i0 + kBlock);
       std::copy(p.position.begin() + i0, p.position.begin() + i1, near_position_.begin() + i0);
       std::copy(p.radius.begin() + i0, p.radius.begin() + i1, near_radius_.begin() + i0);
+      if (policy_.radii_fixed) {  // the cached per-pair values in near order: plain loads
+        const std::size_t padded = (count + kW - 1) / kW * kW;
+        for (std::size_t q = 0; q < padded; ++q) {
+          near_sqrt_reff_[base + q] = pair_sqrt_reff_[lk[q]];
+          near_m_eff_[base + q] = pair_m_eff_[lk[q]];
+        }
+      }
     }
     simd::Sums8 lw;
     unsigned q_lw = 0;  // touching pairs so far: the next one's sum is q_lw % 8
     for (std::size_t q = 0; q < count; q += kW) {
       const int valid = static_cast<int>(std::min<std::size_t>(kW, count - q));
       if (policy_.radii_fixed)
-        q_lw = contacts<true>(s, lk + q, lo + q, lp + q, lt + q, valid, lw, q_lw);
+        q_lw = contacts<true>(s, lk + q, lo + q, lp + q, lt + q, near_sqrt_reff_.data() + base + q,
+                              near_m_eff_.data() + base + q, valid, lw, q_lw);
       else
-        q_lw = contacts<false>(s, lk + q, lo + q, lp + q, lt + q, valid, lw, q_lw);
+        q_lw =
+            contacts<false>(s, lk + q, lo + q, lp + q, lt + q, nullptr, nullptr, valid, lw, q_lw);
     }
     lw.store(&lw_[static_cast<std::size_t>(b) * kLw]);
   }
@@ -531,11 +544,10 @@ class ParticleContacts final : public Effect, public ContactReport {
   // their results to the rows in lane order, and the touching ones f . d to lw, the q_lw-th
   // touching pair of the block to sum q_lw % 8; returns q_lw plus the touching lanes.
   template <bool kCached>
-  [[gnu::always_inline]] inline unsigned contacts(State& s, const std::uint32_t* ks,
-                                                  const std::uint32_t* own,
-                                                  const std::uint32_t* par,
-                                                  const std::uint32_t* tgt, int valid,
-                                                  simd::Sums8& lw, unsigned q_lw) {
+  [[gnu::always_inline]] inline unsigned contacts(
+      State& s, const std::uint32_t* ks, const std::uint32_t* own, const std::uint32_t* par,
+      const std::uint32_t* tgt, [[maybe_unused]] const double* sqrt_reff_c,
+      [[maybe_unused]] const double* m_eff_c, int valid, simd::Sums8& lw, unsigned q_lw) {
     V xi_, yi, zi, ri, xj, yj, zj, rj;
     simd::load_rows(rows_x_.data(), own, xi_, yi, zi, ri);
     simd::load_rows(rows_x_.data(), par, xj, yj, zj, rj);
@@ -560,8 +572,7 @@ class ParticleContacts final : public Effect, public ContactReport {
     // and so is its tangential force (its spring is zeroed below).
     const V xi = simd::select(touch, rsum - r, zero);
     const V sqrt_xi = simd::sqrt(xi);
-    const V sqrt_reff =
-        kCached ? V::gather(pair_sqrt_reff_.data(), ks) : simd::sqrt(ri * rj / rsum);
+    const V sqrt_reff = kCached ? V::load(sqrt_reff_c) : simd::sqrt(ri * rj / rsum);
     const V vx = vxi - vxj, vy = vyi - vyj, vz = vzi - vzj;
     const V xi_dot = -(vx * nx + vy * ny + vz * nz);
     // Normal: HertzBrilliantovNormal::force, lane by lane.
@@ -583,7 +594,7 @@ class ParticleContacts final : public Effect, public ContactReport {
       const V vtx = vcx - nx * dn, vty = vcy - ny * dn, vtz = vcz - nz * dn;
       V m_eff;
       if constexpr (kCached) {
-        m_eff = V::gather(pair_m_eff_.data(), ks);
+        m_eff = V::load(m_eff_c);
       } else {
         const V mi = V::gather(p.mass.data(), own), mj = V::gather(p.mass.data(), par);
         m_eff = mi * mj / (mi + mj);
@@ -628,12 +639,13 @@ class ParticleContacts final : public Effect, public ContactReport {
   std::vector<std::uint32_t> near_k_, near_own_, near_par_, near_tgt_, near_count_;
   std::vector<Vec3> near_position_;  // positions and radii at the last refilter
   std::vector<double> near_radius_;
-  std::vector<Vec3> record_f_;               // per pair, while recording
-  std::vector<std::uint32_t> block_pairs_;   // first pair of block b; last: pair count
-  std::vector<std::uint32_t> target_;        // per pair: j, or n + cross slot
-  std::vector<std::uint32_t> cross_offset_;  // per particle: CSR of its cross slots
-  std::vector<double> acc_;                  // (n + slots) rows of kRow doubles
-  std::vector<double> lw_;                   // per block and lane: sum of f_i . d
+  std::vector<double> near_sqrt_reff_, near_m_eff_;  // the radii_fixed cache, in near order
+  std::vector<Vec3> record_f_;                       // per pair, while recording
+  std::vector<std::uint32_t> block_pairs_;           // first pair of block b; last: pair count
+  std::vector<std::uint32_t> target_;                // per pair: j, or n + cross slot
+  std::vector<std::uint32_t> cross_offset_;          // per particle: CSR of its cross slots
+  std::vector<double> acc_;                          // (n + slots) rows of kRow doubles
+  std::vector<double> lw_;                           // per block and lane: sum of f_i . d
   std::vector<double> rows_x_;
 };
 
