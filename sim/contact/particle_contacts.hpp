@@ -31,6 +31,7 @@
 #include "sim/contact/materials.hpp"
 #include "sim/contact/simd.hpp"
 #include "sim/contact/time_scales.hpp"
+#include "sim/core/aligned.hpp"
 #include "sim/core/effect.hpp"
 
 namespace granbeam {
@@ -317,9 +318,9 @@ class ParticleContacts final : public Effect, public ContactReport {
       cross_offset_[j + 1] = slot;
     }
     acc_.assign(kRow * (n + slot), 0.0);
-    // Block b's near pairs start at block_pairs_[b] + kNearPad b (room for the padding of its
-    // last group and for the compressed stores' overrun).
-    const std::size_t near_size = nl.pair_count() + kNearPad * (nblocks + 1);
+    // Block b's near pairs start at near_base(b), a multiple of 8 (aligned 8-lane loads), with
+    // room for the padding of its last group and for the compressed stores' overrun.
+    const std::size_t near_size = near_base(nblocks + 1);
     near_k_.resize(near_size), near_own_.resize(near_size), near_par_.resize(near_size),
         near_tgt_.resize(near_size);
     if (policy_.radii_fixed) near_sqrt_reff_.resize(near_size), near_m_eff_.resize(near_size);
@@ -396,7 +397,7 @@ class ParticleContacts final : public Effect, public ContactReport {
   // the pairs that are not near are zeroed), then runs them kW at a time; the last group repeats
   // its last pair in the unused lanes, which store the same spring twice and add nothing.
   void block_vector(State& s, const NeighborList& nl, long long b, bool refilter) {
-    const std::size_t base = block_pairs_[b] + kNearPad * static_cast<std::size_t>(b);
+    const std::size_t base = near_base(static_cast<std::size_t>(b));
     std::uint32_t* lk = near_k_.data() + base;
     std::uint32_t* lo = near_own_.data() + base;
     std::uint32_t* lp = near_par_.data() + base;
@@ -629,24 +630,29 @@ class ParticleContacts final : public Effect, public ContactReport {
   const NeighborList* evaluated_ = nullptr;          // the pair list of the last force evaluation
   std::vector<double> pair_sqrt_reff_, pair_m_eff_;  // per pair, when radii are fixed
   std::uint64_t cached_radius_version_ = 0;          // ParticleArrays::radius_version of them
-  // The near pairs (see the top of this file): per block, from block_pairs_[b] + kNearPad b.
+  // The near pairs (see the top of this file): per block, from near_base(b).
   static constexpr double kNearFraction = 0.02;  // margin = kNearFraction x neighbour skin
   static constexpr double kNearValid = 0.45;     // refilter once motion >= kNearValid x margin
-  static constexpr std::size_t kNearPad = 8;
+  static constexpr std::size_t kNearPad = 16;    // >= 8 (overrun) + 7 (padding) + 1
+  std::size_t near_base(std::size_t b) const {
+    const std::size_t first = b < block_pairs_.size() ? block_pairs_[b] : block_pairs_.back();
+    return (first + 7) / 8 * 8 + kNearPad * b;
+  }
   double near_margin_ = 0.0;
   bool near_stale_ = true;
   std::size_t near_refilters_ = 0;
-  std::vector<std::uint32_t> near_k_, near_own_, near_par_, near_tgt_, near_count_;
+  AlignedVector<std::uint32_t> near_k_, near_own_, near_par_, near_tgt_;
+  std::vector<std::uint32_t> near_count_;
   std::vector<Vec3> near_position_;  // positions and radii at the last refilter
   std::vector<double> near_radius_;
-  std::vector<double> near_sqrt_reff_, near_m_eff_;  // the radii_fixed cache, in near order
-  std::vector<Vec3> record_f_;                       // per pair, while recording
-  std::vector<std::uint32_t> block_pairs_;           // first pair of block b; last: pair count
-  std::vector<std::uint32_t> target_;                // per pair: j, or n + cross slot
-  std::vector<std::uint32_t> cross_offset_;          // per particle: CSR of its cross slots
-  std::vector<double> acc_;                          // (n + slots) rows of kRow doubles
-  std::vector<double> lw_;                           // per block and lane: sum of f_i . d
-  std::vector<double> rows_x_;
+  AlignedVector<double> near_sqrt_reff_, near_m_eff_;  // the radii_fixed cache, in near order
+  std::vector<Vec3> record_f_;                         // per pair, while recording
+  std::vector<std::uint32_t> block_pairs_;             // first pair of block b; last: pair count
+  std::vector<std::uint32_t> target_;                  // per pair: j, or n + cross slot
+  std::vector<std::uint32_t> cross_offset_;            // per particle: CSR of its cross slots
+  AlignedVector<double> acc_;     // (n + slots) rows of kRow doubles, one cache line each (kRow 8)
+  std::vector<double> lw_;        // per block and lane: sum of f_i . d
+  AlignedVector<double> rows_x_;  // rows [x y z R], two per cache line
 };
 
 }  // namespace granbeam
