@@ -4,6 +4,7 @@
 #include <cmath>
 #include <fstream>
 #include <iterator>
+#include <utility>
 
 #include "sim/contact/particle_contacts.hpp"
 #include "sim/contact/tangential_laws.hpp"
@@ -73,14 +74,21 @@ KernelRun run_scene(const std::string& scene, const std::string& kernel, long st
           c ? c->love_weber_trace(sim.state()) : 0.0};
 }
 
+// The vectorised and the scalar path on the same scene; their states must agree bit for bit.
+std::pair<KernelRun, KernelRun> both_kernels(const std::string& scene, long steps,
+                                             long scale_every) {
+  std::pair<KernelRun, KernelRun> r{run_scene(scene, "vectorized", steps, scale_every),
+                                    run_scene(scene, "scalar", steps, scale_every)};
+  EXPECT_EQ(state_difference(r.first.state, r.second.state), "");
+  return r;
+}
+
 }  // namespace
 
 TEST(VectorizedKernel, DensePeerPacking_MatchesScalarReferenceBitForBit) {
   const std::string scene =
       std::string(GRANBEAM_SOURCE_DIR) + "/experiments/bench/dense_packing_10k.toml";
-  const KernelRun a = run_scene(scene, "vectorized", 300, 0);
-  const KernelRun b = run_scene(scene, "scalar", 300, 0);
-  EXPECT_EQ(state_difference(a.state, b.state), "");
+  const auto [a, b] = both_kernels(scene, 300, 0);
   EXPECT_EQ(a.love_weber, b.love_weber);
   std::size_t live = 0;
   for (const Vec3& sp : a.state.pair_history.spring) live += sp != Vec3{};
@@ -105,9 +113,7 @@ TEST(VectorizedKernel, SettlingColumnBetweenNearRefilters_MatchesScalarReference
   // missed, or a spring it kept after a separation, would change these bits.
   const std::string scene = column_without_growth();
   ASSERT_FALSE(scene.empty());
-  const KernelRun a = run_scene(scene, "vectorized", 3000, 0);
-  const KernelRun b = run_scene(scene, "scalar", 3000, 0);
-  EXPECT_EQ(state_difference(a.state, b.state), "");
+  const auto [a, b] = both_kernels(scene, 3000, 0);
   // The trace sums touching pair q of a block in sum q % 8 on both paths: the same bits.
   EXPECT_EQ(a.love_weber, b.love_weber);
   EXPECT_NE(a.love_weber, 0.0);
@@ -122,9 +128,7 @@ TEST(VectorizedKernel, RadiiScaledBetweenSteps_NearPairsFollowTheGrowthBitForBit
   // centres: the near pairs must be refiltered by the radius growth the drift measures.
   const std::string scene = column_without_growth();
   ASSERT_FALSE(scene.empty());
-  const KernelRun a = run_scene(scene, "vectorized", 2000, 100);
-  const KernelRun b = run_scene(scene, "scalar", 2000, 100);
-  EXPECT_EQ(state_difference(a.state, b.state), "");
+  const KernelRun a = both_kernels(scene, 2000, 100).first;
   EXPECT_NEAR(a.growth, std::pow(1.002, 20), 1e-12);  // all 20 scalings applied
   std::filesystem::remove(scene);
 }
