@@ -21,8 +21,6 @@
 #include <string>
 #include <type_traits>
 
-#include <omp.h>
-
 #include <fmt/format.h>
 
 #include "sim/contact/contact_history.hpp"
