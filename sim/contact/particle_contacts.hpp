@@ -530,10 +530,8 @@ class ParticleContacts final : public Effect, public ContactReport {
   void pack_rows(const ParticleArrays& p) {
     const long long n = static_cast<long long>(p.size());
 #pragma omp for schedule(static)
-    for (long long i = 0; i < n; ++i) {
-      double* x = &rows_x_[4 * i];
-      x[0] = p.position[i].x, x[1] = p.position[i].y, x[2] = p.position[i].z, x[3] = p.radius[i];
-    }
+    for (long long i = 0; i < n; ++i)
+      write_position_row(p, static_cast<std::size_t>(i), &rows_x_[4 * i]);
   }
 
   // kW near pairs at once (ks: pair, own/par: particles, tgt: row of the reaction): for the

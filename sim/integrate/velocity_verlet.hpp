@@ -22,17 +22,22 @@ inline void half_kick(ParticleArrays& p, double dt) {
   }
 }
 
-// The first half kick and the drift (x += v dt) in one pass: the same operations per particle as
-// a half kick then a drift, so the same bits, with one sweep over the arrays instead of two.
+// The first half kick (h = dt/2) and the drift of particle i: the same operations as a half kick
+// then a drift, so the same bits.
+[[gnu::always_inline]] inline void kick_drift_one(ParticleArrays& p, long long i, double h,
+                                                  double dt) {
+  p.velocity[i] += p.force[i] * (h * p.inv_mass[i]);
+  p.angular_velocity[i] += p.torque[i] * (h * p.inv_inertia[i]);
+  p.position[i] += p.velocity[i] * dt;
+}
+
+// The first half kick and the drift (x += v dt) in one pass: one sweep over the arrays instead
+// of two.
 inline void kick_drift(ParticleArrays& p, double dt) {
   const double h = 0.5 * dt;
   const long long n = static_cast<long long>(p.size());
 #pragma omp parallel for schedule(static)
-  for (long long i = 0; i < n; ++i) {
-    p.velocity[i] += p.force[i] * (h * p.inv_mass[i]);
-    p.angular_velocity[i] += p.torque[i] * (h * p.inv_inertia[i]);
-    p.position[i] += p.velocity[i] * dt;
-  }
+  for (long long i = 0; i < n; ++i) kick_drift_one(p, i, h, dt);
 }
 
 // What kick_drift_tracked measures and writes besides the kick and the drift.
@@ -57,19 +62,14 @@ inline void kick_drift_tracked_impl(ParticleArrays& p, double dt, DriftTracking&
   double d2max = 0.0, grow_max = 0.0, d2max2 = 0.0, grow_max2 = 0.0;
 #pragma omp parallel for schedule(static) reduction(max : d2max, grow_max, d2max2, grow_max2)
   for (long long i = 0; i < n; ++i) {
-    p.velocity[i] += p.force[i] * (h * p.inv_mass[i]);
-    p.angular_velocity[i] += p.torque[i] * (h * p.inv_inertia[i]);
-    p.position[i] += p.velocity[i] * dt;
+    kick_drift_one(p, i, h, dt);
     d2max = std::max(d2max, norm2(p.position[i] - xr[i]));
     grow_max = std::max(grow_max, p.radius[i] - rr[i]);
     if constexpr (kSecond) {
       d2max2 = std::max(d2max2, norm2(p.position[i] - xr2[i]));
       grow_max2 = std::max(grow_max2, p.radius[i] - rr2[i]);
     }
-    if constexpr (kRows) {
-      double* x = rows + 4 * i;
-      x[0] = p.position[i].x, x[1] = p.position[i].y, x[2] = p.position[i].z, x[3] = p.radius[i];
-    }
+    if constexpr (kRows) write_position_row(p, static_cast<std::size_t>(i), rows + 4 * i);
   }
   t.motion = std::sqrt(d2max) + grow_max;
   t.motion2 = kSecond ? std::sqrt(d2max2) + grow_max2 : -1.0;
@@ -87,10 +87,7 @@ inline void kick_drift_tracked(ParticleArrays& p, double dt, DriftTracking& t) {
   if (!first) {
     // Only before the first build: no fusion needed.
     kick_drift(p, dt);
-    for (std::size_t i = 0; t.rows && i < n; ++i) {
-      double* x = t.rows + 4 * i;
-      x[0] = p.position[i].x, x[1] = p.position[i].y, x[2] = p.position[i].z, x[3] = p.radius[i];
-    }
+    for (std::size_t i = 0; t.rows && i < n; ++i) write_position_row(p, i, t.rows + 4 * i);
     t.motion = std::numeric_limits<double>::infinity();
     t.motion2 = t.position_ref2 ? std::numeric_limits<double>::infinity() : -1.0;
     return;
