@@ -134,24 +134,29 @@ class ParticleContacts final : public Effect, public ContactReport {
       if (refilter) near_position_.resize(p.size()), near_radius_.resize(p.size());
     }
     const long long nblocks = static_cast<long long>(block_pairs_.size()) - 1;
-    // One parallel region: pack rows (vector kernel), then the blocks, then the fold of the
-    // cross-block slots into the particles. Every pair's result is a pure function of its own
-    // inputs, so the grouping of pairs into lanes cannot change any bit.
+    // One parallel region: pack rows (vector kernel), then the blocks, each folded into its
+    // particles right after its pairs when the blocks its cross-block slots come from ran before
+    // it on the same thread (always with one thread: the rows are still in cache), then the fold
+    // of the other blocks. Every pair's result is a pure function of its own inputs, so the
+    // grouping of pairs into lanes cannot change any bit, and a particle's fold adds the same
+    // terms in the same order wherever it runs.
 #pragma omp parallel
     {
       // Rows the drift has not filled (position_rows): orphaned `omp for`, ends with a barrier.
       if (vec && !rows_filled_) pack_rows(p);
+      long long first = -1;  // this thread's first block: `static` gives one ascending chunk
 #pragma omp for schedule(static)
       for (long long b = 0; b < nblocks; ++b) {
+        if (first < 0) first = b;
         if constexpr (kHasVectorKernel) {
-          if (vec) {
-            block_vector(s, nl, b, refilter);
-            continue;
-          }
+          if (vec) block_vector(s, nl, b, refilter);
         }
-        block_scalar(s, nl, b);
+        if (!vec) block_scalar(s, nl, b);
+        const bool now = cross_source_[b] >= first;
+        folded_now_[b] = now;
+        if (now) fold_particles(p, static_cast<std::size_t>(b) * kBlock, block_end(b, p.size()));
       }
-      finalize(p);  // orphaned `omp for`
+      fold_rest(p, nblocks);  // orphaned `omp for`
     }
     rows_filled_ = false;
     if (refilter) near_stale_ = false, ++near_refilters_;
@@ -210,12 +215,15 @@ class ParticleContacts final : public Effect, public ContactReport {
   }
 
   std::size_t allocated_bytes(const State& s) const override {
-    std::size_t b = s.pair_history.bytes() +
-                    (rows_x_.capacity() + acc_.capacity() + lw_.capacity() +
-                     pair_sqrt_reff_.capacity() + pair_m_eff_.capacity()) *
-                        sizeof(double) +
-                    (target_.capacity() + cross_offset_.capacity() + block_pairs_.capacity()) *
-                        sizeof(std::uint32_t);
+    std::size_t b =
+        s.pair_history.bytes() +
+        (rows_x_.capacity() + acc_.capacity() + lw_.capacity() + pair_sqrt_reff_.capacity() +
+         pair_m_eff_.capacity()) *
+            sizeof(double) +
+        (target_.capacity() + cross_offset_.capacity() + block_pairs_.capacity() +
+         cross_source_.capacity() + rest_blocks_.capacity() + slot_particle_.capacity()) *
+            sizeof(std::uint32_t) +
+        folded_now_.capacity();
     b += (near_k_.capacity() + near_own_.capacity() + near_par_.capacity() + near_tgt_.capacity() +
           near_count_.capacity()) *
              sizeof(std::uint32_t) +
@@ -306,15 +314,24 @@ class ParticleContacts final : public Effect, public ContactReport {
       block_pairs_[b] = n == 0 ? 0 : off[std::min<std::size_t>(b * kBlock, n)];
     target_.resize(nl.pair_count());
     cross_offset_.assign(n + 1, 0);
+    cross_source_.resize(nblocks);
+    for (std::size_t b = 0; b < nblocks; ++b) cross_source_[b] = static_cast<std::uint32_t>(b);
+    folded_now_.assign(nblocks, 0);
     std::uint32_t slot = 0;
     for (std::size_t j = 0; j < n; ++j) {
       for (std::uint32_t m = roff[j]; m < roff[j + 1]; ++m) {
         const std::uint32_t k = rpair[m];
-        target_[k] = own[k] / kBlock == j / kBlock ? static_cast<std::uint32_t>(j)
-                                                   : static_cast<std::uint32_t>(n) + slot++;
+        const std::uint32_t from = own[k] / kBlock, to = static_cast<std::uint32_t>(j / kBlock);
+        target_[k] =
+            from == to ? static_cast<std::uint32_t>(j) : static_cast<std::uint32_t>(n) + slot++;
+        cross_source_[to] = std::min(cross_source_[to], from);
       }
       cross_offset_[j + 1] = slot;
     }
+    slot_particle_.resize(slot);
+    for (std::size_t j = 0; j < n; ++j)
+      for (std::uint32_t m = cross_offset_[j]; m < cross_offset_[j + 1]; ++m)
+        slot_particle_[m] = static_cast<std::uint32_t>(j);
     acc_.assign(kRow * (n + slot), 0.0);
     // Block b's near pairs start at near_base(b), a multiple of 8 (aligned 8-lane loads), with
     // room for the padding of its last group and for the compressed stores' overrun.
@@ -494,20 +511,45 @@ class ParticleContacts final : public Effect, public ContactReport {
     return count;
   }
 
-  // Adds every particle's cross-block slots (ascending pair order) to its row, the row to the
-  // particle's force and torque, and clears both for the next evaluation. Called inside a
-  // parallel region: the loop is shared among its threads.
-  void finalize(ParticleArrays& p) {
-    const long long n = static_cast<long long>(p.size());
-    double* acc = acc_.data();
-    const std::uint32_t* co = cross_offset_.data();
+  std::size_t block_end(long long b, std::size_t n) const {
+    return std::min<std::size_t>(n, (static_cast<std::size_t>(b) + 1) * kBlock);
+  }
+
+  // The blocks not folded right after their pairs, their particles shared among the threads of
+  // the parallel region this is called in (ends with a barrier).
+  void fold_rest(ParticleArrays& p, long long nblocks) {
+#pragma omp single
+    {
+      rest_blocks_.clear();
+      for (long long b = 0; b < nblocks; ++b)
+        if (!folded_now_[b]) rest_blocks_.push_back(static_cast<std::uint32_t>(b));
+    }
+    // Eighths of blocks, so that two threads share even a single block.
+    constexpr std::size_t kPart = kBlock / 8;
+    const long long parts = static_cast<long long>(rest_blocks_.size() * 8);
 #pragma omp for schedule(static)
-    for (long long i = 0; i < n; ++i) {
-      double* a = acc + kRow * i;
-      for (std::uint32_t m = co[i]; m < co[i + 1]; ++m) {
-        double* c = acc + kRow * (n + m);
-        for (std::size_t e = 0; e < kRow; ++e) a[e] += c[e], c[e] = 0.0;
-      }
+    for (long long u = 0; u < parts; ++u) {
+      const long long b = rest_blocks_[static_cast<std::size_t>(u / 8)];
+      const std::size_t i0 = static_cast<std::size_t>(b) * kBlock + kPart * (u % 8);
+      const std::size_t i1 = block_end(b, p.size());
+      fold_particles(p, std::min(i0, i1), std::min(i0 + kPart, i1));
+    }
+  }
+
+  // Adds the cross-block slots of particles i0..i1 (each particle's in ascending pair order) to
+  // their rows, the rows to the particles' forces and torques, and clears both for the next
+  // evaluation.
+  void fold_particles(ParticleArrays& p, std::size_t i0, std::size_t i1) {
+    const std::size_t n = p.size();
+    double* acc = acc_.data();
+    // The slots first, in ascending order: each particle's in ascending pair order, as one flat
+    // loop (a loop per particle over its 0, 1, 2 ... slots mispredicts its exit).
+    const std::uint32_t* sp = slot_particle_.data();
+    for (std::uint32_t m = cross_offset_[i0]; m < cross_offset_[i1]; ++m)
+      add_and_clear(acc + kRow * sp[m], acc + kRow * (n + m));
+    for (std::size_t i = i0; i < i1; ++i) {
+      double a[kRow];
+      take_row(a, acc + kRow * i);
       if (assign_) {  // 0.0 + x: the bits of zeroing, then adding
         p.force[i] = Vec3{0.0 + a[0], 0.0 + a[1], 0.0 + a[2]};
         if constexpr (kT)
@@ -518,8 +560,16 @@ class ParticleContacts final : public Effect, public ContactReport {
         p.force[i] += Vec3{a[0], a[1], a[2]};
         if constexpr (kT) p.torque[i] += Vec3{a[4], a[5], a[6]};
       }
-      for (std::size_t e = 0; e < kRow; ++e) a[e] = 0.0;
     }
+  }
+  // Rows of one cache line: restrict lets the compiler move each as a whole.
+  static void add_and_clear(double* __restrict a, double* __restrict c) {
+    for (std::size_t e = 0; e < kRow; ++e) a[e] += c[e];
+    for (std::size_t e = 0; e < kRow; ++e) c[e] = 0.0;
+  }
+  static void take_row(double* __restrict out, double* __restrict row) {
+    for (std::size_t e = 0; e < kRow; ++e) out[e] = row[e];
+    for (std::size_t e = 0; e < kRow; ++e) row[e] = 0.0;
   }
 
   // Particle rows [x y z R]: one 4-wide load per particle (velocities are read in place).
@@ -646,6 +696,10 @@ class ParticleContacts final : public Effect, public ContactReport {
   std::vector<std::uint32_t> block_pairs_;             // first pair of block b; last: pair count
   std::vector<std::uint32_t> target_;                  // per pair: j, or n + cross slot
   std::vector<std::uint32_t> cross_offset_;            // per particle: CSR of its cross slots
+  std::vector<std::uint32_t> slot_particle_;           // per cross slot: its particle (the partner)
+  std::vector<std::uint32_t> cross_source_;  // per block: the first block its cross slots come from
+  std::vector<char> folded_now_;             // per block: folded right after its pairs
+  std::vector<std::uint32_t> rest_blocks_;   // the blocks folded after all pairs
   AlignedVector<double> acc_;     // (n + slots) rows of kRow doubles, one cache line each (kRow 8)
   std::vector<double> lw_;        // per block and lane: sum of f_i . d
   AlignedVector<double> rows_x_;  // rows [x y z R], two per cache line
