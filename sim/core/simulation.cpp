@@ -27,6 +27,7 @@ std::vector<StabilityLimit> Simulation::stability_limits() const {
 }
 
 void Simulation::initialize(std::optional<double> user_dt, bool dt_override) {
+  settle();
   dt_choice_ = choose_time_step(stability_limits(), user_dt, dt_override);
   state_.dt = dt_choice_.dt;
   rebuild_if_needed(true);
@@ -34,6 +35,7 @@ void Simulation::initialize(std::optional<double> user_dt, bool dt_override) {
 }
 
 void Simulation::initialize_from_checkpoint(double dt) {
+  settle();
   dt_choice_ = TimeStepChoice{dt, {}, false};
   for (const StabilityLimit& l : stability_limits())
     if (dt_choice_.limiting.effect.empty() || l.dt_max < dt_choice_.limiting.dt_max)
@@ -70,12 +72,25 @@ void Simulation::compute_forces() {
   for (const auto& e : effects_) e->add_forces(state_, ws_);
 }
 
+void Simulation::set_deferred_kicks(bool on) {
+  defer_kicks_ = on;
+  if (!on) settle();
+}
+
+void Simulation::apply_pending_kick() {
+  kick_pending_ = false;
+  half_kick(state_.particles, state_.dt);
+}
+
 void Simulation::step() {
   const double dt = state_.dt;
   ParticleArrays& p = state_.particles;
   double motion = -1.0;
+  // The last step's second half kick, when pending, is done by the same pass as this one's first.
+  const bool twice = kick_pending_;
+  kick_pending_ = false;
   if (radii_change_) {
-    kick_drift(p, dt);
+    twice ? kick_drift<2>(p, dt) : kick_drift(p, dt);
   } else {
     // Radii stay as they are until the forces: the drift also measures the motion since the
     // last neighbour build and writes the position rows an effect asks for (one pass).
@@ -91,7 +106,7 @@ void Simulation::step() {
         break;
       }
     }
-    kick_drift_tracked(p, dt, t);
+    twice ? kick_drift_tracked<2>(p, dt, t) : kick_drift_tracked(p, dt, t);
     motion = t.motion;
     ws_.motion_since_reference = t.motion2;
   }
@@ -102,12 +117,16 @@ void Simulation::step() {
   rebuild_if_needed(false, motion);
   compute_forces();
   ws_.motion_since_reference = -1.0;  // measured for this step's forces only
-  half_kick(p, dt);
+  if (defer_kicks_)
+    kick_pending_ = true;
+  else
+    half_kick(p, dt);
   half_kick(state_.membrane, dt);
   ++state_.step;
 }
 
 double Simulation::kinetic_energy() const {
+  settle();
   const ParticleArrays& p = state_.particles;
   double e = 0.0;
   for (std::size_t i = 0; i < p.size(); ++i)
@@ -117,12 +136,14 @@ double Simulation::kinetic_energy() const {
 }
 
 double Simulation::potential_energy() const {
+  settle();
   double e = 0.0;
   for (const auto& ef : effects_) e += ef->potential_energy(state_, ws_);
   return e;
 }
 
 std::vector<Observable> Simulation::observables() const {
+  settle();
   std::vector<Observable> out{{"kinetic_energy", "J", {kinetic_energy()}}};
   for (const auto& e : effects_) {
     auto o = e->observables(state_);

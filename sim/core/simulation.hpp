@@ -19,14 +19,28 @@ class Simulation {
   void initialize_from_checkpoint(double dt);
   void step();
 
-  const State& state() const { return state_; }
-  State& state() { return state_; }
+  // With deferred kicks on, step() leaves the particles' second half kick pending and the next
+  // step() does it in the same pass as its first one (the same operations, so the same bits).
+  // Every access to the state below applies a pending kick first; step_count() and time() do
+  // not need it. Turning it off applies a pending kick.
+  void set_deferred_kicks(bool on);
+  long long step_count() const { return state_.step; }
+  double time() const { return state_.time; }
+
+  const State& state() const {
+    settle();
+    return state_;
+  }
+  State& state() {
+    settle();
+    return state_;
+  }
   const EffectList& effects() const { return effects_; }
   const Workspace& workspace() const { return ws_; }
   const TimeStepChoice& time_step() const { return dt_choice_; }
   std::vector<StabilityLimit> stability_limits() const;
 
-  double kinetic_energy() const;
+  double kinetic_energy() const;  // these four apply a pending kick too
   double potential_energy() const;
   std::vector<Observable> observables() const;
   // Bytes held for per-contact history (0 for a frictionless scene).
@@ -38,6 +52,12 @@ class Simulation {
   // motion: the particles' max_motion_since the last build when the drift computed it, else < 0.
   void rebuild_if_needed(bool force, double motion = -1.0);
   void compute_forces();
+  // Applies a pending second half kick. The state it completes is the one step() left, which is
+  // what a caller of the const accessors sees: logically const.
+  void settle() const {
+    if (kick_pending_) const_cast<Simulation*>(this)->apply_pending_kick();
+  }
+  void apply_pending_kick();
 
   State state_;
   EffectList effects_;
@@ -45,6 +65,8 @@ class Simulation {
   TimeStepChoice dt_choice_;
   bool first_assigns_ = false;  // the first effect sets the particle forces (no zeroing pass)
   bool radii_change_ = false;   // some effect changes radii in advance(): no fused drift
+  bool defer_kicks_ = false;    // set_deferred_kicks
+  bool kick_pending_ = false;   // the particles' second half kick of the last step is not done
 };
 
 }  // namespace granbeam

@@ -23,21 +23,28 @@ inline void half_kick(ParticleArrays& p, double dt) {
 }
 
 // The first half kick (h = dt/2) and the drift of particle i: the same operations as a half kick
-// then a drift, so the same bits.
+// then a drift, so the same bits. With kKicks = 2 the previous step's second half kick comes
+// first (the forces have not changed since): the same operations as half_kick, then this.
+template <int kKicks = 1>
 [[gnu::always_inline]] inline void kick_drift_one(ParticleArrays& p, long long i, double h,
                                                   double dt) {
-  p.velocity[i] += p.force[i] * (h * p.inv_mass[i]);
-  p.angular_velocity[i] += p.torque[i] * (h * p.inv_inertia[i]);
+  static_assert(kKicks == 1 || kKicks == 2);
+  const Vec3 dv = p.force[i] * (h * p.inv_mass[i]);
+  const Vec3 dw = p.torque[i] * (h * p.inv_inertia[i]);
+  if constexpr (kKicks == 2) p.velocity[i] += dv, p.angular_velocity[i] += dw;
+  p.velocity[i] += dv;
+  p.angular_velocity[i] += dw;
   p.position[i] += p.velocity[i] * dt;
 }
 
 // The first half kick and the drift (x += v dt) in one pass: one sweep over the arrays instead
-// of two.
+// of two; with kKicks = 2 also the previous step's second half kick.
+template <int kKicks = 1>
 inline void kick_drift(ParticleArrays& p, double dt) {
   const double h = 0.5 * dt;
   const long long n = static_cast<long long>(p.size());
 #pragma omp parallel for schedule(static)
-  for (long long i = 0; i < n; ++i) kick_drift_one(p, i, h, dt);
+  for (long long i = 0; i < n; ++i) kick_drift_one<kKicks>(p, i, h, dt);
 }
 
 // What kick_drift_tracked measures and writes besides the kick and the drift.
@@ -50,7 +57,7 @@ struct DriftTracking {
   double motion = 0.0, motion2 = -1.0;  // out: max_motion_since each pair (-1: no second pair)
 };
 
-template <bool kRows, bool kSecond>
+template <int kKicks, bool kRows, bool kSecond>
 inline void kick_drift_tracked_impl(ParticleArrays& p, double dt, DriftTracking& t) {
   const double h = 0.5 * dt;
   const long long n = static_cast<long long>(p.size());
@@ -62,7 +69,7 @@ inline void kick_drift_tracked_impl(ParticleArrays& p, double dt, DriftTracking&
   double d2max = 0.0, grow_max = 0.0, d2max2 = 0.0, grow_max2 = 0.0;
 #pragma omp parallel for schedule(static) reduction(max : d2max, grow_max, d2max2, grow_max2)
   for (long long i = 0; i < n; ++i) {
-    kick_drift_one(p, i, h, dt);
+    kick_drift_one<kKicks>(p, i, h, dt);
     d2max = std::max(d2max, norm2(p.position[i] - xr[i]));
     grow_max = std::max(grow_max, p.radius[i] - rr[i]);
     if constexpr (kSecond) {
@@ -79,6 +86,7 @@ inline void kick_drift_tracked_impl(ParticleArrays& p, double dt, DriftTracking&
 // positions (the same maximum, so the same value), the same for a second pair of references
 // when given, and writes the rows [x y z R] of the new positions when asked: one pass over the
 // particles instead of up to four. A reference of the wrong size gives an infinite motion.
+template <int kKicks = 1>
 inline void kick_drift_tracked(ParticleArrays& p, double dt, DriftTracking& t) {
   const std::size_t n = p.size();
   const bool first = t.position_ref->size() == n && t.radius_ref->size() == n;
@@ -86,18 +94,18 @@ inline void kick_drift_tracked(ParticleArrays& p, double dt, DriftTracking& t) {
                       t.radius_ref2->size() == n;
   if (!first) {
     // Only before the first build: no fusion needed.
-    kick_drift(p, dt);
+    kick_drift<kKicks>(p, dt);
     for (std::size_t i = 0; t.rows && i < n; ++i) write_position_row(p, i, t.rows + 4 * i);
     t.motion = std::numeric_limits<double>::infinity();
     t.motion2 = t.position_ref2 ? std::numeric_limits<double>::infinity() : -1.0;
     return;
   }
   if (t.rows)
-    second ? kick_drift_tracked_impl<true, true>(p, dt, t)
-           : kick_drift_tracked_impl<true, false>(p, dt, t);
+    second ? kick_drift_tracked_impl<kKicks, true, true>(p, dt, t)
+           : kick_drift_tracked_impl<kKicks, true, false>(p, dt, t);
   else
-    second ? kick_drift_tracked_impl<false, true>(p, dt, t)
-           : kick_drift_tracked_impl<false, false>(p, dt, t);
+    second ? kick_drift_tracked_impl<kKicks, false, true>(p, dt, t)
+           : kick_drift_tracked_impl<kKicks, false, false>(p, dt, t);
   if (t.position_ref2 && !second) t.motion2 = std::numeric_limits<double>::infinity();
 }
 

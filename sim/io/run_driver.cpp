@@ -67,6 +67,13 @@ DriveResult drive(Simulation& sim, const DriveOptions& o) {
   install_checkpoint_signals();  // a signal received during set-up stays pending in g_signal
 
   const long long first_step = sim.state().step;
+  // The loop below reads the state only every so often (watchdog, criteria, frames): the second
+  // half kick of a step waits for the next step's pass unless something looks at the state.
+  struct DeferredKicks {
+    Simulation& sim;
+    explicit DeferredKicks(Simulation& s) : sim(s) { sim.set_deferred_kicks(true); }
+    ~DeferredKicks() { sim.set_deferred_kicks(false); }
+  } deferred(sim);
   // The provenance's cost fields: everything before this loop plus this loop so far.
   auto record_cost = [&] {
     prov.wall_time = o.carried.wall_time +
@@ -89,12 +96,12 @@ DriveResult drive(Simulation& sim, const DriveOptions& o) {
   const bool tty = isatty(fileno(stderr));
   const double n = static_cast<double>(sim.state().particles.size());
   bool stage_done = false;
-  while (sim.state().step < o.stop_step && !stage_done) {
-    if (o.bench && sim.state().step == o.bench_warmup_steps)
+  while (sim.step_count() < o.stop_step && !stage_done) {
+    if (o.bench && sim.step_count() == o.bench_warmup_steps)
       timed_start = std::chrono::steady_clock::now();
     if (o.before_step) o.before_step(sim);
     sim.step();
-    const long long s = sim.state().step;
+    const long long s = sim.step_count();
     const bool on_grid = (s - o.frame_origin) % o.output_every == 0;
     if (s % o.watchdog_interval == 0 || s == o.stop_step) {
       if (auto bad = find_unstable(sim.state(), o.max_speed)) {

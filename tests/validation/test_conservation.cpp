@@ -3,6 +3,7 @@
 
 #include <cmath>
 
+#include "tests/cli.hpp"
 #include "tests/common.hpp"
 
 using namespace granbeam;
@@ -53,4 +54,35 @@ TEST(Conservation, FreeFrictionalGas_ConservesMomentumAndAngularMomentumToRoundO
   const double tol = 1e-13 * static_cast<double>(steps);
   EXPECT_LT(norm(l1 - l0), tol * ls) << norm(l1 - l0) / ls;
   EXPECT_LT(norm(a1 - a0), tol * as) << norm(a1 - a0) / as;
+}
+
+namespace {
+
+// Steps a scene with the second half kick deferred (as the run driver does) or done at once;
+// with deferral, looks at the state every `look_every` steps (which applies the pending kick).
+State stepped(const std::string& scene, bool deferred, long steps, long look_every) {
+  Scene s = load_scene_file(scene, {});
+  Simulation& sim = test_support::start(s);
+  sim.set_deferred_kicks(deferred);
+  double ke = 0.0;
+  for (long k = 1; k <= steps; ++k) {
+    sim.step();
+    if (deferred && k % look_every == 0) ke += sim.kinetic_energy();
+  }
+  EXPECT_TRUE(std::isfinite(ke));
+  return sim.state();
+}
+
+}  // namespace
+
+TEST(Conservation, DeferredHalfKicks_GiveTheBitsOfImmediateOnes) {
+  // The run driver leaves each step's second half kick to the next step's drift pass: the same
+  // operations on the same forces, so the same trajectory, whether or not the state is looked
+  // at in between; with radius growth (the unfused drift) and without (the fused one).
+  for (const char* scene : {"settling_column.toml", "elastic_gas_in_box.toml"}) {
+    const std::string path = test_support::validation_scene(scene);
+    const State now = stepped(path, false, 1500, 0);
+    EXPECT_EQ(test_support::state_difference(now, stepped(path, true, 1500, 7)), "") << scene;
+    EXPECT_EQ(test_support::state_difference(now, stepped(path, true, 1500, 1501)), "") << scene;
+  }
 }
