@@ -12,7 +12,11 @@
 // measures (motion_reference), or after a neighbour rebuild; a pair that is not near cannot touch
 // before then, and its spring was zeroed when it was filtered out. Near pairs that do not touch
 // contribute exact zeros (adding a zero leaves a sum unchanged) and get their springs zeroed, so
-// the touching pairs' sums are those of a list of the touching pairs alone.
+// the touching pairs' sums are those of a list of the touching pairs alone. With a tangential
+// history, the kernel keeps the near pairs' springs in near order (columns: plain vector loads
+// and stores) and writes them back into the state's pair_history at each refilter, before a
+// neighbour rebuild or a step of the reference path, and whenever the state is looked at from
+// outside the step loop (sync_state).
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -85,6 +89,7 @@ class ParticleContacts final : public Effect, public ContactReport {
   }
 
   void on_rebuild(State& s, const Workspace& w) override {
+    write_back_springs(s);  // in the old pair order, which remap_history below starts from
     plan_blocks(s.particles.size(), w.neighbors);
     near_margin_ = kNearFraction * w.neighbors.skin();
     near_stale_ = true;
@@ -122,6 +127,11 @@ class ParticleContacts final : public Effect, public ContactReport {
       vec = policy_.kernel == ContactKernel::Vectorized && uniform_material_ && p.size() > 0 &&
             !recording_;
     bool refilter = false;
+    if (!vec) {
+      // The reference path updates pair_history: the columns are refilled from it next time.
+      write_back_springs(s);
+      near_stale_ = true;
+    }
     if (vec) {
       resize_rows(p.size());
       // Radii changed outside an effect (a stage scaling them between steps).
@@ -160,6 +170,12 @@ class ParticleContacts final : public Effect, public ContactReport {
     }
     rows_filled_ = false;
     if (refilter) near_stale_ = false, ++near_refilters_;
+    if constexpr (kT) springs_held_ = springs_held_ || vec;
+  }
+
+  void sync_state(State& s, bool may_change) override {
+    write_back_springs(s);
+    if (may_change) near_stale_ = true;  // the columns are refilled from pair_history
   }
 
   std::vector<StabilityLimit> stability_limits(const State& s) const override {
@@ -228,7 +244,8 @@ class ParticleContacts final : public Effect, public ContactReport {
           near_count_.capacity()) *
              sizeof(std::uint32_t) +
          near_position_.capacity() * sizeof(Vec3) +
-         (near_radius_.capacity() + near_sqrt_reff_.capacity() + near_m_eff_.capacity()) *
+         (near_radius_.capacity() + near_sqrt_reff_.capacity() + near_m_eff_.capacity() +
+          near_sx_.capacity() + near_sy_.capacity() + near_sz_.capacity()) *
              sizeof(double);
     return b;
   }
@@ -339,6 +356,8 @@ class ParticleContacts final : public Effect, public ContactReport {
     near_k_.resize(near_size), near_own_.resize(near_size), near_par_.resize(near_size),
         near_tgt_.resize(near_size);
     if (policy_.radii_fixed) near_sqrt_reff_.resize(near_size), near_m_eff_.resize(near_size);
+    if constexpr (kT)
+      near_sx_.resize(near_size), near_sy_.resize(near_size), near_sz_.resize(near_size);
     near_count_.assign(nblocks, 0);
     lw_.assign(nblocks * kLw, 0.0);
   }
@@ -419,6 +438,7 @@ class ParticleContacts final : public Effect, public ContactReport {
     std::uint32_t* lt = near_tgt_.data() + base;
     std::size_t count = near_count_[b];
     if (refilter) {
+      if (springs_held_) write_back_block(s, b);
       count = filter_near(s, nl, b, lk, lo, lp, lt);
       near_count_[b] = static_cast<std::uint32_t>(count);
       for (std::size_t q = count; count > 0 && q % kW; ++q)
@@ -435,19 +455,46 @@ class ParticleContacts final : public Effect, public ContactReport {
           near_m_eff_[base + q] = pair_m_eff_[lk[q]];
         }
       }
+      if constexpr (kT) {  // the springs in near order (the padding repeats the last one)
+        const Vec3* spring = s.pair_history.spring.data();
+        const std::size_t padded = (count + kW - 1) / kW * kW;
+        for (std::size_t q = 0; q < padded; ++q) {
+          const Vec3& v = spring[lk[q]];
+          near_sx_[base + q] = v.x, near_sy_[base + q] = v.y, near_sz_[base + q] = v.z;
+        }
+      }
     }
     simd::Sums8 lw;
     unsigned q_lw = 0;  // touching pairs so far: the next one's sum is q_lw % 8
     for (std::size_t q = 0; q < count; q += kW) {
       const int valid = static_cast<int>(std::min<std::size_t>(kW, count - q));
       if (policy_.radii_fixed)
-        q_lw = contacts<true>(s, lk + q, lo + q, lp + q, lt + q, near_sqrt_reff_.data() + base + q,
-                              near_m_eff_.data() + base + q, valid, lw, q_lw);
+        q_lw =
+            contacts<true>(s, base + q, lo + q, lp + q, lt + q, near_sqrt_reff_.data() + base + q,
+                           near_m_eff_.data() + base + q, valid, lw, q_lw);
       else
         q_lw =
-            contacts<false>(s, lk + q, lo + q, lp + q, lt + q, nullptr, nullptr, valid, lw, q_lw);
+            contacts<false>(s, base + q, lo + q, lp + q, lt + q, nullptr, nullptr, valid, lw, q_lw);
     }
     lw.store(&lw_[static_cast<std::size_t>(b) * kLw]);
+  }
+
+  // Block b's near springs (the columns) back into pair_history.
+  void write_back_block(State& s, long long b) {
+    if constexpr (kT) {
+      const std::size_t base = near_base(static_cast<std::size_t>(b));
+      Vec3* spring = s.pair_history.spring.data();
+      for (std::size_t q = 0; q < near_count_[b]; ++q)
+        spring[near_k_[base + q]] =
+            Vec3{near_sx_[base + q], near_sy_[base + q], near_sz_[base + q]};
+    }
+  }
+  // All of them, when the columns hold newer springs than pair_history.
+  void write_back_springs(State& s) {
+    if (!springs_held_) return;
+    const long long nblocks = static_cast<long long>(near_count_.size());
+    for (long long b = 0; b < nblocks; ++b) write_back_block(s, b);
+    springs_held_ = false;
   }
 
   // Lists block b's near pairs (within near_margin_ of touching) and zeroes the springs of the
@@ -584,7 +631,8 @@ class ParticleContacts final : public Effect, public ContactReport {
       write_position_row(p, static_cast<std::size_t>(i), &rows_x_[4 * i]);
   }
 
-  // kW near pairs at once (ks: pair, own/par: particles, tgt: row of the reaction): for the
+  // kW near pairs at once (at: their place in near order, own/par: particles, tgt: row of the
+  // reaction): for the
   // touching ones the same IEEE operations, in the same order, as pair_scalar with
   // HertzBrilliantovNormal and KruggelEmdenTangential, so every lane has the reference path's
   // bits (tested); the others get exact zeros (force, torques and spring). Lanes l < valid add
@@ -592,7 +640,7 @@ class ParticleContacts final : public Effect, public ContactReport {
   // touching pair of the block to sum q_lw % 8; returns q_lw plus the touching lanes.
   template <bool kCached>
   [[gnu::always_inline]] inline unsigned contacts(
-      State& s, const std::uint32_t* ks, const std::uint32_t* own, const std::uint32_t* par,
+      State& s, [[maybe_unused]] std::size_t at, const std::uint32_t* own, const std::uint32_t* par,
       const std::uint32_t* tgt, [[maybe_unused]] const double* sqrt_reff_c,
       [[maybe_unused]] const double* m_eff_c, int valid, simd::Sums8& lw, unsigned q_lw) {
     V xi_, yi, zi, ri, xj, yj, zj, rj;
@@ -603,7 +651,6 @@ class ParticleContacts final : public Effect, public ContactReport {
     const V rsum = ri + rj;
     const V r2 = dx * dx + dy * dy + dz * dz;
     const auto touch = r2 < rsum * rsum;  // the reference path's test
-    [[maybe_unused]] double* spring = kT ? &s.pair_history.spring.data()->x : nullptr;
     const int m0 = s.particles.material[0];
     const ContactParameters& cp = table_.pair(m0, m0);
     const ParticleArrays& p = s.particles;
@@ -648,11 +695,13 @@ class ParticleContacts final : public Effect, public ContactReport {
       }
       // Tangential: KruggelEmdenTangential::force, lane by lane.
       V sx, sy, sz, ftx, fty, ftz;
-      simd::load_vec3s(spring, ks, sx, sy, sz);
+      sx = V::load(near_sx_.data() + at), sy = V::load(near_sy_.data() + at),
+      sz = V::load(near_sz_.data() + at);
       Tangential::force_lanes(cp, sqrt_reff, sqrt_xi, m_eff, f_n, nx, ny, nz, vtx, vty, vtz,
                               V(s.dt), sx, sy, sz, ftx, fty, ftz);
-      simd::store_vec3s(spring, ks, simd::select(touch, sx, zero), simd::select(touch, sy, zero),
-                        simd::select(touch, sz, zero));
+      simd::select(touch, sx, zero).store(near_sx_.data() + at);
+      simd::select(touch, sy, zero).store(near_sy_.data() + at);
+      simd::select(touch, sz, zero).store(near_sz_.data() + at);
       fx = fx + ftx, fy = fy + fty, fz = fz + ftz;
       const V cx = ny * ftz - nz * fty, cy = nz * ftx - nx * ftz, cz = nx * fty - ny * ftx;
       // Torques -l_i c on i and -l_j c on j; j's row subtracts l_j c (the same bits).
@@ -692,11 +741,13 @@ class ParticleContacts final : public Effect, public ContactReport {
   std::vector<Vec3> near_position_;  // positions and radii at the last refilter
   std::vector<double> near_radius_;
   AlignedVector<double> near_sqrt_reff_, near_m_eff_;  // the radii_fixed cache, in near order
-  std::vector<Vec3> record_f_;                         // per pair, while recording
-  std::vector<std::uint32_t> block_pairs_;             // first pair of block b; last: pair count
-  std::vector<std::uint32_t> target_;                  // per pair: j, or n + cross slot
-  std::vector<std::uint32_t> cross_offset_;            // per particle: CSR of its cross slots
-  std::vector<std::uint32_t> slot_particle_;           // per cross slot: its particle (the partner)
+  AlignedVector<double> near_sx_, near_sy_, near_sz_;  // the springs in near order (kT)
+  bool springs_held_ = false;                 // the columns hold newer springs than pair_history
+  std::vector<Vec3> record_f_;                // per pair, while recording
+  std::vector<std::uint32_t> block_pairs_;    // first pair of block b; last: pair count
+  std::vector<std::uint32_t> target_;         // per pair: j, or n + cross slot
+  std::vector<std::uint32_t> cross_offset_;   // per particle: CSR of its cross slots
+  std::vector<std::uint32_t> slot_particle_;  // per cross slot: its particle (the partner)
   std::vector<std::uint32_t> cross_source_;  // per block: the first block its cross slots come from
   std::vector<char> folded_now_;             // per block: folded right after its pairs
   std::vector<std::uint32_t> rest_blocks_;   // the blocks folded after all pairs

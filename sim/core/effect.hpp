@@ -56,6 +56,10 @@ class Effect {
   virtual double boundary_travel(const State&) const { return 0.0; }
   // Adds this effect's forces and torques to the state's accumulators.
   virtual void add_forces(State&, Workspace&) {}
+  // Before the state is looked at from outside the step loop: write back into the state what
+  // the effect keeps elsewhere between steps (e.g. contact history in its own order); when the
+  // caller may change the state (`may_change`), drop such copies too.
+  virtual void sync_state(State&, bool /*may_change*/) {}
   // Whether add_forces can instead set every particle's force and torque to 0.0 + its own
   // contribution (the bits of zeroing them first and adding), which spares the simulation a
   // pass over the particles when this effect is the first. assign_particle_forces(true) asks it

@@ -77,9 +77,12 @@ void Simulation::set_deferred_kicks(bool on) {
   if (!on) settle();
 }
 
-void Simulation::apply_pending_kick() {
-  kick_pending_ = false;
-  half_kick(state_.particles, state_.dt);
+void Simulation::sync(bool may_change) {
+  if (kick_pending_) {
+    kick_pending_ = false;
+    half_kick(state_.particles, state_.dt);
+  }
+  for (const auto& e : effects_) e->sync_state(state_, may_change);
 }
 
 void Simulation::step() {

@@ -21,8 +21,9 @@ class Simulation {
 
   // With deferred kicks on, step() leaves the particles' second half kick pending and the next
   // step() does it in the same pass as its first one (the same operations, so the same bits).
-  // Every access to the state below applies a pending kick first; step_count() and time() do
-  // not need it. Turning it off applies a pending kick.
+  // Every access to the state below applies a pending kick first and has the effects write back
+  // what they keep of it elsewhere (Effect::sync_state; the non-const one also drops those
+  // copies); step_count() and time() need neither. Turning deferral off applies a pending kick.
   void set_deferred_kicks(bool on);
   long long step_count() const { return state_.step; }
   double time() const { return state_.time; }
@@ -32,7 +33,7 @@ class Simulation {
     return state_;
   }
   State& state() {
-    settle();
+    settle(true);
     return state_;
   }
   const EffectList& effects() const { return effects_; }
@@ -52,12 +53,11 @@ class Simulation {
   // motion: the particles' max_motion_since the last build when the drift computed it, else < 0.
   void rebuild_if_needed(bool force, double motion = -1.0);
   void compute_forces();
-  // Applies a pending second half kick. The state it completes is the one step() left, which is
-  // what a caller of the const accessors sees: logically const.
-  void settle() const {
-    if (kick_pending_) const_cast<Simulation*>(this)->apply_pending_kick();
-  }
-  void apply_pending_kick();
+  // Applies a pending second half kick and syncs the effects' copies (may_change: the caller may
+  // change the state). What it completes is the state step() left, which is what a caller of
+  // the const accessors sees: logically const.
+  void settle(bool may_change = false) const { const_cast<Simulation*>(this)->sync(may_change); }
+  void sync(bool may_change);
 
   State state_;
   EffectList effects_;

@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <functional>
 #include <numbers>
+#include <utility>
 
 #include <fmt/format.h>
 #include <fmt/ranges.h>
@@ -82,15 +83,18 @@ double ramp_end(const std::string& scene_text) {
          t["membrane"]["pressure"]["ramp_time"].value_or(0.0);
 }
 
-// The stage's end criterion, checked every check_interval steps; sets `done`.
+// The stage's end criterion, checked every check_interval steps; sets `done`. It reads the state
+// through the const accessor where it changes nothing (Simulation::state).
 std::function<bool(Simulation&)> criterion(const std::string& stage, const BeamConfig& b,
                                            const std::string& scene_text, bool& done) {
   if (stage == "prepare.grow")
-    return
-        [&b, &done](Simulation& sim) { return done = volume_fraction(sim.state()) >= b.phi_init; };
+    return [&b, &done](Simulation& sim) {
+      return done = volume_fraction(std::as_const(sim).state()) >= b.phi_init;
+    };
   if (stage == "prepare")
     return [&b, &done](Simulation& sim) {
-      const BeamMeasures m = measure_beam(sim.state(), find_monitor(sim)->settings(), false);
+      const BeamMeasures m =
+          measure_beam(std::as_const(sim).state(), find_monitor(sim)->settings(), false);
       done = m.rms_speed < b.prepare_speed;
       if (done) {
         // The relaxed membrane encloses slightly less than the mold; one common factor (a few
@@ -106,20 +110,23 @@ std::function<bool(Simulation&)> criterion(const std::string& stage, const BeamC
   if (stage == "jam") {
     const double t_ramp = ramp_end(scene_text);
     return [&b, &done, t_ramp](Simulation& sim) {
-      if (sim.state().time < t_ramp) return false;
-      const BeamMeasures m = measure_beam(sim.state(), find_monitor(sim)->settings(), false);
+      if (sim.time() < t_ramp) return false;
+      const BeamMeasures m =
+          measure_beam(std::as_const(sim).state(), find_monitor(sim)->settings(), false);
       return done = m.rms_speed < b.jam_speed && m.force_balance < b.jam_force_balance;
     };
   }
   if (stage == "bend.relax")
     return [&b, &done](Simulation& sim) {
-      const BeamMeasures m = measure_beam(sim.state(), find_monitor(sim)->settings(), false);
+      const BeamMeasures m =
+          measure_beam(std::as_const(sim).state(), find_monitor(sim)->settings(), false);
       return done = m.rms_speed < b.relax_speed() && m.force_balance < b.relax_force_balance();
     };
   const StageInfo info = read_stage_info(scene_text, b.source);
   const double z0 = rod_start_z(scene_text);
   return [&b, &done, info, z0, warned = false](Simulation& sim) mutable {
-    const BeamMeasures m = measure_beam(sim.state(), find_monitor(sim)->settings(), false);
+    const BeamMeasures m =
+        measure_beam(std::as_const(sim).state(), find_monitor(sim)->settings(), false);
     if (!warned && m.inertial_number > b.inertial_number_warning) {
       spdlog::warn(
           "inertial number I = {:.3g} exceeds {:.3g}: the quasi-static assumption is at "
@@ -223,7 +230,7 @@ StageRun run_scene(Scene& scene, const StageInfo& info, const BeamConfig& b, con
   long long local_frame = 0;
   if (pairs) {
     o.before_step = [&, pairs](Simulation& s) {
-      const long long next = s.state().step + 1;
+      const long long next = s.step_count() + 1;
       pairs->set_recording((next - o.frame_origin) % snap_every == 0 ||
                            next % o.check_interval == 0 || next == o.stop_step || next == end_step);
     };

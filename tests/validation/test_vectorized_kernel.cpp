@@ -132,3 +132,41 @@ TEST(VectorizedKernel, RadiiScaledBetweenSteps_NearPairsFollowTheGrowthBitForBit
   EXPECT_NEAR(a.growth, std::pow(1.002, 20), 1e-12);  // all 20 scalings applied
   std::filesystem::remove(scene);
 }
+
+namespace {
+
+// The column scene on one path for `steps` steps: every `record_every` steps (0: never) one
+// force evaluation through the recording (reference) path; at step `halve_at` (0: never) every
+// spring halved from outside, between steps.
+State interrupted_run(const std::string& scene, const std::string& kernel, long steps,
+                      long record_every, long halve_at) {
+  Scene s = load_scene_file(scene, {"effects.contacts.kernel=\"" + kernel + "\""});
+  Simulation& sim = start(s);
+  FrictionalContacts* c = nullptr;
+  for (const auto& e : sim.effects())
+    if (auto* f = dynamic_cast<FrictionalContacts*>(e.get())) c = f;
+  EXPECT_NE(c, nullptr);
+  for (long k = 1; k <= steps; ++k) {
+    if (c) c->set_recording(record_every > 0 && k % record_every == 0);
+    sim.step();
+    if (k == halve_at)
+      for (Vec3& sp : sim.state().pair_history.spring) sp = sp * 0.5;
+  }
+  return sim.state();
+}
+
+}  // namespace
+
+TEST(VectorizedKernel, SpringsKeptInNearOrder_AreWrittenBackForEveryReaderBitForBit) {
+  // Between refilters the vector kernel keeps the near pairs' springs in its own order; the
+  // reference path (the recording steps of a bend), a change of the springs from outside and the
+  // final read must all see, or take, the state's springs: the same bits as the reference path.
+  const std::string scene = column_without_growth();
+  ASSERT_FALSE(scene.empty());
+  const State ref = interrupted_run(scene, "scalar", 3000, 0, 1501);
+  EXPECT_EQ(state_difference(ref, interrupted_run(scene, "vectorized", 3000, 0, 1501)), "");
+  EXPECT_EQ(state_difference(ref, interrupted_run(scene, "vectorized", 3000, 37, 1501)), "");
+  // The halving matters (a run without it differs), so the comparisons above can fail.
+  EXPECT_NE(state_difference(ref, interrupted_run(scene, "scalar", 3000, 0, 0)), "");
+  std::filesystem::remove(scene);
+}
