@@ -18,6 +18,7 @@
 //                                       (uj = -tj: x - y is x + (-y) in IEEE arithmetic)
 //   add_pair_rows4(acc, i, j, n, f)    the same with rows [f 0] of 4 doubles
 //   lanes_below(n)                     the mask of lanes l < n
+#include <algorithm>
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
@@ -493,6 +494,50 @@ namespace detail {
     double* q = acc + 4 * std::size_t{j[l]};
     _mm256_storeu_pd(q, _mm256_sub_pd(_mm256_loadu_pd(q), detail::row(f, l)));
   }
+}
+
+// Eight consecutive 3-vectors (24 doubles, "AoS") in three registers a0, a1, a2, for passes that
+// work component by component without transposing:
+//   spread3(s, e0, e1, e2)   the 8 per-vector scalars s over their 24 components
+//   column3(a0, a1, a2, c)   component c (0, 1, 2) of the 8 vectors, lane l <- vector l
+//   rows4(a0, a1, a2, w, r)  the rows [x y z w] of the 8 vectors, two per register r[0..3]
+[[gnu::always_inline]] inline void spread3(V8 s, V8& e0, V8& e1, V8& e2) {
+  e0 = _mm512_maskz_permutexvar_pd(0xff, _mm512_setr_epi64(0, 0, 0, 1, 1, 1, 2, 2), s.v);
+  e1 = _mm512_maskz_permutexvar_pd(0xff, _mm512_setr_epi64(2, 3, 3, 3, 4, 4, 4, 5), s.v);
+  e2 = _mm512_maskz_permutexvar_pd(0xff, _mm512_setr_epi64(5, 5, 6, 6, 6, 7, 7, 7), s.v);
+}
+[[gnu::always_inline]] inline V8 column3(V8 a0, V8 a1, V8 a2, int c) {
+  // Element 3l + c of [a0 a1 a2]: the lanes whose element is below 16 from a0 | a1, then the
+  // others (l >= 6 for c = 0, l >= 5 else) from a2.
+  alignas(64) static constexpr std::int64_t kFirst[3][8] = {
+      {0, 3, 6, 9, 12, 15, 0, 0}, {1, 4, 7, 10, 13, 0, 0, 0}, {2, 5, 8, 11, 14, 0, 0, 0}};
+  alignas(64) static constexpr std::int64_t kSecond[3][8] = {
+      {0, 1, 2, 3, 4, 5, 10, 13}, {0, 1, 2, 3, 4, 8, 11, 14}, {0, 1, 2, 3, 4, 9, 12, 15}};
+  const __m512d t = _mm512_maskz_permutex2var_pd(0xff, a0.v, _mm512_load_si512(kFirst[c]), a1.v);
+  return _mm512_maskz_permutex2var_pd(0xff, t, _mm512_load_si512(kSecond[c]), a2.v);
+}
+[[gnu::always_inline]] inline void rows4(V8 a0, V8 a1, V8 a2, V8 w, __m512d r[4]) {
+  // Row pair k: elements 6k .. 6k + 5 of [a0 a1 a2] in lanes 0, 1, 2, 4, 5, 6, w_2k and w_2k+1
+  // in lanes 3 and 7.
+  r[0] = _mm512_maskz_permutex2var_pd(0xff, a0.v, _mm512_setr_epi64(0, 1, 2, 8, 3, 4, 5, 9), w.v);
+  const __m512d u1 =
+      _mm512_maskz_permutex2var_pd(0xff, a0.v, _mm512_setr_epi64(6, 7, 8, 0, 9, 10, 11, 0), a1.v);
+  r[1] = _mm512_maskz_permutex2var_pd(0xff, u1, _mm512_setr_epi64(0, 1, 2, 10, 4, 5, 6, 11), w.v);
+  const __m512d u2 =
+      _mm512_maskz_permutex2var_pd(0xff, a1.v, _mm512_setr_epi64(4, 5, 6, 0, 7, 8, 9, 0), a2.v);
+  r[2] = _mm512_maskz_permutex2var_pd(0xff, u2, _mm512_setr_epi64(0, 1, 2, 12, 4, 5, 6, 13), w.v);
+  r[3] = _mm512_maskz_permutex2var_pd(0xff, a2.v, _mm512_setr_epi64(2, 3, 4, 14, 5, 6, 7, 15), w.v);
+}
+// max(b, a) lane by lane with std::max(a, b)'s result, NaN in b included (a is kept).
+[[gnu::always_inline]] inline V8 max_keep(V8 a, V8 b) {
+  return _mm512_maskz_max_pd(0xff, b.v, a.v);
+}
+inline double max_lanes(V8 a) {
+  alignas(64) double t[8];
+  _mm512_store_pd(t, a.v);
+  double m = t[0];
+  for (int l = 1; l < 8; ++l) m = std::max(m, t[l]);
+  return m;
 }
 
 using Vd = V8;

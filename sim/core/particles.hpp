@@ -35,10 +35,13 @@ struct ParticleArrays {
   void sort_spatially(std::size_t first);
 };
 
-// Particle i as the row [x y z R] of the contact kernel (4 doubles at row).
+// A position and radius as the row [x y z R] of the contact kernel (4 doubles at row).
+inline void write_position_row(const Vec3& x, double r, double* row) {
+  row[0] = x.x, row[1] = x.y, row[2] = x.z, row[3] = r;
+}
+// Particle i's row.
 inline void write_position_row(const ParticleArrays& p, std::size_t i, double* row) {
-  row[0] = p.position[i].x, row[1] = p.position[i].y, row[2] = p.position[i].z;
-  row[3] = p.radius[i];
+  write_position_row(p.position[i], p.radius[i], row);
 }
 
 }  // namespace granbeam

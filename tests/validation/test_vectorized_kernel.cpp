@@ -4,10 +4,12 @@
 #include <cmath>
 #include <fstream>
 #include <iterator>
+#include <random>
 #include <utility>
 
 #include "sim/contact/particle_contacts.hpp"
 #include "sim/contact/tangential_laws.hpp"
+#include "sim/integrate/velocity_verlet.hpp"
 #include "tests/cli.hpp"
 #include "tests/common.hpp"
 
@@ -169,4 +171,54 @@ TEST(VectorizedKernel, SpringsKeptInNearOrder_AreWrittenBackForEveryReaderBitFor
   // The halving matters (a run without it differs), so the comparisons above can fail.
   EXPECT_NE(state_difference(ref, interrupted_run(scene, "scalar", 3000, 0, 0)), "");
   std::filesystem::remove(scene);
+}
+
+namespace {
+
+// n particles with random state, forces and references.
+ParticleArrays random_particles(std::mt19937_64& g, int n, std::vector<Vec3>& xr,
+                                std::vector<double>& rr) {
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  auto v3 = [&] { return Vec3{u(g), u(g), u(g)}; };
+  ParticleArrays p;
+  for (int i = 0; i < n; ++i) {
+    p.add(v3(), v3(), v3(), 0.01 * (1.5 + u(g)), 2000.0, 0);
+    p.force.back() = v3() * 1e-3, p.torque.back() = v3() * 1e-6;
+    xr.push_back(p.position.back() + v3() * 1e-3);
+    rr.push_back(p.radius.back() * (1.0 + 1e-3 * u(g)));
+  }
+  return p;
+}
+
+}  // namespace
+
+TEST(VectorizedKernel, DriftPass_VectorLoopMatchesScalarLoopBitForBit) {
+  // The drift's 8-particle loop (AVX-512 builds) against its scalar loop: kick (one or two),
+  // drift, both motion maxima and the kernel rows, bit for bit. Many small sets (one to three
+  // groups of 8 and a tail), so that the maxima see the distances of few particles.
+  std::mt19937_64 g(7);
+  for (int trial = 0; trial < 200; ++trial) {
+    const int n = 8 + trial % 19;
+    std::vector<Vec3> xr, xr2;
+    std::vector<double> rr, rr2;
+    const ParticleArrays p0 = random_particles(g, n, xr, rr);
+    random_particles(g, n, xr2, rr2);
+    const int kicks = 1 + trial % 2;
+    ParticleArrays a = p0, b = p0;
+    std::vector<double> rows_a(4 * p0.size()), rows_b(4 * p0.size());
+    DriftTracking ta{&xr, &rr, &xr2, &rr2, rows_a.data()}, tb = ta;
+    tb.rows = rows_b.data(), tb.scalar = true;
+    if (kicks == 2)
+      kick_drift_tracked<2>(a, 1e-4, ta), kick_drift_tracked<2>(b, 1e-4, tb);
+    else
+      kick_drift_tracked(a, 1e-4, ta), kick_drift_tracked(b, 1e-4, tb);
+    ASSERT_EQ(a.position, b.position) << trial;
+    ASSERT_EQ(a.velocity, b.velocity) << trial;
+    ASSERT_EQ(a.angular_velocity, b.angular_velocity) << trial;
+    ASSERT_EQ(rows_a, rows_b) << trial;
+    ASSERT_EQ(ta.motion, tb.motion) << trial;
+    ASSERT_EQ(ta.motion2, tb.motion2) << trial;
+    ASSERT_GT(ta.motion, 0.0);
+    ASSERT_NE(a.position, p0.position);
+  }
 }
