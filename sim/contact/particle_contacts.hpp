@@ -24,8 +24,10 @@
 #include <numbers>
 #include <string>
 #include <type_traits>
+#include <utility>
 
 #include <fmt/format.h>
+#include <omp.h>
 
 #include "sim/contact/contact_history.hpp"
 #include "sim/contact/contact_report.hpp"
@@ -144,28 +146,29 @@ class ParticleContacts final : public Effect, public ContactReport {
       if (refilter) near_position_.resize(p.size()), near_radius_.resize(p.size());
     }
     const long long nblocks = static_cast<long long>(block_pairs_.size()) - 1;
-    // One parallel region: pack rows (vector kernel), then the blocks, each folded into its
-    // particles right after its pairs when the blocks its cross-block slots come from ran before
-    // it on the same thread (always with one thread: the rows are still in cache), then the fold
-    // of the other blocks. Every pair's result is a pure function of its own inputs, so the
-    // grouping of pairs into lanes cannot change any bit, and a particle's fold adds the same
-    // terms in the same order wherever it runs.
+    weigh_blocks(nblocks);
+    // One parallel region: pack rows (vector kernel), then the blocks (contiguous shares of about
+    // equal work per thread), then the fold of their rows into the particles, shared evenly;
+    // with one thread each block is folded right after its pairs instead, while its rows are
+    // still in cache (its cross-block slots come from blocks before it). Every pair's result is a
+    // pure function of its own inputs, so the grouping of pairs into lanes cannot change any bit,
+    // and a particle's fold adds the same terms in the same order wherever it runs.
 #pragma omp parallel
     {
       // Rows the drift has not filled (position_rows): orphaned `omp for`, ends with a barrier.
       if (vec && !rows_filled_) pack_rows(p);
-      long long first = -1;  // this thread's first block: `static` gives one ascending chunk
-#pragma omp for schedule(static)
-      for (long long b = 0; b < nblocks; ++b) {
-        if (first < 0) first = b;
+      const auto [first, last] = blocks_of_this_thread(nblocks);
+      const bool solo = omp_get_num_threads() == 1;
+      for (long long b = first; b < last; ++b) {
         if constexpr (kHasVectorKernel) {
           if (vec) block_vector(s, nl, b, refilter);
         }
         if (!vec) block_scalar(s, nl, b);
-        const bool now = cross_source_[b] >= first;
+        const bool now = cross_source_[b] >= first && solo;
         folded_now_[b] = now;
         if (now) fold_particles(p, static_cast<std::size_t>(b) * kBlock, block_end(b, p.size()));
       }
+#pragma omp barrier
       fold_rest(p, nblocks);  // orphaned `omp for`
     }
     rows_filled_ = false;
@@ -239,7 +242,7 @@ class ParticleContacts final : public Effect, public ContactReport {
         (target_.capacity() + cross_offset_.capacity() + block_pairs_.capacity() +
          cross_source_.capacity() + rest_blocks_.capacity() + slot_particle_.capacity()) *
             sizeof(std::uint32_t) +
-        folded_now_.capacity();
+        folded_now_.capacity() + block_weight_.capacity() * sizeof(double);
     b += (near_k_.capacity() + near_own_.capacity() + near_par_.capacity() + near_tgt_.capacity() +
           near_count_.capacity()) *
              sizeof(std::uint32_t) +
@@ -558,6 +561,45 @@ class ParticleContacts final : public Effect, public ContactReport {
     return count;
   }
 
+  // The weights blocks_of_this_thread shares out (the near pairs change during the parallel
+  // region): block_weight_[b], their total at [nblocks].
+  void weigh_blocks(long long nblocks) {
+    block_weight_.resize(static_cast<std::size_t>(nblocks) + 1);
+    double total = 0.0;
+    for (long long b = 0; b < nblocks; ++b) total += near_count_[b];
+    const bool near = total > 0.0;
+    total = 0.0;
+    for (long long b = 0; b < nblocks; ++b)
+      total += block_weight_[b] = near ? near_count_[b] : block_pairs_[b + 1] - block_pairs_[b];
+    block_weight_[nblocks] = total;
+  }
+  // This thread's blocks [first, last): contiguous shares of about equal kernel work, the near
+  // pairs of the last refilter (before the first: the listed pairs); block b goes to the thread
+  // its middle pair falls in. Owners precede partners, so blocks late in the order own fewer
+  // pairs and equal block counts would leave one thread waiting; which thread runs a block
+  // cannot change its bits.
+  std::pair<long long, long long> blocks_of_this_thread(long long nblocks) const {
+    const long long t = omp_get_thread_num(), nt = omp_get_num_threads();
+    if (nt == 1) return {0, nblocks};
+    const double total = block_weight_[nblocks];
+    long long first = nblocks, last = nblocks;
+    double before = 0.0;
+    for (long long b = 0; b < nblocks; ++b) {
+      const double w = block_weight_[b];
+      const long long owner =
+          total > 0.0 ? std::min(nt - 1, static_cast<long long>((before + 0.5 * w) / total *
+                                                                static_cast<double>(nt)))
+                      : b * nt / nblocks;
+      before += w;
+      if (owner == t && first == nblocks) first = b;
+      if (owner > t) {
+        last = b;
+        break;
+      }
+    }
+    return {first, std::max(first, last)};
+  }
+
   std::size_t block_end(long long b, std::size_t n) const {
     return std::min<std::size_t>(n, (static_cast<std::size_t>(b) + 1) * kBlock);
   }
@@ -751,6 +793,7 @@ class ParticleContacts final : public Effect, public ContactReport {
   std::vector<std::uint32_t> cross_source_;  // per block: the first block its cross slots come from
   std::vector<char> folded_now_;             // per block: folded right after its pairs
   std::vector<std::uint32_t> rest_blocks_;   // the blocks folded after all pairs
+  std::vector<double> block_weight_;         // weigh_blocks
   AlignedVector<double> acc_;     // (n + slots) rows of kRow doubles, one cache line each (kRow 8)
   std::vector<double> lw_;        // per block and lane: sum of f_i . d
   AlignedVector<double> rows_x_;  // rows [x y z R], two per cache line
