@@ -651,14 +651,20 @@ class ParticleContacts final : public Effect, public ContactReport {
       }
     }
   }
-  // Rows of one cache line: restrict lets the compiler move each as a whole.
-  static void add_and_clear(double* __restrict a, double* __restrict c) {
-    for (std::size_t e = 0; e < kRow; ++e) a[e] += c[e];
-    for (std::size_t e = 0; e < kRow; ++e) c[e] = 0.0;
+  // Rows of one cache line, 4 doubles at a time (element-wise adds: the scalar adds' bits).
+  static void add_and_clear(double* a, double* c) {
+    using V4 = simd::V4;
+    for (std::size_t e = 0; e < kRow; e += 4) {
+      (V4::load(a + e) + V4::load(c + e)).store(a + e);
+      V4(0.0).store(c + e);
+    }
   }
-  static void take_row(double* __restrict out, double* __restrict row) {
-    for (std::size_t e = 0; e < kRow; ++e) out[e] = row[e];
-    for (std::size_t e = 0; e < kRow; ++e) row[e] = 0.0;
+  static void take_row(double* out, double* row) {
+    using V4 = simd::V4;
+    for (std::size_t e = 0; e < kRow; e += 4) {
+      V4::load(row + e).store(out + e);
+      V4(0.0).store(row + e);
+    }
   }
 
   // Particle rows [x y z R]: one 4-wide load per particle (velocities are read in place).
