@@ -451,17 +451,16 @@ class ParticleContacts final : public Effect, public ContactReport {
                         i1 = std::min<std::size_t>(p.size(), i0 + kBlock);
       std::copy(p.position.begin() + i0, p.position.begin() + i1, near_position_.begin() + i0);
       std::copy(p.radius.begin() + i0, p.radius.begin() + i1, near_radius_.begin() + i0);
-      if (policy_.radii_fixed) {  // the cached per-pair values in near order: plain loads
-        const std::size_t padded = (count + kW - 1) / kW * kW;
-        for (std::size_t q = 0; q < padded; ++q) {
+      // In near order (plain loads; the padding repeats the last pair): the radii_fixed cache
+      // of sqrt(R_eff) and m_eff, and the springs.
+      [[maybe_unused]] const Vec3* spring = kT ? s.pair_history.spring.data() : nullptr;
+      const std::size_t padded = (count + kW - 1) / kW * kW;
+      for (std::size_t q = 0; q < padded; ++q) {
+        if (policy_.radii_fixed) {
           near_sqrt_reff_[base + q] = pair_sqrt_reff_[lk[q]];
           near_m_eff_[base + q] = pair_m_eff_[lk[q]];
         }
-      }
-      if constexpr (kT) {  // the springs in near order (the padding repeats the last one)
-        const Vec3* spring = s.pair_history.spring.data();
-        const std::size_t padded = (count + kW - 1) / kW * kW;
-        for (std::size_t q = 0; q < padded; ++q) {
+        if constexpr (kT) {
           const Vec3& v = spring[lk[q]];
           near_sx_[base + q] = v.x, near_sy_[base + q] = v.y, near_sz_[base + q] = v.z;
         }

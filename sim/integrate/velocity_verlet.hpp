@@ -26,9 +26,9 @@ inline void half_kick(ParticleArrays& p, double dt) {
 // The first half kick (h = dt/2) and the drift of particle i: the same operations as a half kick
 // then a drift, so the same bits. With kKicks = 2 the previous step's second half kick comes
 // first (the forces have not changed since): the same operations as half_kick, then this.
-template <int kKicks = 1>
 // Returns the new position. Everything is read into locals first and written once (the arrays
 // could alias for all the compiler knows, which would make it store and reload each update).
+template <int kKicks = 1>
 [[gnu::always_inline]] inline Vec3 kick_drift_one(ParticleArrays& p, long long i, double h,
                                                   double dt) {
   static_assert(kKicks == 1 || kKicks == 2);
@@ -90,8 +90,8 @@ inline void kick_drift_tracked_impl(ParticleArrays& p, double dt, DriftTracking&
 #pragma omp for schedule(static) nowait
       for (long long c = 0; c < chunks; ++c) {
         const long long i = 8 * c;
-        double* pf = &p.force[i].x;
-        double* pt = &p.torque[i].x;
+        const double* pf = &p.force[i].x;
+        const double* pt = &p.torque[i].x;
         double* pv = &p.velocity[i].x;
         double* pw = &p.angular_velocity[i].x;
         double* px = &p.position[i].x;

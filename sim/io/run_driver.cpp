@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <stdexcept>
+#include <utility>
 
 #include <fmt/format.h>
 #include <spdlog/spdlog.h>
@@ -104,7 +105,8 @@ DriveResult drive(Simulation& sim, const DriveOptions& o) {
     const long long s = sim.step_count();
     const bool on_grid = (s - o.frame_origin) % o.output_every == 0;
     if (s % o.watchdog_interval == 0 || s == o.stop_step) {
-      if (auto bad = find_unstable(sim.state(), o.max_speed)) {
+      // Read-only looks (std::as_const): the effects keep their copies of the state.
+      if (auto bad = find_unstable(std::as_const(sim).state(), o.max_speed)) {
         meta.status = "postmortem";
         meta.note = *bad;
         const std::string pm = sibling_path(o.out_path, "postmortem");
@@ -115,7 +117,7 @@ DriveResult drive(Simulation& sim, const DriveOptions& o) {
         throw std::runtime_error(fmt::format(
             "watchdog: {}; last good state (step {}) written to {}", *bad, last_good.step, pm));
       }
-      last_good = sim.state();
+      last_good = std::as_const(sim).state();
     }
     if (o.finished && (s % o.check_interval == 0 || s == o.stop_step)) stage_done = o.finished(sim);
     if (on_grid || s == o.stop_step || stage_done) frame();
