@@ -164,12 +164,13 @@ class ParticleContacts final : public Effect, public ContactReport {
           if (vec) block_vector(s, nl, b, refilter);
         }
         if (!vec) block_scalar(s, nl, b);
-        const bool now = cross_source_[b] >= first && solo;
-        folded_now_[b] = now;
-        if (now) fold_particles(p, static_cast<std::size_t>(b) * kBlock, block_end(b, p.size()));
+        // Alone, this thread has run every block before b: b's cross slots are complete.
+        if (solo) fold_particles(p, static_cast<std::size_t>(b) * kBlock, block_end(b, p.size()));
       }
+      if (!solo) {  // every thread of the team takes this branch
 #pragma omp barrier
-      fold_rest(p, nblocks);  // orphaned `omp for`
+        fold_all(p, nblocks);  // orphaned `omp for`
+      }
     }
     rows_filled_ = false;
     if (refilter) near_stale_ = false, ++near_refilters_;
@@ -234,15 +235,14 @@ class ParticleContacts final : public Effect, public ContactReport {
   }
 
   std::size_t allocated_bytes(const State& s) const override {
-    std::size_t b =
-        s.pair_history.bytes() +
-        (rows_x_.capacity() + acc_.capacity() + lw_.capacity() + pair_sqrt_reff_.capacity() +
-         pair_m_eff_.capacity()) *
-            sizeof(double) +
-        (target_.capacity() + cross_offset_.capacity() + block_pairs_.capacity() +
-         cross_source_.capacity() + rest_blocks_.capacity() + slot_particle_.capacity()) *
-            sizeof(std::uint32_t) +
-        folded_now_.capacity() + block_weight_.capacity() * sizeof(double);
+    std::size_t b = s.pair_history.bytes() +
+                    (rows_x_.capacity() + acc_.capacity() + lw_.capacity() +
+                     pair_sqrt_reff_.capacity() + pair_m_eff_.capacity()) *
+                        sizeof(double) +
+                    (target_.capacity() + cross_offset_.capacity() + block_pairs_.capacity() +
+                     slot_particle_.capacity()) *
+                        sizeof(std::uint32_t) +
+                    block_weight_.capacity() * sizeof(double);
     b += (near_k_.capacity() + near_own_.capacity() + near_par_.capacity() + near_tgt_.capacity() +
           near_count_.capacity()) *
              sizeof(std::uint32_t) +
@@ -334,17 +334,12 @@ class ParticleContacts final : public Effect, public ContactReport {
       block_pairs_[b] = n == 0 ? 0 : off[std::min<std::size_t>(b * kBlock, n)];
     target_.resize(nl.pair_count());
     cross_offset_.assign(n + 1, 0);
-    cross_source_.resize(nblocks);
-    for (std::size_t b = 0; b < nblocks; ++b) cross_source_[b] = static_cast<std::uint32_t>(b);
-    folded_now_.assign(nblocks, 0);
     std::uint32_t slot = 0;
     for (std::size_t j = 0; j < n; ++j) {
       for (std::uint32_t m = roff[j]; m < roff[j + 1]; ++m) {
         const std::uint32_t k = rpair[m];
-        const std::uint32_t from = own[k] / kBlock, to = static_cast<std::uint32_t>(j / kBlock);
-        target_[k] =
-            from == to ? static_cast<std::uint32_t>(j) : static_cast<std::uint32_t>(n) + slot++;
-        cross_source_[to] = std::min(cross_source_[to], from);
+        target_[k] = own[k] / kBlock == j / kBlock ? static_cast<std::uint32_t>(j)
+                                                   : static_cast<std::uint32_t>(n) + slot++;
       }
       cross_offset_[j + 1] = slot;
     }
@@ -603,21 +598,14 @@ class ParticleContacts final : public Effect, public ContactReport {
     return std::min<std::size_t>(n, (static_cast<std::size_t>(b) + 1) * kBlock);
   }
 
-  // The blocks not folded right after their pairs, their particles shared among the threads of
-  // the parallel region this is called in (ends with a barrier).
-  void fold_rest(ParticleArrays& p, long long nblocks) {
-#pragma omp single
-    {
-      rest_blocks_.clear();
-      for (long long b = 0; b < nblocks; ++b)
-        if (!folded_now_[b]) rest_blocks_.push_back(static_cast<std::uint32_t>(b));
-    }
+  // Every block's fold, its particles shared among the threads of the parallel region this is
+  // called in (ends with a barrier).
+  void fold_all(ParticleArrays& p, long long nblocks) {
     // Eighths of blocks, so that two threads share even a single block.
     constexpr std::size_t kPart = kBlock / 8;
-    const long long parts = static_cast<long long>(rest_blocks_.size() * 8);
 #pragma omp for schedule(static)
-    for (long long u = 0; u < parts; ++u) {
-      const long long b = rest_blocks_[static_cast<std::size_t>(u / 8)];
+    for (long long u = 0; u < 8 * nblocks; ++u) {
+      const long long b = u / 8;
       const std::size_t i0 = static_cast<std::size_t>(b) * kBlock + kPart * (u % 8);
       const std::size_t i1 = block_end(b, p.size());
       fold_particles(p, std::min(i0, i1), std::min(i0 + kPart, i1));
@@ -795,10 +783,7 @@ class ParticleContacts final : public Effect, public ContactReport {
   std::vector<std::uint32_t> target_;         // per pair: j, or n + cross slot
   std::vector<std::uint32_t> cross_offset_;   // per particle: CSR of its cross slots
   std::vector<std::uint32_t> slot_particle_;  // per cross slot: its particle (the partner)
-  std::vector<std::uint32_t> cross_source_;  // per block: the first block its cross slots come from
-  std::vector<char> folded_now_;             // per block: folded right after its pairs
-  std::vector<std::uint32_t> rest_blocks_;   // the blocks folded after all pairs
-  std::vector<double> block_weight_;         // weigh_blocks
+  std::vector<double> block_weight_;          // weigh_blocks
   AlignedVector<double> acc_;     // (n + slots) rows of kRow doubles, one cache line each (kRow 8)
   std::vector<double> lw_;        // per block and lane: sum of f_i . d
   AlignedVector<double> rows_x_;  // rows [x y z R], two per cache line
