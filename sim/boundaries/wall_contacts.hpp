@@ -341,8 +341,8 @@ class WallContacts final : public Effect, public ContactReport {
       const V vrx = vx - V(wall.velocity.x), vry = vy - V(wall.velocity.y),
               vrz = vz - V(wall.velocity.z);
       const V xi_dot = -(vrx * nx + vry * ny + vrz * nz);
-      const V fn_raw =
-          V(cp.hertz_factor) * sqrt_reff * sqrt_xi * (xi + V(1.5 * cp.dissipation_A) * xi_dot);
+      const V fn_raw = V(cp.hertz_factor) * sqrt_reff * sqrt_xi *
+                       simd::mul_add(V(1.5 * cp.dissipation_A), xi_dot, xi);
       const V f_n = simd::select(fn_raw > zero, fn_raw, zero);
       V fx = nx * f_n, fy = ny * f_n, fz = nz * f_n;
       if constexpr (Tangential::kHasHistory) {

@@ -13,7 +13,9 @@ struct HertzBrilliantovNormal {
 
   static double force(const ContactParameters& p, double sqrt_reff, double xi, double sqrt_xi,
                       double xi_dot) {
-    const double f = p.hertz_factor * sqrt_reff * sqrt_xi * (xi + 1.5 * p.dissipation_A * xi_dot);
+    // xi + (3/2) A xi_dot with one rounding (std::fma), as the vector kernels do.
+    const double f =
+        p.hertz_factor * sqrt_reff * sqrt_xi * std::fma(1.5 * p.dissipation_A, xi_dot, xi);
     return f > 0.0 ? f : 0.0;
   }
   // Elastic potential of the Hertz spring, (2/5) rho_H xi^{5/2}.

@@ -31,6 +31,7 @@
 
 #include "sim/contact/contact_history.hpp"
 #include "sim/contact/contact_report.hpp"
+#include "sim/contact/fused.hpp"
 #include "sim/contact/hertz_brilliantov_normal.hpp"
 #include "sim/contact/materials.hpp"
 #include "sim/contact/simd.hpp"
@@ -226,7 +227,7 @@ class ParticleContacts final : public Effect, public ContactReport {
     for (std::size_t k = 0; k < w.neighbors.pair_count(); ++k) {
       const std::uint32_t i = w.neighbors.owner()[k], j = w.neighbors.partner()[k];
       const double rsum = p.radius[i] + p.radius[j];
-      const double xi = rsum - norm(p.position[i] - p.position[j]);
+      const double xi = rsum - std::sqrt(fused_norm2(p.position[i] - p.position[j]));
       if (xi > 0.0)
         e += Normal::elastic_energy(table_.pair(p.material[i], p.material[j]),
                                     std::sqrt(p.radius[i] * p.radius[j] / rsum), xi);
@@ -367,7 +368,7 @@ class ParticleContacts final : public Effect, public ContactReport {
     const std::uint32_t i = nl.owner()[k], j = nl.partner()[k];
     const Vec3 d = p.position[i] - p.position[j];
     const double rsum = p.radius[i] + p.radius[j];
-    const double r2 = norm2(d);
+    const double r2 = fused_norm2(d);
     if (r2 >= rsum * rsum) {
       if constexpr (kT) s.pair_history.spring[k] = Vec3{};
       return false;
@@ -378,24 +379,28 @@ class ParticleContacts final : public Effect, public ContactReport {
     const double sqrt_xi = std::sqrt(xi);
     const double sqrt_reff = std::sqrt(p.radius[i] * p.radius[j] / rsum);
     const Vec3 v_ij = p.velocity[i] - p.velocity[j];
-    const double xi_dot = -dot(v_ij, n);
+    const double xi_dot = -fused_dot(v_ij, n);
     const ContactParameters& cp = table_.pair(p.material[i], p.material[j]);
     const double f_n = Normal::force(cp, sqrt_reff, xi, sqrt_xi, xi_dot);
     if (recording_) record_cap_[k] = f_n;
-    Vec3 f = n * f_n, ti, tj;
+    Vec3 f, ti, tj;
     if constexpr (kT) {
       // Lever arms to the contact point, b_ij = -(R_i - xi/2) n, b_ji = (R_j - xi/2) n.
-      const double l_i = p.radius[i] - 0.5 * xi, l_j = p.radius[j] - 0.5 * xi;
-      const Vec3 v_c = v_ij - cross(p.angular_velocity[i] * l_i + p.angular_velocity[j] * l_j, n);
-      const Vec3 v_t = v_c - n * dot(n, v_c);
+      const double l_i = std::fma(-0.5, xi, p.radius[i]), l_j = std::fma(-0.5, xi, p.radius[j]);
+      const Vec3 v_c =
+          v_ij -
+          fused_cross(fused_scale_add(p.angular_velocity[i], l_i, p.angular_velocity[j] * l_j), n);
+      const Vec3 v_t = fused_scale_add(n, -fused_dot(n, v_c), v_c);
       const double m_eff = p.mass[i] * p.mass[j] / (p.mass[i] + p.mass[j]);
       const Vec3 f_t = Tangential::force(cp, sqrt_reff, sqrt_xi, m_eff, f_n, n, v_t, s.dt,
                                          s.pair_history.spring[k]);
       if (recording_) record_ft_[k] = norm(f_t);
-      f += f_t;
-      const Vec3 n_x_ft = cross(n, f_t);
+      f = fused_scale_add(n, f_n, f_t);
+      const Vec3 n_x_ft = fused_cross(n, f_t);
       ti = n_x_ft * (-l_i);
       tj = n_x_ft * (-l_j);
+    } else {
+      f = n * f_n;
     }
     if (recording_) record_f_[k] = f;
     out = {f, ti, tj, d};
@@ -419,7 +424,7 @@ class ParticleContacts final : public Effect, public ContactReport {
       if (!pair_scalar(s, nl, k, r)) continue;
       add_row(acc + kRow * own[k], r.f, r.ti);
       add_row(acc + kRow * target_[k], -r.f, r.tj);
-      lw[lane] += r.f.x * r.d.x + r.f.y * r.d.y + r.f.z * r.d.z;
+      lw[lane] += fused_dot(r.f, r.d);
       lane = (lane + 1) % kLw;
     }
     std::copy_n(lw, kLw, &lw_[static_cast<std::size_t>(b) * kLw]);
@@ -684,7 +689,7 @@ class ParticleContacts final : public Effect, public ContactReport {
     const V zero(0.0);
     const V dx = xi_ - xj, dy = yi - yj, dz = zi - zj;
     const V rsum = ri + rj;
-    const V r2 = dx * dx + dy * dy + dz * dz;
+    const V r2 = simd::mul_add(dx, dx, simd::mul_add(dy, dy, dz * dz));
     const auto touch = r2 < rsum * rsum;  // the reference path's test
     const int m0 = s.particles.material[0];
     const ContactParameters& cp = table_.pair(m0, m0);
@@ -703,24 +708,26 @@ class ParticleContacts final : public Effect, public ContactReport {
     const V sqrt_xi = simd::sqrt(xi);
     const V sqrt_reff = kCached ? V::load(sqrt_reff_c) : simd::sqrt(ri * rj / rsum);
     const V vx = vxi - vxj, vy = vyi - vyj, vz = vzi - vzj;
-    const V xi_dot = -(vx * nx + vy * ny + vz * nz);
+    const V xi_dot = -simd::mul_add(vx, nx, simd::mul_add(vy, ny, vz * nz));
     // Normal: HertzBrilliantovNormal::force, lane by lane.
-    const V fn_raw =
-        V(cp.hertz_factor) * sqrt_reff * sqrt_xi * (xi + V(1.5 * cp.dissipation_A) * xi_dot);
+    const V fn_raw = V(cp.hertz_factor) * sqrt_reff * sqrt_xi *
+                     simd::mul_add(V(1.5 * cp.dissipation_A), xi_dot, xi);
     const V f_n = simd::select(fn_raw > zero, fn_raw, zero);
-    V fx = nx * f_n, fy = ny * f_n, fz = nz * f_n;
+    V fx, fy, fz;
     double* acc = acc_.data();
     if constexpr (kT) {
       V wxi, wyi, wzi, wxj, wyj, wzj;
       simd::load_vec3s_ahead(&p.angular_velocity.data()->x, own, wxi, wyi, wzi);
       simd::load_vec3s_behind(&p.angular_velocity.data()->x, par, wxj, wyj, wzj);
       const V half(0.5);
-      const V l_i = ri - half * xi, l_j = rj - half * xi;
-      const V ax = wxi * l_i + wxj * l_j, ay = wyi * l_i + wyj * l_j, az = wzi * l_i + wzj * l_j;
-      const V vcx = vx - (ay * nz - az * ny), vcy = vy - (az * nx - ax * nz),
-              vcz = vz - (ax * ny - ay * nx);
-      const V dn = nx * vcx + ny * vcy + nz * vcz;
-      const V vtx = vcx - nx * dn, vty = vcy - ny * dn, vtz = vcz - nz * dn;
+      const V l_i = simd::neg_mul_add(half, xi, ri), l_j = simd::neg_mul_add(half, xi, rj);
+      const V ax = simd::mul_add(wxi, l_i, wxj * l_j), ay = simd::mul_add(wyi, l_i, wyj * l_j),
+              az = simd::mul_add(wzi, l_i, wzj * l_j);
+      const V vcx = vx - simd::mul_sub(ay, nz, az * ny), vcy = vy - simd::mul_sub(az, nx, ax * nz),
+              vcz = vz - simd::mul_sub(ax, ny, ay * nx);
+      const V dn = simd::mul_add(nx, vcx, simd::mul_add(ny, vcy, nz * vcz));
+      const V vtx = simd::neg_mul_add(nx, dn, vcx), vty = simd::neg_mul_add(ny, dn, vcy),
+              vtz = simd::neg_mul_add(nz, dn, vcz);
       V m_eff;
       if constexpr (kCached) {
         m_eff = V::load(m_eff_c);
@@ -737,17 +744,20 @@ class ParticleContacts final : public Effect, public ContactReport {
       simd::select(touch, sx, zero).store(near_sx_.data() + at);
       simd::select(touch, sy, zero).store(near_sy_.data() + at);
       simd::select(touch, sz, zero).store(near_sz_.data() + at);
-      fx = fx + ftx, fy = fy + fty, fz = fz + ftz;
-      const V cx = ny * ftz - nz * fty, cy = nz * ftx - nx * ftz, cz = nx * fty - ny * ftx;
+      fx = simd::mul_add(nx, f_n, ftx), fy = simd::mul_add(ny, f_n, fty),
+      fz = simd::mul_add(nz, f_n, ftz);
+      const V cx = simd::mul_sub(ny, ftz, nz * fty), cy = simd::mul_sub(nz, ftx, nx * ftz),
+              cz = simd::mul_sub(nx, fty, ny * ftx);
       // Torques -l_i c on i and -l_j c on j; j's row subtracts l_j c (the same bits).
       const V mli = -l_i;
       simd::add_pair_rows8(acc, own, tgt, valid, fx, fy, fz, cx * mli, cy * mli, cz * mli, cx * l_j,
                            cy * l_j, cz * l_j);
     } else {
+      fx = nx * f_n, fy = ny * f_n, fz = nz * f_n;
       simd::add_pair_rows4(acc, own, tgt, valid, fx, fy, fz);
     }
     return simd::add_selected_rotating(lw, q_lw, touch && simd::lanes_below(zero, valid),
-                                       fx * dx + fy * dy + fz * dz);
+                                       simd::mul_add(fx, dx, simd::mul_add(fy, dy, fz * dz)));
   }
 
   MaterialTable table_;

@@ -228,6 +228,47 @@ inline void store_xyz4(double* p, V4 x, V4 y, V4 z) {
 #endif
 }
 
+// Fused multiply-add with one rounding (IEEE fusedMultiplyAdd), the same bits in every build:
+//   mul_add(a, b, c) = a b + c,  mul_sub(a, b, c) = a b - c,  neg_mul_add(a, b, c) = c - a b.
+// The double overloads are the scalar reference path's; the contact laws use them in the same
+// places as the kernels use the vector ones.
+[[gnu::always_inline]] inline double mul_add(double a, double b, double c) {
+  return std::fma(a, b, c);
+}
+[[gnu::always_inline]] inline double mul_sub(double a, double b, double c) {
+  return std::fma(a, b, -c);
+}
+[[gnu::always_inline]] inline double neg_mul_add(double a, double b, double c) {
+  return std::fma(-a, b, c);
+}
+#if defined(__AVX2__) && defined(__FMA__)
+[[gnu::always_inline]] inline V4 mul_add(V4 a, V4 b, V4 c) {
+  return _mm256_fmadd_pd(a.v, b.v, c.v);
+}
+[[gnu::always_inline]] inline V4 mul_sub(V4 a, V4 b, V4 c) {
+  return _mm256_fmsub_pd(a.v, b.v, c.v);
+}
+[[gnu::always_inline]] inline V4 neg_mul_add(V4 a, V4 b, V4 c) {
+  return _mm256_fnmadd_pd(a.v, b.v, c.v);
+}
+#else  // no FMA instructions: the correctly rounded library fma, lane by lane (slow but exact)
+inline V4 fma_lanes(V4 a, V4 b, V4 c) {
+  double x[4], y[4], z[4];
+  a.store(x), b.store(y), c.store(z);
+  for (int l = 0; l < 4; ++l) x[l] = std::fma(x[l], y[l], z[l]);
+  return V4::load(x);
+}
+inline V4 mul_add(V4 a, V4 b, V4 c) {
+  return fma_lanes(a, b, c);
+}
+inline V4 mul_sub(V4 a, V4 b, V4 c) {
+  return fma_lanes(a, b, -c);
+}
+inline V4 neg_mul_add(V4 a, V4 b, V4 c) {
+  return fma_lanes(-a, b, c);
+}
+#endif
+
 // --- the kernel's data movement, 4 lanes ---
 [[gnu::always_inline]] inline M4 lanes_below(V4, int n) {
 #if defined(__AVX2__)
@@ -351,6 +392,15 @@ struct M8 {
 }
 [[gnu::always_inline]] inline V8 sqrt(V8 a) {
   return _mm512_maskz_sqrt_pd(0xff, a.v);
+}
+[[gnu::always_inline]] inline V8 mul_add(V8 a, V8 b, V8 c) {
+  return _mm512_fmadd_pd(a.v, b.v, c.v);
+}
+[[gnu::always_inline]] inline V8 mul_sub(V8 a, V8 b, V8 c) {
+  return _mm512_fmsub_pd(a.v, b.v, c.v);
+}
+[[gnu::always_inline]] inline V8 neg_mul_add(V8 a, V8 b, V8 c) {
+  return _mm512_fnmadd_pd(a.v, b.v, c.v);
 }
 [[gnu::always_inline]] inline M8 operator<(V8 a, V8 b) {
   return {_mm512_cmp_pd_mask(a.v, b.v, _CMP_LT_OQ)};

@@ -3,6 +3,7 @@
 // the pair loops are templates over the law, so a frictionless scene never touches history.
 #include <cmath>
 
+#include "sim/contact/fused.hpp"
 #include "sim/contact/materials.hpp"
 #include "sim/contact/simd.hpp"
 #include "sim/core/vec3.hpp"
@@ -26,17 +27,24 @@ struct KruggelEmdenTangential {
   // v_t: tangential relative velocity of i's contact point. Returns the force on i.
   static Vec3 force(const ContactParameters& p, double sqrt_reff, double sqrt_xi, double m_eff,
                     double f_n, const Vec3& n, const Vec3& v_t, double dt, Vec3& spring) {
+    using simd::mul_add, simd::mul_sub, simd::neg_mul_add;
     // Rotate the spring back into the current tangent plane, keeping its length.
-    const double s2 = norm2(spring);
+    const double s2 = fused_norm2(spring);
     if (s2 > 0.0) {
-      const Vec3 projected = spring - n * dot(n, spring);
-      const double p2 = norm2(projected);
+      const double ns = fused_dot(n, spring);
+      const Vec3 projected{neg_mul_add(n.x, ns, spring.x), neg_mul_add(n.y, ns, spring.y),
+                           neg_mul_add(n.z, ns, spring.z)};
+      const double p2 = fused_norm2(projected);
       spring = p2 > 0.0 ? projected * std::sqrt(s2 / p2) : Vec3{};
     }
-    spring += v_t * dt;
+    spring = {mul_add(v_t.x, dt, spring.x), mul_add(v_t.y, dt, spring.y),
+              mul_add(v_t.z, dt, spring.z)};
     const double k_t = p.tangential_factor * sqrt_reff * sqrt_xi;
-    Vec3 f_t = spring * (-2.0 / 3.0 * k_t) - v_t * (p.tangential_damping * std::sqrt(m_eff * k_t));
-    const double f2 = norm2(f_t);
+    const double k_spring = -2.0 / 3.0 * k_t;
+    const double damp = p.tangential_damping * std::sqrt(m_eff * k_t);
+    Vec3 f_t{mul_sub(spring.x, k_spring, v_t.x * damp), mul_sub(spring.y, k_spring, v_t.y * damp),
+             mul_sub(spring.z, k_spring, v_t.z * damp)};
+    const double f2 = fused_norm2(f_t);
     const double cap = p.friction * f_n;
     if (f2 > cap * cap) {
       // Slip: cap the force along the trial direction, reset the spring to its elastic part.
@@ -55,22 +63,24 @@ struct KruggelEmdenTangential {
                                                         V vtx, V vty, V vtz, V dt, V& sx, V& sy,
                                                         V& sz, V& ftx, V& fty, V& ftz) {
     const V zero(0.0);
-    const V s2 = sx * sx + sy * sy + sz * sz;
-    const V ns = nx * sx + ny * sy + nz * sz;
-    const V px = sx - nx * ns, py = sy - ny * ns, pz = sz - nz * ns;
-    const V p2 = px * px + py * py + pz * pz;
+    const V s2 = simd::mul_add(sx, sx, simd::mul_add(sy, sy, sz * sz));
+    const V ns = simd::mul_add(nx, sx, simd::mul_add(ny, sy, nz * sz));
+    const V px = simd::neg_mul_add(nx, ns, sx), py = simd::neg_mul_add(ny, ns, sy),
+            pz = simd::neg_mul_add(nz, ns, sz);
+    const V p2 = simd::mul_add(px, px, simd::mul_add(py, py, pz * pz));
     const V scale = simd::sqrt(s2 / p2);
     const auto has_spring = s2 > zero, has_proj = p2 > zero;
     sx = simd::select(has_spring, simd::select(has_proj, px * scale, zero), sx);
     sy = simd::select(has_spring, simd::select(has_proj, py * scale, zero), sy);
     sz = simd::select(has_spring, simd::select(has_proj, pz * scale, zero), sz);
-    sx = sx + vtx * dt, sy = sy + vty * dt, sz = sz + vtz * dt;
+    sx = simd::mul_add(vtx, dt, sx), sy = simd::mul_add(vty, dt, sy),
+    sz = simd::mul_add(vtz, dt, sz);
     const V k_t = V(p.tangential_factor) * sqrt_reff * sqrt_xi;
     const V k_spring = V(-2.0 / 3.0) * k_t;
     const V damp = V(p.tangential_damping) * simd::sqrt(m_eff * k_t);
-    ftx = sx * k_spring - vtx * damp, fty = sy * k_spring - vty * damp,
-    ftz = sz * k_spring - vtz * damp;
-    const V f2 = ftx * ftx + fty * fty + ftz * ftz;
+    ftx = simd::mul_sub(sx, k_spring, vtx * damp), fty = simd::mul_sub(sy, k_spring, vty * damp),
+    ftz = simd::mul_sub(sz, k_spring, vtz * damp);
+    const V f2 = simd::mul_add(ftx, ftx, simd::mul_add(fty, fty, ftz * ftz));
     const V cap = V(p.friction) * f_n;
     const auto slip = f2 > cap * cap;
     if (!simd::none(slip)) {  // most groups of a jammed packing stick

@@ -126,17 +126,25 @@ double bending_modulus(const std::vector<double>& eps, const std::vector<double>
 }
 
 // Loading starts from the relaxed beam with the rods just touching it: epsilon and sigma are 0
-// at the first frame, the rods carry load from the second frame on (nominal strain 2 output
-// strains) in every later frame, and the measured strain never goes negative.
+// at the first frame (to round-off), the rods carry load from the second frame on (nominal
+// strain 2 output strains) in every later frame, and the measured strain does not run away
+// from the rods. It does not rise at once: the relaxed beam still moves a little (the grains'
+// rms speed is below bend.quasi_static_speed, the membrane rings), and in 11 of 24 smoke
+// realizations (seeds 1-6, mu 0.3 and 0, two roundings: docs/performance.md, "The smoke beam
+// across realizations") the measured strain first dipped below 0, by 2.7e-5 at most. A dip of
+// 5% of the E_b fit window (1e-4) would take the first frames out of the fit; a beam that
+// moves away from the rods (the regression: no rod load until epsilon ~ 0.0024) also fails
+// the sigma check.
 void expect_loading_from_rest(const fs::path& file) {
   const auto eps = observable(file, "epsilon"), sigma = observable(file, "sigma");
   ASSERT_GE(eps.size(), 3u);
   const double s_max = *std::max_element(sigma.begin(), sigma.end());
   EXPECT_LE(std::abs(eps[0]), 1e-12) << file;
   EXPECT_LE(std::abs(sigma[0]), 1e-6 * s_max) << file;
+  constexpr double kDip = 0.05 * 0.002;
   for (std::size_t k = 2; k < eps.size(); ++k) {
     EXPECT_GT(sigma[k], 0.0) << file << " frame " << k;
-    EXPECT_GE(eps[k], 0.0) << file << " frame " << k;
+    EXPECT_GE(eps[k], -kDip) << file << " frame " << k;
   }
 }
 
@@ -151,7 +159,7 @@ TEST(StagesSmoke, Bend_PositiveInitialSlopeAndReachesEpsilonMax) {
   int n = 0;
   const double slope = bending_modulus(eps, sigma, n);
   ASSERT_GE(n, 4);
-  EXPECT_GT(slope, 1.0e5);  // Pa: a jammed beam, not a loose bag (smoke beam: ~7.5 MPa)
+  EXPECT_GT(slope, 1.0e5);  // Pa: a jammed beam, not a loose bag (smoke beam: 7-11 MPa)
   EXPECT_EQ(observable(smoke_outputs() / "bending.h5", "rod_force").size(), eps.size());
   expect_loading_from_rest(smoke_outputs() / "bending.h5");
 }
@@ -178,13 +186,14 @@ TEST(StagesSmoke, Bend_FrictionlessBeamCarriesTheRodsFromTheStart) {
                                     observable(smoke_outputs() / "bending.h5", "sigma"), n3);
   ASSERT_GE(n0, 4);
   ASSERT_GE(n3, 4);
-  // Measured: 5.1 MPa at mu = 0, 7.5 MPa at mu = 0.3. Both beams are held by the same dp and
-  // membrane; friction changes the packing's stiffness by a factor of order one, not by ten. A
-  // mis-placed rod or a non-equilibrium reference shows up as E_b near 0 (or far off): a factor
-  // of 3 either way separates the two.
+  // Both beams are held by the same dp and membrane; friction stiffens the packing by a factor
+  // of order one. Over 12 smoke realizations (seeds 1-6, two roundings: docs/performance.md,
+  // "The smoke beam across realizations") E_b(mu=0) / E_b(mu=0.3) was 0.32-0.67, mean 0.44,
+  // sd 0.10: below 1 in every one, and 1/10 lies 3.4 sd below the mean. A mis-placed rod or a
+  // non-equilibrium reference shows up as E_b near 0 (the regression gave exactly 0).
   EXPECT_GT(e0, 0.0);
-  EXPECT_GT(e0, e3 / 3.0) << "E_b(mu=0) " << e0 << " E_b(mu=0.3) " << e3;
-  EXPECT_LT(e0, 3.0 * e3) << "E_b(mu=0) " << e0 << " E_b(mu=0.3) " << e3;
+  EXPECT_GT(e0, e3 / 10.0) << "E_b(mu=0) " << e0 << " E_b(mu=0.3) " << e3;
+  EXPECT_LT(e0, e3) << "E_b(mu=0) " << e0 << " E_b(mu=0.3) " << e3;
   for (const char* s : {".jam.h5", ".jam.h5.xdmf", ".h5", ".h5.xdmf"}) fs::remove(base + s);
   fs::remove(cfg);
 }
