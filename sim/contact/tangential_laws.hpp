@@ -34,8 +34,7 @@ struct KruggelEmdenTangential {
       const double ns = fused_dot(n, spring);
       const Vec3 projected{neg_mul_add(n.x, ns, spring.x), neg_mul_add(n.y, ns, spring.y),
                            neg_mul_add(n.z, ns, spring.z)};
-      const double p2 = fused_norm2(projected);
-      spring = p2 > 0.0 ? projected * std::sqrt(s2 / p2) : Vec3{};
+      spring = projected * rotation_scale(s2, ns, projected);
     }
     spring = {mul_add(v_t.x, dt, spring.x), mul_add(v_t.y, dt, spring.y),
               mul_add(v_t.z, dt, spring.z)};
@@ -54,6 +53,21 @@ struct KruggelEmdenTangential {
     return f_t;
   }
 
+  // The factor that restores the projected spring's length, sqrt(s2 / p2) = (1 - u)^(-1/2) with
+  // u = ns^2 / s2, the squared sine of the angle the spring's plane turned by since the last
+  // step. Below kSeriesBound (about 1e-3 rad: every step of a slowly deforming packing) it is
+  // the series 1 + u/2 + 3u^2/8, exact to rounding (the next term, 5u^3/16 < 3.2e-19, lies far
+  // below half an ulp of 1, 1.1e-16) and free of the square root; above, the square root.
+  // p2 = 0 (a spring along the normal) gives 0.
+  static constexpr double kSeriesBound = 1e-6;
+  static double rotation_scale(double s2, double ns, const Vec3& projected) {
+    using simd::mul_add;
+    const double u = ns * ns / s2;
+    if (u < kSeriesBound) return mul_add(u, mul_add(0.375, u, 0.5), 1.0);
+    const double p2 = fused_norm2(projected);
+    return p2 > 0.0 ? std::sqrt(s2 / p2) : 0.0;
+  }
+
   // force() for V::kWidth contacts at once (the particle and wall kernels): the same IEEE
   // operations lane by lane, so every lane has the scalar bits. The caller loads the springs
   // (s) and stores them back; f_t receives the force on i.
@@ -67,12 +81,19 @@ struct KruggelEmdenTangential {
     const V ns = simd::mul_add(nx, sx, simd::mul_add(ny, sy, nz * sz));
     const V px = simd::neg_mul_add(nx, ns, sx), py = simd::neg_mul_add(ny, ns, sy),
             pz = simd::neg_mul_add(nz, ns, sz);
-    const V p2 = simd::mul_add(px, px, simd::mul_add(py, py, pz * pz));
-    const V scale = simd::sqrt(s2 / p2);
-    const auto has_spring = s2 > zero, has_proj = p2 > zero;
-    sx = simd::select(has_spring, simd::select(has_proj, px * scale, zero), sx);
-    sy = simd::select(has_spring, simd::select(has_proj, py * scale, zero), sy);
-    sz = simd::select(has_spring, simd::select(has_proj, pz * scale, zero), sz);
+    // rotation_scale, lane by lane: the series everywhere, the square root where a lane with a
+    // spring needs it (lanes without one keep their spring, 0, whatever u is).
+    const auto has_spring = s2 > zero;
+    const V u = ns * ns / s2;
+    V scale = simd::mul_add(u, simd::mul_add(V(0.375), u, V(0.5)), V(1.0));
+    const auto exact = has_spring && u >= V(kSeriesBound);
+    if (!simd::none(exact)) {
+      const V p2 = simd::mul_add(px, px, simd::mul_add(py, py, pz * pz));
+      scale = simd::select(exact, simd::select(p2 > zero, simd::sqrt(s2 / p2), zero), scale);
+    }
+    sx = simd::select(has_spring, px * scale, sx);
+    sy = simd::select(has_spring, py * scale, sy);
+    sz = simd::select(has_spring, pz * scale, sz);
     sx = simd::mul_add(vtx, dt, sx), sy = simd::mul_add(vty, dt, sy),
     sz = simd::mul_add(vtz, dt, sz);
     const V k_t = V(p.tangential_factor) * sqrt_reff * sqrt_xi;

@@ -1,7 +1,10 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
+#include <random>
 
+#include "sim/contact/fused.hpp"
 #include "sim/contact/hertz_brilliantov_normal.hpp"
 #include "sim/contact/materials.hpp"
 #include "sim/contact/tangential_laws.hpp"
@@ -82,6 +85,46 @@ TEST(KruggelEmden, SpringRotation_KeepsLengthAndLiesInTheNewTangentPlane) {
   KruggelEmdenTangential::force(p, 0.03, 0.003, 1e-4, 1.0, n, {}, 1e-6, spring);
   EXPECT_NEAR(norm(spring), 1e-6, 1e-18);
   EXPECT_NEAR(dot(spring, n), 0.0, 1e-20);
+}
+
+// Below kSeriesBound the length-restoring factor (1 - u)^(-1/2) is the series 1 + u/2 + 3u^2/8:
+// its truncation error (5u^3/16 < 3.2e-19) lies far below an ulp of 1, so it must agree with
+// (1 - u)^(-1/2) in extended precision to rounding (one ulp) over the whole range, up to the
+// bound itself; and the rotated spring keeps its length to rounding and lies in the new plane.
+TEST(KruggelEmden, SpringRotationSeries_IsExactToRoundingUpToItsBound) {
+  const MaterialTable t({grain()}, 2.0);
+  ContactParameters p = t.pair(0, 0);
+  p.friction = 1e9;  // no slip
+  const double ulp = std::numeric_limits<double>::epsilon();
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> unit(-1.0, 1.0), expo(-14.0, 0.0);
+  int series = 0;
+  for (int k = 0; k < 2000; ++k) {
+    // A spring in the old tangent plane (normal z) and a new normal tilted by sqrt(u) radians.
+    const double u_target = KruggelEmdenTangential::kSeriesBound * std::pow(10.0, expo(rng));
+    const double phi = std::atan2(unit(rng), unit(rng));
+    const double tilt = std::sqrt(u_target);
+    const Vec3 n = normalized(
+        Vec3{std::sin(tilt) * std::cos(phi), std::sin(tilt) * std::sin(phi), std::cos(tilt)});
+    const double len = 1e-6 * (1.5 + unit(rng));
+    Vec3 spring{len * std::cos(phi + unit(rng)), len * std::sin(phi + unit(rng)), 0.0};
+    const double s2 = fused_norm2(spring), ns = fused_dot(n, spring);
+    const Vec3 projected{spring.x - n.x * ns, spring.y - n.y * ns, spring.z - n.z * ns};
+    const double u = ns * ns / s2;
+    if (!(u < KruggelEmdenTangential::kSeriesBound)) continue;
+    ++series;
+    const long double ref = 1.0L / std::sqrt(1.0L - static_cast<long double>(u));
+    EXPECT_LE(std::abs(static_cast<long double>(
+                           KruggelEmdenTangential::rotation_scale(s2, ns, projected)) -
+                       ref),
+              ulp)
+        << "u = " << u;
+    const double s_before = norm(spring);
+    KruggelEmdenTangential::force(p, 0.03, 0.003, 1e-4, 1.0, n, {}, 1e-6, spring);
+    EXPECT_NEAR(norm(spring), s_before, 4 * ulp * s_before) << "u = " << u;
+    EXPECT_NEAR(dot(spring, n), 0.0, 4 * ulp * s_before) << "u = " << u;
+  }
+  EXPECT_GT(series, 1000);  // most draws lie below the bound (the others take the square root)
 }
 
 TEST(TimeScales, RayleighAndHertzTimes_MatchPhysicsMdValues) {

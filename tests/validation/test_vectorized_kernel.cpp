@@ -110,6 +110,22 @@ TEST(VectorizedKernel, FrictionlessGas_MatchesScalarReferenceBitForBit) {
   EXPECT_EQ(state_difference(a, b), "");
 }
 
+TEST(VectorizedKernel, FrictionalGasAtSpeed_MatchesScalarReferenceBitForBit) {
+  // Collisions at ~5 m/s turn a contact's tangent plane by ~1e-3 rad per step, past the spring
+  // rotation's series bound (KruggelEmdenTangential::kSeriesBound): lanes of one group take the
+  // series and the square root side by side, and slip and stick mix as well.
+  const std::vector<std::string> sets = {
+      "materials.grain.friction=0.5", "materials.grain.tangential_damping=0.3",
+      "materials.grain.dissipation_A=2.0e-6", "effects.contacts.tangential=\"kruggel_emden\"",
+      "particles.random.random_speed=5.0"};
+  const State a = run_kernel(validation_scene("elastic_gas_in_box.toml"), "vectorized", 3000, sets);
+  const State b = run_kernel(validation_scene("elastic_gas_in_box.toml"), "scalar", 3000, sets);
+  EXPECT_EQ(state_difference(a, b), "");
+  std::size_t live = 0;
+  for (const Vec3& sp : a.pair_history.spring) live += sp != Vec3{};
+  EXPECT_GT(live, 0u);  // contacts with springs at the end
+}
+
 TEST(VectorizedKernel, SettlingColumnBetweenNearRefilters_MatchesScalarReferenceBitForBit) {
   // Between refilters the kernel evaluates only the pairs that were near contact: a pair it
   // missed, or a spring it kept after a separation, would change these bits.
