@@ -189,7 +189,7 @@ TEST(StagesSmoke, Bend_FrictionlessBeamCarriesTheRodsFromTheStart) {
   // Both beams are held by the same dp and membrane; friction stiffens the packing by a factor
   // of order one. Over 12 smoke realizations (seeds 1-6, two roundings: docs/performance.md,
   // "The smoke beam across realizations") E_b(mu=0) / E_b(mu=0.3) was 0.32-0.67, mean 0.44,
-  // sd 0.10: below 1 in every one, and 1/10 lies 3.4 sd below the mean. A mis-placed rod or a
+  // sd 0.11: below 1 in every one, and 1/10 lies 3.2 sd below the mean. A mis-placed rod or a
   // non-equilibrium reference shows up as E_b near 0 (the regression gave exactly 0).
   EXPECT_GT(e0, 0.0);
   EXPECT_GT(e0, e3 / 10.0) << "E_b(mu=0) " << e0 << " E_b(mu=0.3) " << e3;
