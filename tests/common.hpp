@@ -19,6 +19,24 @@ inline std::filesystem::path scratch(const std::string& name) {
          ("granbeam_" + std::to_string(::getpid()) + "_" + name);
 }
 
+// After `kept` (a per-build cache of stage outputs, <prefix><stamp>) has been made: removes the
+// caches of other builds beside it (other stamps, and their scratch folders left by interrupted
+// runs), so that rebuilding and retesting do not pile them up. Folders of this stamp, such as a
+// concurrent process's <kept>.tmp<pid>, are left alone.
+inline void remove_other_build_caches(const std::filesystem::path& kept,
+                                      const std::string& prefix) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  const std::string mine = kept.filename().string();
+  for (const auto& e : fs::directory_iterator(kept.parent_path(), ec)) {
+    const std::string name = e.path().filename().string();
+    if (name.rfind(prefix, 0) != 0 || name.rfind(mine, 0) == 0) continue;
+    const std::string stamp = name.substr(prefix.size(), name.find('.') - prefix.size());
+    if (stamp.empty() || stamp.find_first_not_of("0123456789") != std::string::npos) continue;
+    fs::remove_all(e.path(), ec);
+  }
+}
+
 inline Scene scene_from(const std::string& toml, const std::vector<std::string>& sets = {}) {
   return load_scene_text(toml, "test.toml", sets, GRANBEAM_SOURCE_DIR);
 }

@@ -53,7 +53,10 @@ const fs::path& outputs() {
       stamp = stamp * 31 +
               static_cast<std::uint64_t>(fs::last_write_time(f).time_since_epoch().count());
     const fs::path d = fs::path(GRANBEAM_BIN_DIR) / ("stability_stages_" + std::to_string(stamp));
-    if (fs::exists(d / "bend_largest_dt.h5")) return d;
+    if (fs::exists(d / "bend_largest_dt.h5")) {
+      test_support::remove_other_build_caches(d, "stability_stages_");
+      return d;
+    }
     const fs::path tmp = d.string() + ".tmp" + std::to_string(::getpid());
     fs::create_directories(tmp);
     auto run = [&](const std::string& stage, const std::string& args) {
@@ -71,6 +74,7 @@ const fs::path& outputs() {
     std::error_code ec;
     fs::rename(tmp, d, ec);  // another test process may have won the race: use its outputs
     if (ec) fs::remove_all(tmp);
+    test_support::remove_other_build_caches(d, "stability_stages_");
     return d;
   }();
   return dir;

@@ -20,6 +20,7 @@
 #include "sim/membrane/membrane_geometry.hpp"
 #include "sim/stages/beam_config.hpp"
 #include "tests/cli.hpp"
+#include "tests/common.hpp"
 
 namespace granbeam::stage_test {
 
@@ -40,7 +41,10 @@ inline const fs::path& smoke_outputs() {
     const auto stamp = fs::last_write_time(exe("granbeam-bend")).time_since_epoch().count() ^
                        fs::last_write_time(kSmoke).time_since_epoch().count();
     const fs::path d = fs::path(GRANBEAM_BIN_DIR) / ("stages_smoke_" + std::to_string(stamp));
-    if (fs::exists(d / "bending.h5")) return d;
+    if (fs::exists(d / "bending.h5")) {
+      test_support::remove_other_build_caches(d, "stages_smoke_");
+      return d;
+    }
     const fs::path tmp = d.string() + ".tmp" + std::to_string(::getpid());
     fs::create_directories(tmp);
     const std::string c = " --config " + kSmoke;
@@ -56,6 +60,7 @@ inline const fs::path& smoke_outputs() {
     std::error_code ec;
     fs::rename(tmp, d, ec);  // another test process may have won the race: use its outputs
     if (ec) fs::remove_all(tmp);
+    test_support::remove_other_build_caches(d, "stages_smoke_");
     return d;
   }();
   return dir;
