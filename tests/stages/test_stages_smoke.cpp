@@ -131,10 +131,10 @@ double bending_modulus(const std::vector<double>& eps, const std::vector<double>
 // from the rods. It does not rise at once: the relaxed beam still moves a little (the grains'
 // rms speed is below bend.quasi_static_speed, the membrane rings), and in 11 of 24 smoke
 // realizations (seeds 1-6, mu 0.3 and 0, two roundings: docs/performance.md, "The smoke beam
-// across realizations") the measured strain first dipped below 0, by 2.7e-5 at most. A dip of
-// 5% of the E_b fit window (1e-4) would take the first frames out of the fit; a beam that
-// moves away from the rods (the regression: no rod load until epsilon ~ 0.0024) also fails
-// the sigma check.
+// across realizations") the measured strain first dipped below 0, by 2.7e-5 at most. The bound,
+// 5% of the E_b fit window (1e-4, 3.7 times the deepest dip measured), is where the beam would
+// lag the rods by a visible part of the fit; a beam that moves away from the rods (the
+// regression: no rod load until epsilon ~ 0.0024) also fails the sigma check.
 void expect_loading_from_rest(const fs::path& file) {
   const auto eps = observable(file, "epsilon"), sigma = observable(file, "sigma");
   ASSERT_GE(eps.size(), 3u);
