@@ -129,8 +129,8 @@ double bending_modulus(const std::vector<double>& eps, const std::vector<double>
 // at the first frame (to round-off), the rods carry load from the second frame on (nominal
 // strain 2 output strains) in every later frame, and the measured strain does not run away
 // from the rods. It does not rise at once: the relaxed beam still moves a little (the grains'
-// rms speed is below bend.quasi_static_speed, the membrane rings), and in 11 of 24 smoke
-// realizations (seeds 1-6, mu 0.3 and 0, two roundings: docs/performance.md, "The smoke beam
+// rms speed is below bend.quasi_static_speed, the membrane rings), and in 23 of 48 smoke
+// realizations (seeds 1-12, mu 0.3 and 0, two roundings: docs/performance.md, "The smoke beam
 // across realizations") the measured strain first dipped below 0, by 2.7e-5 at most. The bound,
 // 5% of the E_b fit window (1e-4, 3.7 times the deepest dip measured), is where the beam would
 // lag the rods by a visible part of the fit; a beam that moves away from the rods (the
@@ -187,10 +187,11 @@ TEST(StagesSmoke, Bend_FrictionlessBeamCarriesTheRodsFromTheStart) {
   ASSERT_GE(n0, 4);
   ASSERT_GE(n3, 4);
   // Both beams are held by the same dp and membrane; friction stiffens the packing by a factor
-  // of order one. Over 12 smoke realizations (seeds 1-6, two roundings: docs/performance.md,
-  // "The smoke beam across realizations") E_b(mu=0) / E_b(mu=0.3) was 0.32-0.67, mean 0.44,
-  // sd 0.11: below 1 in every one, and 1/10 lies 3.2 sd below the mean. A mis-placed rod or a
-  // non-equilibrium reference shows up as E_b near 0 (the regression gave exactly 0).
+  // of order one. Over 24 smoke realizations (seeds 1-12, two roundings: docs/performance.md,
+  // "The smoke beam across realizations") E_b(mu=0) / E_b(mu=0.3) was 0.32-0.80, mean 0.49,
+  // sd 0.13: below 1 (3.9 sd above the mean) in every one, and 1/10 lies 3.0 sd below the
+  // mean. A mis-placed rod or a non-equilibrium reference shows up as E_b near 0 (the
+  // regression gave exactly 0).
   EXPECT_GT(e0, 0.0);
   EXPECT_GT(e0, e3 / 10.0) << "E_b(mu=0) " << e0 << " E_b(mu=0.3) " << e3;
   EXPECT_LT(e0, e3) << "E_b(mu=0) " << e0 << " E_b(mu=0.3) " << e3;
