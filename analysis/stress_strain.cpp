@@ -72,35 +72,69 @@ std::vector<double> derivative(const std::vector<double>& x, const std::vector<d
   return d;
 }
 
+double filter_samples(const std::vector<double>& epsilon, double filter_strain) {
+  if (epsilon.size() < 2) return 0.0;
+  const double per_sample =
+      (epsilon.back() - epsilon.front()) / static_cast<double>(epsilon.size() - 1);
+  return per_sample > 0.0 ? filter_strain / per_sample : 0.0;
+}
+
 StrengthResult ultimate_strength(const std::vector<double>& epsilon,
-                                 const std::vector<double>& sigma, double filter_width,
+                                 const std::vector<double>& sigma, double filter_strain,
                                  double epsilon_rise) {
   if (epsilon.size() != sigma.size())
     throw std::invalid_argument("stress-strain: epsilon and sigma differ in length");
+  if (!(filter_strain >= 0.0) || !std::isfinite(filter_strain))
+    throw std::invalid_argument("stress-strain: the filter width must be a finite strain >= 0");
   StrengthResult r;
-  r.filter_width = filter_width;
-  r.epsilon_smooth = gaussian_smooth(epsilon, filter_width);
-  r.sigma_smooth = gaussian_smooth(sigma, filter_width);
-  r.slope = gaussian_smooth(derivative(r.epsilon_smooth, r.sigma_smooth), filter_width);
+  r.filter_strain = filter_strain;
+  const double width = filter_samples(epsilon, filter_strain);
+  r.filter_width = width;
+  r.epsilon_smooth = gaussian_smooth(epsilon, width);
+  r.sigma_smooth = gaussian_smooth(sigma, width);
+  r.slope = gaussian_smooth(derivative(r.epsilon_smooth, r.sigma_smooth), width);
   r.curvature = derivative(r.epsilon_smooth, r.slope);
   const std::size_t n = epsilon.size();
-  const auto edge = static_cast<std::size_t>(std::ceil(3.0 * filter_width));
-  bool seen_negative = false;
+  const double edge_samples = std::ceil(3.0 * width);
+  if (!(edge_samples < static_cast<double>(n))) return r;  // the filter spans the whole curve
+  const auto edge = static_cast<std::size_t>(edge_samples);
+  const std::vector<double>& e = r.epsilon_smooth;
+  const std::vector<double>& c = r.curvature;
+  // The filter spreads one sample over +-3 sd: a lone feature (a rearrangement, one swing of a
+  // ringing) gives sigma'' lobes up to that wide, so a turn must outlast it.
+  const double persist = kPersistenceWidths * filter_strain;
+  r.persistence_strain = persist;
+  // Scan the valid range for runs of one sign; a negative run at least `persist` long followed
+  // by a non-negative run at least `persist` long is the turning point.
+  bool concave = false;           // a persistent negative run has been seen
+  std::size_t negative_from = 0;  // first sample of the current negative run
+  bool in_negative = false;
   for (std::size_t k = edge; k + edge < n; ++k) {
-    if (!(r.epsilon_smooth[k] > epsilon_rise)) continue;
-    const double c = r.curvature[k];
-    if (c < 0.0) {
-      seen_negative = true;
-    } else if (seen_negative && k > 0) {
-      // Linear interpolation between sample k-1 (negative) and k (non-negative).
-      const double c0 = r.curvature[k - 1];
-      const double t = c0 < 0.0 ? c0 / (c0 - c) : 1.0;
-      r.found = true;
-      r.index = k;
-      r.strain = r.epsilon_smooth[k - 1] + t * (r.epsilon_smooth[k] - r.epsilon_smooth[k - 1]);
-      r.strength = r.sigma_smooth[k - 1] + t * (r.sigma_smooth[k] - r.sigma_smooth[k - 1]);
-      break;
+    if (!(e[k] > epsilon_rise)) continue;
+    if (c[k] < 0.0) {
+      if (!in_negative) in_negative = true, negative_from = k;
+      if (e[k] - e[negative_from] >= persist) concave = true;
+      continue;
     }
+    if (!in_negative) continue;
+    in_negative = false;
+    if (!concave) continue;  // a short negative dip inside a convex stretch: not a turn
+    // Candidate crossing between k-1 (negative) and k: does sigma'' stay >= 0 long enough?
+    std::size_t j = k;
+    while (j + edge < n && c[j] >= 0.0 && e[j] - e[k] < persist) ++j;
+    const bool persists = j + edge < n && c[j] >= 0.0;
+    if (!persists) {
+      if (j + edge >= n) break;  // the curve ends before the turn can be confirmed
+      ++r.wiggles;               // sigma'' went negative again: a wiggle inside the concave stretch
+      continue;
+    }
+    const double c0 = c[k - 1];
+    const double t = c0 < 0.0 ? c0 / (c0 - c[k]) : 1.0;
+    r.found = true;
+    r.index = k;
+    r.strain = e[k - 1] + t * (e[k] - e[k - 1]);
+    r.strength = r.sigma_smooth[k - 1] + t * (r.sigma_smooth[k] - r.sigma_smooth[k - 1]);
+    break;
   }
   return r;
 }

@@ -42,8 +42,10 @@ void bounding_box(const std::vector<Vec3>& x, Vec3& lo, Vec3& hi) {
   }
 }
 
+// filter_strain: the Y_b filter's standard deviation as a strain (docs/physics.md, "Bending:
+// loading and the strength rule"); epsilon_max: the E_b fit range and start of the Y_b search.
 struct StressStrainOptions {
-  double filter_width = 5.0, epsilon_max = 0.002;
+  double filter_strain = 2.0e-3, epsilon_max = 0.002;
 };
 
 struct CurveResult {
@@ -78,7 +80,7 @@ CurveResult analyse_curve(const GranbeamFile& f, const StressStrainOptions& o) {
   } catch (const std::invalid_argument& ex) {
     throw InputError(f.path() + ": " + ex.what());
   }
-  c.strength = ultimate_strength(e, g, o.filter_width, o.epsilon_max);
+  c.strength = ultimate_strength(e, g, o.filter_strain, o.epsilon_max);
   return c;
 }
 
@@ -101,7 +103,10 @@ double optional_number(const GranbeamFile& f, const std::string& key) {
 
 void note_curve(Table& t, const CurveResult& c, const StressStrainOptions& o) {
   t.note("epsilon_max", o.epsilon_max, "1");
-  t.note("filter_width", o.filter_width, "samples");
+  t.note("filter_strain", o.filter_strain, "1");
+  t.note("filter_width", c.strength.filter_width, "samples");
+  t.note("Y_b_wiggles",
+         std::to_string(c.strength.wiggles) + " sign changes of sigma'' that did not persist");
   t.note("E_b", c.stiffness.modulus, "Pa");
   t.note("E_b_stderr", c.stiffness.modulus_stderr, "Pa");
   t.note("E_b_intercept", c.stiffness.intercept, "Pa");
@@ -128,7 +133,7 @@ int stress_strain(const std::string& in, const std::string& out, const std::stri
   t.write(out);
   if (!summary.empty()) {
     Table s{"stress-strain summary", {}, {provenance(f)}, {}, {}};
-    s.note("filter_width", o.filter_width, "samples");
+    s.note("filter_strain", o.filter_strain, "1");
     s.columns = {{"E_b", "Pa"},
                  {"E_b_stderr", "Pa"},
                  {"E_b_intercept", "Pa"},
@@ -188,7 +193,7 @@ int friction_fit(const std::vector<std::string>& ins, const std::string& out,
   if (!label.empty()) t.note("label", label);
   t.note("E_p", e_p, "Pa");
   t.note("mu_key", mu_key);
-  t.note("filter_width", o.filter_width, "samples");
+  t.note("filter_strain", o.filter_strain, "1");
   t.note("model", "Y_b = (Y0 - Yinf) exp(-a mu_p) + Yinf");
   t.note("fit_status", status);
   t.note("runs_with_Y_b", std::to_string(mu.size()));
@@ -761,7 +766,7 @@ int beam_properties_cmd(const std::vector<std::string>& ins, const std::string& 
          "one per input, in input order; bending files give E_b, Y_b (first loading "
          "branch), phi_bend and z of their first frame; jammed files phi and z of their "
          "last frame");
-  t.note("filter_width", o.filter_width, "samples");
+  t.note("filter_strain", o.filter_strain, "1");
   t.columns = {{"E_p", "Pa"},
                {"mu_init", "1"},
                {"mu_p", "1 (NaN: no bending)"},
@@ -938,8 +943,9 @@ int analyze(int argc, char** argv) {
   unsigned long long seed = 1;
   bool mass = false;
   auto filter = [&](CLI::App* s) {
-    s->add_option("--filter-width", sso.filter_width, "Gaussian filter sd, samples")
-        ->check(CLI::PositiveNumber);
+    s->add_option("--filter-strain", sso.filter_strain,
+                  "Y_b: Gaussian filter sd and persistence of the turning point, as a strain")
+        ->check(CLI::Range(1.0e-6, 0.1));
     s->add_option("--epsilon-max", sso.epsilon_max, "E_b fit range and start of the Y_b search")
         ->check(CLI::PositiveNumber);
   };

@@ -66,6 +66,23 @@ class WallContacts final : public Effect, public ContactReport {
           walls[w].velocity = walls[w].normal * speed;
         }
       }
+      if constexpr (std::is_same_v<Spec, CylinderSpec>) {
+        // During a velocity ramp the wall covers exactly the ramp's distance over the step
+        // (s.time is already the step's end), so its path does not depend on dt.
+        const CylinderSpec& sp = specs_[w];
+        const double t1 = s.time, t0 = t1 - dt;
+        if (sp.ramp_time > 0.0 && t0 < sp.ramp_start + sp.ramp_time) {
+          const double a = (t0 - sp.ramp_start) / sp.ramp_time,
+                       b = (t1 - sp.ramp_start) / sp.ramp_time;
+          const Vec3 step =
+              sp.ramp_velocity *
+              (sp.ramp_time * (velocity_ramp_distance(b) - velocity_ramp_distance(a)));
+          walls[w].velocity = sp.ramp_velocity * velocity_ramp_fraction(b);
+          walls[w].point += step;
+          walls[w].travel += step;
+          continue;
+        }
+      }
       const Vec3 step = walls[w].velocity * dt;
       walls[w].point += step;
       walls[w].travel += step;

@@ -2,6 +2,7 @@
 // Geometry of rigid walls: overlap and unit normal (pointing from the wall to the particle).
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 #include <string>
 #include <vector>
 
@@ -44,6 +45,24 @@ struct PlaneSpec {
   }
 };
 
+// The cycloidal velocity ramp: velocity fraction S(tau) = tau - sin(2 pi tau) / (2 pi) for
+// tau = (t - t0) / T in [0, 1] (0 before, 1 after), so the acceleration (1 - cos 2 pi tau) / T
+// starts and ends at zero, and the distance covered, in units of the final speed times T:
+// D(tau) = tau^2 / 2 + (cos 2 pi tau - 1) / (4 pi^2), D(1) = 1/2, D = tau - 1/2 beyond.
+// A load that rises this way excites the modes of the loaded body far less than a sudden start:
+// the residual oscillation of a mode of period P falls off as (P / T)^3 (docs/physics.md).
+inline double velocity_ramp_fraction(double tau) {
+  if (!(tau > 0.0)) return 0.0;
+  if (tau >= 1.0) return 1.0;
+  return tau - std::sin(2.0 * std::numbers::pi * tau) / (2.0 * std::numbers::pi);
+}
+inline double velocity_ramp_distance(double tau) {
+  if (!(tau > 0.0)) return 0.0;
+  if (tau >= 1.0) return tau - 0.5;
+  const double tp = 2.0 * std::numbers::pi;
+  return 0.5 * tau * tau + (std::cos(tp * tau) - 1.0) / (tp * tp);
+}
+
 // A cylinder of radius R_c around an axis; finite cylinders (length > 0) have rounded ends
 // (the closest point on the axis segment), which keeps the contact normal continuous.
 struct CylinderSpec {
@@ -53,6 +72,12 @@ struct CylinderSpec {
   double length = 0.0;  // m, 0 = infinite
   bool inside = false;  // particles inside the cylinder (a container) instead of outside (a rod)
   WallTargets acts_on;
+  // Velocity ramp (ramp_time > 0): at rest before ramp_start, then the velocity rises from 0 to
+  // ramp_velocity over ramp_time with the cycloidal profile of velocity_ramp_fraction(), then
+  // stays (the state's velocity from then on, which a stage may change, e.g. reverse).
+  Vec3 ramp_velocity;       // m/s, the velocity at the end of the ramp
+  double ramp_start = 0.0;  // s
+  double ramp_time = 0.0;   // s, 0: no ramp (constant velocity from the start)
 
   using WallState = CylinderState;
   static std::vector<CylinderState>& walls(State& s) { return s.cylinders; }

@@ -248,6 +248,15 @@ Scene build_scene(Config& config, const std::string& base_dir, const State* rest
       cs.point = t.vec3("point");
       cs.axis = unit_vector(t, "axis");
       cs.velocity = t.vec3("velocity", {});
+      sp.ramp_time = t.number("velocity_ramp_time", 0.0, 0.0, 1.0e3, "s");
+      sp.ramp_start = t.number("velocity_ramp_start", 0.0, 0.0, 1.0e9, "s");
+      if (t.has("velocity_ramp_start") && !(sp.ramp_time > 0.0))
+        t.fail("velocity_ramp_start", "needs velocity_ramp_time > 0");
+      if (sp.ramp_time > 0.0) {
+        // The velocity key is the ramp's final velocity; the rod is at rest before the ramp.
+        sp.ramp_velocity = cs.velocity;
+        cs.velocity = Vec3{};
+      }
       cylinders.push_back(sp);
       state.cylinders.push_back(cs);
     }

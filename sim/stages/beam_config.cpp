@@ -93,6 +93,7 @@ BeamConfig read(Config& c) {
     b.rod_radius = bt->number("rod_radius", b.rod_radius, 1.0e-5, 1.0, "m");
     b.rod_speed = bt->number("rod_speed", b.rod_speed, 1.0e-9, 10.0, "m/s");
     b.speed_up = bt->number("speed_up", b.speed_up, 1.0, 1.0e6, "-");
+    b.loading_ramp_time = bt->number("loading_ramp_time", b.loading_ramp_time, 0.0, 1.0e3, "s");
     const auto pos = bt->has("rod_positions")
                          ? bt->numbers("rod_positions", 2)
                          : std::vector<double>{b.rod_position_1, b.rod_position_2};

@@ -52,9 +52,10 @@ struct BeamConfig {
   double jam_max_hold_time = 0.5;      // s
 
   // [bend] (step 4, "Speeding up quasi-static loading")
-  double rod_radius = 5.0e-3;                                     // m
-  double rod_speed = 2.0e-4;                                      // m/s (paper)
-  double speed_up = 1.0;                                          // loading speed-up factor s
+  double rod_radius = 5.0e-3;      // m
+  double rod_speed = 2.0e-4;       // m/s (paper)
+  double speed_up = 1.0;           // loading speed-up factor s
+  double loading_ramp_time = 0.1;  // s, rods accelerate from rest to full speed; 0: sudden start
   double rod_position_1 = 1.0 / 3.0, rod_position_2 = 2.0 / 3.0;  // fractions of L
   double support_band = 0.0;                                      // m; 0: L/40
   double deflection_band = 0.0;                                   // m; 0: L/40

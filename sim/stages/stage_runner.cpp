@@ -138,9 +138,14 @@ std::function<bool(Simulation&)> criterion(const std::string& stage, const BeamC
     // Cyclic: down to cyclic_epsilon, up until the rod force is gone (or epsilon back to 0),
     // down to epsilon_max. The phase follows from the state alone (exact after --resume): the
     // rods' path length (steps x speed x dt) exceeds their net travel once they have moved up.
+    // With a loading ramp the rods covered half the ramp time less than at full speed, and they
+    // reverse only once it is over (the ramp drives their velocity until then).
     State& st = sim.state();
+    const double ramp = b.loading_ramp_time;
+    const double elapsed = static_cast<double>(st.step - info.start_step) * st.dt;
+    if (elapsed < ramp) return false;
     const double v = std::abs(st.cylinders[0].velocity.z);
-    const double path = static_cast<double>(st.step - info.start_step) * v * st.dt;
+    const double path = (elapsed - 0.5 * ramp) * v;
     const double travel = z0 - st.cylinders[0].point.z;
     const bool up = st.cylinders[0].velocity.z > 0.0;
     const bool reloading = !up && path - travel > 50.0 * v * st.dt;

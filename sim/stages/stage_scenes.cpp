@@ -389,13 +389,14 @@ std::string bend_scene(const BeamConfig& b, State& state) {
     }
     state.cylinders[k].point = {x, 0.0, z};
     state.cylinders[k].axis = {0.0, 1.0, 0.0};
-    state.cylinders[k].velocity = {0.0, 0.0, -speed};
+    // With a loading ramp the rods start at rest (the ramp sets their velocity, docs/stages.md).
+    state.cylinders[k].velocity = {0.0, 0.0, b.loading_ramp_time > 0.0 ? 0.0 : -speed};
   }
   const double eps_rate = speed * 108.0 * hei / (23.0 * len * len);
   // Rod travel needed for epsilon_max if the beam followed the rods (cyclic: plus down to
-  // cyclic_epsilon and back); allow three times that.
+  // cyclic_epsilon and back); allow three times that, plus the half ramp the rods lag behind.
   const double path = b.epsilon_max + (b.cyclic ? 2.0 * b.cyclic_epsilon : 0.0);
-  const double duration = 3.0 * path / eps_rate;
+  const double duration = 3.0 * path / eps_rate + 0.5 * b.loading_ramp_time;
   const double frame = b.output_strain / eps_rate;
 
   std::string s = run_table(b, state.time + duration, frame);
@@ -415,8 +416,12 @@ std::string bend_scene(const BeamConfig& b, State& state) {
   for (int k = 0; k < 2; ++k)
     s += fmt::format(
         "[[walls.cylinder]]\nlabel = \"rod_{}\"\npoint = {}\naxis = [0.0, 1.0, 0.0]\nradius = {}\n"
-        "velocity = {}\nmaterial = \"tool\"\nacts_on = \"membrane\"\n\n",
-        k + 1, vec(state.cylinders[k].point), num(b.rod_radius), vec(state.cylinders[k].velocity));
+        "velocity = {}\nmaterial = \"tool\"\nacts_on = \"membrane\"\n{}\n",
+        k + 1, vec(state.cylinders[k].point), num(b.rod_radius), vec(Vec3{0.0, 0.0, -speed}),
+        b.loading_ramp_time > 0.0
+            ? fmt::format("velocity_ramp_start = {}\nvelocity_ramp_time = {}\n", num(state.time),
+                          num(b.loading_ramp_time))
+            : std::string());
   return s;
 }
 
