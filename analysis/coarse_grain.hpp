@@ -1,5 +1,5 @@
 #pragma once
-// Coarse-grained displacement field with a truncated Gaussian kernel (physics.md, "Analysis
+// Coarse-grained displacement field with a truncated Gaussian kernel (docs/physics.md, "Analysis
 // definitions"; the paper's appendix "Coarse grained displacement").
 #include <vector>
 

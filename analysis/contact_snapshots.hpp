@@ -1,6 +1,6 @@
 #pragma once
 // Per-contact force snapshots of a bending run (group /contacts/grains, written by the bend stage)
-// and the force-per-contact statistics of physics.md ("Analysis definitions").
+// and the force-per-contact statistics of docs/physics.md ("Analysis definitions").
 #include <cstddef>
 #include <cstdint>
 #include <vector>

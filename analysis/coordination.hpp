@@ -2,7 +2,7 @@
 #include <array>
 #include <cstdint>
 // Contact numbers: particle-particle contacts, rattler removal, wall contacts counted apart
-// (physics.md, "Analysis definitions"), and force-per-contact statistics.
+// (docs/physics.md, "Analysis definitions"), and force-per-contact statistics.
 #include <cstddef>
 #include <cstdint>
 #include <utility>
@@ -61,7 +61,7 @@ struct ContactForceStats {
 };
 
 // Statistics over contacts with normal force magnitudes f_n and tangential magnitudes f_t;
-// |F| = sqrt(f_n^2 + f_t^2). `threshold` = 0.95 in physics.md.
+// |F| = sqrt(f_n^2 + f_t^2). `threshold` = 0.95 in docs/physics.md.
 ContactForceStats contact_force_stats(const std::vector<double>& f_normal,
                                       const std::vector<double>& f_tangential, double mu,
                                       double threshold = 0.95);

@@ -1,6 +1,6 @@
 #pragma once
 // Non-affine displacement D2min (Falk and Langer 1998) per particle, and the spatial
-// autocorrelation of D_min (physics.md, "Analysis definitions"; the paper's appendix).
+// autocorrelation of D_min (docs/physics.md, "Analysis definitions"; the paper's appendix).
 #include <array>
 #include <cstdint>
 #include <vector>

@@ -1,6 +1,6 @@
 #pragma once
 // Radial pair correlation g(r) in a bounded (cuboid) domain, normalised by random-point pair
-// counts so that g -> 1 at large r despite the open boundary (physics.md, docs/analysis.md).
+// counts so that g -> 1 at large r despite the open boundary (docs/physics.md, docs/analysis.md).
 #include <cstdint>
 #include <vector>
 

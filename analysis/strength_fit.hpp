@@ -1,5 +1,5 @@
 #pragma once
-// Y_b(mu_p) = (Y0 - Yinf) exp(-a mu_p) + Yinf (physics.md, "Analysis definitions"): variable
+// Y_b(mu_p) = (Y0 - Yinf) exp(-a mu_p) + Yinf (docs/physics.md, "Analysis definitions"): variable
 // projection for a start, then Levenberg-Marquardt on all three parameters.
 #include <array>
 #include <cstddef>

@@ -1,6 +1,6 @@
 #pragma once
 // Local volume fraction from radical (power) Voronoi cells, voro++ container_poly bounded by a
-// box (physics.md, "Analysis definitions").
+// box (docs/physics.md, "Analysis definitions").
 #include <cstdint>
 #include <vector>
 

@@ -1,5 +1,5 @@
 #pragma once
-// Helpers of the D_min analyses over a bending run (physics.md, "Analysis definitions"): the
+// Helpers of the D_min analyses over a bending run (docs/physics.md, "Analysis definitions"): the
 // frame stride that gives a fixed strain increment, sigma intervals of fixed width, the local
 // height of every particle between the beam's top and bottom faces, and height profiles.
 #include <cstddef>

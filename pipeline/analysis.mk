@@ -15,7 +15,7 @@ ANALYZE_BIN ?= $(BIN)/granbeam-analyze
 # Strain between the two frames compared by D2min and the displacement field (the paper's 2.5 s at
 # the paper's rod speed is 5.9e-4 of strain; rounded to a multiple of the bending frame spacing).
 STRAIN_INCREMENT ?= 5e-4
-# Width of the sigma windows of the D_min analyses (physics.md).
+# Width of the sigma windows of the D_min analyses (docs/physics.md).
 SIGMA_WINDOW ?= 25e3
 # Stresses of the low- and high-strain snapshots (paper: fig:coarseGrainedDisplacement,
 # fig:d2MinSnapshot), Pa.

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Side-by-side benchmark on the peer scene (../shared/bench, copied in experiments/bench):
+# Side-by-side benchmark on the peer scene (experiments/bench/, described there):
 # granbeam-run at 1 and 2 threads and, when the Debian `lammps` package is installed, LAMMPS at
 # 1 and 2 MPI ranks, alternating, REPEATS times. Writes results/bench/peer.json (medians, ratios)
 # and results/bench/peer.md. Usage: peer_bench.sh BIN_DIR TIMED_STEPS REPEATS

@@ -12,7 +12,7 @@ namespace granbeam {
 enum class WallMotion { Fixed, Prescribed, Servo };
 
 // What a wall touches (scene key acts_on): grains, membrane vertices (small frictionless spheres
-// of radius vertex_radius, physics.md "Membrane"), or both.
+// of radius vertex_radius, docs/physics.md "Membrane"), or both.
 struct WallTargets {
   bool particles = true;
   bool membrane = false;

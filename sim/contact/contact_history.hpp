@@ -10,7 +10,7 @@
 namespace granbeam {
 
 // Replaces h's keys with new_keys, keeping the spring of every key present before; new contacts
-// start with a zero spring (physics.md: xi_t = 0 at contact formation).
+// start with a zero spring (docs/physics.md: xi_t = 0 at contact formation).
 inline void remap_history(ContactHistory& h, std::vector<std::uint64_t> new_keys) {
   std::vector<std::pair<std::uint64_t, Vec3>> live;
   for (std::size_t k = 0; k < h.size(); ++k)

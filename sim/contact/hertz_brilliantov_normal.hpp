@@ -1,5 +1,5 @@
 #pragma once
-// Normal law: Hertz with Brilliantov / Kuwabara-Kono damping (physics.md, "Normal force").
+// Normal law: Hertz with Brilliantov / Kuwabara-Kono damping (docs/physics.md, "Normal force").
 //   F_n = max(0, rho_H (xi^{3/2} + (3/2) A xi^{1/2} xi_dot)),  rho_H = (4/3) E* sqrt(R_eff)
 // xi_dot > 0 while approaching, so damping opposes approach (the paper's minus sign is a slip).
 #include <cmath>

@@ -12,7 +12,7 @@ MaterialTable::MaterialTable(std::vector<Material> materials, double tangential_
       const Material& m1 = materials_[a];
       const Material& m2 = materials_[b];
       ContactParameters p;
-      // physics.md: 1/E* = (1-nu1^2)/E1 + (1-nu2^2)/E2; rho_H = (4/3) E* sqrt(R_eff).
+      // docs/physics.md: 1/E* = (1-nu1^2)/E1 + (1-nu2^2)/E2; rho_H = (4/3) E* sqrt(R_eff).
       p.effective_modulus = 1.0 / ((1.0 - m1.poisson_ratio * m1.poisson_ratio) / m1.youngs_modulus +
                                    (1.0 - m2.poisson_ratio * m2.poisson_ratio) / m2.youngs_modulus);
       p.hertz_factor = 4.0 / 3.0 * p.effective_modulus;

@@ -1,5 +1,5 @@
 #pragma once
-// Materials and the per-pair contact parameters derived from them (physics.md, "Normal force"
+// Materials and the per-pair contact parameters derived from them (docs/physics.md, "Normal force"
 // and "Tangential force"). Unlike materials mix by effective moduli; see docs/scene-format.md.
 #include <string>
 #include <vector>
@@ -35,7 +35,8 @@ struct InteractionOverride {
 class MaterialTable {
  public:
   MaterialTable() = default;
-  // tangential_prefactor multiplies Mindlin's 8 G*; the paper's k_t is prefactor 2 (physics.md).
+  // tangential_prefactor multiplies Mindlin's 8 G*; the paper's k_t is prefactor 2
+  // (docs/physics.md).
   MaterialTable(std::vector<Material> materials, double tangential_prefactor,
                 const std::vector<InteractionOverride>& overrides = {});
 

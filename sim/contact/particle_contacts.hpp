@@ -44,7 +44,7 @@ namespace granbeam {
 // Which implementation of the pair loop runs (`effects.contacts.kernel`).
 enum class ContactKernel { Vectorized, Scalar };
 
-// Time-step policy for contacts: dt_auto = auto_fraction * min(T_R, t_c) (physics.md: 1/50),
+// Time-step policy for contacts: dt_auto = auto_fraction * min(T_R, t_c) (docs/physics.md: 1/50),
 // dt_max = limit_fraction * min(T_R, t_c); plus the pair-loop options.
 struct ContactTimeStepPolicy {
   double reference_speed = 1.0;  // m/s, impact speed for t_c
@@ -361,8 +361,8 @@ class ParticleContacts final : public Effect, public ContactReport {
     lw_.assign(nblocks * kLw, 0.0);
   }
 
-  // Reference implementation: one pair, plain scalar code (physics.md formulas). Returns whether
-  // the pair touches; a pair out of contact loses its spring.
+  // Reference implementation: one pair, plain scalar code (docs/physics.md formulas). Returns
+  // whether the pair touches; a pair out of contact loses its spring.
   bool pair_scalar(State& s, const NeighborList& nl, std::size_t k, PairResult& out) {
     const ParticleArrays& p = s.particles;
     const std::uint32_t i = nl.owner()[k], j = nl.partner()[k];

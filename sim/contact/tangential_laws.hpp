@@ -16,7 +16,7 @@ struct NoTangential {
   static constexpr bool kHasHistory = false;
 };
 
-// Kruggel-Emden spring with Coulomb cap (physics.md, "Tangential force"):
+// Kruggel-Emden spring with Coulomb cap (docs/physics.md, "Tangential force"):
 //   k_t = f_t sqrt(R_eff xi); F_t = -(2/3) k_t xi_t - gamma sqrt(m_eff k_t) v_t;
 //   |F_t| <= mu F_n, and on slip the spring is reset to the capped elastic force.
 struct KruggelEmdenTangential {

@@ -1,5 +1,5 @@
 #pragma once
-// Contact time scales that bound the time step (physics.md, "Time step").
+// Contact time scales that bound the time step (docs/physics.md, "Time step").
 #include <cmath>
 #include <numbers>
 

@@ -11,7 +11,7 @@
 
 namespace granbeam {
 
-// A limit on the time step declared by an effect (physics.md, "Time step").
+// A limit on the time step declared by an effect (docs/physics.md, "Time step").
 struct StabilityLimit {
   std::string effect;    // which effect
   std::string reason;    // e.g. "Rayleigh time T_R = 5.7e-05 s of material 'grain'"

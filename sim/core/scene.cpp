@@ -27,7 +27,7 @@ namespace {
 Material read_material(const ConfigTable& t, const std::string& name) {
   Material m;
   m.name = name;
-  // Defaults are the paper's grain (physics.md, "Particles"); see Material.
+  // Defaults are the paper's grain (docs/physics.md, "Particles"); see Material.
   m.density = t.number("density", m.density, 1.0, 1.0e5, "kg/m^3");
   m.youngs_modulus = t.number("youngs_modulus", m.youngs_modulus, 1.0e3, 1.0e13, "Pa");
   m.poisson_ratio = t.number("poisson_ratio", m.poisson_ratio, -0.99, 0.4999, "-");
@@ -306,7 +306,7 @@ Scene build_scene(Config& config, const std::string& base_dir, const State* rest
       policy.radii_fixed = !eff->has("radius_growth");
       const bool pairs = contacts->boolean("between_particles", true);
       // mu = 0 for every pair means no tangential force at all: run the frictionless loop and
-      // allocate no spring history (physics.md, "Tangential force").
+      // allocate no spring history (docs/physics.md, "Tangential force").
       bool any_friction = false;
       for (int a = 0; a < mats.size(); ++a)
         for (int b = 0; b < mats.size(); ++b) any_friction |= mats.pair(a, b).friction > 0.0;

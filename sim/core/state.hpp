@@ -41,7 +41,7 @@ struct CylinderState {
 };
 
 // The membrane: a closed triangulated skin of mass points joined by edge springs
-// (physics.md, "Membrane"). Plain arrays, all empty for a scene without [membrane].
+// (docs/physics.md, "Membrane"). Plain arrays, all empty for a scene without [membrane].
 struct MembraneState {
   std::vector<Vec3> position;            // m, per vertex
   std::vector<Vec3> velocity;            // m/s

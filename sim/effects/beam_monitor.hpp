@@ -1,6 +1,6 @@
 #pragma once
 // Measurements of a beam stage (docs/stages.md), written as observables at every output frame:
-// four-point bending load and strain (physics.md, "Four-point bending formulas"), volume
+// four-point bending load and strain (docs/physics.md, "Four-point bending formulas"), volume
 // fraction from the membrane's enclosed volume, coordination number, inertial number and the
 // quasi-static criteria. Adds no force: a scene without [effects.beam_monitor] is unchanged.
 #include <cstdint>

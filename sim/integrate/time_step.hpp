@@ -1,5 +1,5 @@
 #pragma once
-// Time-step selection from every active effect's stability limit (physics.md, "Time step").
+// Time-step selection from every active effect's stability limit (docs/physics.md, "Time step").
 #include <optional>
 #include <string>
 #include <vector>

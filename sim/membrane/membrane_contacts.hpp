@@ -1,5 +1,5 @@
 #pragma once
-// Grain-membrane contacts (physics.md, "Membrane"): each grain against the triangles, closest
+// Grain-membrane contacts (docs/physics.md, "Membrane"): each grain against the triangles, closest
 // point on the triangle (face, edge or vertex), exactly one contact per grain and membrane
 // patch, the particle normal and tangential laws with the effective material, contact velocity
 // and reaction force distributed with the barycentric weights of the contact point.

@@ -1,5 +1,5 @@
 #pragma once
-// Membrane elasticity (physics.md, "Membrane"): one linear spring per edge, rest length = the
+// Membrane elasticity (docs/physics.md, "Membrane"): one linear spring per edge, rest length = the
 // initial length, k_e = E_m t (A_1 + A_2) / |e|^2, and edge damping
 // -2 gamma_m sqrt(m_red k_e) (v_rel . e_hat) e_hat.
 #include <algorithm>
@@ -80,7 +80,7 @@ class MembraneEdgeSprings final : public Effect {
   }
 
   // omega_max^2 = max over free vertices of (sum of incident k_e) / m_v, which is 6 k / m_v on
-  // a regular triangular net (physics.md, "Time step": dt <= 0.2 / omega_max).
+  // a regular triangular net (docs/physics.md, "Time step": dt <= 0.2 / omega_max).
   std::vector<StabilityLimit> stability_limits(const State& s) const override {
     const MembraneState& m = s.membrane;
     if (m.size() == 0) return {};

@@ -1,6 +1,6 @@
 #pragma once
 // Geometry of a triangulated membrane: closest point on a triangle, enclosed volume, winding
-// number (physics.md, "Membrane").
+// number (docs/physics.md, "Membrane").
 #include <cmath>
 #include <cstdint>
 #include <numbers>

@@ -1,5 +1,5 @@
 #pragma once
-// Triangulated membrane surfaces (physics.md, "Membrane"): a closed cuboid skin and a flat
+// Triangulated membrane surfaces (docs/physics.md, "Membrane"): a closed cuboid skin and a flat
 // patch, both built from rows of near-equilateral triangles (hexagonal unit cell), and the
 // mass-spring state derived from a mesh.
 #include <cstdint>

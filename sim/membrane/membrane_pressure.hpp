@@ -1,5 +1,5 @@
 #pragma once
-// Confining pressure (physics.md, "Membrane"): every triangle gets A_T dp n_T pointing inward,
+// Confining pressure (docs/physics.md, "Membrane"): every triangle gets A_T dp n_T pointing inward,
 // one third per vertex, with dp(t) a linear ramp from dp_initial (until start_time) to
 // dp_target (from start_time + ramp_time on). dp > 0 is a vacuum inside.
 #include <algorithm>

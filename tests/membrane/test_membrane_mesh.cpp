@@ -112,7 +112,7 @@ TEST(MembraneMesh, TimeStepLimit_IsPointTwoOverOmegaMax_OfTheStiffestLightestVer
   MembraneEdgeSprings springs(0.15);
   const auto limits = springs.stability_limits(s);
   ASSERT_EQ(limits.size(), 1u);
-  // Interior vertex of the regular net: omega_max = sqrt(6 k / m_v) (physics.md).
+  // Interior vertex of the regular net: omega_max = sqrt(6 k / m_v) (docs/physics.md).
   const double k_eq = std::sqrt(3.0) / 2.0 * kEm * kThickness;
   const double m_v = 2.0 * std::sqrt(3.0) / 4.0 * l * l * kThickness * kRhoM;
   const double dt_regular = 0.2 / std::sqrt(6.0 * k_eq / m_v);

@@ -113,7 +113,7 @@ TEST(StagesSmoke, Jam_DensifiesAndJamsWithCoordinationAboveFour) {
 
 namespace {
 
-// E_b: least-squares slope of sigma(epsilon) over 0 <= epsilon <= 0.002 (physics.md).
+// E_b: least-squares slope of sigma(epsilon) over 0 <= epsilon <= 0.002 (docs/physics.md).
 double bending_modulus(const std::vector<double>& eps, const std::vector<double>& sigma, int& n) {
   double sx = 0, sy = 0, sxx = 0, sxy = 0;
   n = 0;

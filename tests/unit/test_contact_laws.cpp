@@ -24,7 +24,7 @@ TEST(Materials, EqualMaterials_ReduceToThePapersHertzAndTangentialStiffness) {
   const MaterialTable t({grain()}, 2.0);
   const ContactParameters& p = t.pair(0, 0);
   const double E = 1e8, nu = 0.245, R = 1.25e-3, xi = 1e-5;
-  // rho_H = 2 E sqrt(R_eff) / (3 (1 - nu^2)) for equal materials (physics.md).
+  // rho_H = 2 E sqrt(R_eff) / (3 (1 - nu^2)) for equal materials (docs/physics.md).
   EXPECT_NEAR(p.hertz_factor * std::sqrt(R), 2 * E * std::sqrt(R) / (3 * (1 - nu * nu)), 1e-6);
   // k_t = 8 E / (2 (1+nu)(2-nu)) sqrt(R_eff xi), the paper's value.
   EXPECT_NEAR(p.tangential_factor * std::sqrt(R * xi),
@@ -128,7 +128,7 @@ TEST(KruggelEmden, SpringRotationSeries_IsExactToRoundingUpToItsBound) {
 }
 
 TEST(TimeScales, RayleighAndHertzTimes_MatchPhysicsMdValues) {
-  // t_c = 1.64e-4 s for two R = 2.5 mm spheres at 2 m/s (physics.md).
+  // t_c = 1.64e-4 s for two R = 2.5 mm spheres at 2 m/s (docs/physics.md).
   const double m = 2000 * 4.0 / 3.0 * M_PI * std::pow(2.5e-3, 3);
   const double e_star = 1e8 / (2 * (1 - 0.245 * 0.245));
   EXPECT_NEAR(hertz_contact_time(m / 2, 1.25e-3, e_star, 2.0), 1.64e-4, 0.005e-4);

@@ -1,4 +1,4 @@
-// Head-on collision of two spheres (physics.md, "Validation formulas").
+// Head-on collision of two spheres (docs/physics.md, "Validation formulas").
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -74,7 +74,7 @@ Collision collide(double v, double A, double dt_factor = 0.02) {
 }  // namespace
 
 TEST(HeadOnCollision, Restitution_MatchesMuellerPoeschel_AcrossSpeeds) {
-  // Reference values from direct ODE integration (physics.md); the Pade form agrees to 5e-4.
+  // Reference values from direct ODE integration (docs/physics.md); the Pade form agrees to 5e-4.
   const double speeds[] = {0.01, 0.1, 0.5, 1.0, 2.0, 5.0};
   const double reference[] = {0.922, 0.880, 0.839, 0.819, 0.796, 0.762};
   for (int k = 0; k < 6; ++k) {
@@ -88,7 +88,7 @@ TEST(HeadOnCollision, Restitution_MatchesMuellerPoeschel_AcrossSpeeds) {
 TEST(HeadOnCollision, ElasticContactDuration_MatchesHertz) {
   const double v = 2.0;
   const double t_c = 2.868 * std::pow(m_eff() * m_eff() / (r_eff() * e_star() * e_star() * v), 0.2);
-  EXPECT_NEAR(t_c, 1.64e-4, 0.005e-4);  // the value quoted in physics.md
+  EXPECT_NEAR(t_c, 1.64e-4, 0.005e-4);  // the value quoted in docs/physics.md
   const Collision c = collide(v, 0.0);
   EXPECT_NEAR(c.duration, t_c, 0.01 * t_c);
   EXPECT_NEAR(c.restitution, 1.0, 1e-3);  // elastic
