@@ -1,6 +1,8 @@
 #include "analysis/coarse_grain.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numbers>
 #include <stdexcept>
 
@@ -35,17 +37,71 @@ CoarseField coarse_grain(const std::vector<Vec3>& position, const std::vector<Ve
 }
 
 std::vector<Vec3> centre_relative_displacement(const std::vector<Vec3>& before,
-                                               const std::vector<Vec3>& after, const Vec3& centre) {
+                                               const std::vector<Vec3>& after, const Vec3& centre,
+                                               const Vec3& centre_motion) {
   if (before.size() != after.size())
     throw std::invalid_argument("displacement: snapshots differ in particle count");
   std::vector<Vec3> d(after.size());
   for (std::size_t i = 0; i < after.size(); ++i) {
-    const Vec3 u = after[i] - before[i], rel = after[i] - centre;
+    const Vec3 u = after[i] - before[i] - centre_motion, rel = after[i] - centre;
     const double len = norm(rel);
     const Vec3 e = len > 0.0 ? rel * (1.0 / len) : Vec3{};
     d[i] = {u.x * e.x, u.y * e.y, u.z * e.z};
   }
   return d;
+}
+
+Vec3 beam_motion_at(const std::vector<Vec3>& before, const std::vector<Vec3>& after,
+                    const Vec3& point, double width) {
+  if (before.size() != after.size())
+    throw std::invalid_argument("displacement: snapshots differ in particle count");
+  std::vector<Vec3> u(before.size());
+  for (std::size_t i = 0; i < before.size(); ++i) u[i] = after[i] - before[i];
+  const CoarseField f = coarse_grain(before, u, {}, {point}, width);
+  if (!(f.density[0] > 0.0))
+    throw std::invalid_argument("displacement: no grain within 3 kernel widths of the centre");
+  return f.value[0];
+}
+
+NeutralPlane neutral_plane(const std::vector<double>& xi, const std::vector<double>& value,
+                           const std::vector<std::uint8_t>& use, int bins) {
+  if (bins < 1) throw std::invalid_argument("neutral plane: bins must be positive");
+  if (xi.size() != value.size() || use.size() != value.size())
+    throw std::invalid_argument("neutral plane: heights, values and flags differ in count");
+  NeutralPlane n;
+  const auto nb = static_cast<std::size_t>(bins);
+  std::vector<double> sum(nb, 0.0);
+  n.count.assign(nb, 0.0);
+  for (std::size_t i = 0; i < xi.size(); ++i) {
+    if (!use[i] || !std::isfinite(value[i]) || !std::isfinite(xi[i])) continue;
+    const long b = std::clamp(static_cast<long>(std::floor((xi[i] + 1.0) * 0.5 * bins)), 0L,
+                              static_cast<long>(bins) - 1);
+    sum[static_cast<std::size_t>(b)] += value[i], n.count[static_cast<std::size_t>(b)] += 1.0;
+  }
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  for (std::size_t b = 0; b < nb; ++b) {
+    n.xi_centre.push_back(-1.0 + (static_cast<double>(b) + 0.5) * 2.0 / bins);
+    n.mean_value.push_back(n.count[b] > 0.0 ? sum[b] / n.count[b] : nan);
+  }
+  n.xi = nan;
+  long above = -1;  // the last non-empty bin seen, scanning down from the top
+  for (long b = static_cast<long>(nb) - 1; b >= 0; --b) {
+    const auto k = static_cast<std::size_t>(b);
+    if (!(n.count[k] > 0.0)) continue;
+    if (above >= 0) {
+      const auto a = static_cast<std::size_t>(above);
+      const double va = n.mean_value[a], vb = n.mean_value[k];
+      if ((va < 0.0) != (vb < 0.0)) {
+        ++n.crossings;
+        if (std::isnan(n.xi) && va < 0.0) {
+          const double t = va / (va - vb);  // va < 0 <= vb
+          n.xi = n.xi_centre[a] + t * (n.xi_centre[k] - n.xi_centre[a]);
+        }
+      }
+    }
+    above = b;
+  }
+  return n;
 }
 
 }  // namespace granbeam::analysis

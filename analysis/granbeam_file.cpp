@@ -235,4 +235,38 @@ void GranbeamFile::final_membrane(std::vector<Vec3>& vertex,
   }
 }
 
+bool GranbeamFile::membrane_frame(long frame, std::vector<Vec3>& vertex,
+                                  std::vector<std::array<std::uint32_t, 3>>& triangle) const {
+  vertex.clear(), triangle.clear();
+  const std::string pos = "/particles/membrane/position";
+  if (!h5::exists(file_, pos + "/value") || !h5::exists(file_, "/particles/membrane/triangles"))
+    return false;
+  const std::size_t k = frame_index(frame);
+  try {
+    const auto shape = h5::dataset_shape(file_, pos + "/value");
+    if (shape.size() != 3 || shape[2] != 3) fail(pos + "/value is not [F][V][3]");
+    if (shape[0] != frames_)
+      fail(fmt::format("{}/value has {} frames, the grains {}", pos, shape[0], frames_));
+    const auto t_m = h5::read_doubles(file_, pos + "/time", {frames_});
+    const auto t_g = h5::read_doubles(file_, "/particles/grains/position/time", {frames_});
+    if (t_m[k] != t_g[k])
+      fail(fmt::format("membrane frame {} is at t = {} s, the grains' at {} s", k, t_m[k], t_g[k]));
+    vertex = to_vec3(frame_slab(pos + "/value", k, 3 * shape[1]));
+    const auto nt = h5::dataset_shape(file_, "/particles/membrane/triangles");
+    if (nt.size() != 2 || nt[1] != 3) fail("/particles/membrane/triangles is not [T][3]");
+    const auto t = h5::read_u32s(file_, "/particles/membrane/triangles", {nt[0], 3});
+    triangle.resize(nt[0]);
+    for (std::size_t q = 0; q < nt[0]; ++q)
+      for (int j = 0; j < 3; ++j) {
+        if (t[3 * q + j] >= vertex.size()) fail("/particles/membrane/triangles index out of range");
+        triangle[q][j] = t[3 * q + j];
+      }
+  } catch (const InputError&) {
+    throw;
+  } catch (const std::exception& ex) {
+    fail(ex.what());
+  }
+  return true;
+}
+
 }  // namespace granbeam::analysis

@@ -61,6 +61,10 @@ class GranbeamFile {
   // when there is none.
   void final_membrane(std::vector<Vec3>& vertex,
                       std::vector<std::array<std::uint32_t, 3>>& triangle) const;
+  // The membrane of one frame (/particles/membrane/position/value, written with the grain frames,
+  // and the static /particles/membrane/triangles); false when the file has no membrane frames.
+  bool membrane_frame(long frame, std::vector<Vec3>& vertex,
+                      std::vector<std::array<std::uint32_t, 3>>& triangle) const;
 
  private:
   std::string beam_config_value(const std::string& key) const;  // "" when absent

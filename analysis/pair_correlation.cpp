@@ -1,5 +1,6 @@
 #include "analysis/pair_correlation.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <random>
@@ -57,6 +58,52 @@ PairCorrelation pair_correlation(const std::vector<Vec3>& points, const Vec3& lo
       g.g.push_back(0.0);
       g.g_error.push_back(0.0);
     }
+  }
+  return g;
+}
+
+PaperPairCorrelation paper_pair_correlation(const std::vector<Vec3>& points,
+                                            const std::vector<double>& radius, double r_max,
+                                            int bins, const std::vector<std::uint8_t>& centre) {
+  const std::size_t n = points.size();
+  if (!(r_max > 0.0) || bins < 1)
+    throw std::invalid_argument("pair correlation: r_max and bins must be positive");
+  if (n < 2) throw std::invalid_argument("pair correlation: needs 2 or more points");
+  if (radius.size() != n)
+    throw std::invalid_argument("pair correlation: positions and radii differ");
+  if (!centre.empty() && centre.size() != n)
+    throw std::invalid_argument("pair correlation: centre mask and positions differ");
+  auto is_centre = [&](std::size_t i) { return centre.empty() || centre[i] != 0; };
+  PaperPairCorrelation g;
+  double r_sum = 0.0, r_big = 0.0;
+  for (double r : radius) r_sum += r, r_big = std::max(r_big, r);
+  g.r_mean = r_sum / static_cast<double>(n);
+  for (std::size_t i = 0; i < n; ++i) g.centres += is_centre(i) ? 1 : 0;
+  if (g.centres == 0) throw std::invalid_argument("pair correlation: no centre grain");
+  const double dr = r_max / bins;
+  const auto nb = static_cast<std::size_t>(bins);
+  std::vector<double> count(nb, 0.0);
+  // Sphere of radius r_b about c cuts the body (radius rj) of a grain at distance s when
+  // |s - r_b| < rj: the bins b with s - rj < (b + 1/2) dr < s + rj.
+  auto add = [&](double s, double rj) {
+    const double lo = (s - rj) / dr - 0.5, hi = (s + rj) / dr - 0.5;
+    const long b0 = std::max(0L, static_cast<long>(std::floor(lo))),
+               b1 = std::min(static_cast<long>(nb) - 1, static_cast<long>(std::ceil(hi)));
+    for (long b = b0; b <= b1; ++b) {
+      const double rb = (static_cast<double>(b) + 0.5) * dr;
+      if (std::abs(s - rb) < rj) count[static_cast<std::size_t>(b)] += 1.0;
+    }
+  };
+  for (const PointPair& p : pairs_within(points, r_max + r_big)) {
+    if (is_centre(p.i)) add(p.distance, radius[p.j]);
+    if (is_centre(p.j)) add(p.distance, radius[p.i]);
+  }
+  const double c = static_cast<double>(g.centres);
+  for (std::size_t b = 0; b < nb; ++b) {
+    const double rb = (static_cast<double>(b) + 0.5) * dr, q = rb / g.r_mean;
+    g.r.push_back(rb);
+    g.n_mean.push_back(count[b] / c);
+    g.g.push_back(count[b] / c / (4.0 * std::numbers::pi * q * q));
   }
   return g;
 }

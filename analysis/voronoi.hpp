@@ -1,6 +1,7 @@
 #pragma once
 // Local volume fraction from radical (power) Voronoi cells, voro++ container_poly bounded by a
-// box (docs/physics.md, "Analysis definitions").
+// box or by the membrane (docs/physics.md, "Analysis definitions").
+#include <array>
 #include <cstdint>
 #include <vector>
 
@@ -11,14 +12,28 @@ namespace granbeam::analysis {
 struct VoronoiVolumes {
   std::vector<double> cell_volume;        // m^3, per particle
   std::vector<double> volume_fraction;    // (4/3) pi R^3 / cell volume
-  std::vector<std::uint8_t> on_boundary;  // 1 = a face of the cell lies on the box
+  std::vector<std::uint8_t> on_boundary;  // 1 = a face of the cell lies on the box or membrane
   double total_volume = 0.0;              // sum of cell volumes, m^3
-  double container_volume = 0.0;          // box volume, m^3
+  double container_volume = 0.0;          // box volume, or the membrane's enclosed volume, m^3
+  std::size_t boundary_cells = 0;         // cells with on_boundary
+  std::size_t box_cells = 0;  // cells reaching the container box (membrane-bounded: should be 0)
 };
 
 // Every centre must lie inside [lo, hi]; throws std::invalid_argument otherwise or when voro++
 // cannot compute a cell.
 VoronoiVolumes radical_voronoi(const std::vector<Vec3>& position, const std::vector<double>& radius,
                                const Vec3& lo, const Vec3& hi);
+
+// The same, bounded by a closed triangulated membrane (triangles outward oriented, as the
+// engine's): the container is the vertices' bounding box, and each cell is cut by the plane of
+// every triangle within `reach` of its centre that has the centre on its inner side (the surface
+// the grains touch). Exact for a convex membrane whose triangles all lie within reach of the
+// cells they bound (e.g. a box membrane); on a curved or wrinkled membrane the cells of the grains
+// touching it are approximate, and they are the ones flagged on_boundary (a face on a triangle
+// plane or on the box). container_volume is the membrane's enclosed volume.
+VoronoiVolumes radical_voronoi_in_membrane(
+    const std::vector<Vec3>& position, const std::vector<double>& radius,
+    const std::vector<Vec3>& vertex, const std::vector<std::array<std::uint32_t, 3>>& triangle,
+    double reach);
 
 }  // namespace granbeam::analysis

@@ -9,6 +9,14 @@
 
 namespace granbeam::analysis {
 
+// The paper's snapshot separation as a strain: 2.5 s at its rod speed of 0.2 mm/s is 0.5 mm of rod
+// travel, epsilon = dz 108 h / (23 L^2) with its h = 0.04 m and L = 0.40 m: 5.87e-4
+// (docs/physics.md, "Analysis definitions").
+inline constexpr double kPaperSeparationTime = 2.5, kPaperRodSpeed = 2.0e-4;  // s, m/s
+inline constexpr double kPaperHeight = 0.04, kPaperLength = 0.40;             // m
+inline constexpr double kPaperSnapshotStrain = kPaperSeparationTime * kPaperRodSpeed * 108.0 *
+                                               kPaperHeight / (23.0 * kPaperLength * kPaperLength);
+
 // Frames k and k + stride are `increment` apart in nominal strain when consecutive frames are
 // `frame_strain` apart (the bend stage writes frames at fixed nominal strain, bend.output_strain):
 // stride = round(increment / frame_strain), at least 1. Throws std::invalid_argument unless both

@@ -30,12 +30,12 @@ for p in A B; do
     print ep, (p == "A" ? m : 0.3), m, 0.5, 9e4, eb, eb / 100, yb, 0.64, 5 - m, 4.9 - m } }' > "$res/beam_properties_$p.dat"
 done
 awk 'BEGIN { for (k = 0; k < 100; k++) { r = (k + 0.5) * 0.05; g = (r < 1 ? 0 : 1 + exp(-(r - 1)) * cos(6.28 * (r - 1)));
-  print r * 4.7e-3, r, g, 0.01, g * (1 - r / 10), 100 } }' > "$res/pair_correlation.dat"
+  print r * 4.7e-3, r, 0.3 * g, 12 * r * r * g, g, 0.01, g * (1 - r / 10), 100 } }' > "$res/pair_correlation.dat"
 # g(r) of the preparation cases (header phi_init, dp)
 for c in phi_init_a:0.45:9e4 phi_init_b:0.55:9e4 dp_a:0.5:4.5e4 dp_b:0.5:9e4; do
   name=${c%%:*}; rest=${c#*:}; phi=${rest%%:*}; dp=${rest#*:}
   awk -v phi=$phi -v dp=$dp 'BEGIN { printf "# phi_init = %g 1\n# dp = %g Pa\n", phi, dp; for (k = 0; k < 100; k++) { r = (k + 0.5) * 0.05;
-    g = (r < 1 ? 0 : 1 + phi * exp(-(r - 1)) * cos(6.28 * (r - 1))); print r * 4.7e-3, r, g, 0.01, g, 100 } }' > "$res/pair_correlation_$name.dat"
+    g = (r < 1 ? 0 : 1 + phi * exp(-(r - 1)) * cos(6.28 * (r - 1))); print r * 4.7e-3, r, 0.3 * g, 12 * r * r * g, g, 0.01, g, 100 } }' > "$res/pair_correlation_$name.dat"
 done
 # coordination per preparation sweep and mu_init group: key, mu_init, particles, contacts, z, rattlers, z w/o, walls, z_wall
 for g in mui0.1 mui0.5; do
@@ -64,7 +64,7 @@ win() { # $1 = case, $2 = mu_p, $3 = Y_b
   { echo "$hdr"; awk -v mu=$2 'BEGIN { for (k = 0; k < 40; k++) { s = 5e3 * k; print 2 * k, 2 * k + 2, 5e-4 * k, s, int(s / 25e3),
       (1e-3 + 1e-8 * (s - 8e4)^2 / 1e3) * (1 + mu), 1e-3, 1e-3, 0.64 + 1e-4 * k - 2e-7 * k * k * mu, 1000 } }'; } > "$res/d2min_mean_$1.dat"
   { echo "$hdr"; awk 'BEGIN { srand(5); for (i = 0; i < 800; i++) { a = (i >= 400); t = i % 2; d = (rand() - 0.5) * 0.01;
-      print 1 + 4 * a, 30e3 + 100e3 * a, a, t, i, 1e-3 * (1 + 50 * (d < 0 ? -d : d)) * (0.5 + rand()), 0.64, 0.64 + d, d, 0 } }'; } > "$res/d2min_local_phi_$1.dat"
+      print 1 + 4 * a, 30e3 + 100e3 * a, a, t, i, 1e-3 * (1 + 50 * (d < 0 ? -d : d)) * (0.5 + rand()), 0.64, 0.64 + d, d, (i % 7 == 0) } }'; } > "$res/d2min_local_phi_$1.dat"
 }
 win ref 0.3 50000
 force_cases=""

@@ -265,8 +265,10 @@ int pair_correlation_cmd(const std::string& in, const std::string& out, long fra
   bounding_box(x, lo, hi);
   PairCorrelationOptions o{r_max_d * d, bins, random_factor, seed};
   PairCorrelation g;
+  PaperPairCorrelation gp;
   try {
     g = pair_correlation(x, lo, hi, o);
+    gp = paper_pair_correlation(x, f.radii(frame), r_max_d * d, bins);
   } catch (const std::invalid_argument& e) {
     throw InputError(in + ": " + e.what());
   }
@@ -282,12 +284,25 @@ int pair_correlation_cmd(const std::string& in, const std::string& out, long fra
       "domain",
       fmt::format("bounding box of the centres [{:.6g},{:.6g}]x[{:.6g},{:.6g}]x[{:.6g},{:.6g}] m",
                   lo.x, hi.x, lo.y, hi.y, lo.z, hi.z));
-  t.note("normalisation",
-         fmt::format("data-random pair counts, {} uniform points, seed {}", g.random_points, seed));
-  t.columns = {{"r", "m"},       {"r_over_d_mean", "1"}, {"g", "1"},
-               {"g_error", "1"}, {"g_uncorrected", "1"}, {"pairs", "1"}};
+  t.note("g",
+         fmt::format("the paper's: <n_i(r)> / (4 pi (r / r_mean)^2), n_i(r) = grains whose body "
+                     "the sphere of radius r about grain i cuts, mean over all {} grains, "
+                     "r_mean = {:.6g} m; no boundary correction",
+                     gp.centres, gp.r_mean));
+  t.note("g_centres", fmt::format("centres in shells, normalised by data-random pair counts, {} "
+                                  "uniform points, seed {}",
+                                  g.random_points, seed));
+  t.columns = {{"r", "m"},
+               {"r_over_d_mean", "1"},
+               {"g", "1 (the paper's definition)"},
+               {"n_mean", "1 (grains cut by the sphere)"},
+               {"g_centres", "1 (centre shells, boundary corrected)"},
+               {"g_centres_error", "1"},
+               {"g_centres_uncorrected", "1"},
+               {"pairs", "1"}};
   for (std::size_t b = 0; b < g.r.size(); ++b)
-    t.add_row({g.r[b], g.r[b] / d, g.g[b], g.g_error[b], g.g_uncorrected[b], g.pairs[b]});
+    t.add_row({g.r[b], g.r[b] / d, gp.g[b], gp.n_mean[b], g.g[b], g.g_error[b], g.g_uncorrected[b],
+               g.pairs[b]});
   t.write(out);
   return 0;
 }
@@ -379,25 +394,54 @@ int d2min_cmd(const std::string& in, const std::string& out, long ref_frame, lon
   return 0;
 }
 
+// Radical Voronoi cells of one frame, bounded by that frame's membrane (docs/physics.md); files
+// without membrane frames: the centres' bounding box grown by the largest radius. `container`
+// says which.
+VoronoiVolumes frame_voronoi(const GranbeamFile& f, long frame, std::string& container) {
+  const auto x = f.positions(frame);
+  const auto r = f.radii(frame);
+  std::vector<Vec3> mv;
+  std::vector<std::array<std::uint32_t, 3>> mt;
+  try {
+    if (f.membrane_frame(frame, mv, mt)) {
+      const double reach = 1.5 * mean_diameter(r);
+      container = fmt::format(
+          "the membrane of the frame: each cell cut by the planes of the triangles within {:.6g} "
+          "m (1.5 d_mean) of its centre",
+          reach);
+      return radical_voronoi_in_membrane(x, r, mv, mt, reach);
+    }
+    Vec3 lo, hi;
+    bounding_box(x, lo, hi);
+    const double rmax = *std::max_element(r.begin(), r.end());
+    lo -= Vec3{rmax, rmax, rmax}, hi += Vec3{rmax, rmax, rmax};
+    container = "no membrane frames: bounding box of the centres grown by the largest radius";
+    return radical_voronoi(x, r, lo, hi);
+  } catch (const std::invalid_argument& e) {
+    throw InputError(f.path() + ": " + e.what());
+  }
+}
+
 int voronoi_cmd(const std::string& in, const std::string& out, long frame) {
   const GranbeamFile f(in);
   const auto x = f.positions(frame);
   const auto r = f.radii(frame);
-  Vec3 lo, hi;
-  bounding_box(x, lo, hi);
-  const double rmax = *std::max_element(r.begin(), r.end());
-  lo -= Vec3{rmax, rmax, rmax}, hi += Vec3{rmax, rmax, rmax};
-  VoronoiVolumes v;
-  try {
-    v = radical_voronoi(x, r, lo, hi);
-  } catch (const std::invalid_argument& e) {
-    throw InputError(in + ": " + e.what());
-  }
+  std::string container;
+  const VoronoiVolumes v = frame_voronoi(f, frame, container);
+  double phi_sum = 0.0;
+  for (std::size_t i = 0; i < x.size(); ++i)
+    if (!v.on_boundary[i]) phi_sum += v.volume_fraction[i];
+  const std::size_t interior = x.size() - v.boundary_cells;
   Table t{"voronoi", {}, {provenance(f)}, {}, {}};
   t.note("frame", std::to_string(frame));
-  t.note("container", "bounding box of the centres grown by the largest radius");
+  t.note("container", container);
   t.note("container_volume", v.container_volume, "m^3");
   t.note("sum_cell_volumes", v.total_volume, "m^3");
+  t.note("boundary_cells",
+         std::to_string(v.boundary_cells) +
+             " (a face on the membrane or the box; left out of phi_interior_mean)");
+  t.note("box_cells", std::to_string(v.box_cells) + " (reaching the container box)");
+  t.note("phi_interior_mean", interior > 0 ? phi_sum / double(interior) : kNaN, "1");
   t.columns = {{"index", "1"},     {"x", "m"},          {"y", "m"},
                {"z", "m"},         {"radius", "m"},     {"cell_volume", "m^3"},
                {"phi_local", "1"}, {"on_boundary", "1"}};
@@ -417,8 +461,33 @@ int displacement_cmd(const std::string& in, const std::string& out, long ref_fra
   const double d = mean_diameter(r);
   Vec3 lo, hi;
   bounding_box(x1, lo, hi);
-  const Vec3 centre = 0.5 * (lo + hi);
-  const auto u = centre_relative_displacement(x0, x1, centre);
+  // The fixed midspan point of the undeformed beam, (L/2, 0, 0) of the mold box
+  // (docs/physics.md); L from the beam config, docs/beam-format.md's default where it is unset.
+  double length = optional_number(f, "beam.length");
+  const bool length_set = !std::isnan(length);
+  if (!length_set) length = 0.40;
+  const Vec3 centre{0.5 * length, 0.0, 0.0};
+  Vec3 motion;
+  try {
+    motion = beam_motion_at(x0, x1, centre, d);
+  } catch (const std::invalid_argument& e) {
+    throw InputError(in + ": " + e.what());
+  }
+  const auto u = centre_relative_displacement(x0, x1, centre, motion);
+  // Neutral plane: sign change of the x component along the local height, grains away from the
+  // centre and the ends (d_mean <= |x - L/2| <= L/2 - 2 d_mean).
+  const LocalHeight lh = local_height(x1, r, 4.0 * d);
+  std::vector<double> xi(x1.size()), ux(x1.size());
+  std::vector<std::uint8_t> use(x1.size());
+  double half = 0.0, nh = 0.0;
+  for (std::size_t i = 0; i < x1.size(); ++i) {
+    xi[i] = lh.half_thickness[i] > 0 ? lh.h[i] / lh.half_thickness[i] : 0.0;
+    ux[i] = u[i].x;
+    const double ax = std::abs(x1[i].x - centre.x);
+    use[i] = ax >= d && ax <= 0.5 * length - 2.0 * d;
+    if (use[i]) half += lh.half_thickness[i], nh += 1;
+  }
+  const NeutralPlane np = neutral_plane(xi, ux, use, 10);
   std::vector<double> w;
   if (mass_weighted)
     for (double ri : r) w.push_back(ri * ri * ri);  // equal density: mass ~ R^3
@@ -433,7 +502,25 @@ int displacement_cmd(const std::string& in, const std::string& out, long ref_fra
   t.note("frame", fmt::format("{} (t = {:.10g} s)", frame, f.frame_time(frame)));
   t.note("kernel", fmt::format("Gaussian, w = d_mean = {:.6g} m, cut at 3w; {} weighted", d,
                                mass_weighted ? "mass" : "number"));
-  t.note("centre", fmt::format("{:.10g} {:.10g} {:.10g} m", centre.x, centre.y, centre.z));
+  t.note("centre",
+         fmt::format("{:.10g} {:.10g} {:.10g} m (L/2, 0, 0), L = {:.6g} m{}", centre.x, centre.y,
+                     centre.z, length, length_set ? "" : " (beam.length unset: its default)"));
+  t.note("centre_motion",
+         fmt::format("{:.6g} {:.6g} {:.6g} m (the beam's coarse-grained displacement at the "
+                     "centre, subtracted from every grain's)",
+                     motion.x, motion.y, motion.z));
+  t.note("neutral_plane_xi", np.xi,
+         "1 (h / local half thickness where dr_x changes sign, - above; grains with d_mean <= "
+         "|x - L/2| <= L/2 - 2 d_mean, 10 bins)");
+  t.note("neutral_plane_h", nh > 0 ? np.xi * half / nh : kNaN,
+         "m (neutral_plane_xi times the mean local half thickness)");
+  t.note("neutral_plane_crossings", std::to_string(np.crossings) + " sign changes of the profile");
+  for (const char* q : {"epsilon", "sigma"}) {
+    const Series s = f.has_observable(q) ? f.observable(q) : Series{};
+    t.note(
+        q, 0.5 * (at_time(s, f.frame_time(ref_frame)) + at_time(s, f.frame_time(frame))),
+        std::string(q) == "sigma" ? "Pa (mean of the two frames)" : "1 (mean of the two frames)");
+  }
   t.columns = {{"x", "m"},
                {"y", "m"},
                {"z", "m"},
@@ -508,7 +595,7 @@ int force_per_contact_cmd(const std::string& in, const std::string& out, double 
 // --- D_min over a bending run in sigma windows -----------------------------------------------
 
 struct WindowOptions {
-  double strain_increment = 5e-4, window = 25e3, slab_width = 4.0, cutoff = 1.5;
+  double strain_increment = kPaperSnapshotStrain, window = 25e3, slab_width = 4.0, cutoff = 1.5;
   int min_contacts = 3, height_bins = 10, ac_bins = 20;
   double ac_r_max = 5.0;
   std::string mean_out, height_out, ac_out, phi_out;
@@ -690,8 +777,9 @@ int d2min_windows_cmd(const std::string& in, const WindowOptions& w,
     Table t = base("d2min-windows local-phi");
     t.note("pairs_used", "per sigma window the pair whose sigma is nearest the window centre");
     t.note("delta_phi",
-           "radical Voronoi phi of the later frame minus that of the reference frame; "
-           "containers: each frame's centre bounding box grown by the largest radius");
+           "radical Voronoi phi of the later frame minus that of the reference frame; cells "
+           "bounded by each frame's membrane; on_boundary = 1: a face on the membrane in either "
+           "frame (left out of the means below and of the figure)");
     t.columns = {{"window", "1"},
                  {"sigma", "Pa"},
                  {"above_Y_b", "1 (epsilon > epsilon_Y; NaN: no Y_b)"},
@@ -702,19 +790,9 @@ int d2min_windows_cmd(const std::string& in, const WindowOptions& w,
                  {"phi", "1"},
                  {"delta_phi", "1"},
                  {"on_boundary", "1"}};
-    auto voro = [&](std::size_t frame) {
-      const auto x = f.positions(long(frame));
-      const auto r = f.radii(long(frame));
-      Vec3 lo, hi;
-      bounding_box(x, lo, hi);
-      const double rmax = *std::max_element(r.begin(), r.end());
-      lo -= Vec3{rmax, rmax, rmax}, hi += Vec3{rmax, rmax, rmax};
-      try {
-        return radical_voronoi(x, r, lo, hi);
-      } catch (const std::invalid_argument& e) {
-        throw InputError(in + ": " + e.what());
-      }
-    };
+    std::string container;
+    auto voro = [&](std::size_t frame) { return frame_voronoi(f, long(frame), container); };
+    std::vector<std::string> means;
     for (long win : windows) {
       const PairResult* best = nullptr;
       const double centre = (win + 0.5) * w.window;
@@ -724,14 +802,24 @@ int d2min_windows_cmd(const std::string& in, const WindowOptions& w,
           best = &p;
       const VoronoiVolumes v0 = voro(best->ref), v1 = voro(best->cur);
       const double above = std::isnan(eps_y) ? kNaN : (best->epsilon > eps_y ? 1.0 : 0.0);
+      double sum[2] = {0, 0}, cnt[2] = {0, 0};  // interior cells: bottom, top
       for (std::size_t i = 0; i < best->dmin.size(); ++i) {
         if (!best->valid[i]) continue;
-        t.add_row({double(win), best->sigma, above, best->h[i] > 0 ? 1.0 : 0.0, double(i),
-                   best->dmin[i], v0.volume_fraction[i], v1.volume_fraction[i],
-                   v1.volume_fraction[i] - v0.volume_fraction[i],
-                   double(v0.on_boundary[i] || v1.on_boundary[i])});
+        const bool boundary = v0.on_boundary[i] || v1.on_boundary[i];
+        const double dphi = v1.volume_fraction[i] - v0.volume_fraction[i];
+        const int top = best->h[i] > 0 ? 1 : 0;
+        if (!boundary) sum[top] += dphi, cnt[top] += 1;
+        t.add_row({double(win), best->sigma, above, double(top), double(i), best->dmin[i],
+                   v0.volume_fraction[i], v1.volume_fraction[i], dphi, double(boundary)});
       }
+      means.push_back(fmt::format(
+          "window {} sigma {:.6g} Pa above_Y_b {}: top {:.6g} ({} cells), bottom {:.6g} ({} cells)",
+          win, best->sigma, above, cnt[1] > 0 ? sum[1] / cnt[1] : kNaN, cnt[1],
+          cnt[0] > 0 ? sum[0] / cnt[0] : kNaN, cnt[0]));
     }
+    t.note("container", container);
+    for (std::size_t k = 0; k < means.size(); ++k)
+      t.note(fmt::format("mean_delta_phi_{}", k), means[k] + " (interior cells)");
     t.write(w.phi_out);
   }
   return 0;
@@ -960,7 +1048,7 @@ int analyze(int argc, char** argv) {
   co->add_option("--out", out, "one row per file")->required();
   co->add_option("--frame", frame, "frame (negative: from the end)");
   co->add_option("--key", keys, "config keys to add as leading columns");
-  auto* pc = app.add_subcommand("pair-correlation", "g(r), boundary corrected");
+  auto* pc = app.add_subcommand("pair-correlation", "g(r): the paper's and centre shells");
   pc->add_option("--in", in, "HDF5 file")->required();
   pc->add_option("--out", out, "table")->required();
   pc->add_option("--frame", frame, "frame (negative: from the end)");
@@ -991,7 +1079,7 @@ int analyze(int argc, char** argv) {
   di->add_option("--frame", frame, "later frame");
   di->add_option("--spacing", spacing, "grid spacing, mean diameters")->check(CLI::PositiveNumber);
   di->add_flag("--mass-weighted", mass, "weight by mass instead of number");
-  double at_sigma = kNaN, increment = 5e-4;
+  double at_sigma = kNaN, increment = kPaperSnapshotStrain;
   for (CLI::App* a : {dm, di}) {
     a->add_option(
         "--at-sigma", at_sigma,

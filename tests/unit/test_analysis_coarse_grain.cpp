@@ -56,3 +56,60 @@ TEST(AnalysisCoarseGrain, CentreRelativeDisplacement_ProjectsComponentwise) {
   EXPECT_NEAR(d[0].y, 0.1 * 0.1 / len, 1e-15);
   EXPECT_EQ(d[0].z, 0.0);
 }
+
+TEST(AnalysisCoarseGrain, RigidTranslation_GivesZeroRelativeDisplacement) {
+  // A beam-shaped lattice moved as a whole (as when it sinks on its supports): the beam's own
+  // displacement at the fixed centre is the translation, and nothing is left relative to it.
+  std::vector<Vec3> before;
+  for (int i = 0; i <= 40; ++i)
+    for (int j = -2; j <= 2; ++j)
+      for (int k = -4; k <= 4; ++k) before.push_back({0.5 * i, 0.5 * j, 0.5 * k});
+  const Vec3 shift{0.013, -0.004, -0.021};
+  std::vector<Vec3> after;
+  for (const Vec3& p : before) after.push_back(p + shift);
+  const Vec3 centre{10.0, 0.0, 0.0};  // (L/2, 0, 0) of the undeformed beam, L = 20
+  const Vec3 motion = beam_motion_at(before, after, centre, 0.5);
+  EXPECT_NEAR(norm(motion - shift), 0.0, 1e-13);
+  for (const Vec3& d : centre_relative_displacement(before, after, centre, motion))
+    EXPECT_LT(norm(d), 1e-13);  // round-off of coordinates up to 20
+  // The paper's formula without the centre's motion projects the translation instead.
+  const auto raw = centre_relative_displacement(before, after, centre);
+  EXPECT_NEAR(raw.front().x, shift.x * (0.0 - 10.0 + shift.x) / norm(after.front() - centre),
+              1e-15);
+}
+
+TEST(AnalysisCoarseGrain, UniformCompressionAboutTheCentre_MovesEveryGrainTowardsIt) {
+  // x -> c + 0.99 (x - c): every component of every grain's relative displacement is <= 0 and
+  // equals -0.01 |x_k - c_k| (x_k - c_k) / |x - c| (the centre itself does not move).
+  std::vector<Vec3> before, after;
+  const Vec3 c{10.0, 0.0, 0.0};
+  for (int i = 0; i <= 40; ++i)
+    for (int k = -4; k <= 4; ++k) before.push_back({0.5 * i, 0.0, 0.5 * k});
+  for (const Vec3& p : before) after.push_back(c + (p - c) * 0.99);
+  const Vec3 motion = beam_motion_at(before, after, c, 0.5);
+  EXPECT_LT(norm(motion), 1e-14);
+  const auto d = centre_relative_displacement(before, after, c, motion);
+  for (std::size_t i = 0; i < d.size(); ++i) {
+    const Vec3 rel = after[i] - c;
+    const double len = norm(rel);
+    if (len == 0.0) continue;
+    EXPECT_NEAR(d[i].x, -0.01 / 0.99 * rel.x * rel.x / len, 1e-12);
+    EXPECT_NEAR(d[i].z, -0.01 / 0.99 * rel.z * rel.z / len, 1e-12);
+  }
+}
+
+TEST(AnalysisCoarseGrain, NeutralPlane_IsWhereTheProfileChangesSign) {
+  // v = -(xi - 0.3) at the bin centres of 10 bins: negative above 0.3, positive below; the
+  // crossing lies between the bin centres 0.1 and 0.5, at 0.3 by linear interpolation.
+  std::vector<double> xi, v;
+  for (int b = 0; b < 10; ++b)
+    for (int k = 0; k < 3; ++k) xi.push_back(-0.9 + 0.2 * b), v.push_back(-(xi.back() - 0.3));
+  const NeutralPlane n = neutral_plane(xi, v, std::vector<std::uint8_t>(xi.size(), 1), 10);
+  EXPECT_NEAR(n.xi, 0.3, 1e-12);
+  EXPECT_EQ(n.crossings, 1);
+  // Reversed sign (tension on top): no negative-above crossing.
+  for (double& q : v) q = -q;
+  const NeutralPlane r = neutral_plane(xi, v, std::vector<std::uint8_t>(xi.size(), 1), 10);
+  EXPECT_TRUE(std::isnan(r.xi));
+  EXPECT_EQ(r.crossings, 1);
+}

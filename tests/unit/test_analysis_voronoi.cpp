@@ -1,11 +1,16 @@
-// Radical Voronoi volumes and local volume fractions (analysis/voronoi.hpp).
+// Radical Voronoi volumes and local volume fractions, in a box and in a membrane
+// (analysis/voronoi.hpp).
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <array>
 #include <cmath>
 #include <numbers>
 #include <random>
 
 #include "analysis/voronoi.hpp"
+#include "sim/membrane/membrane_mesh.hpp"
+#include "tests/unit/analysis_fixtures.hpp"
 
 using namespace granbeam;
 using namespace granbeam::analysis;
@@ -46,4 +51,60 @@ TEST(AnalysisVoronoi, SimpleCubicLattice_HasPiOverSixEverywhere) {
 
 TEST(AnalysisVoronoi, ParticleOutsideContainer_IsRejected) {
   EXPECT_THROW(radical_voronoi({{2, 0, 0}}, {0.1}, {0, 0, 0}, {1, 1, 1}), std::invalid_argument);
+}
+
+namespace {
+// Triangles of a cuboid membrane (sim/membrane/membrane_mesh.hpp) as the analyses read them.
+void box_membrane(const Vec3& lo, const Vec3& hi, double edge, std::vector<Vec3>& vertex,
+                  std::vector<std::array<std::uint32_t, 3>>& triangle) {
+  const TriangleMesh m = cuboid_mesh(lo, hi, edge);
+  vertex = m.vertices;
+  triangle.clear();
+  for (std::size_t t = 0; t < m.triangle_count(); ++t)
+    triangle.push_back({m.triangles[3 * t], m.triangles[3 * t + 1], m.triangles[3 * t + 2]});
+}
+}  // namespace
+
+TEST(AnalysisVoronoi, CubicLatticeInBoxMembrane_GivesPhiExactlyAndFlagsTheOuterLayer) {
+  // 5^3 grains of radius 0.4 at unit spacing; the membrane's faces half a spacing outside the
+  // outer centres, so every cell is a unit cube: phi = (4/3) pi 0.4^3 exactly.
+  const auto x = test_support::cubic_lattice(5, 1.0);
+  const std::vector<double> r(x.size(), 0.4);
+  std::vector<Vec3> mv;
+  std::vector<std::array<std::uint32_t, 3>> mt;
+  box_membrane({-0.5, -0.5, -0.5}, {4.5, 4.5, 4.5}, 0.5, mv, mt);
+  const VoronoiVolumes v = radical_voronoi_in_membrane(x, r, mv, mt, 1.2);
+  const double phi = 4.0 / 3.0 * std::numbers::pi * 0.064;
+  std::size_t interior = 0;
+  for (std::size_t i = 0; i < x.size(); ++i) {
+    EXPECT_NEAR(v.cell_volume[i], 1.0, 1e-12) << "grain " << i;
+    EXPECT_NEAR(v.volume_fraction[i], phi, 1e-12);
+    const Vec3& p = x[i];
+    const bool outer = std::min({p.x, p.y, p.z}) < 0.5 || std::max({p.x, p.y, p.z}) > 3.5;
+    EXPECT_EQ(v.on_boundary[i], outer ? 1 : 0) << "grain " << i;
+    interior += !outer;
+  }
+  EXPECT_EQ(interior, 27u);
+  EXPECT_EQ(v.boundary_cells, 98u);
+  EXPECT_EQ(v.box_cells, 0u);  // every boundary face is a membrane face
+  EXPECT_NEAR(v.container_volume, 125.0, 1e-9);
+  EXPECT_NEAR(v.total_volume, 125.0, 1e-9);
+}
+
+TEST(AnalysisVoronoi, MembraneWithGap_BoundsTheOuterCellsAtTheMembraneNotAtTheGrains) {
+  // Faces a whole spacing outside the outer centres: face cells 1.5, edge cells 1.5^2, corner
+  // cells 1.5^3; the centres' box grown by the radius (0.9 outward) would give 1.4, 1.96, 2.744.
+  const auto x = test_support::cubic_lattice(4, 1.0);
+  const std::vector<double> r(x.size(), 0.4);
+  std::vector<Vec3> mv;
+  std::vector<std::array<std::uint32_t, 3>> mt;
+  box_membrane({-1, -1, -1}, {4, 4, 4}, 0.5, mv, mt);
+  const VoronoiVolumes v = radical_voronoi_in_membrane(x, r, mv, mt, 1.2);
+  for (std::size_t i = 0; i < x.size(); ++i) {
+    const Vec3& p = x[i];
+    int faces = 0;
+    for (double c : {p.x, p.y, p.z}) faces += (c < 0.5 || c > 2.5);
+    EXPECT_NEAR(v.cell_volume[i], std::pow(1.5, faces), 1e-12) << "grain " << i;
+  }
+  EXPECT_NEAR(v.total_volume, 125.0, 1e-9);
 }

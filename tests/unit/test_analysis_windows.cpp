@@ -20,6 +20,16 @@ TEST(AnalysisWindows, FrameStride_RoundsTheIncrementToWholeFrames) {
   EXPECT_THROW(frame_stride(0.0, 1e-4), std::invalid_argument);
 }
 
+TEST(AnalysisWindows, PaperSnapshotSeparation_Is2Point5SecondsAt0Point2MmPerSecondAsAStrain) {
+  // 0.5 mm of rod travel on the paper's beam: 5e-4 m x 108 x 0.04 m / (23 x 0.16 m^2).
+  EXPECT_NEAR(kPaperSnapshotStrain, 5e-4 * 108 * 0.04 / (23 * 0.16), 1e-18);
+  EXPECT_NEAR(kPaperSnapshotStrain, 5.8696e-4, 5e-8);
+  // Whole frames nearest it: 6 at the paper profile's 1e-4 (6.0e-4, +2.2%), 2 at the smoke and
+  // quick profiles' 2.5e-4 (5.0e-4, -15%).
+  EXPECT_EQ(frame_stride(1e-4, kPaperSnapshotStrain), 6u);
+  EXPECT_EQ(frame_stride(2.5e-4, kPaperSnapshotStrain), 2u);
+}
+
 TEST(AnalysisWindows, SigmaWindow_IsTheFloorOfSigmaOverTheWidth) {
   EXPECT_EQ(sigma_window(0.0, 25e3), 0);
   EXPECT_EQ(sigma_window(24999.0, 25e3), 0);
