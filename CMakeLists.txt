@@ -197,3 +197,9 @@ add_test(NAME PipelineResumeKey
                  ${CMAKE_BINARY_DIR}/pipeline-resume-check
          WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
 set_tests_properties(PipelineResumeKey PROPERTIES LABELS unit TIMEOUT 60)
+# make check-findings' report on synthetic tables with known answers (docs/analysis.md, "Findings").
+add_test(NAME PipelineCheckFindings
+         COMMAND sh ${CMAKE_SOURCE_DIR}/tests/pipeline/check_findings.sh
+                 ${CMAKE_BINARY_DIR}/pipeline-findings-check
+         WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
+set_tests_properties(PipelineCheckFindings PROPERTIES LABELS "unit;analysis" TIMEOUT 60)

@@ -137,20 +137,5 @@ if sh pipeline/gallery/gallery.sh --profile check --figs "$tmp/out/check" --tabl
 else
   echo "FAIL gallery:"; cat "$tmp/gallery.log"; status=1
 fi
-# check-findings on the synthetic tables: every finding holds; with protocol B's E_b made to rise
-# by 50% over mu_p finding 2 must not hold, and without tables it exits 2.
-if out=$(sh pipeline/gallery/check_findings.sh "$res" 2>&1) && [ "$(echo "$out" | grep -c '=> HOLDS')" -eq 5 ]; then
-  awk '!/^#/ && NF { $6 = $6 * (1 + 0.5 * $3 / 1.2) } { print }' "$res/beam_properties_B.dat" > "$tmp/bp_B" &&
-    cp "$res/beam_properties_B.dat" "$tmp/bp_B.orig" && mv "$tmp/bp_B" "$res/beam_properties_B.dat"
-  out2=$(sh pipeline/gallery/check_findings.sh "$res" 2>&1 || true)
-  mv "$tmp/bp_B.orig" "$res/beam_properties_B.dat"
-  rc=0; sh pipeline/gallery/check_findings.sh "$tmp/nothing" > /dev/null 2>&1 || rc=$?
-  if echo "$out2" | sed -n '/^2\./,/^3\./p' | grep -q "DOES NOT HOLD" && [ $rc -eq 2 ]; then
-    echo "ok   check-findings"
-  else
-    echo "FAIL check-findings: a violated finding or missing tables not reported:"; echo "$out2"; status=1
-  fi
-else
-  echo "FAIL check-findings:"; echo "$out"; status=1
-fi
+# check-findings has its own test on tables built to each finding (tests/pipeline/check_findings.sh).
 exit $status

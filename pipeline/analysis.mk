@@ -12,9 +12,10 @@ GNUPLOT ?= gnuplot
 ANALYSIS_DEPS ?=
 # The analyser, an order-only prerequisite of every results table (built first when missing).
 ANALYZE_BIN ?= $(BIN)/granbeam-analyze
-# Strain between the two frames compared by D2min and the displacement field (the paper's 2.5 s at
-# the paper's rod speed is 5.9e-4 of strain; rounded to a multiple of the bending frame spacing).
-STRAIN_INCREMENT ?= 5e-4
+# Strain between the two frames compared by D2min and the displacement field: the paper's 2.5 s at
+# its rod speed of 0.2 mm/s on its beam, 0.5 mm x 108 h / (23 L^2) = 5.87e-4 (docs/physics.md);
+# granbeam-analyze takes the whole number of frames nearest it and notes the increment used.
+STRAIN_INCREMENT ?= 5.8696e-4
 # Width of the sigma windows of the D_min analyses (docs/physics.md).
 SIGMA_WINDOW ?= 25e3
 # Stresses of the low- and high-strain snapshots (paper: fig:coarseGrainedDisplacement,
@@ -175,7 +176,7 @@ $(GALLERY): pipeline/gallery/gallery.sh $(FIGURE_FILES) $(TABLE_FILES) $(RESULTS
 	  --table-names '$(TABLE_NAMES)' --out $@
 
 FINDINGS_INPUTS = $(foreach p,$(PROTOCOLS),$(RESULTS)/beam_properties_$(p).dat) \
-  $(FIG_INPUTS_packing_coordination)
+  $(FIG_INPUTS_packing_coordination) $(STRENGTH_FITS) $(FIG_INPUTS_displacement_field)
 .PHONY: figures tables gallery check-findings clean-figures
 figures: $(FIGURE_FILES) $(GALLERY)
 tables: $(TABLE_FILES)
