@@ -45,6 +45,13 @@ for f in $coord; do check_table "$f" 9; done
 fits=$(ls "$res"/friction_fit_*.dat 2>/dev/null | grep -v '_curve\.dat$' || true)
 [ -n "$fits" ] || broken "no $res/friction_fit_<protocol>_<group>.dat (make it first)"
 for s in low high; do [ -f "$res/displacement_$s.dat" ] || broken "missing $res/displacement_$s.dat (make it first)"; done
+# Every header line read below, checked here (a failure inside a later pipeline would be lost).
+for f in $fits; do
+  for k in E_p label Y0 Y0_stderr Yinf Yinf_stderr a a_stderr a_lower_bound; do note "$f" $k > /dev/null; done
+done
+for s in low high; do
+  for k in neutral_plane_xi neutral_plane_crossings sigma; do note "$res/displacement_$s.dat" $k > /dev/null; done
+done
 
 # Trend of column y against column x per value of column g, rows with x >= xmin and finite values:
 # prints "g n xmin xmax mean change sigma line(xmin) spread", change = LS slope x (xmax - xmin),

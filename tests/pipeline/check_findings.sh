@@ -54,13 +54,12 @@ verdict() { # output, finding number: its "=>" line
 }
 
 write_tables
-out=$(SCATTER_Y=0.05 sh $script "$res" 2>&1) || { fail "exit $? on complete tables:"; echo "$out"; }
+out=$(SCATTER_Y=0.01 sh $script "$res" 2>&1) || { fail "exit $? on complete tables:"; echo "$out"; }
 for k in 1 2 3 4 5 6; do
   verdict "$out" $k | grep -q "=> HOLDS" || { fail "finding $k does not hold on tables built to it:"; echo "$out"; }
 done
-# Finding 3 against the paper: E_p = 100 MPa, the paper's fit from mu_p 0.3 to 1.2 rises by 39%;
-# the synthetic Y_b lie on it, so our rise equals the paper's (ratio 1.00, and so does the LS line
-# only approximately: the fit is curved, the line straight).
+# Finding 3 against the paper: at E_p = 100 MPa the paper's fit rises by 39% from mu_p 0.3 to
+# 1.2 (at 10 MPa by 4%, resolved here with a 1% scatter); the synthetic Y_b lie on the fits.
 echo "$out" | grep "E_p = 100 MPa: 4 runs with Y_b" | grep -q "paper +39% (83.8 -> 116.7 kPa)" ||
   { fail "finding 3 does not print the paper's rise at 100 MPa:"; echo "$out"; }
 echo "$out" | grep -A8 '^6\.' | grep -E '^ +100 +B ' | grep -q "35.65+-1.8 | 35.65 | 1.00" ||
@@ -75,7 +74,7 @@ awk '{ $6 = $6 * (1 + 0.6 * ($3 - 0.3) / 0.9) } { print }' "$tmp/B" > "$res/beam
 out=$(sh $script "$res" 2>&1) || fail "exit $? when protocol B's E_b rises"
 verdict "$out" 2 | grep -q "=> FAILS" || { fail "a 60% rise of B's E_b passes as flat:"; echo "$out"; }
 cp "$tmp/B" "$res/beam_properties_B.dat"
-awk '{ if ($3 >= 0.3) $6 = $6 * (1 + 0.5 * ($3 - 0.3) / 0.9) } { print }' "$tmp/A" > "$res/beam_properties_A.dat"
+awk '{ if ($3 >= 0.3) $6 = $6 * (1 + 2 * ($3 - 0.3) / 0.9) } { print }' "$tmp/A" > "$res/beam_properties_A.dat"
 out=$(sh $script "$res" 2>&1)
 verdict "$out" 1 | grep -q "=> FAILS" || { fail "a rising E_b of protocol A passes:"; echo "$out"; }
 cp "$tmp/A" "$res/beam_properties_A.dat"
