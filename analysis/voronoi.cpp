@@ -16,37 +16,66 @@ namespace {
 // voro++ marks faces on the container walls with ids -1..-6; the membrane's faces get this one.
 constexpr int kMembraneWallId = -7;
 
-// A voro++ wall made of the planes of the membrane triangles near each cell's centre.
+// A voro++ wall that bounds each cell by local supporting planes of the membrane. Every triangle
+// carries the plane with the membrane's smoothed normal there (the area-weighted normal of the
+// triangles whose centroids lie within `window` of its centroid) through the outermost membrane
+// vertex within 2 `window` along that normal (twice: so that where the normal mixes two faces of
+// a box the edge between them is among the vertices). Such a plane has the local membrane on its
+// inner side: on a face it touches the skin's crests over the outer grains and bridges the valleys
+// between them (a triangle's own plane, extended, would cut into the packing there); at an edge
+// of the beam it is a chamfer through the edge; on scales above `window` it follows the beam's
+// curvature. A cell is cut by the planes of the triangles within `reach` of its centre.
 class MembraneWall final : public voro::wall {
  public:
   MembraneWall(const std::vector<Vec3>& vertex,
-               const std::vector<std::array<std::uint32_t, 3>>& triangle, double reach)
-      : reach_(reach) {
+               const std::vector<std::array<std::uint32_t, 3>>& triangle, double reach,
+               double window)
+      : reach_(std::max(reach, 2.0 * window)) {
     lo_ = hi_ = vertex.at(0);
     for (const Vec3& v : vertex) {
       lo_ = {std::min(lo_.x, v.x), std::min(lo_.y, v.y), std::min(lo_.z, v.z)};
       hi_ = {std::max(hi_.x, v.x), std::max(hi_.y, v.y), std::max(hi_.z, v.z)};
     }
-    for (int k = 0; k < 3; ++k) dims_[k] = std::max(1, int(std::ceil(axis(hi_ - lo_, k) / reach)));
+    for (int k = 0; k < 3; ++k) dims_[k] = std::max(1, int(std::ceil(axis(hi_ - lo_, k) / reach_)));
     grid_.resize(std::size_t(dims_[0]) * dims_[1] * dims_[2]);
+    std::vector<std::vector<std::size_t>> vgrid(grid_.size()), cgrid(grid_.size());
+    std::vector<Vec3> area, centroid;
     for (const auto& t : triangle) {
-      Tri tr{vertex.at(t[0]), vertex.at(t[1]), vertex.at(t[2]), {}};
-      const Vec3 area = area_vector(tr.a, tr.b, tr.c);
-      const double len = norm(area);
-      if (!(len > 0.0)) continue;  // degenerate triangle: no plane
-      tr.n = area * (1.0 / len);
+      Tri tr{vertex.at(t[0]), vertex.at(t[1]), vertex.at(t[2]), {}, 0.0};
+      const Vec3 a = area_vector(tr.a, tr.b, tr.c);
+      if (!(norm(a) > 0.0)) continue;  // degenerate triangle: no plane
       const std::size_t id = tris_.size();
       tris_.push_back(tr);
+      area.push_back(a);
+      centroid.push_back((tr.a + tr.b + tr.c) * (1.0 / 3.0));
+      cgrid[cell_index(centroid.back())].push_back(id);
       // Register the triangle in every grid cell its bounding box touches.
       int c0[3], c1[3];
       for (int k = 0; k < 3; ++k) {
-        const double a = std::min({axis(tr.a, k), axis(tr.b, k), axis(tr.c, k)});
-        const double b = std::max({axis(tr.a, k), axis(tr.b, k), axis(tr.c, k)});
-        c0[k] = cell_of(a, k), c1[k] = cell_of(b, k);
+        const double lo = std::min({axis(tr.a, k), axis(tr.b, k), axis(tr.c, k)});
+        const double hi = std::max({axis(tr.a, k), axis(tr.b, k), axis(tr.c, k)});
+        c0[k] = cell_of(lo, k), c1[k] = cell_of(hi, k);
       }
       for (int i = c0[0]; i <= c1[0]; ++i)
         for (int j = c0[1]; j <= c1[1]; ++j)
           for (int l = c0[2]; l <= c1[2]; ++l) grid_[index(i, j, l)].push_back(id);
+    }
+    for (std::size_t v = 0; v < vertex.size(); ++v) vgrid[cell_index(vertex[v])].push_back(v);
+    for (std::size_t t = 0; t < tris_.size(); ++t) {
+      const Vec3& c = centroid[t];
+      Vec3 n{};
+      neighbourhood(c, [&](std::size_t cell) {
+        for (std::size_t u : cgrid[cell])
+          if (norm(centroid[u] - c) < window) n += area[u];
+      });
+      const double len = norm(n);
+      n = len > 0.0 ? n * (1.0 / len) : area[t] * (1.0 / norm(area[t]));
+      double offset = std::max({dot(n, tris_[t].a), dot(n, tris_[t].b), dot(n, tris_[t].c)});
+      neighbourhood(c, [&](std::size_t cell) {
+        for (std::size_t v : vgrid[cell])
+          if (norm(vertex[v] - c) < 2.0 * window) offset = std::max(offset, dot(n, vertex[v]));
+      });
+      tris_[t].n = n, tris_[t].offset = offset;
     }
     mark_.assign(tris_.size(), 0);
   }
@@ -63,7 +92,9 @@ class MembraneWall final : public voro::wall {
 
  private:
   struct Tri {
-    Vec3 a, b, c, n;  // vertices, outward unit normal
+    Vec3 a, b, c;   // vertices
+    Vec3 n;         // outward unit normal of its supporting plane n . r = offset
+    double offset;  // m
   };
   static double axis(const Vec3& v, int k) { return k == 0 ? v.x : k == 1 ? v.y : v.z; }
   int cell_of(double v, int k) const {
@@ -73,37 +104,47 @@ class MembraneWall final : public voro::wall {
   std::size_t index(int i, int j, int l) const {
     return (std::size_t(l) * dims_[1] + j) * dims_[0] + i;
   }
+  std::size_t cell_index(const Vec3& p) const {
+    return index(cell_of(p.x, 0), cell_of(p.y, 1), cell_of(p.z, 2));
+  }
+  // Calls f(grid cell) for the 27 grid cells around p (fewer at the grid's edges).
+  template <class F>
+  void neighbourhood(const Vec3& p, F&& f) const {
+    const int ci = cell_of(p.x, 0), cj = cell_of(p.y, 1), cl = cell_of(p.z, 2);
+    for (int i = std::max(0, ci - 1); i <= std::min(dims_[0] - 1, ci + 1); ++i)
+      for (int j = std::max(0, cj - 1); j <= std::min(dims_[1] - 1, cj + 1); ++j)
+        for (int l = std::max(0, cl - 1); l <= std::min(dims_[2] - 1, cl + 1); ++l)
+          f(index(i, j, l));
+  }
 
   template <class Cell>
   bool cut(Cell& cell, double x, double y, double z) {
     const Vec3 p{x, y, z};
     ++stamp_;
     used_.clear();
-    const int ci = cell_of(x, 0), cj = cell_of(y, 1), cl = cell_of(z, 2);
-    for (int i = std::max(0, ci - 1); i <= std::min(dims_[0] - 1, ci + 1); ++i)
-      for (int j = std::max(0, cj - 1); j <= std::min(dims_[1] - 1, cj + 1); ++j)
-        for (int l = std::max(0, cl - 1); l <= std::min(dims_[2] - 1, cl + 1); ++l)
-          for (std::size_t t : grid_[index(i, j, l)]) {
-            if (mark_[t] == stamp_) continue;
-            mark_[t] = stamp_;
-            const Tri& tr = tris_[t];
-            const Vec3 q = closest_point_on_triangle(p, tr.a, tr.b, tr.c).point;
-            if (norm(q - p) >= reach_) continue;
-            const double dist = dot(tr.n, tr.a - p);  // > 0: the centre is inside the plane
-            if (!(dist > 0.0)) continue;
-            // Coplanar triangles (a flat face) cut once.
-            bool seen = false;
-            for (const auto& [n, d] : used_)
-              if (norm(n - tr.n) < 1e-12 && std::abs(d - dist) < 1e-12 * reach_) {
-                seen = true;
-                break;
-              }
-            if (seen) continue;
-            used_.push_back({tr.n, dist});
-            // voro++'s plane through r . n = dist relative to the centre: nplane(n, 2 dist).
-            if (!cell.nplane(tr.n.x, tr.n.y, tr.n.z, 2.0 * dist, kMembraneWallId)) return false;
+    bool ok = true;
+    neighbourhood(p, [&](std::size_t g) {
+      for (std::size_t t : grid_[g]) {
+        if (!ok || mark_[t] == stamp_) continue;
+        mark_[t] = stamp_;
+        const Tri& tr = tris_[t];
+        if (norm(closest_point_on_triangle(p, tr.a, tr.b, tr.c).point - p) >= reach_) continue;
+        const double dist = tr.offset - dot(tr.n, p);  // > 0: the centre is inside the plane
+        if (!(dist > 0.0)) continue;
+        // Equal planes (a flat face) cut once.
+        bool seen = false;
+        for (const auto& [n, d] : used_)
+          if (norm(n - tr.n) < 1e-12 && std::abs(d - dist) < 1e-12 * reach_) {
+            seen = true;
+            break;
           }
-    return true;
+        if (seen) continue;
+        used_.push_back({tr.n, dist});
+        // voro++'s plane r . n = dist relative to the centre: nplane(n, 2 dist).
+        if (!cell.nplane(tr.n.x, tr.n.y, tr.n.z, 2.0 * dist, kMembraneWallId)) ok = false;
+      }
+    });
+    return ok;
   }
 
   double reach_;
@@ -186,13 +227,13 @@ VoronoiVolumes radical_voronoi(const std::vector<Vec3>& position, const std::vec
 VoronoiVolumes radical_voronoi_in_membrane(
     const std::vector<Vec3>& position, const std::vector<double>& radius,
     const std::vector<Vec3>& vertex, const std::vector<std::array<std::uint32_t, 3>>& triangle,
-    double reach) {
+    double reach, double window) {
   const std::size_t n = position.size();
   if (radius.size() != n) throw std::invalid_argument("voronoi: positions and radii differ");
   if (vertex.size() < 4 || triangle.size() < 4)
     throw std::invalid_argument("voronoi: the membrane has fewer than 4 vertices or triangles");
   if (!(reach > 0.0)) throw std::invalid_argument("voronoi: the membrane reach must be positive");
-  MembraneWall wall(vertex, triangle, reach);
+  MembraneWall wall(vertex, triangle, reach, window);
   const Vec3 lo = wall.lo(), hi = wall.hi(), size = hi - lo;
   if (!(size.x > 0.0 && size.y > 0.0 && size.z > 0.0))
     throw std::invalid_argument("voronoi: flat membrane");

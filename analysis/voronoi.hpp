@@ -25,15 +25,18 @@ VoronoiVolumes radical_voronoi(const std::vector<Vec3>& position, const std::vec
                                const Vec3& lo, const Vec3& hi);
 
 // The same, bounded by a closed triangulated membrane (triangles outward oriented, as the
-// engine's): the container is the vertices' bounding box, and each cell is cut by the plane of
-// every triangle within `reach` of its centre that has the centre on its inner side (the surface
-// the grains touch). Exact for a convex membrane whose triangles all lie within reach of the
-// cells they bound (e.g. a box membrane); on a curved or wrinkled membrane the cells of the grains
-// touching it are approximate, and they are the ones flagged on_boundary (a face on a triangle
-// plane or on the box). container_volume is the membrane's enclosed volume.
+// engine's): the container is the vertices' bounding box, and each cell is cut by the local
+// supporting planes of the membrane near its centre: for every triangle within `reach` of it, the
+// plane with the membrane's smoothed normal there (area-weighted over the triangles within
+// `window`) through the outermost vertex within 2 `window` along that normal, when the centre lies
+// inside it. These planes bridge the valleys the skin forms between the outer grains and follow
+// the beam's curvature on scales above `window`. Exact for a convex polyhedral membrane (e.g. a
+// box: a plane near an edge is a chamfer through it); elsewhere the cells of the grains touching
+// the membrane are approximate, and they are the ones flagged on_boundary (a face on such a plane
+// or on the box). container_volume is the membrane's enclosed volume.
 VoronoiVolumes radical_voronoi_in_membrane(
     const std::vector<Vec3>& position, const std::vector<double>& radius,
     const std::vector<Vec3>& vertex, const std::vector<std::array<std::uint32_t, 3>>& triangle,
-    double reach);
+    double reach, double window);
 
 }  // namespace granbeam::analysis

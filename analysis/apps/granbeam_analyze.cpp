@@ -406,10 +406,11 @@ VoronoiVolumes frame_voronoi(const GranbeamFile& f, long frame, std::string& con
     if (f.membrane_frame(frame, mv, mt)) {
       const double reach = 1.5 * mean_diameter(r);
       container = fmt::format(
-          "the membrane of the frame: each cell cut by the planes of the triangles within {:.6g} "
-          "m (1.5 d_mean) of its centre",
+          "the membrane of the frame: each cell cut by the membrane's local supporting planes "
+          "(smoothed normal and outermost vertex within {:.6g} m = 1.5 d_mean) of the triangles "
+          "within that distance of its centre",
           reach);
-      return radical_voronoi_in_membrane(x, r, mv, mt, reach);
+      return radical_voronoi_in_membrane(x, r, mv, mt, reach, reach);
     }
     Vec3 lo, hi;
     bounding_box(x, lo, hi);

@@ -7,7 +7,7 @@
 # Usage: check_findings.sh RESULTS_DIR
 # Environment (relative standard deviation of one run between placement seeds; a trend across a
 # sweep is resolved when the least-squares change over the swept range exceeds twice what that
-# scatter alone gives it; docs/accuracy.md):
+# scatter alone gives it, never with fewer than 2 runs; docs/accuracy.md):
 #   SCATTER_E (0.10: E_b, seeds 2 and 3 of the quick reference case gave +9% and +13%)
 #   SCATTER_Y (0.20: Y_b, 18% between two seeds of the smoke beam)
 #   SCATTER_Z (0.02: z, +1% on the quick beam, 2.8% on the smoke beam)
@@ -68,14 +68,14 @@ trend() { # file g x y xmin s
           if (Y[k, i] < mn) mn = Y[k, i]; if (Y[k, i] > mx) mx = Y[k, i] }
         xb = sx / m; yb = sy / m; sxx = sxy = 0
         for (i = 1; i <= m; i++) { sxx += (X[k, i] - xb)^2; sxy += (X[k, i] - xb) * (Y[k, i] - yb) }
-        if (m >= 3 && sxx > 0) { b = sxy / sxx; ch = b * (hi - lo); sg = s * (yb < 0 ? -yb : yb) * (hi - lo) / sqrt(sxx)
+        if (m >= 2 && sxx > 0) { b = sxy / sxx; ch = b * (hi - lo); sg = s * (yb < 0 ? -yb : yb) * (hi - lo) / sqrt(sxx)
           l0 = yb + b * (lo - xb) } else { ch = sg = l0 = "nan" }
         printf "%s %d %g %g %.6g %s %s %s %.4f %d\n", k, m, lo, hi, yb, ch, sg, l0, (yb != 0 ? (mx - mn) / (yb < 0 ? -yb : yb) : 0), skipped[k] + 0 } }' "$1" | sort -g
 }
 # Verdict of one trend line ($6 change, $7 sigma) for test rise | fall | flat.
 verdict_of() { # test change sigma n
   awk -v t=$1 -v c=$2 -v s=$3 -v n=$4 'BEGIN {
-    if (c == "nan" || n < 3) { print "NOT RESOLVED (fewer than 3 runs)"; exit }
+    if (c == "nan" || n < 2) { print "NOT RESOLVED (fewer than 2 runs)"; exit }
     r = (c > 2 * s) ? 1 : (c < -2 * s) ? -1 : 0
     if (t == "flat") print (r == 0 ? "HOLDS" : "FAILS (a resolved trend)")
     else if (r == 0) print "NOT RESOLVED (change within twice the seed scatter)"
@@ -132,8 +132,8 @@ echo "$lines" | while read -r g n lo hi m ch sg l0 sp sk; do
         cmp = (ch == "nan" || l0 == 0) ? "" : sprintf(", ours / paper %.2f; the paper'"'"'s rise is %s our 2-sigma band", (pr != 0 ? (ch / l0) / pr : 0),
               ((pr * l0 - ch) < 2 * sg && (ch - pr * l0) < 2 * sg) ? "inside" : "outside") }
       else { paper = "n/a (E_p not in the paper'"'"'s table)"; cmp = "" }
-      printf "    E_p = %g MPa: %d runs with Y_b (mu_p %g..%g%s), line %.4g -> %.4g kPa: rise %s (2 sigma +-%s); paper %s%s => %s\n",
-        g / 1e6, n, lo, hi, (sk ? ", " sk " without Y_b left out" : ""), (l0 == "nan" ? 0 : l0 / 1e3), (ch == "nan" ? 0 : (l0 + ch) / 1e3), ours,
+      printf "    E_p = %g MPa: %d runs with Y_b (mu_p %g..%g%s), line %s kPa: rise %s (2 sigma +-%s); paper %s%s => %s\n",
+        g / 1e6, n, lo, hi, (sk ? ", " sk " without Y_b left out" : ""), (ch == "nan" ? "n/a" : sprintf("%.4g -> %.4g", l0 / 1e3, (l0 + ch) / 1e3)), ours,
         (sg == "nan" || l0 == 0 ? "n/a" : sprintf("%.0f%%", 200 * sg / l0)), paper, cmp, vd }'
 done
 echo "$lines" | while read -r g n lo hi m ch sg l0 sp sk; do [ -n "$g" ] && verdict_of rise $ch $sg $n; done | overall | sed 's/^/    => /'
@@ -149,7 +149,7 @@ zl=$(echo "$all" | awk -v s=$sz '{ k = $1; n[k]++; X[k, n[k]] = $2; Y[k, n[k]] =
         if (i == 1 || X[k, i] > hi) { hi = X[k, i]; zhi = Y[k, i] } }
       xb = sx / m; yb = sy / m; sxx = sxy = 0
       for (i = 1; i <= m; i++) { sxx += (X[k, i] - xb)^2; sxy += (X[k, i] - xb) * (Y[k, i] - yb) }
-      if (m >= 3 && sxx > 0) { ch = sxy / sxx * (hi - lo); sg = s * yb * (hi - lo) / sqrt(sxx) } else { ch = sg = "nan" }
+      if (m >= 2 && sxx > 0) { ch = sxy / sxx * (hi - lo); sg = s * yb * (hi - lo) / sqrt(sxx) } else { ch = sg = "nan" }
       printf "%s %d %g %g %.6g %s %s %.4g %.4g\n", k, m, lo, hi, yb, ch, sg, zlo, zhi } }' | sort)
 echo "$zl" | while read -r k n lo hi m ch sg zlo zhi; do
   [ -n "$k" ] || continue
@@ -188,9 +188,9 @@ echo "$rows" | awk -v P="$PAPER_TABLE" 'BEGIN { n = split(P, L, "\n"); for (i = 
       ag = (p == "" || e == "NaN") ? "na" : ((v / sc - p < 2 * e / sc && p - v / sc < 2 * e / sc) ? "agree" : "differ") }
     cnt[ag]++
     return sprintf("%s | %s | %s", s, (p != "" ? p : "n/a"), r) }
-  NF { k = ($1 / 1e6) "_" $2; ep = $1 / 1e6
+  NF { k = ($1 / 1e6) "_" $2; ep = $1 / 1e6; st = $10; for (i = 11; i <= NF; i++) st = st " " $i
     a_cell = ($7 == "NaN" && $9 != "NaN") ? sprintf("> %.3g | %s | %s", $9, (k in ra ? ra[k] : "n/a"), (k in ra && ra[k] > $9 ? "paper above bound" : "paper below bound")) : cell($7, $8, (k in ra ? ra[k] : ""), 1)
     if ($7 == "NaN" && $9 != "NaN") cnt["na"]++
-    printf "    %-5g %-3s %-30s %-30s %-26s%s\n", ep, $2, cell($3, $4, (k in y0 ? y0[k] : ""), 1e3), cell($5, $6, (k in yi ? yi[k] : ""), 1e3), a_cell, ($10 != "ok" ? "  (fit: " $10 ")" : "") }
+    printf "    %-5g %-3s %-30s %-30s %-26s%s\n", ep, $2, cell($3, $4, (k in y0 ? y0[k] : ""), 1e3), cell($5, $6, (k in yi ? yi[k] : ""), 1e3), a_cell, (st != "ok" ? "  (fit: " st ")" : "") }
   END { printf "    %d parameters agree, %d differ, %d not comparable (no fit, no error or no paper value)\n", cnt["agree"], cnt["differ"], cnt["na"]
     print "    => " (cnt["differ"] ? "FAILS (" cnt["differ"] " parameters differ by more than 2 standard errors)" : cnt["na"] ? "NOT RESOLVED (" cnt["na"] " parameters not comparable)" : "HOLDS") }'

@@ -73,7 +73,7 @@ TEST(AnalysisVoronoi, CubicLatticeInBoxMembrane_GivesPhiExactlyAndFlagsTheOuterL
   std::vector<Vec3> mv;
   std::vector<std::array<std::uint32_t, 3>> mt;
   box_membrane({-0.5, -0.5, -0.5}, {4.5, 4.5, 4.5}, 0.5, mv, mt);
-  const VoronoiVolumes v = radical_voronoi_in_membrane(x, r, mv, mt, 1.2);
+  const VoronoiVolumes v = radical_voronoi_in_membrane(x, r, mv, mt, 1.2, 1.2);
   const double phi = 4.0 / 3.0 * std::numbers::pi * 0.064;
   std::size_t interior = 0;
   for (std::size_t i = 0; i < x.size(); ++i) {
@@ -99,7 +99,7 @@ TEST(AnalysisVoronoi, MembraneWithGap_BoundsTheOuterCellsAtTheMembraneNotAtTheGr
   std::vector<Vec3> mv;
   std::vector<std::array<std::uint32_t, 3>> mt;
   box_membrane({-1, -1, -1}, {4, 4, 4}, 0.5, mv, mt);
-  const VoronoiVolumes v = radical_voronoi_in_membrane(x, r, mv, mt, 1.2);
+  const VoronoiVolumes v = radical_voronoi_in_membrane(x, r, mv, mt, 1.2, 1.2);
   for (std::size_t i = 0; i < x.size(); ++i) {
     const Vec3& p = x[i];
     int faces = 0;
