@@ -467,12 +467,25 @@ int displacement_cmd(const std::string& in, const std::string& out, long ref_fra
   double length = optional_number(f, "beam.length");
   const bool length_set = !std::isnan(length);
   if (!length_set) length = 0.40;
-  const Vec3 centre{0.5 * length, 0.0, 0.0};
+  Vec3 centre{0.5 * length, 0.0, 0.0};
+  std::string centre_source = length_set ? "" : " (beam.length unset: its default)";
   Vec3 motion;
   try {
     motion = beam_motion_at(x0, x1, centre, d);
-  } catch (const std::invalid_argument& e) {
-    throw InputError(in + ": " + e.what());
+  } catch (const std::invalid_argument&) {
+    if (length_set) throw InputError(in + ": no grain within 3 d_mean of (L/2, 0, 0)");
+    // Not a beam of the stages (no beam config): the reference frame's bounding-box centre.
+    Vec3 rlo, rhi;
+    bounding_box(x0, rlo, rhi);
+    centre = 0.5 * (rlo + rhi), length = rhi.x - rlo.x;
+    centre_source =
+        " (no beam config and no grain near (0.2, 0, 0): the centre of the reference "
+        "frame's bounding box)";
+    try {
+      motion = beam_motion_at(x0, x1, centre, d);
+    } catch (const std::invalid_argument& e) {
+      throw InputError(in + ": " + e.what());
+    }
   }
   const auto u = centre_relative_displacement(x0, x1, centre, motion);
   // Neutral plane: sign change of the x component along the local height, grains away from the
@@ -503,9 +516,8 @@ int displacement_cmd(const std::string& in, const std::string& out, long ref_fra
   t.note("frame", fmt::format("{} (t = {:.10g} s)", frame, f.frame_time(frame)));
   t.note("kernel", fmt::format("Gaussian, w = d_mean = {:.6g} m, cut at 3w; {} weighted", d,
                                mass_weighted ? "mass" : "number"));
-  t.note("centre",
-         fmt::format("{:.10g} {:.10g} {:.10g} m (L/2, 0, 0), L = {:.6g} m{}", centre.x, centre.y,
-                     centre.z, length, length_set ? "" : " (beam.length unset: its default)"));
+  t.note("centre", fmt::format("{:.10g} {:.10g} {:.10g} m (L/2, 0, 0), L = {:.6g} m{}", centre.x,
+                               centre.y, centre.z, length, centre_source));
   t.note("centre_motion",
          fmt::format("{:.6g} {:.6g} {:.6g} m (the beam's coarse-grained displacement at the "
                      "centre, subtracted from every grain's)",
