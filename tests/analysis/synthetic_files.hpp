@@ -171,17 +171,19 @@ inline Dat read_dat(const fs::path& path) {
   return d;
 }
 
-// sigma = scale (E eps - B (tanh((eps - ec)/w) + tanh(ec/w))): inflection at ec.
+// sigma = scale (E eps - B (tanh((eps - ec)/w) + tanh(ec/w))): inflection at ec = 0.03, sampled
+// every 1e-4 to 0.08 like a bending run; sigma'' is negative below ec and positive above over
+// more than the default Y_b filter's persistence (3 x 0.002) plus its edge.
 inline Synthetic tanh_run(double scale) {
   Synthetic s;
-  for (int k = 0; k <= 300; ++k) {
+  for (int k = 0; k <= 800; ++k) {
     const double e = 1e-4 * k;
     s.epsilon.push_back(e);
-    s.sigma.push_back(scale * (5e6 * e - 2e4 * (std::tanh((e - 0.01) / 0.002) + std::tanh(5.0))));
+    s.sigma.push_back(scale * (5e6 * e - 2e4 * (std::tanh((e - 0.03) / 0.006) + std::tanh(5.0))));
   }
   return s;
 }
-inline const double kYUnit = 5e6 * 0.01 - 2e4 * std::tanh(5.0);  // Y_b of tanh_run(1)
+inline const double kYUnit = 5e6 * 0.03 - 2e4 * std::tanh(5.0);  // Y_b of tanh_run(1)
 
 inline std::vector<Vec3> cubic(int n, double a) {
   std::vector<Vec3> x;

@@ -26,18 +26,19 @@ TEST(GranbeamAnalyze, StressStrain_WritesEbYbAndInputProvenance) {
   const fs::path dir = scratch(), in = dir / "ss.h5", out = dir / "results/ss.dat",
                  sum = dir / "ss_summary.dat";
   write_file(in, tanh_run(1.0));
-  const auto r =
-      run_command(cli(fmt::format("stress-strain --in {} --out {} --summary {} --filter-width 5",
-                                  in.string(), out.string(), sum.string())));
+  const auto r = run_command(
+      cli(fmt::format("stress-strain --in {} --out {} --summary {} --filter-strain 0.002",
+                      in.string(), out.string(), sum.string())));
   ASSERT_EQ(r.code, 0) << r.output;
   const Dat d = read_dat(out);
-  EXPECT_EQ(d.rows.size(), 301u);
+  EXPECT_EQ(d.rows.size(), 801u);
   EXPECT_EQ(d.rows[0].size(), 7u);  // + loading_direction
   EXPECT_TRUE(d.has("config_sha256=0123abcd git_describe=synthetic-1"));
   EXPECT_TRUE(d.has("1:epsilon[1] 2:sigma[Pa]"));
   EXPECT_NEAR(d.note("Y_b"), kYUnit, 1e-4 * kYUnit);
-  EXPECT_NEAR(d.note("epsilon_Y"), 0.01, 5e-6);
-  EXPECT_EQ(d.note("filter_width"), 5.0);
+  EXPECT_NEAR(d.note("epsilon_Y"), 0.03, 5e-6);
+  EXPECT_EQ(d.note("filter_strain"), 0.002);
+  EXPECT_NEAR(d.note("filter_width"), 20.0, 1e-9);  // 0.002 / 1e-4 samples
   // E_b: the least-squares slope of the curve's first 21 samples, computed independently here.
   double mx = 0, my = 0;
   for (int k = 0; k <= 20; ++k) mx += d.rows[k][0] / 21, my += d.rows[k][1] / 21;
