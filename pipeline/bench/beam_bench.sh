@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
-# Beam benchmark (issue 9): the quick profile's beam (experiments/quick/beam.toml: 550 grains in a
-# membrane of 2380 vertices) through granbeam-prepare, then the jam and bend stages on a shortened
+# Beam benchmark (issue 9): the quick profile's beam (experiments/quick/beam.toml: 564 grains in a
+# membrane of 2942 vertices) through granbeam-prepare, then the jam and bend stages on a shortened
 # copy of the config (jam.ramp_time = jam.max_hold_time = 5 ms, bend.max_relax_time = 5 ms,
-# bend.epsilon_max = 0.002), REPEATS times on 1 thread. Reports grain-steps/s and
+# bend.epsilon_max = 0.002, no loading ramp: rates, not physics), REPEATS times on 1 thread. Reports grain-steps/s and
 # membrane-vertex-steps/s (grains or vertices x steps / wall time of the stage phase, output
 # frames included) per phase: jam, bend.relax (relaxation on the supports) and bend (loading).
 # Writes results/bench/beam.json and results/bench/beam.md. Usage: beam_bench.sh BIN_DIR REPEATS
@@ -12,9 +12,11 @@ root=$(cd "$(dirname "$0")/../.." && pwd)
 out="$root/results/bench"; mkdir -p "$out"
 work=$(mktemp -d); trap 'rm -rf "$work"' EXIT
 sed -e 's/^\(ramp_time *=\).*/\1 0.005/' -e 's/^\(max_hold_time *=\).*/\1 0.005/' \
-  -e 's/^\(epsilon_max *=\).*/\1 0.002/' -e '/^\[bend\]/a max_relax_time = 0.005' \
+  -e 's/^\(epsilon_max *=\).*/\1 0.002/' -e 's/^\(loading_ramp_time *=\).*/\1 0.0/' \
+  -e '/^\[bend\]/a max_relax_time = 0.005' \
   "$root/experiments/quick/beam.toml" > "$work/beam.toml"
-for key in 'ramp_time = 0.005' 'max_hold_time = 0.005' 'epsilon_max = 0.002' 'max_relax_time = 0.005'; do
+for key in 'ramp_time = 0.005' 'max_hold_time = 0.005' 'epsilon_max = 0.002' 'max_relax_time = 0.005' \
+  'loading_ramp_time = 0.0'; do
   grep -q "^$key" "$work/beam.toml" || { echo "beam_bench: could not set $key in beam.toml" >&2; exit 1; }
 done
 
