@@ -2,6 +2,7 @@
 // experiments/quick/beam.toml, bent to epsilon = 0.003 only): with the loading ramp the beam
 // follows its elastic line, with a sudden start at the same speed it rings (docs/physics.md,
 // "Bending: loading and the strength rule").
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 #include <unistd.h>
 
@@ -11,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "sim/stages/beam_config.hpp"
 #include "tests/stages/stage_fixture.hpp"
 
 using namespace granbeam;
@@ -115,4 +117,36 @@ TEST(StagesLoading, LoadingRamp_KeepsTheBeamOnItsElasticLine_WhereASuddenStartRi
   EXPECT_GT(sudden.rms, 0.10 * ramped.modulus * 0.002)
       << "E_b " << sudden.modulus << " Pa, rms " << sudden.rms << " Pa";
   fs::remove_all(quick_jammed().parent_path());
+}
+
+TEST(StagesLoading, Bend_ResumedDuringTheLoadingRampGivesSameFinalBits) {
+  // The ramp's velocity follows from the time alone and its distance is covered exactly in each
+  // step, so a run stopped in the middle of the ramp and resumed is the uninterrupted run.
+  const fs::path cfg =
+      smoke_variant("ramp", "loading_ramp_time = 0.0", "loading_ramp_time = 0.006");
+  const std::string in = (smoke_outputs() / "jammed.h5").string();
+  const std::string base =
+      (fs::temp_directory_path() / ("gb_ramp_" + std::to_string(::getpid()))).string();
+  CommandResult r = run_command(
+      stage_cmd("bend", "--config " + cfg.string() + " --in " + in + " --out " + base + ".h5"));
+  ASSERT_EQ(r.code, 0) << r.output;
+  const double t0 = doubles(base + ".h5", "/particles/grains/position/time").front();
+  const double mid = t0 + 0.003;  // half way through the ramp
+  r = run_command(stage_cmd("bend", "--config " + cfg.string() + " --in " + in + " --out " + base +
+                                        ".half.h5 --until " + fmt::format("{:.17g}", mid)));
+  ASSERT_EQ(r.code, 0) << r.output;
+  const LoadedCheckpoint half = read_checkpoint(base + ".half.h5");
+  // Stopped inside the ramp: the rods move, slower than full speed.
+  const double v_full = smoke_config().rod_speed * 500.0;
+  ASSERT_LT(std::abs(half.state.cylinders[0].velocity.z), 0.9 * v_full);
+  ASSERT_GT(std::abs(half.state.cylinders[0].velocity.z), 0.1 * v_full);
+  r = run_command(stage_cmd("bend", "--resume " + base + ".half.h5 --out " + base + ".res.h5"));
+  ASSERT_EQ(r.code, 0) << r.output;
+  EXPECT_EQ(state_difference(read_checkpoint(base + ".h5").state,
+                             read_checkpoint(base + ".res.h5").state),
+            "");
+  EXPECT_EQ(file_difference(base + ".h5", base + ".res.h5", provenance_or_travel), "");
+  for (const char* s : {".h5", ".h5.xdmf", ".half.h5", ".half.h5.xdmf", ".res.h5", ".res.h5.xdmf"})
+    fs::remove(base + s);
+  fs::remove(cfg);
 }
