@@ -197,6 +197,12 @@ add_test(NAME PipelineResumeKey
                  ${CMAKE_BINARY_DIR}/pipeline-resume-check
          WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
 set_tests_properties(PipelineResumeKey PROPERTIES LABELS unit TIMEOUT 60)
+# The accuracy study's aggregation over seeds on synthetic per-case rows (docs/accuracy.md).
+add_test(NAME PipelineAccuracyAggregate
+         COMMAND sh ${CMAKE_SOURCE_DIR}/tests/pipeline/accuracy_aggregate.sh
+                 ${CMAKE_BINARY_DIR}/pipeline-accuracy-check
+         WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
+set_tests_properties(PipelineAccuracyAggregate PROPERTIES LABELS unit TIMEOUT 60)
 # make check-findings' report on synthetic tables with known answers (docs/analysis.md, "Findings").
 add_test(NAME PipelineCheckFindings
          COMMAND sh ${CMAKE_SOURCE_DIR}/tests/pipeline/check_findings.sh
