@@ -9,6 +9,7 @@
 #include <filesystem>
 #include <limits>
 
+#include "analysis/argument_checks.hpp"
 #include "analysis/coarse_grain.hpp"
 #include "analysis/contact_snapshots.hpp"
 #include "analysis/coordination.hpp"
@@ -1041,7 +1042,47 @@ int analyze(int argc, char** argv) {
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    return app.exit(e) == 0 ? 0 : 2;
+    // --help prints and exits 0; a command-line error is one line, like any bad input.
+    if (e.get_exit_code() == 0) return app.exit(e);
+    std::fprintf(stderr, "%s: error: %s\n", "granbeam-analyze", e.what());
+    return 2;
+  }
+  {  // Files, numbers and memory before any work (argument_checks.hpp).
+    std::vector<std::string> inputs = ins;
+    if (!in.empty()) inputs.push_back(in);
+    check_analysis_files(inputs, {out, summary, curve, ac_out, md, tex, wo.mean_out, wo.height_out,
+                                  wo.ac_out, wo.phi_out});
+    check_option_range("--filter-width", sso.filter_width, 1e-3, 1e4);
+    check_option_range("--epsilon-max", sso.epsilon_max, 1e-9, 1.0);
+    check_option_range("--r-max", r_max, 1e-3, 1e3);
+    check_option_range("--bins", bins, 1, 1e6);
+    check_option_range("--random-factor", random_factor, 1e-3, 1e4);
+    check_option_range("--cutoff", cutoff, 1e-3, 1e2);
+    check_option_range("--ac-r-max", ac_r_max, 1e-3, 1e3);
+    check_option_range("--ac-bins", ac_bins, 1, 1e6);
+    check_option_range("--spacing", spacing, 1e-2, 1e4);
+    check_option_range("--strain-increment", increment, 1e-12, 1.0);
+    if (!std::isnan(at_sigma)) check_option_range("--at-sigma", at_sigma, -1e12, 1e12);
+    check_option_range("--strain-increment", wo.strain_increment, 1e-12, 1.0);
+    check_option_range("--window", wo.window, 1e-6, 1e12);
+    check_option_range("--height-bins", wo.height_bins, 1, 1e6);
+    check_option_range("--slab-width", wo.slab_width, 1e-3, 1e3);
+    check_option_range("--cutoff", wo.cutoff, 1e-3, 1e2);
+    check_option_range("--ac-r-max", wo.ac_r_max, 1e-3, 1e3);
+    check_option_range("--ac-bins", wo.ac_bins, 1, 1e6);
+    const double n = in.empty() ? 0.0 : static_cast<double>(frame_particle_count(in));
+    if (pc->parsed())  // random points, the pairs within r_max (~8 phi r^3 per centre), bins
+      check_memory_estimate(
+          n * (24.0 * random_factor +
+               16.0 * 8.0 * 0.64 * std::pow(r_max, 3) * (1 + random_factor)) +
+              32.0 * bins,
+          fmt::format("pair-correlation of {} ({} particles, --random-factor {}, --r-max {})", in,
+                      n, random_factor, r_max));
+    if (di->parsed())  // grid nodes (~1.5 per particle volume / spacing^3), each a few rows
+      check_memory_estimate(
+          1.5 * std::max(n, 1.0) / std::pow(spacing, 3) * 256.0,
+          fmt::format("displacement grid of {} ({} particles, --spacing {})", in, n, spacing));
+    if (st->parsed()) check_dat_tables(ins);
   }
   if (ss->parsed()) return stress_strain(in, out, summary, sso);
   if (ff->parsed()) return friction_fit(ins, out, curve, mu_key, label, sso);
@@ -1065,10 +1106,10 @@ int main(int argc, char** argv) {
   try {
     return analyze(argc, argv);
   } catch (const InputError& e) {
-    std::fprintf(stderr, "granbeam-analyze: %s\n", e.what());
+    std::fprintf(stderr, "granbeam-analyze: error: %s\n", e.what());
     return 2;
   } catch (const std::exception& e) {
-    std::fprintf(stderr, "granbeam-analyze: %s\n", e.what());
+    std::fprintf(stderr, "granbeam-analyze: error: %s\n", e.what());
     return 1;
   }
 }

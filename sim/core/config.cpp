@@ -9,6 +9,7 @@
 #include <fmt/ranges.h>
 
 #include "sim/core/error.hpp"
+#include "sim/io/file_checks.hpp"
 
 namespace granbeam {
 
@@ -225,6 +226,7 @@ std::vector<std::string> ConfigTable::keys() const {
 }
 
 Config Config::from_file(const std::string& path) {
+  require_regular_input(path, "config file");  // a FIFO or device would block or never end
   std::ifstream in(path);
   if (!in) throw InputError(fmt::format("{}: cannot open config file", path));
   std::stringstream ss;
@@ -250,22 +252,32 @@ void Config::set(const std::string& assignment) {
     throw InputError(fmt::format("--set '{}': expected KEY=VALUE", assignment));
   const std::string key = assignment.substr(0, eq);
   const std::string value = assignment.substr(eq + 1);
+  // One value on one line: a line break would let the rest of the text pass unread.
+  if (assignment.find_first_of("\n\r") != std::string::npos)
+    throw InputError(fmt::format("--set {}: the value contains a line break", key));
   toml::table holder;
   try {
     holder = toml::parse("v = " + value);
   } catch (const toml::parse_error&) {
+    holder = toml::table{};
     holder.insert_or_assign("v", value);  // a bare word is a string
   }
+  if (holder.size() != 1 || !holder.contains("v"))
+    throw InputError(fmt::format("--set {}: '{}' is not one TOML value", key, value));
   const auto parts = split_dotted(key);
+  for (const std::string& part : parts)
+    if (part.empty()) throw InputError(fmt::format("--set {}: empty part in the key", key));
   toml::node* cur = &table_;
   for (std::size_t i = 0; i + 1 < parts.size(); ++i) {
     if (toml::table* t = cur->as_table()) {
       if (!t->contains(parts[i])) t->insert(parts[i], toml::table{});
       cur = t->get(parts[i]);
     } else if (toml::array* a = cur->as_array(); a && is_index(parts[i])) {
-      const std::size_t idx = std::stoul(parts[i]);
+      // Digits only (is_index), but possibly more than any index: compare as text length first.
+      const std::size_t idx = parts[i].size() > 9 ? a->size() : std::stoul(parts[i]);
       if (idx >= a->size())
-        throw InputError(fmt::format("--set {}: index {} out of range in {}", key, idx, source_));
+        throw InputError(
+            fmt::format("--set {}: index {} out of range in {}", key, parts[i], source_));
       cur = a->get(idx);
     } else {
       throw InputError(fmt::format("--set {}: '{}' is not a table in {}", key, parts[i], source_));

@@ -1,6 +1,7 @@
 #include "sim/io/lammps_data.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <fstream>
 #include <sstream>
 #include <unordered_map>
@@ -8,10 +9,12 @@
 #include <fmt/format.h>
 
 #include "sim/core/error.hpp"
+#include "sim/io/file_checks.hpp"
 
 namespace granbeam {
 
 LammpsData read_lammps_data(const std::string& path) {
+  require_regular_input(path, "LAMMPS data file");
   std::ifstream in(path);
   if (!in) throw InputError(fmt::format("{}: cannot open LAMMPS data file", path));
   LammpsData d;
@@ -59,14 +62,21 @@ LammpsData read_lammps_data(const std::string& path) {
       if (!(rs >> s.id >> type >> s.diameter >> s.density >> s.position.x >> s.position.y >>
             s.position.z))
         fail("expected 'id type diameter density x y z'");
-      if (!(s.diameter > 0.0) || !(s.density > 0.0)) fail("diameter and density must be positive");
-      index[s.id] = d.atoms.size();
+      // The scene's plausible radii are below 1 m (diameters below 2 m).
+      if (!(s.diameter > 0.0 && s.diameter < 2.0))
+        fail(fmt::format("diameter {} m is outside (0, 2) m", s.diameter));
+      if (!(s.density > 0.0 && std::isfinite(s.density)))
+        fail(fmt::format("density {} is not a positive finite number", s.density));
+      if (!is_finite(s.position)) fail("position is not finite");
+      if (!index.emplace(s.id, d.atoms.size()).second)
+        fail(fmt::format("atom id {} appears twice", s.id));
       d.atoms.push_back(s);
     } else if (section == "Velocities") {
       long long id;
       Vec3 v, w;
       if (!(rs >> id >> v.x >> v.y >> v.z >> w.x >> w.y >> w.z))
         fail("expected 'id vx vy vz wx wy wz'");
+      if (!is_finite(v) || !is_finite(w)) fail("velocity is not finite");
       auto it = index.find(id);
       if (it == index.end()) fail(fmt::format("velocity for unknown atom id {}", id));
       d.atoms[it->second].velocity = v;

@@ -1,0 +1,28 @@
+#pragma once
+// granbeam-analyze's checks before any work: inputs regular files, outputs that replace neither
+// an input nor a special file, numeric options finite and in range, and the memory an analysis
+// would allocate within the limit (sim/io/file_checks.hpp).
+#include <cstddef>
+#include <string>
+#include <vector>
+
+#include "sim/io/file_checks.hpp"  // check_memory_estimate
+
+namespace granbeam::analysis {
+
+// Every input a regular file; every non-empty output a path check_output_path accepts.
+void check_analysis_files(const std::vector<std::string>& inputs,
+                          const std::vector<std::string>& outputs);
+
+// Throws InputError "<option> <value>: expected a finite number in [lo, hi]" otherwise.
+void check_option_range(const std::string& option, double value, double lo, double hi);
+
+// Particles of the frames of a granbeam file (0 when it cannot be told: the analysis itself then
+// reports what is wrong with the file).
+std::size_t frame_particle_count(const std::string& path);
+
+// Friction-fit tables (.dat) that strength-table reads: throws InputError naming the file when
+// one is an HDF5 file or does not parse as a table.
+void check_dat_tables(const std::vector<std::string>& paths);
+
+}  // namespace granbeam::analysis
