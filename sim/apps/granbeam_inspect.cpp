@@ -1,6 +1,8 @@
 // granbeam-inspect: a readable (or --json) summary of any granbeam HDF5 file.
 #include <hdf5.h>
 
+#include <algorithm>
+
 #include <cmath>
 #include <cstdio>
 #include <map>
@@ -55,15 +57,58 @@ struct DatasetInfo {
   std::vector<hsize_t> shape;
 };
 
+struct Visit {
+  std::vector<DatasetInfo> datasets;
+  std::string error;  // the first dataset that could not be read in full
+};
+
+// Reads every element of a dataset, a block of rows at a time, so that the library checks each
+// chunk's Fletcher-32 checksum: a listing of a damaged file must not look complete.
+bool read_through(hid_t obj, const char* name) {
+  h5::Id ds(H5Dopen2(obj, name, H5P_DEFAULT));
+  if (!ds.valid()) return false;
+  h5::Id type(H5Dget_type(ds));
+  h5::Id space(H5Dget_space(ds));
+  if (!type.valid() || !space.valid()) return false;
+  const int nd = H5Sget_simple_extent_ndims(space);
+  if (nd < 0) return false;
+  std::vector<hsize_t> dims(static_cast<std::size_t>(nd));
+  H5Sget_simple_extent_dims(space, dims.data(), nullptr);
+  const std::size_t elem = H5Tget_size(type);
+  if (nd == 0) {
+    std::vector<char> buf(elem);
+    return H5Dread(ds, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, buf.data()) >= 0;
+  }
+  hsize_t row = elem;
+  for (int d = 1; d < nd; ++d) row *= dims[static_cast<std::size_t>(d)];
+  if (dims[0] == 0 || row == 0) return true;
+  const hsize_t block = std::max<hsize_t>(1, (hsize_t{64} << 20) / row);
+  std::vector<char> buf(static_cast<std::size_t>(std::min(block, dims[0]) * row));
+  for (hsize_t first = 0; first < dims[0]; first += block) {
+    std::vector<hsize_t> start(dims.size(), 0), count = dims;
+    start[0] = first;
+    count[0] = std::min(block, dims[0] - first);
+    h5::Id fspace(H5Dget_space(ds));
+    H5Sselect_hyperslab(fspace, H5S_SELECT_SET, start.data(), nullptr, count.data(), nullptr);
+    h5::Id mspace(H5Screate_simple(nd, count.data(), nullptr));
+    if (H5Dread(ds, type, mspace, fspace, H5P_DEFAULT, buf.data()) < 0) return false;
+  }
+  return true;
+}
+
 herr_t visit(hid_t obj, const char* name, const H5O_info_t* info, void* data) {
   if (info->type != H5O_TYPE_DATASET) return 0;
-  auto* out = static_cast<std::vector<DatasetInfo>*>(data);
+  auto* out = static_cast<Visit*>(data);
   DatasetInfo d{std::string("/") + name, {}};
   try {
     d.shape = h5::dataset_shape(obj, name);
   } catch (const std::exception&) {
   }
-  out->push_back(d);
+  if (!read_through(obj, name)) {
+    out->error = d.path;
+    return -1;  // stops the visit
+  }
+  out->datasets.push_back(d);
   return 0;
 }
 
@@ -76,7 +121,10 @@ int inspect(int argc, char** argv) {
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    return app.exit(e) == 0 ? 0 : 2;
+    // --help prints and exits 0; a command-line error is one line, like any bad input.
+    if (e.get_exit_code() == 0) return app.exit(e);
+    std::fprintf(stderr, "%s: error: %s\n", "granbeam-inspect", e.what());
+    return 2;
   }
   const LoadedCheckpoint cp = read_checkpoint(path);
   const State& s = cp.state;
@@ -144,8 +192,15 @@ int inspect(int argc, char** argv) {
       for (const auto& [k, v] : *m) materials.emplace_back(k.str());
   } catch (const std::exception&) {
   }
-  std::vector<DatasetInfo> datasets;
-  H5Ovisit(file, H5_INDEX_NAME, H5_ITER_INC, visit, &datasets);
+  Visit visited;
+  if (H5Ovisit(file, H5_INDEX_NAME, H5_ITER_INC, visit, &visited) < 0)
+    throw InputError(
+        visited.error.empty()
+            ? fmt::format("{}: cannot list the objects of the file (damaged or truncated?)", path)
+            : fmt::format("{}: dataset {} cannot be read in full (checksum or format: the file "
+                          "is damaged)",
+                          path, visited.error));
+  const std::vector<DatasetInfo>& datasets = visited.datasets;
   std::istringstream es(effects);
   std::vector<std::string> effect_list;
   for (std::string e; es >> e;) effect_list.push_back(e);

@@ -1,11 +1,14 @@
 #include "sim/io/checkpoint.hpp"
 
+#include <cmath>
 #include <filesystem>
 
 #include <fmt/format.h>
 
 #include "sim/core/error.hpp"
+#include "sim/io/file_checks.hpp"
 #include "sim/io/hdf5_util.hpp"
+#include "sim/io/sha256.hpp"
 
 namespace granbeam {
 
@@ -30,6 +33,27 @@ void write_history(hid_t parent, const std::string& name, const ContactHistory& 
   h5::Id g = h5::create_group(parent, name);
   h5::write_u64s_checked(g, "key", {keys.size()}, keys.data());
   h5::write_doubles_checked(g, "spring", {springs.size(), 3}, flat(springs), "m");
+}
+
+// Every value finite, or throws naming the dataset and the first bad row.
+void require_finite(const std::vector<Vec3>& v, const std::string& name) {
+  for (std::size_t k = 0; k < v.size(); ++k)
+    if (!is_finite(v[k]))
+      throw std::runtime_error(fmt::format("{} has a non-finite value in row {}", name, k));
+}
+
+// Pair keys (min id << 32 | max id, two distinct ids below n) and wall keys (a particle id below
+// n), with finite springs.
+void check_history(const ContactHistory& h, const std::string& name, std::size_t n, bool pairs) {
+  for (std::size_t k = 0; k < h.size(); ++k) {
+    const std::uint64_t key = h.key[k];
+    const std::uint64_t lo = key >> 32, hi = key & 0xffffffffULL;
+    const bool ok = pairs ? lo < hi && hi < n : lo == 0 && hi < n;
+    if (!ok)
+      throw std::runtime_error(fmt::format("{}/key[{}] = {} names no {} of the {} particles", name,
+                                           k, key, pairs ? "pair" : "particle", n));
+  }
+  require_finite(h.spring, name + "/spring");
 }
 
 ContactHistory read_history(hid_t parent, const std::string& name) {
@@ -151,8 +175,7 @@ void write_checkpoint(hid_t file, const State& s, const CheckpointMeta& meta) {
 
 hid_t open_granbeam_file(const std::string& path) {
   H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
-  if (!std::filesystem::exists(path))
-    throw InputError(fmt::format("{}: file does not exist", path));
+  require_regular_input(path, "input");
   if (H5Fis_hdf5(path.c_str()) <= 0)
     throw InputError(fmt::format("{}: not a readable HDF5 file (truncated or corrupt?)", path));
   h5::Id fapl = h5::file_access_plist();
@@ -189,8 +212,12 @@ LoadedCheckpoint read_checkpoint(const std::string& path) {
     s.time = h5::read_double_attribute(cp, "time");
     s.dt = h5::read_double_attribute(cp, "dt");
     const long long n_attr = h5::read_int_attribute(cp, "particle_count");
-    if (n_attr < 0 || !(s.dt > 0.0) || s.step < 0)
+    if (n_attr < 0 || n_attr > 0xffffffffLL || !(s.dt > 0.0) || !std::isfinite(s.dt) ||
+        s.step < 0 || !std::isfinite(s.time) || s.time < 0.0)
       throw std::runtime_error("checkpoint attributes are implausible (corrupt?)");
+    if (out.meta.status != "complete" && out.meta.status != "interrupted" &&
+        out.meta.status != "postmortem")
+      throw std::runtime_error(fmt::format("unknown checkpoint status '{}'", out.meta.status));
     const hsize_t n = static_cast<hsize_t>(n_attr);
     ParticleArrays& p = s.particles;
     const std::string g = "/checkpoint/particles/";
@@ -206,10 +233,26 @@ LoadedCheckpoint read_checkpoint(const std::string& path) {
     p.id = h5::read_u32s(file, g + "id", {n});
     const auto mat = h5::read_i32s(file, g + "material", {n});
     p.material.assign(mat.begin(), mat.end());
-    for (std::size_t i = 0; i < n; ++i)
-      if (!(p.radius[i] > 0.0) || !(p.mass[i] > 0.0) || p.material[i] < 0)
+    require_finite(p.position, g + "position");
+    require_finite(p.velocity, g + "velocity");
+    require_finite(p.angular_velocity, g + "angular_velocity");
+    require_finite(p.force, g + "force");
+    require_finite(p.torque, g + "torque");
+    for (std::size_t i = 0; i < n; ++i) {
+      if (!(p.radius[i] > 0.0) || !(p.mass[i] > 0.0) || p.material[i] < 0 ||
+          !std::isfinite(p.radius[i]) || !std::isfinite(p.mass[i]))
         throw std::runtime_error(fmt::format("particle {} has a non-positive radius or mass", i));
+      if (!(p.inv_mass[i] > 0.0 && std::isfinite(p.inv_mass[i])) ||
+          !(p.inv_inertia[i] > 0.0 && std::isfinite(p.inv_inertia[i])))
+        throw std::runtime_error(
+            fmt::format("particle {} has a non-positive or non-finite inv_mass or inv_inertia", i));
+      // Particles are stored in stable-id order: row i holds id i (contacts index by id).
+      if (p.id[i] != i)
+        throw std::runtime_error(
+            fmt::format("{}id[{}] = {}: ids must be 0 .. {} in row order", g, i, p.id[i], n - 1));
+    }
     s.pair_history = read_history(file, "/checkpoint/contacts/pairs");
+    check_history(s.pair_history, "/checkpoint/contacts/pairs", n, true);
     auto count_groups = [&](const std::string& path) {
       h5::Id grp(H5Gopen2(file, path.c_str(), H5P_DEFAULT));
       H5G_info_t info{};
@@ -223,8 +266,22 @@ LoadedCheckpoint read_checkpoint(const std::string& path) {
     for (std::size_t w = 0, nw = count_groups("/checkpoint/contacts/cylinders"); w < nw; ++w)
       s.cylinder_history.push_back(
           read_history(file, "/checkpoint/contacts/cylinders/" + std::to_string(w)));
+    for (std::size_t w = 0; w < s.plane_history.size(); ++w)
+      check_history(s.plane_history[w], "/checkpoint/contacts/planes/" + std::to_string(w), n,
+                    false);
+    for (std::size_t w = 0; w < s.cylinder_history.size(); ++w)
+      check_history(s.cylinder_history[w], "/checkpoint/contacts/cylinders/" + std::to_string(w), n,
+                    false);
     s.planes = read_walls<PlaneState>(file, "/checkpoint/walls/planes", true);
     s.cylinders = read_walls<CylinderState>(file, "/checkpoint/walls/cylinders", false);
+    for (const PlaneState& w : s.planes)
+      if (!is_finite(w.point) || !is_finite(w.normal) || !is_finite(w.velocity) ||
+          !is_finite(w.force) || !is_finite(w.travel))
+        throw std::runtime_error("/checkpoint/walls/planes has a non-finite value");
+    for (const CylinderState& w : s.cylinders)
+      if (!is_finite(w.point) || !is_finite(w.axis) || !is_finite(w.velocity) ||
+          !is_finite(w.force) || !is_finite(w.travel))
+        throw std::runtime_error("/checkpoint/walls/cylinders has a non-finite value");
     if (h5::exists(file, "/checkpoint/membrane")) {
       MembraneState& m = s.membrane;
       const std::string mg = "/checkpoint/membrane/";
@@ -253,6 +310,34 @@ LoadedCheckpoint read_checkpoint(const std::string& path) {
           throw std::runtime_error("/checkpoint/membrane/triangles index out of range");
       for (std::uint32_t v : m.edges)
         if (v >= nv[0]) throw std::runtime_error("/checkpoint/membrane/edges index out of range");
+      require_finite(m.position, mg + "position");
+      require_finite(m.velocity, mg + "velocity");
+      require_finite(m.force, mg + "force");
+      require_finite(m.contact_point, mg + "contact_point");
+      require_finite(m.contact_spring, mg + "contact_spring");
+      for (std::size_t k = 0; k < nv[0]; ++k)
+        if (!(m.mass[k] > 0.0 && std::isfinite(m.mass[k])) || !std::isfinite(m.inv_mass[k]) ||
+            m.inv_mass[k] < 0.0 || m.fixed[k] > 1)
+          throw std::runtime_error(fmt::format(
+              "{}: vertex {} has a non-positive mass, a bad inv_mass or a fixed flag not 0/1", mg,
+              k));
+      for (std::size_t e = 0; e < ne[0]; ++e)
+        if (!(m.rest_length[e] > 0.0 && std::isfinite(m.rest_length[e])) ||
+            !(m.stiffness[e] >= 0.0 && std::isfinite(m.stiffness[e])))
+          throw std::runtime_error(
+              fmt::format("{}: edge {} has a bad rest_length or stiffness", mg, e));
+      // Contacts are ordered by particle id; the particle and triangle must exist.
+      for (std::size_t c = 0; c < nc[0]; ++c) {
+        if (m.contact_particle[c] >= n ||
+            (c > 0 && m.contact_particle[c] < m.contact_particle[c - 1]))
+          throw std::runtime_error(fmt::format(
+              "{}contact_particle[{}] = {} names no particle of {} (or is out of id order)", mg, c,
+              m.contact_particle[c], n));
+        if (m.contact_triangle[c] >= m.triangle_count())
+          throw std::runtime_error(
+              fmt::format("{}contact_triangle[{}] = {} names no triangle of {}", mg, c,
+                          m.contact_triangle[c], m.triangle_count()));
+      }
     }
     const auto rng = h5::read_u64s(file, "/checkpoint/rng_state", {4});
     for (int i = 0; i < 4; ++i) s.rng_state[i] = rng[i];
@@ -271,6 +356,13 @@ LoadedCheckpoint read_checkpoint(const std::string& path) {
       if (h5::has_attribute(prov, "segments"))
         out.cost.segments = static_cast<int>(h5::read_int_attribute(prov, "segments"));
     }
+    // The stored scene is what --resume rebuilds: it must be the text its hash was taken of.
+    if (out.config_sha256.empty())
+      throw std::runtime_error("/parameters/provenance has no config_sha256");
+    if (sha256_hex(out.config_toml) != out.config_sha256)
+      throw std::runtime_error(
+          "/parameters/config_toml does not match its SHA-256 in /parameters/provenance "
+          "(damaged or edited)");
   } catch (const InputError&) {
     throw;
   } catch (const std::exception& e) {

@@ -101,9 +101,16 @@ void write_int_array_attribute(hid_t obj, const std::string& name, const std::ve
 }
 
 void write_string_dataset(hid_t parent, const std::string& name, const std::string& value) {
+  // One string in a chunked one-element dataset, so that it carries a Fletcher-32 checksum like
+  // every other dataset (a scalar dataset cannot be chunked).
   Id type = string_type(value.size() + 1);
-  Id space(H5Screate(H5S_SCALAR));
-  Id ds(check(H5Dcreate2(parent, name.c_str(), type, space, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT),
+  const hsize_t one = 1;
+  Id space(H5Screate_simple(1, &one, nullptr));
+  Id plist(H5Pcreate(H5P_DATASET_CREATE));
+  H5Pset_chunk(plist, 1, &one);
+  H5Pset_deflate(plist, 1);
+  H5Pset_fletcher32(plist);  // last: the checksum covers the stored (compressed) bytes
+  Id ds(check(H5Dcreate2(parent, name.c_str(), type, space, H5P_DEFAULT, plist, H5P_DEFAULT),
               "create dataset " + name));
   check(H5Dwrite(ds, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, value.c_str()), "write " + name);
 }
@@ -148,9 +155,11 @@ Id checked_create_plist(const std::vector<hsize_t>& shape, std::size_t elem_size
   chunk[0] =
       std::max<hsize_t>(1, std::min<hsize_t>(shape[0], (1u << 20) / std::max<hsize_t>(row, 1)));
   H5Pset_chunk(plist, static_cast<int>(chunk.size()), chunk.data());
-  H5Pset_fletcher32(plist);
+  // The checksum last, over the stored (compressed) bytes: a flipped bit anywhere in a chunk is
+  // detected, even one that inflate would not notice (padding, the zlib trailer).
   H5Pset_shuffle(plist);
   H5Pset_deflate(plist, 1);
+  H5Pset_fletcher32(plist);
   return plist;
 }
 
@@ -169,10 +178,30 @@ void write_checked(hid_t parent, const std::string& name, const std::vector<hsiz
   if (!unit.empty()) write_string_attribute(ds, "unit", unit);
 }
 
+// "float64", "uint32", ...: the name of a numeric HDF5 type.
+std::string type_name(hid_t t) {
+  const H5T_class_t c = H5Tget_class(t);
+  const std::size_t bits = 8 * H5Tget_size(t);
+  if (c == H5T_FLOAT) return "float" + std::to_string(bits);
+  if (c == H5T_INTEGER)
+    return (H5Tget_sign(t) == H5T_SGN_NONE ? "uint" : "int") + std::to_string(bits);
+  if (c == H5T_STRING) return "string";
+  return "a non-numeric type";
+}
+
 template <class T>
 std::vector<T> read_array(hid_t parent, const std::string& name, const std::vector<hsize_t>& expect,
                           hid_t mem_type) {
   const std::vector<hsize_t> shape = dataset_shape(parent, name);
+  {
+    // The stored type must be the one written (a float32 or int64 copy converts silently).
+    Id ds(H5Dopen2(parent, name.c_str(), H5P_DEFAULT));
+    Id file_type(H5Dget_type(ds));
+    if (!file_type.valid() || type_name(file_type) != type_name(mem_type))
+      throw std::runtime_error("dataset " + name + " has type " +
+                               (file_type.valid() ? type_name(file_type) : "unknown") +
+                               ", expected " + type_name(mem_type));
+  }
   bool ok = shape.size() == expect.size();
   for (std::size_t i = 0; ok && i < shape.size(); ++i) ok = expect[i] == 0 || expect[i] == shape[i];
   if (!ok) throw std::runtime_error("dataset " + name + " has an unexpected shape");
@@ -305,6 +334,10 @@ long long read_int_attribute(hid_t obj, const std::string& name) {
   return v;
 }
 
+void skip_library_exit_handler() {
+  H5dont_atexit();
+}
+
 Id file_access_plist() {
   Id fapl(H5Pcreate(H5P_FILE_ACCESS));
   // v1.10+ format: superblock, object headers and B-trees carry checksums.
@@ -329,9 +362,9 @@ TimeSeries::TimeSeries(hid_t parent, const std::string& name, std::vector<hsize_
     Id space(H5Screate_simple(static_cast<int>(dims.size()), dims.data(), max.data()));
     Id plist(H5Pcreate(H5P_DATASET_CREATE));
     H5Pset_chunk(plist, static_cast<int>(chunk.size()), chunk.data());
-    H5Pset_fletcher32(plist);
     H5Pset_shuffle(plist);
     H5Pset_deflate(plist, 1);
+    H5Pset_fletcher32(plist);  // last: over the stored bytes
     return Id(check(H5Dcreate2(group_, ds_name, type, space, H5P_DEFAULT, plist, H5P_DEFAULT),
                     "create dataset " + name + "/" + ds_name));
   };

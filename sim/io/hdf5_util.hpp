@@ -26,6 +26,12 @@ class Id {
   ~Id() { reset(); }
   void reset();
   hid_t get() const { return id_; }
+  // Gives up ownership without closing (the caller closed it, or must not).
+  hid_t release() {
+    const hid_t id = id_;
+    id_ = H5I_INVALID_HID;
+    return id;
+  }
   operator hid_t() const { return id_; }
   bool valid() const { return id_ >= 0; }
 
@@ -43,8 +49,10 @@ void write_string_array_attribute(hid_t obj, const std::string& name,
 void write_double_attribute(hid_t obj, const std::string& name, double value);
 void write_int_attribute(hid_t obj, const std::string& name, long long value);
 void write_int_array_attribute(hid_t obj, const std::string& name, const std::vector<int>& v);
+// One string as a chunked one-element dataset with a Fletcher-32 checksum.
 void write_string_dataset(hid_t parent, const std::string& name, const std::string& value);
-// A fixed-size dataset of doubles with the given shape.
+// Contiguous datasets without checksums: granbeam's outputs use the *_checked writers below;
+// these remain for tests that build foreign or damaged files.
 void write_doubles(hid_t parent, const std::string& name, const std::vector<hsize_t>& shape,
                    const double* data, const std::string& unit = "");
 void write_ints(hid_t parent, const std::string& name, const std::vector<hsize_t>& shape,
@@ -84,6 +92,11 @@ double read_double_attribute(hid_t obj, const std::string& name);
 long long read_int_attribute(hid_t obj, const std::string& name);
 bool has_attribute(hid_t obj, const std::string& name);
 bool exists(hid_t parent, const std::string& path);  // every link on the path exists
+
+// Called first thing in main(), before any other HDF5 call: the library then installs no exit
+// handler. HDF5 1.10's handler closes what is still open at exit, and a file whose close failed
+// (a full disk) made it crash; every granbeam output is closed explicitly, so nothing is lost.
+void skip_library_exit_handler();
 
 // File access with the newest format (metadata checksums), errors not printed.
 Id file_access_plist();

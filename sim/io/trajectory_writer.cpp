@@ -117,9 +117,9 @@ TrajectoryWriter::TrajectoryWriter(const std::string& path, const Simulation& si
   if (options_.radius_changes)
     radius_ = h5::TimeSeries(grains_, "radius", {n}, "m");
   else
-    h5::write_doubles(grains_, "radius", {n}, p.radius.data(), "m");
-  h5::write_uint32s(grains_, "id", {n}, p.id.data());
-  h5::write_ints(grains_, "species", {n}, p.material.data());
+    h5::write_doubles_checked(grains_, "radius", {n}, p.radius.data(), "m");
+  h5::write_u32s_checked(grains_, "id", {n}, p.id.data());
+  h5::write_i32s_checked(grains_, "species", {n}, p.material.data());
   if (const MembraneState& m = sim.state().membrane; m.size() > 0) {
     // /particles/membrane: vertex frames plus the static mesh (triangles outward oriented).
     membrane_ = h5::create_group(particles, "membrane");
@@ -128,10 +128,10 @@ TrajectoryWriter::TrajectoryWriter(const std::string& path, const Simulation& si
     membrane_triangles_ = m.triangle_count();
     membrane_position_ = h5::TimeSeries(membrane_, "position", {nv, 3}, "m");
     membrane_velocity_ = h5::TimeSeries(membrane_, "velocity", {nv, 3}, "m s-1");
-    h5::write_uint32s(membrane_, "triangles", {m.triangle_count(), 3}, m.triangles.data());
-    h5::write_uint32s(membrane_, "edges", {m.edge_count(), 2}, m.edges.data());
-    h5::write_uint32s(membrane_, "fixed", {nv}, m.fixed.data());
-    h5::write_doubles(membrane_, "mass", {nv}, m.mass.data(), "kg");
+    h5::write_u32s_checked(membrane_, "triangles", {m.triangle_count(), 3}, m.triangles.data());
+    h5::write_u32s_checked(membrane_, "edges", {m.edge_count(), 2}, m.edges.data());
+    h5::write_u32s_checked(membrane_, "fixed", {nv}, m.fixed.data());
+    h5::write_doubles_checked(membrane_, "mass", {nv}, m.mass.data(), "kg");
   }
   observables_ = h5::create_group(file_, "observables");
 
@@ -152,14 +152,43 @@ TrajectoryWriter::TrajectoryWriter(const std::string& path, const Simulation& si
   h5::write_string_attribute(params, "dt_mode", choice.automatic ? "auto" : "user");
 }
 
+void TrajectoryWriter::close_objects() {
+  // Datasets and groups before the file: a file closed while they are open stays open inside
+  // the library, and after a failed write (a full disk) the library's exit handler then crashed
+  // closing them.
+  observable_series_.clear();
+  position_ = {};
+  velocity_ = {};
+  angular_velocity_ = {};
+  radius_ = {};
+  force_ = {};
+  torque_ = {};
+  membrane_position_ = {};
+  membrane_velocity_ = {};
+  membrane_.reset();
+  grains_.reset();
+  observables_.reset();
+}
+
 TrajectoryWriter::~TrajectoryWriter() {
   if (!finished_) {
+    close_objects();
     file_.reset();
     std::remove(tmp_path_.c_str());
   }
 }
 
 void TrajectoryWriter::write_frame(const Simulation& sim) {
+  try {
+    append_frame(sim);
+  } catch (const std::runtime_error& e) {
+    throw std::runtime_error(
+        fmt::format("{}: cannot write frame {} to {}: {} (disk full or I/O error?)", path_, frames_,
+                    tmp_path_, e.what()));
+  }
+}
+
+void TrajectoryWriter::append_frame(const Simulation& sim) {
   const State& s = sim.state();
   const ParticleArrays& p = s.particles;
   auto vec_frame = [&](h5::TimeSeries& ts, const std::vector<Vec3>& v) {
@@ -196,22 +225,20 @@ void TrajectoryWriter::write_frame(const Simulation& sim) {
 std::string TrajectoryWriter::finish(const State& state, const CheckpointMeta& meta,
                                      const Provenance& pv, const std::string& final_path) {
   const std::string target = final_path.empty() ? path_ : final_path;
-  write_checkpoint(file_, state, meta);
-  write_provenance(file_, pv);
-  observable_series_.clear();
-  position_ = {};
-  velocity_ = {};
-  angular_velocity_ = {};
-  radius_ = {};
-  force_ = {};
-  torque_ = {};
-  membrane_position_ = {};
-  membrane_velocity_ = {};
-  membrane_.reset();
-  grains_.reset();
-  observables_.reset();
-  h5::check(H5Fflush(file_, H5F_SCOPE_GLOBAL), "flush " + tmp_path_);
-  file_.reset();
+  try {
+    write_checkpoint(file_, state, meta);
+    write_provenance(file_, pv);
+    close_objects();
+    h5::check(H5Fflush(file_, H5F_SCOPE_GLOBAL), "flush");
+    if (H5Fclose(file_.get()) < 0) {
+      (void)file_.release();
+      throw std::runtime_error("HDF5 error: close");
+    }
+    (void)file_.release();
+  } catch (const std::runtime_error& e) {
+    throw std::runtime_error(fmt::format("{}: cannot write {}: {} (disk full or I/O error?)",
+                                         target, tmp_path_, e.what()));
+  }
   durable_rename(tmp_path_, target);
   finished_ = true;
   write_sidecar(target);

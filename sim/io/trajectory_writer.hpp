@@ -52,6 +52,8 @@ class TrajectoryWriter {
 
  private:
   void write_sidecar(const std::string& target) const;
+  void append_frame(const Simulation& sim);
+  void close_objects();  // every open group and dataset of the output, not the file
 
   std::string path_, tmp_path_;
   OutputOptions options_;
