@@ -14,10 +14,14 @@
 #include <spdlog/spdlog.h>
 #include <CLI/CLI.hpp>
 
+#include "sim/core/config.hpp"
 #include "sim/core/error.hpp"
+#include "sim/core/interrupt.hpp"
 #include "sim/core/scene.hpp"
 #include "sim/core/watchdog.hpp"
 #include "sim/io/checkpoint.hpp"
+#include "sim/io/hdf5_util.hpp"
+#include "sim/io/file_checks.hpp"
 #include "sim/io/run_driver.hpp"
 
 using namespace granbeam;
@@ -56,8 +60,16 @@ int run(int argc, char** argv) {
       throw CLI::RequiredError("--config or --resume");
   } catch (const CLI::ParseError& e) {
     // --help exits 0; any other command-line error is bad input, like a bad config.
-    return app.exit(e) == 0 ? kExitOk : kExitBadInput;
+    // --help prints and exits 0; a command-line error is one line, like any bad input.
+    if (e.get_exit_code() == 0) return app.exit(e);
+    std::fprintf(stderr, "%s: error: %s\n", "granbeam-run", e.what());
+    return kExitBadInput;
   }
+  // Arguments and files before any work: a bad one costs nothing and destroys nothing.
+  check_run_options(app.count("--until") > 0, until, checkpoint_minutes);
+  const std::string input = resume_path.empty() ? config_path : resume_path;
+  require_regular_input(input, resume_path.empty() ? "--config" : "--resume");
+  check_output_path(out_path, {input});
   spdlog::set_level(spdlog::level::from_str(log_level));
   spdlog::set_pattern("[%H:%M:%S] %v");
   omp_set_num_threads(threads);
@@ -68,6 +80,24 @@ int run(int argc, char** argv) {
   RunCost carried;  // a resumed run's output records the cost of every segment
   if (!resume_path.empty()) {
     LoadedCheckpoint cp = read_checkpoint(resume_path);
+    if (cp.meta.status == "complete")
+      throw InputError(fmt::format(
+          "{}: is a complete run (status 'complete'), nothing to resume; only interrupted, "
+          "--until and post-mortem checkpoints continue",
+          resume_path));
+    // A resumed run continues the stored scene exactly; --set may only repeat its values.
+    if (!sets.empty()) {
+      Config stored = Config::from_string(cp.config_toml, cp.config_source);
+      const std::string before = stored.text();
+      for (const std::string& a : sets) {
+        stored.set(a);
+        if (stored.text() != before)
+          throw InputError(fmt::format(
+              "--set {}: changes the scene stored in {}; --resume continues it unchanged (start "
+              "a new run with --config to change it)",
+              a, resume_path));
+      }
+    }
     carried = cp.cost;
     ++carried.segments;
     std::string base = std::filesystem::path(cp.config_source).parent_path().string();
@@ -93,13 +123,18 @@ int run(int argc, char** argv) {
 
   // Steps are counted from the start of the whole run, so a resumed run ends where one
   // uninterrupted run would.
-  const long long end_step = rs.bench ? rs.bench_warmup_steps + rs.bench_timed_steps
-                                      : static_cast<long long>(std::ceil(rs.duration / dt - 1e-9));
+  const long long end_step =
+      rs.bench ? rs.bench_warmup_steps + rs.bench_timed_steps
+               : checked_step_count(rs.duration, dt, scene.source + ": run.duration");
   long long stop_step = end_step;
-  if (until >= 0.0) {
+  if (app.count("--until") > 0) {
     if (rs.bench) throw InputError("--until cannot be combined with a [bench] scene");
-    stop_step = std::min(end_step, static_cast<long long>(std::ceil(until / dt - 1e-9)));
+    stop_step = until_step(until, 0, 0.0, dt, end_step);
   }
+  const std::string interrupted = sibling_path(out_path, "interrupted");
+  const bool resumed_from_interrupted = !resume_path.empty() &&
+                                        std::filesystem::exists(interrupted) &&
+                                        std::filesystem::equivalent(resume_path, interrupted);
   const long long output_every =
       rs.output_interval > 0.0 ? std::max(1LL, std::llround(rs.output_interval / dt)) : end_step;
 
@@ -125,6 +160,11 @@ int run(int argc, char** argv) {
   o.output.forces = rs.output_forces;
   for (const auto& n : scene.effect_names) o.output.radius_changes |= n == "radius_growth";
   const DriveResult result = drive(sim, o);
+  // The output supersedes the periodic checkpoints this run wrote and, once the run is complete,
+  // the interrupted checkpoint it resumed from.
+  if (result.exit_code == kExitOk &&
+      (result.periodic_checkpoints > 0 || (resumed_from_interrupted && stop_step == end_step)))
+    remove_output(interrupted);
   // What each effect holds (contact history, candidate lists, buffers): absent effects hold none.
   std::size_t total = 0;
   for (const auto& e : sim.effects()) {
@@ -139,12 +179,16 @@ int run(int argc, char** argv) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  h5::skip_library_exit_handler();
   install_checkpoint_signals();
   try {
     return run(argc, argv);
   } catch (const InputError& e) {
     std::fprintf(stderr, "granbeam-run: error: %s\n", e.what());
     return kExitBadInput;
+  } catch (const SetupInterrupted& e) {
+    std::fprintf(stderr, "granbeam-run: %s\n", e.what());
+    return kExitInterrupted;
   } catch (const std::exception& e) {
     const std::string what = e.what();
     std::fprintf(stderr, "granbeam-run: error: %s\n", what.c_str());

@@ -7,6 +7,7 @@
 #include <fmt/format.h>
 
 #include "sim/core/error.hpp"
+#include "sim/core/interrupt.hpp"
 
 namespace granbeam {
 
@@ -53,6 +54,7 @@ void place_random(ParticleArrays& p, const RandomPlacement& spec, Rng& rng,
     throw InputError(fmt::format("{}: box is smaller than one particle diameter", where));
   double placed_volume = 0.0;
   for (std::size_t n = 0; n < spec.count; ++n) {
+    if (n % 1024 == 0) throw_if_interrupted("random placement");
     const double r = rng.uniform(spec.radius_min, spec.radius_max);
     bool ok = false;
     Vec3 x;

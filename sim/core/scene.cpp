@@ -1,5 +1,6 @@
 #include "sim/core/scene.hpp"
 
+#include <cmath>
 #include <filesystem>
 #include <limits>
 #include <set>
@@ -17,12 +18,18 @@
 #include "sim/effects/beam_monitor.hpp"
 #include "sim/effects/gravity.hpp"
 #include "sim/effects/radius_growth.hpp"
+#include "sim/io/file_checks.hpp"
 #include "sim/io/lammps_data.hpp"
 #include "sim/membrane/membrane_scene.hpp"
 
 namespace granbeam {
 
 namespace {
+
+// Memory per particle for the estimate that refuses a scene before it allocates: the state
+// arrays (~200 B), contact history, neighbour lists and the pair kernel's buffers. An upper
+// estimate: measured runs hold less.
+constexpr double kBytesPerParticle = 2048.0;
 
 Material read_material(const ConfigTable& t, const std::string& name) {
   Material m;
@@ -68,8 +75,11 @@ void read_particles(const ConfigTable& t, const MaterialTable& mats, ParticleArr
     spec.box_min = g->vec3("box_min");
     spec.box_max = g->vec3("box_max");
     const auto r = g->numbers("radius", 2);
-    if (!(r[0] > 0.0 && r[1] >= r[0] && r[1] < 1.0))
-      g->fail("radius", "expected [r_min, r_max] in m with 0 < r_min <= r_max < 1");
+    if (!(r[0] >= 1.0e-7 && r[1] >= r[0] && r[1] < 1.0))
+      g->fail("radius", "expected [r_min, r_max] in m with 1e-7 <= r_min <= r_max < 1");
+    // What the particles will hold (state, contact and neighbour buffers, output frames).
+    check_memory_estimate(static_cast<double>(spec.count) * kBytesPerParticle,
+                          fmt::format("{}: {}.count = {}", g->source(), g->path(), spec.count));
     spec.radius_min = r[0];
     spec.radius_max = r[1];
     spec.material = material_index(mats, *g, "material");
@@ -343,8 +353,10 @@ Scene build_scene(Config& config, const std::string& base_dir, const State* rest
           static_cast<std::size_t>(b->integer("deflection_vertex_count", 0, 0, 100000000));
       if (count > 0)
         for (double v : b->numbers("deflection_vertices", count)) {
-          if (!(v >= 0.0 && v < static_cast<double>(state.membrane.size())))
-            b->fail("deflection_vertices", "not a membrane vertex index");
+          if (!(v >= 0.0 && v < static_cast<double>(state.membrane.size())) || v != std::floor(v))
+            b->fail("deflection_vertices",
+                    fmt::format("{} is not a membrane vertex index (an integer below {})", v,
+                                state.membrane.size()));
           bm.deflection_vertices.push_back(static_cast<std::uint32_t>(v));
         }
       const int m = material_index(mats, *b, "material");

@@ -31,6 +31,13 @@ std::optional<std::string> find_unstable(const State& s, double max_speed) {
           "particle id {} moves at {:.4g} m/s > run.max_speed = {:.4g} m/s at step "
           "{} (t = {:.6g} s): kinetic energy exploded",
           p.id[i], v, max_speed, s.step, s.time);
+    // A finite spin can still carry an infinite rotational energy (omega = 1e300 rad/s).
+    const double spin = norm(p.angular_velocity[i]) * p.radius[i];
+    if (!(spin <= max_speed))
+      return fmt::format(
+          "particle id {} spins at a surface speed of {:.4g} m/s > run.max_speed = {:.4g} m/s at "
+          "step {} (t = {:.6g} s): kinetic energy exploded",
+          p.id[i], spin, max_speed, s.step, s.time);
   }
   // Membrane vertices integrate with the grains: an edge spring net stepped above its limit
   // blows up on its own, and its garbage must not pass for a good state either.

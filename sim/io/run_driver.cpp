@@ -2,7 +2,9 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <csignal>
 #include <cstdio>
 #include <filesystem>
@@ -12,6 +14,8 @@
 #include <fmt/format.h>
 #include <spdlog/spdlog.h>
 
+#include "sim/core/error.hpp"
+#include "sim/core/interrupt.hpp"
 #include "sim/core/watchdog.hpp"
 #include "sim/io/provenance.hpp"
 
@@ -19,28 +23,41 @@ namespace granbeam {
 
 namespace {
 
-volatile std::sig_atomic_t g_signal = 0;
 extern "C" void on_signal(int sig) {
-  g_signal = sig;
-}
-
-const char* signal_name(int sig) {
-  switch (sig) {
-    case SIGINT:
-      return "SIGINT";
-    case SIGTERM:
-      return "SIGTERM";
-    case SIGUSR1:
-      return "SIGUSR1";
-    default:
-      return "signal";
-  }
+  set_pending_signal(sig);
 }
 
 }  // namespace
 
 void install_checkpoint_signals() {
   for (int sig : {SIGINT, SIGTERM, SIGUSR1}) std::signal(sig, on_signal);
+}
+
+long long checked_step_count(double duration, double dt, const std::string& what) {
+  if (!(dt > 0.0) || !std::isfinite(dt))
+    throw InputError(
+        fmt::format("{}: time step dt = {:.6g} s is not positive (radii or "
+                    "stiffness out of range?)",
+                    what, dt));
+  const double steps = std::ceil(duration / dt - 1e-9);
+  if (!(steps <= kMaxSteps))
+    throw InputError(fmt::format("{}: {:.6g} s at dt = {:.6g} s is {:.3g} steps, more than {:.0e}",
+                                 what, duration, dt, steps, kMaxSteps));
+  return static_cast<long long>(std::max(0.0, steps));
+}
+
+long long until_step(double until, long long step, double time, double dt, long long end_step) {
+  const double more = std::ceil((until - time) / dt - 1e-9);
+  if (!(more < static_cast<double>(end_step - step))) return end_step;
+  return std::max(step, step + static_cast<long long>(more));
+}
+
+void check_run_options(bool until_given, double until, double checkpoint_minutes) {
+  if (until_given && !(std::isfinite(until) && until >= 0.0))
+    throw InputError(fmt::format("--until {}: expected a finite simulated time >= 0 s", until));
+  if (!std::isfinite(checkpoint_minutes) || checkpoint_minutes < 0.0)
+    throw InputError(fmt::format(
+        "--checkpoint-minutes {}: expected a finite number of minutes >= 0", checkpoint_minutes));
 }
 
 std::string sibling_path(const std::string& out, const std::string& suffix) {
@@ -56,6 +73,11 @@ void remove_output(const std::string& path) {
 }
 
 DriveResult drive(Simulation& sim, const DriveOptions& o) {
+  // A state the watchdog would stop is bad input, not a run that became unstable.
+  if (auto bad = find_unstable(std::as_const(sim).state(), o.max_speed))
+    throw InputError(fmt::format("{}: the initial state is already unstable: {}",
+                                 o.resumed_note.empty() ? o.output.config_source : o.resumed_note,
+                                 *bad));
   const auto t0 = std::chrono::steady_clock::now();
   const double cpu0 = process_cpu_seconds();
   TrajectoryWriter writer(o.out_path, sim, o.output);
@@ -65,7 +87,7 @@ DriveResult drive(Simulation& sim, const DriveOptions& o) {
     if (o.after_frame) o.after_frame(sim);
   };
   frame();
-  install_checkpoint_signals();  // a signal received during set-up stays pending in g_signal
+  install_checkpoint_signals();  // a signal received during set-up stays pending
 
   const long long first_step = sim.state().step;
   // The loop below reads the state only every so often (watchdog, criteria, frames): the second
@@ -121,8 +143,8 @@ DriveResult drive(Simulation& sim, const DriveOptions& o) {
     }
     if (o.finished && (s % o.check_interval == 0 || s == o.stop_step)) stage_done = o.finished(sim);
     if (on_grid || s == o.stop_step || stage_done) frame();
-    if (o.checkpoint_minutes > 0.0 && on_grid && !g_signal && s < o.stop_step && !stage_done &&
-        std::chrono::steady_clock::now() - last_checkpoint >= checkpoint_period) {
+    if (o.checkpoint_minutes > 0.0 && on_grid && !pending_signal() && s < o.stop_step &&
+        !stage_done && std::chrono::steady_clock::now() - last_checkpoint >= checkpoint_period) {
       // The last frame is this state: the checkpoint resumes like a signal's.
       CheckpointMeta periodic = meta;
       periodic.status = "interrupted";
@@ -143,9 +165,9 @@ DriveResult drive(Simulation& sim, const DriveOptions& o) {
       }
       last_checkpoint = std::chrono::steady_clock::now();
     }
-    if (g_signal) {
+    if (pending_signal()) {
       meta.status = "interrupted";
-      meta.note = fmt::format("{} received at step {}", signal_name(g_signal), s);
+      meta.note = fmt::format("{} received at step {}", signal_name(pending_signal()), s);
       if (!(on_grid || s == o.stop_step || stage_done)) frame();
       r.written_to = interrupted;
       r.exit_code = kExitInterrupted;
@@ -188,11 +210,23 @@ DriveResult drive(Simulation& sim, const DriveOptions& o) {
   prov.particle_steps_per_second = r.particle_steps_per_second;
   if (meta.note.empty() && stage_done)
     meta.note = fmt::format("stage finished at step {}", sim.state().step);
-  if (meta.note.empty() && sim.state().step < o.end_step)
+  if (meta.note.empty() && sim.state().step < o.end_step) {
+    // Stopped short of the end: a resumable checkpoint, not a finished stage.
+    meta.status = "interrupted";
     meta.note = fmt::format("stopped by --until at step {} of {}", sim.state().step, o.end_step);
+  }
   if (!o.resumed_note.empty()) meta.note += (meta.note.empty() ? "" : "; ") + o.resumed_note;
   finish_provenance(prov);
-  if (o.before_close) o.before_close(writer.file());
+  if (o.before_close) {
+    try {
+      o.before_close(writer.file());
+    } catch (const InputError&) {
+      throw;
+    } catch (const std::runtime_error& e) {
+      throw std::runtime_error(fmt::format("{}: cannot write {}: {} (disk full or I/O error?)",
+                                           r.written_to, writer.temporary_path(), e.what()));
+    }
+  }
   writer.finish(sim.state(), meta, prov, r.written_to);
   spdlog::info(
       "wrote {} ({} frames, {} steps, {:.3g} s wall, {:.3g} element-steps/s, {} neighbour builds)",

@@ -74,6 +74,19 @@ DriveResult drive(Simulation& sim, const DriveOptions& options);
 // boundary. Executables call it first thing, so a signal during set-up is not lost either.
 void install_checkpoint_signals();
 
+// Steps of `duration` at dt, rounded up: throws InputError naming `what` when dt is not positive
+// and finite or the count exceeds kMaxSteps (a dt of 0 from vanishing radii, say).
+inline constexpr double kMaxSteps = 1e12;
+long long checked_step_count(double duration, double dt, const std::string& what);
+
+// The step at which --until T stops a run now at (step, time) with this dt, at most end_step
+// (T beyond the end: end_step). until must be finite and >= 0 (check_run_options).
+long long until_step(double until, long long step, double time, double dt, long long end_step);
+
+// Throws InputError for an --until that is not a finite time >= 0 (when given) or a
+// --checkpoint-minutes that is not finite.
+void check_run_options(bool until_given, double until, double checkpoint_minutes);
+
 // "runs/x/bending.h5" -> "runs/x/bending.<suffix>.h5"
 std::string sibling_path(const std::string& out, const std::string& suffix);
 

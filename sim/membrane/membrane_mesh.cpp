@@ -6,6 +6,7 @@
 #include <limits>
 #include <map>
 
+#include "sim/core/interrupt.hpp"
 #include "sim/membrane/membrane_geometry.hpp"
 
 namespace granbeam {
@@ -87,6 +88,7 @@ TriangleMesh cuboid_mesh(const Vec3& lo, const Vec3& hi, double edge_length) {
     for (int side = 0; side < 2; ++side) {
       const std::size_t first = m.triangles.size();
       auto vertex = [&](int hu, int j) {
+        if ((m.vertices.size() & 0xffff) == 0) throw_if_interrupted("the membrane mesh");
         std::array<int, 3> key{};
         key[w] = side * 2 * n[w];
         key[u] = hu;

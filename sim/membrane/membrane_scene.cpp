@@ -1,8 +1,11 @@
 #include "sim/membrane/membrane_scene.hpp"
 
+#include <cmath>
+
 #include <fmt/format.h>
 
 #include "sim/core/error.hpp"
+#include "sim/io/file_checks.hpp"
 #include "sim/membrane/membrane_edge_springs.hpp"
 #include "sim/membrane/membrane_mesh.hpp"
 
@@ -47,6 +50,17 @@ std::optional<MembraneSettings> read_membrane(const ConfigTable& root, const Mat
   if (edge > smallest)
     t->fail("edge_length",
             fmt::format("{} m exceeds the smallest side {} m of the membrane box", edge, smallest));
+  {
+    // Vertices of the mesh (about one per sqrt(3)/2 edge^2 of surface) times what each holds
+    // (state, edges, triangles, contact buffers, frames): refused before the mesh is built.
+    const Vec3 d = hi - lo;
+    const double area = 2.0 * (d.x * d.y + d.y * d.z + d.z * d.x);
+    const double vertices = area / (0.5 * std::sqrt(3.0) * edge * edge);
+    constexpr double kBytesPerVertex = 2048.0;
+    check_memory_estimate(vertices * kBytesPerVertex,
+                          fmt::format("{}: [membrane] with edge_length = {} m ({:.3g} vertices)",
+                                      t->source(), edge, vertices));
+  }
   MembraneState m = membrane_from_mesh(cuboid_mesh(lo, hi, edge), youngs, thickness, density);
   for (const ConfigTable& f : t->table_array("fixed")) {
     const Vec3 a = f.vec3("box_min"), b = f.vec3("box_max");

@@ -17,9 +17,12 @@
 #include <CLI/CLI.hpp>
 
 #include "sim/core/error.hpp"
+#include "sim/core/interrupt.hpp"
 #include "sim/core/scene.hpp"
 #include "sim/effects/beam_monitor.hpp"
 #include "sim/io/checkpoint.hpp"
+#include "sim/io/hdf5_util.hpp"
+#include "sim/io/file_checks.hpp"
 #include "sim/io/run_driver.hpp"
 #include "sim/membrane/membrane_geometry.hpp"
 #include "sim/stages/beam_config.hpp"
@@ -45,6 +48,7 @@ struct Args {
   std::string config, in, out, resume, log_level = "info";
   int threads = 1;
   double until = -1.0;
+  bool until_given = false;
   double checkpoint_minutes = kDefaultCheckpointMinutes;
   std::string command_line;
   int periodic_checkpoints = 0;  // written by this process, over all scenes of the stage
@@ -178,12 +182,11 @@ StageRun run_scene(Scene& scene, const StageInfo& info, const BeamConfig& b, con
                info.name, dt, choice.automatic ? "auto" : "restart",
                choice.limiting.effect.empty() ? "none" : choice.limiting.effect,
                choice.limiting.reason, b.dt_factor, b.speed_up);
+  checked_step_count(info.duration, dt, fmt::format("{}: stage {}", b.source, info.name));
   const long long end_step = info.end_step(dt);
   long long stop_step = end_step;
-  if (a.until >= 0.0)
-    stop_step = std::min<long long>(
-        end_step, sim.state().step +
-                      static_cast<long long>(std::ceil((a.until - sim.state().time) / dt - 1e-9)));
+  if (a.until_given)
+    stop_step = until_step(a.until, sim.state().step, sim.state().time, dt, end_step);
   const double frame = scene.run.output_interval;
   StageRun r;
   DriveOptions o;
@@ -345,8 +348,22 @@ int run(StageKind kind, int argc, char** argv) {
     if (a.resume.empty() && kind != StageKind::Prepare && a.in.empty())
       throw CLI::RequiredError("--in");
   } catch (const CLI::ParseError& e) {
-    return app.exit(e) == 0 ? kExitOk : kExitBadInput;
+    // --help prints and exits 0; a command-line error is one line, like any bad input.
+    if (e.get_exit_code() == 0) return app.exit(e);
+    std::fprintf(stderr, "%s: error: %s\n", name.c_str(), e.what());
+    return kExitBadInput;
   }
+  // Arguments and files before any work: a bad one costs nothing and destroys nothing.
+  a.until_given = app.count("--until") > 0;
+  check_run_options(a.until_given, a.until, a.checkpoint_minutes);
+  std::vector<std::string> inputs;
+  if (!a.resume.empty()) require_regular_input(a.resume, "--resume"), inputs.push_back(a.resume);
+  if (!a.config.empty()) require_regular_input(a.config, "--config"), inputs.push_back(a.config);
+  if (!a.in.empty()) require_regular_input(a.in, "--in"), inputs.push_back(a.in);
+  check_output_path(a.out, inputs);
+  const std::string interrupted = sibling_path(a.out, "interrupted");
+  const bool resumed_from_interrupted = !a.resume.empty() && std::filesystem::exists(interrupted) &&
+                                        std::filesystem::equivalent(a.resume, interrupted);
   spdlog::set_level(spdlog::level::from_str(a.log_level));
   spdlog::set_pattern("[%H:%M:%S] %v");
   omp_set_num_threads(a.threads);
@@ -358,6 +375,11 @@ int run(StageKind kind, int argc, char** argv) {
   RunCost cost;  // of every phase and segment: what the output's provenance records
   if (!a.resume.empty()) {
     LoadedCheckpoint cp = read_checkpoint(a.resume);
+    if (cp.meta.status == "complete")
+      throw InputError(
+          fmt::format("{}: is a complete '{}' output (status 'complete'), nothing to resume; only "
+                      "interrupted and --until checkpoints continue",
+                      a.resume, cp.meta.stage));
     cost = cp.cost;
     ++cost.segments;
     info = read_stage_info(cp.config_toml, a.resume);
@@ -404,7 +426,7 @@ int run(StageKind kind, int argc, char** argv) {
                                  a.periodic_checkpoints);
     if (g.exit_code != kExitOk) return g.exit_code;
     if (!g.done) {
-      if (a.until >= 0.0 && scene.simulation->state().time < a.until + scene.simulation->state().dt)
+      if (a.until_given && scene.simulation->state().time < a.until + scene.simulation->state().dt)
         std::fprintf(stderr,
                      "%s: stopped during growth; checkpoint %s; continue with --resume %s\n",
                      name.c_str(), grow_out.c_str(), grow_out.c_str());
@@ -465,8 +487,12 @@ int run(StageKind kind, int argc, char** argv) {
       run_scene(scene, info, b, a, a.out, resumed_note, a.resume, cost, a.periodic_checkpoints);
   if (r.exit_code == kExitOk) {
     summarize(*scene.simulation, info.name);
-    // The output supersedes the periodic checkpoints this process wrote.
-    if (a.periodic_checkpoints > 0) remove_output(sibling_path(a.out, "interrupted"));
+    // The output supersedes the periodic checkpoints this process wrote and, once the stage is
+    // complete, the interrupted checkpoint it resumed from.
+    const bool complete =
+        scene.simulation->state().step >= info.end_step(scene.simulation->state().dt) || r.done;
+    if (a.periodic_checkpoints > 0 || (resumed_from_interrupted && complete))
+      remove_output(interrupted);
   }
   return r.exit_code;
 }
@@ -474,6 +500,7 @@ int run(StageKind kind, int argc, char** argv) {
 }  // namespace
 
 int stage_main(StageKind kind, int argc, char** argv) {
+  h5::skip_library_exit_handler();
   install_checkpoint_signals();
   const char* name = program(kind);
   try {
@@ -481,6 +508,9 @@ int stage_main(StageKind kind, int argc, char** argv) {
   } catch (const InputError& e) {
     std::fprintf(stderr, "%s: error: %s\n", name, e.what());
     return kExitBadInput;
+  } catch (const SetupInterrupted& e) {
+    std::fprintf(stderr, "%s: %s\n", name, e.what());
+    return kExitInterrupted;
   } catch (const std::exception& e) {
     const std::string what = e.what();
     std::fprintf(stderr, "%s: error: %s\n", name, what.c_str());
