@@ -197,3 +197,11 @@ add_test(NAME PipelineResumeKey
                  ${CMAKE_BINARY_DIR}/pipeline-resume-check
          WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
 set_tests_properties(PipelineResumeKey PROPERTIES LABELS unit TIMEOUT 60)
+# The fuzz suite (label "fuzz"): bad inputs per family (scene, beam, HDF5 damage, CLI, signals,
+# analyses) fail cleanly, nothing is left behind and no existing file changes.
+granbeam_test_suite(granbeam_fuzz_tests fuzz TIMEOUT 600 ${CMAKE_SOURCE_DIR}/tests/fuzz/test_*.cpp)
+if(TARGET granbeam_fuzz_tests)
+  target_link_libraries(granbeam_fuzz_tests PRIVATE granbeam_stages)
+  add_dependencies(granbeam_fuzz_tests granbeam-run granbeam-prepare granbeam-jam granbeam-bend
+                   granbeam-inspect granbeam-analyze)
+endif()

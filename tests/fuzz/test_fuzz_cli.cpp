@@ -1,0 +1,172 @@
+// Fuzz family "CLI": outputs that would replace an input or a special file, inputs that are not
+// regular files, out-of-range options and --set assignments, resume semantics of granbeam-run.
+#include <sys/stat.h>
+
+#include "sim/io/checkpoint.hpp"
+#include "tests/fuzz/fixtures.hpp"
+
+using namespace granbeam;
+using namespace granbeam::fuzz;
+
+namespace {
+
+// A folder with the scene (s.toml), a hard link and a symbolic link to it, a sub-folder, a FIFO,
+// a symbolic-link loop and a previous output (prev.h5) whose bits must survive every case.
+fs::path cli_dir(const std::string& name) {
+  const fs::path d = case_dir(name);
+  fs::copy_file(kScene, d / "s.toml");
+  fs::create_hard_link(d / "s.toml", d / "hard.toml");
+  fs::create_symlink("s.toml", d / "link.toml");
+  fs::create_directories(d / "sub");
+  ::mkfifo((d / "fifo").c_str(), 0644);
+  fs::create_symlink("loop_b", d / "loop_a");
+  fs::create_symlink("loop_a", d / "loop_b");
+  write_bytes(d / "prev.h5", "a previous output that no failing run may touch\n");
+  return d;
+}
+
+const std::string kRun = exe("granbeam-run") +
+                         " --set run.duration=2e-3 --set run.output_interval=2.5e-4 "
+                         "--log-level warn";
+
+}  // namespace
+
+TEST(FuzzCli, Run_OutEqualToInput_IsRefusedBeforeAnyWork) {
+  const fs::path d = cli_dir("out_is_input");
+  const std::vector<std::string> spellings = {"s.toml", "./sub/../s.toml", "hard.toml", "link.toml",
+                                              (d / "s.toml").string()};
+  for (const std::string& out : spellings)
+    expect_clean_failure(d, kRun + " --config s.toml --out " + out, 2, {"--out", out, "input"},
+                         "--out " + out);
+  fs::remove_all(d);
+}
+
+TEST(FuzzCli, Outputs_SpecialFilesFoldersAndEmptyNames_AreRefusedBeforeAnyWork) {
+  const fs::path d = cli_dir("out_special");
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"sub", "directory"},
+      {"''", "empty"},
+      {"fifo", "FIFO"},
+      {"nowhere/x.h5", "does not exist"},
+      {"loop_a", "loop"}};
+  for (const auto& [out, what] : cases)
+    expect_clean_failure(d, kRun + " --config s.toml --out " + out, 2, {what}, "--out " + out);
+  // A device node stays a device node (the temp-and-rename replaced it when run as root).
+  struct stat before {};
+  ASSERT_EQ(::stat("/dev/full", &before), 0);
+  expect_clean_failure(d, kRun + " --config s.toml --out /dev/full", 2,
+                       {"/dev/full", "character device"}, "--out /dev/full");
+  struct stat after {};
+  ASSERT_EQ(::stat("/dev/full", &after), 0);
+  EXPECT_TRUE(S_ISCHR(after.st_mode));
+  EXPECT_EQ(after.st_ino, before.st_ino);
+  fs::remove_all(d);
+}
+
+TEST(FuzzCli, Inputs_FifoLoopFolderAndMissingFile_FailAtOnceNamingTheFile) {
+  const fs::path d = cli_dir("inputs");
+  const auto t0 = std::chrono::steady_clock::now();
+  for (const auto& [in, what] :
+       std::vector<std::pair<std::string, std::string>>{{"fifo", "FIFO"},
+                                                        {"loop_a", "loop"},
+                                                        {"sub", "directory"},
+                                                        {"missing.toml", "not exist"}}) {
+    expect_clean_failure(d, kRun + " --config " + in + " --out o.h5", 2, {in, what},
+                         "--config " + in);
+    expect_clean_failure(d, kRun + " --resume " + in + " --out o.h5", 2, {in, what},
+                         "--resume " + in);
+    expect_clean_failure(d, stage("jam", "--config s.toml --in " + in + " --out o.h5"), 2,
+                         {in, what}, "jam --in " + in);
+    expect_clean_failure(d, exe("granbeam-analyze") + " voronoi --in " + in + " --out o.dat", 2,
+                         {in, what}, "analyze --in " + in);
+    expect_clean_failure(d, exe("granbeam-inspect") + " " + in, 2, {in, what}, "inspect " + in);
+  }
+  // None of them blocked (a FIFO without a writer blocked open() before).
+  EXPECT_LT(std::chrono::steady_clock::now() - t0, std::chrono::seconds(30));
+  fs::remove_all(d);
+}
+
+TEST(FuzzCli, UntilAndCheckpointMinutesOutOfRange_AreRefusedNamingTheOption) {
+  const fs::path d = cli_dir("until");
+  for (const std::string v : {"inf", "-inf", "nan", "-1", "-1e-300"}) {
+    expect_clean_failure(d, kRun + " --config s.toml --out prev.h5 --until=" + v, 2, {"--until", v},
+                         "run --until " + v);
+    expect_clean_failure(d, stage("prepare", "--config s.toml --out prev.h5 --until=" + v), 2,
+                         {"--until"}, "prepare --until " + v);
+  }
+  for (const std::string v : {"nan", "inf", "-1"})
+    expect_clean_failure(d, kRun + " --config s.toml --out prev.h5 --checkpoint-minutes=" + v, 2,
+                         {"--checkpoint-minutes"}, "--checkpoint-minutes " + v);
+  fs::remove_all(d);
+}
+
+TEST(FuzzCli, Run_UntilBeyondTheEnd_RunsToTheEndAndIsComplete) {
+  const fs::path d = case_dir("until_far");
+  for (const std::string v : {"1e300", "1.7e308"}) {
+    const CommandResult r =
+        run_command(scene_run("--out " + (d / "o.h5").string() + " --until " + v));
+    ASSERT_EQ(r.code, 0) << r.output;
+    const LoadedCheckpoint cp = read_checkpoint((d / "o.h5").string());
+    EXPECT_EQ(cp.meta.status, "complete") << v;
+    EXPECT_EQ(cp.state.step, read_checkpoint((fixtures() / "run.h5").string()).state.step) << v;
+  }
+  fs::remove_all(d);
+}
+
+TEST(FuzzCli, Set_MalformedAssignments_AreRefusedNamingTheKey) {
+  const fs::path d = cli_dir("set");
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"'run.duration=2e-3\nrun.dt=1'", "line break"},
+      {"walls.plane.99999999999999999999.label=x", "99999999999999999999"},
+      {"particles.18446744073709551616.random.count=1", "18446744073709551616"},
+      {"run..duration=1", "empty part"},
+      {"run.duration", "KEY=VALUE"},
+      {"'run.duration=1 2'", "run.duration"}};
+  for (const auto& [set, what] : cases)
+    expect_clean_failure(d, kRun + " --config s.toml --out prev.h5 --set " + set, 2, {what},
+                         "--set " + set);
+  fs::remove_all(d);
+}
+
+TEST(FuzzCli, Run_ResumeOfACompleteFile_IsRefused) {
+  const fs::path d = case_dir("resume_complete");
+  copy_fixture("run.h5", d);
+  expect_clean_failure(d, kRun + " --resume run.h5 --out more.h5", 2, {"run.h5", "complete"},
+                       "resume complete");
+  fs::remove_all(d);
+}
+
+TEST(FuzzCli, Run_ResumeWithSetThatChangesTheStoredScene_IsRefused) {
+  const fs::path d = case_dir("resume_set");
+  copy_fixture("part.h5", d);
+  for (const std::string set : {"run.duration=3e-3", "particles.0.random.count=41", "run.dt=1e-7",
+                                "materials.grain.friction=0.5"})
+    expect_clean_failure(d, exe("granbeam-run") + " --resume part.h5 --out o.h5 --set " + set, 2,
+                         {"--set", set, "part.h5"}, "--set " + set);
+}
+
+TEST(FuzzCli, Run_ResumeWithSetThatRepeatsTheStoredValue_ContinuesTheRun) {
+  const fs::path d = case_dir("resume_same");
+  copy_fixture("part.h5", d);
+  const CommandResult r = run_command(exe("granbeam-run") + " --resume " + q(d / "part.h5") +
+                                      " --out " + q(d / "o.h5") + " --set run.duration=2e-3");
+  ASSERT_EQ(r.code, 0) << r.output;
+  EXPECT_EQ(test_support::state_difference(read_checkpoint((d / "o.h5").string()).state,
+                                           read_checkpoint((fixtures() / "run.h5").string()).state),
+            "");
+  fs::remove_all(d);
+}
+
+TEST(FuzzCli, Run_StoppedByUntil_IsInterruptedAndItsCheckpointGoesOnceResumedToTheEnd) {
+  EXPECT_EQ(read_checkpoint((fixtures() / "part.h5").string()).meta.status, "interrupted");
+  const fs::path d = case_dir("resume_removes");
+  copy_fixture("part.h5", d, "o.interrupted.h5");
+  const CommandResult r = run_command(exe("granbeam-run") + " --resume " +
+                                      q(d / "o.interrupted.h5") + " --out " + q(d / "o.h5"));
+  ASSERT_EQ(r.code, 0) << r.output;
+  EXPECT_EQ(read_checkpoint((d / "o.h5").string()).meta.status, "complete");
+  // The output supersedes the checkpoint it resumed from: no stale <out>.interrupted.h5.
+  EXPECT_FALSE(fs::exists(d / "o.interrupted.h5"));
+  EXPECT_FALSE(fs::exists(d / "o.interrupted.h5.xdmf"));
+  fs::remove_all(d);
+}

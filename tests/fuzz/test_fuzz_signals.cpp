@@ -1,0 +1,62 @@
+// Fuzz family "signals and I/O failures": a signal during a long set-up phase stops at once, a
+// full disk is an I/O error naming the file (never a crash), and neither leaves a file behind or
+// touches an existing output.
+#include <signal.h>
+#include <sys/wait.h>
+
+#include <chrono>
+#include <thread>
+
+#include "tests/fuzz/fixtures.hpp"
+
+using namespace granbeam;
+using namespace granbeam::fuzz;
+
+TEST(FuzzSignals, SigtermDuringRandomPlacement_ExitsThreeAtOnceWithNothingWritten) {
+  const fs::path d = case_dir("setup_signal");
+  write_bytes(d / "o.h5", "previous output\n");
+  const auto before = snapshot(d);
+  // 400,000 grains in a large box: placement alone takes seconds.
+  const std::string cmd =
+      "cd " + d.string() + " && exec " + exe("granbeam-run") + " --config " + kScene +
+      " --set particles.0.random.count=400000"
+      " --set particles.0.random.box_min=[-1,-1,-1]"
+      " --set particles.0.random.box_max=[1,1,1] --set membrane.lo=[-1.1,-1.1,-1.1]"
+      " --set membrane.hi=[1.1,1.1,1.1] --set membrane.edge_length=0.2 --out o.h5"
+      " > log.txt 2>&1";
+  const pid_t pid = ::fork();
+  ASSERT_GE(pid, 0);
+  if (pid == 0) {
+    ::execl("/bin/sh", "sh", "-c", cmd.c_str(), nullptr);
+    ::_exit(127);
+  }
+  std::this_thread::sleep_for(std::chrono::milliseconds(700));
+  const auto t0 = std::chrono::steady_clock::now();
+  ::kill(pid, SIGTERM);
+  int status = 0;
+  ::waitpid(pid, &status, 0);
+  const double waited =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const std::string log = read_bytes(d / "log.txt");
+  fs::remove(d / "log.txt");
+  ASSERT_TRUE(WIFEXITED(status)) << log;
+  EXPECT_EQ(WEXITSTATUS(status), 3) << log;
+  EXPECT_NE(log.find("SIGTERM received during random placement"), std::string::npos) << log;
+  EXPECT_LT(waited, 5.0) << log;
+  EXPECT_EQ(snapshot(d), before) << log;
+  fs::remove_all(d);
+}
+
+TEST(FuzzSignals, DiskFullWhileWritingFrames_ExitsOneNamingTheFileAndLeavesNothing) {
+  // A file-size limit makes writes fail as on a full disk (SIGXFSZ ignored: write() returns
+  // EFBIG). Before: "HDF5 error: write frame" without the file, then SIGSEGV at exit.
+  const fs::path d = case_dir("disk_full");
+  write_bytes(d / "o.h5", "previous output\n");
+  for (const int blocks : {64, 300, 2000}) {
+    expect_clean_failure(d,
+                         "sh -c \"trap '' XFSZ; ulimit -f " + std::to_string(blocks) + "; exec " +
+                             scene_run("--set run.output_interval=1e-5 --out o.h5") + "\"",
+                         1, {"o.h5", "disk full"}, fmt::format("ulimit -f {}", blocks));
+  }
+  fs::remove_all(d);
+}
