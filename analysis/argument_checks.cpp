@@ -39,6 +39,27 @@ std::size_t frame_particle_count(const std::string& path) {
   }
 }
 
+void check_complete_inputs(const std::vector<std::string>& paths) {
+  H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
+  for (const std::string& p : paths) {
+    if (H5Fis_hdf5(p.c_str()) <= 0) continue;  // the analysis names what is wrong
+    h5::Id f(H5Fopen(p.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT));
+    if (!f.valid() || H5Lexists(f, "checkpoint", H5P_DEFAULT) <= 0) continue;
+    h5::Id cp(H5Gopen2(f, "/checkpoint", H5P_DEFAULT));
+    std::string status;
+    try {
+      status = h5::read_string_attribute(cp, "status");
+    } catch (const std::exception&) {
+      continue;
+    }
+    if (status != "complete")
+      throw InputError(fmt::format(
+          "{}: checkpoint status is '{}', not 'complete': this analysis needs a finished stage "
+          "(continue it with --resume first)",
+          p, status));
+  }
+}
+
 void check_dat_tables(const std::vector<std::string>& paths) {
   H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
   for (const std::string& p : paths) {

@@ -21,6 +21,12 @@ void check_option_range(const std::string& option, double value, double lo, doub
 // reports what is wrong with the file).
 std::size_t frame_particle_count(const std::string& path);
 
+// For the analyses of a finished stage (stress-strain, friction-fit, force-per-contact,
+// d2min-windows, beam-properties): throws InputError naming the file when its /checkpoint status
+// is not "complete" (a stage stopped by --until or a signal). Files without a /checkpoint group
+// (synthetic tables of frames) pass.
+void check_complete_inputs(const std::vector<std::string>& paths);
+
 // Friction-fit tables (.dat) that strength-table reads: throws InputError naming the file when
 // one is an HDF5 file or does not parse as a table.
 void check_dat_tables(const std::vector<std::string>& paths);

@@ -1083,6 +1083,8 @@ int analyze(int argc, char** argv) {
           1.5 * std::max(n, 1.0) / std::pow(spacing, 3) * 256.0,
           fmt::format("displacement grid of {} ({} particles, --spacing {})", in, n, spacing));
     if (st->parsed()) check_dat_tables(ins);
+    if (ss->parsed() || ff->parsed() || fp->parsed() || dw->parsed() || bp->parsed())
+      check_complete_inputs(inputs);
   }
   if (ss->parsed()) return stress_strain(in, out, summary, sso);
   if (ff->parsed()) return friction_fit(ins, out, curve, mu_key, label, sso);

@@ -38,6 +38,20 @@ TEST(FuzzStages, Bend_JamStoppedByUntil_IsInterruptedAndRefusedAsInput) {
   fs::remove_all(d);
 }
 
+TEST(FuzzStages, Analyze_OfAStageStoppedByUntil_IsRefusedWhereAFinishedStageIsNeeded) {
+  const fs::path d = case_dir("analyze_until");
+  copy_fixture("jam_part.h5", d);
+  write_bytes(d / "t.dat", "previous table\n");
+  for (const std::string sub : {"beam-properties", "stress-strain"})
+    expect_clean_failure(d, exe("granbeam-analyze") + " " + sub + " --in jam_part.h5 --out t.dat",
+                         2, {"jam_part.h5", "interrupted"}, sub);
+  // The frame analyses read whatever frames there are.
+  const CommandResult r = run_command(exe("granbeam-analyze") + " coordination --in " +
+                                      q(d / "jam_part.h5") + " --out " + q(d / "c.dat"));
+  EXPECT_EQ(r.code, 0) << r.output;
+  fs::remove_all(d);
+}
+
 TEST(FuzzStages, ResumeOfACompleteOutput_IsRefused) {
   const fs::path d = case_dir("stage_resume_complete");
   copy_fixture("packing.h5", d);
