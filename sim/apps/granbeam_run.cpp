@@ -20,8 +20,8 @@
 #include "sim/core/scene.hpp"
 #include "sim/core/watchdog.hpp"
 #include "sim/io/checkpoint.hpp"
-#include "sim/io/hdf5_util.hpp"
 #include "sim/io/file_checks.hpp"
+#include "sim/io/hdf5_util.hpp"
 #include "sim/io/run_driver.hpp"
 
 using namespace granbeam;
@@ -70,6 +70,9 @@ int run(int argc, char** argv) {
   const std::string input = resume_path.empty() ? config_path : resume_path;
   require_regular_input(input, resume_path.empty() ? "--config" : "--resume");
   check_output_path(out_path, {input});
+  // Its checkpoints go beside it: they may replace the file resumed from, never a --config.
+  if (!config_path.empty())
+    check_output_path(sibling_path(out_path, "interrupted"), {config_path}, "--out's checkpoint");
   spdlog::set_level(spdlog::level::from_str(log_level));
   spdlog::set_pattern("[%H:%M:%S] %v");
   omp_set_num_threads(threads);

@@ -21,8 +21,8 @@
 #include "sim/core/scene.hpp"
 #include "sim/effects/beam_monitor.hpp"
 #include "sim/io/checkpoint.hpp"
-#include "sim/io/hdf5_util.hpp"
 #include "sim/io/file_checks.hpp"
+#include "sim/io/hdf5_util.hpp"
 #include "sim/io/run_driver.hpp"
 #include "sim/membrane/membrane_geometry.hpp"
 #include "sim/stages/beam_config.hpp"
@@ -361,6 +361,13 @@ int run(StageKind kind, int argc, char** argv) {
   if (!a.config.empty()) require_regular_input(a.config, "--config"), inputs.push_back(a.config);
   if (!a.in.empty()) require_regular_input(a.in, "--in"), inputs.push_back(a.in);
   check_output_path(a.out, inputs);
+  // The files a stage writes beside --out (its checkpoints, prepare's growth and bend's
+  // relaxation) must not replace an input either; a checkpoint may replace the file resumed from.
+  std::vector<std::string> fixed_inputs = inputs;
+  if (!a.resume.empty()) fixed_inputs.erase(fixed_inputs.begin());
+  for (const char* suffix : {"interrupted", "grow", "relax"})
+    check_output_path(sibling_path(a.out, suffix), fixed_inputs,
+                      fmt::format("--out's {} file", suffix));
   const std::string interrupted = sibling_path(a.out, "interrupted");
   const bool resumed_from_interrupted = !a.resume.empty() && std::filesystem::exists(interrupted) &&
                                         std::filesystem::equivalent(a.resume, interrupted);

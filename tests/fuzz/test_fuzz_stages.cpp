@@ -9,6 +9,7 @@ using namespace granbeam::fuzz;
 TEST(FuzzStages, OutEqualToInput_IsRefusedBeforeAnyWork) {
   const fs::path d = case_dir("stage_out_in");
   copy_fixture("packing.h5", d, "p.h5");
+  copy_fixture("packing.h5", d, "p.interrupted.h5");
   copy_fixture("jammed.h5", d, "j.h5");
   copy_fixture("jam_part.h5", d, "jp.h5");
   fs::copy_file(kTinyBeam, d / "b.toml");
@@ -20,6 +21,8 @@ TEST(FuzzStages, OutEqualToInput_IsRefusedBeforeAnyWork) {
       {stage("prepare", "--config b.toml --out b.toml"), "b.toml"},
       {stage("bend", "--config b.toml --in j.h5 --out j.h5"), "j.h5"},
       {stage("jam", "--resume jp.h5 --out jp.h5"), "jp.h5"},
+      // The checkpoint a stage writes beside --out would have replaced the input.
+      {stage("jam", "--config b.toml --in p.interrupted.h5 --out p.h5"), "p.interrupted.h5"},
       {exe("granbeam-analyze") + " stress-strain --in j.h5 --out j.h5", "j.h5"},
       {exe("granbeam-analyze") + " coordination --in p.h5 --in j.h5 --out ./sub/../j.h5", "j.h5"},
       {exe("granbeam-analyze") + " stress-strain --in j.h5 --out x.dat --summary j.h5", "j.h5"}};
