@@ -1,5 +1,5 @@
 #pragma once
-// Beam stiffness E_b and ultimate strength Y_b from a stress-strain curve (physics.md,
+// Beam stiffness E_b and ultimate strength Y_b from a stress-strain curve (docs/physics.md,
 // "Analysis definitions"; docs/analysis.md).
 #include <cstddef>
 #include <vector>

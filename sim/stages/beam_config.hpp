@@ -1,7 +1,7 @@
 #pragma once
 // The beam description read by granbeam-prepare, -jam and -bend (docs/beam-format.md): geometry,
 // grains, membrane, the three stages' protocol parameters. Every key has a unit and the default
-// of physics.md; unknown keys and implausible values are rejected naming key and file.
+// of docs/physics.md; unknown keys and implausible values are rejected naming key and file.
 #include <cstdint>
 #include <string>
 
@@ -11,10 +11,10 @@ struct BeamConfig {
   std::string source;  // file name
   std::string text;    // the TOML text it was read from (stored with every stage's output)
 
-  // [beam] (physics.md, "Coordinates and geometry"): x along L, y across d, z along h.
+  // [beam] (docs/physics.md, "Coordinates and geometry"): x along L, y across d, z along h.
   double length = 0.40, height = 0.04, depth = 0.08;  // m
 
-  // [grains] (physics.md, "Particles")
+  // [grains] (docs/physics.md, "Particles")
   std::int64_t count = 0;        // 0: chosen so that the final mean radius is mean_radius
   double mean_radius = 2.35e-3;  // m, target final mean radius (used when count = 0)
   double radius_min = 1.66e-3, radius_max = 1.84e-3;  // m, initial radii (uniform)
@@ -24,7 +24,7 @@ struct BeamConfig {
   double mu_init = 0.3, mu_p = 0.3, tangential_damping = 0.3;
   double tangential_stiffness_factor = 2.0;
 
-  // [membrane] (physics.md, "Membrane")
+  // [membrane] (docs/physics.md, "Membrane")
   double membrane_youngs_modulus = 1.0e7, membrane_thickness = 3.0e-4;  // Pa, m
   double membrane_poisson_ratio = 1.0 / 3.0, membrane_density = 2000.0;
   double membrane_damping = 0.15, membrane_friction = 1.2;
@@ -34,7 +34,7 @@ struct BeamConfig {
   // [tools]: mold planes and rods (rigid, frictionless)
   double tool_youngs_modulus = 2.0e11, tool_poisson_ratio = 0.3;
 
-  // [prepare] (physics.md, "Preparation protocol", steps 1-2)
+  // [prepare] (docs/physics.md, "Preparation protocol", steps 1-2)
   double growth_factor = 1.0e-4;        // g t_c
   double prepare_damping_rate = 0.0;    // 1/s; 0: 0.02 / t_c
   double prepare_speed = 1.0e-3;        // m/s, rms grain speed below which relaxation ends

@@ -22,7 +22,7 @@ struct StageInfo {
 };
 StageInfo read_stage_info(const std::string& scene_text, const std::string& source);
 
-// Hertz contact time of two of the smallest initial grains at 1 m/s (physics.md, "Time step").
+// Hertz contact time of two of the smallest initial grains at 1 m/s (docs/physics.md, "Time step").
 double grain_contact_time(const BeamConfig& b);
 double prepare_growth_rate(const BeamConfig& b);  // g = growth_factor / t_c
 
