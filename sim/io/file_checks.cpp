@@ -59,9 +59,16 @@ void check_output_path(const std::string& out, const std::vector<std::string>& i
                        const std::string& option, bool folders_created) {
   if (out.empty()) throw InputError(fmt::format("{}: empty file name", option));
   struct stat st {};
-  const bool exists = ::stat(out.c_str(), &st) == 0;
+  bool exists = ::stat(out.c_str(), &st) == 0;
   if (!exists && errno == ELOOP)
     throw InputError(fmt::format("{} {}: is a loop of symbolic links", option, out));
+  if (!exists) {
+    // The file the path will name once its missing folders exist: `sub/../in.h5` is in.h5 even
+    // while `sub` is missing (granbeam-analyze creates it, and the rename then lands on in.h5).
+    std::error_code ec;
+    const std::filesystem::path resolved = std::filesystem::weakly_canonical(out, ec);
+    if (!ec) exists = ::stat(resolved.c_str(), &st) == 0;
+  }
   if (exists && !S_ISREG(st.st_mode))
     throw InputError(fmt::format("{} {}: is {}; refusing to replace it (outputs are regular files)",
                                  option, out, kind_of(st.st_mode)));
@@ -83,7 +90,8 @@ void check_output_path(const std::string& out, const std::vector<std::string>& i
     while (::stat(dir.c_str(), &sd) != 0 && errno == ENOENT && dir != "." && dir != "/")
       dir = folder_of(dir);
   if (::stat(dir.c_str(), &sd) != 0 || !S_ISDIR(sd.st_mode))
-    throw InputError(fmt::format("{}: output folder '{}' does not exist", out, dir));
+    throw InputError(fmt::format("{} {}: output folder '{}' does not exist{}", option, out, dir,
+                                 folders_created ? " (nor a folder above it)" : ""));
   // Writable: create and remove a probe beside it (the output goes there through a temporary
   // file and a rename).
   const std::string probe =

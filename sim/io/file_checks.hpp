@@ -13,10 +13,12 @@ namespace granbeam {
 void require_regular_input(const std::string& path, const std::string& what = "input");
 
 // Throws InputError naming `option` and the path when `out` is empty, is a directory or any
-// other non-regular file (a device, a FIFO, a socket), resolves to one of `inputs` (after
-// realpath, or the same device and inode: a hard link), lies in a folder that does not exist, or
-// cannot be written there (a probe file <out>.tmp.<pid> is created and removed).
-// With folders_created (granbeam-analyze's tables create missing parent folders) a missing
+// other non-regular file (a device, a FIFO, a socket), is one of `inputs` (the same device and
+// inode, links followed; when `out` does not exist yet, the file its weakly canonical path names,
+// so `sub/../in.h5` is in.h5 even while `sub` is missing), lies in a folder that does not exist,
+// or cannot be written there (a probe file `.<name>.probe.<pid>` is created in the folder and
+// removed).
+// With folders_created (granbeam-analyze's outputs create missing parent folders) a missing
 // folder is accepted when its nearest existing ancestor is a writable folder.
 void check_output_path(const std::string& out, const std::vector<std::string>& inputs,
                        const std::string& option = "--out", bool folders_created = false);
