@@ -70,9 +70,13 @@ int run(int argc, char** argv) {
   const std::string input = resume_path.empty() ? config_path : resume_path;
   require_regular_input(input, resume_path.empty() ? "--config" : "--resume");
   check_output_path(out_path, {input});
-  // Its checkpoints go beside it: they may replace the file resumed from, never a --config.
-  if (!config_path.empty())
-    check_output_path(sibling_path(out_path, "interrupted"), {config_path}, "--out's checkpoint");
+  // Its checkpoints go beside it: they may replace the file resumed from, never a --config (a
+  // resume checks the path too: a loop of links or a special file there is bad input).
+  const std::string interrupted = sibling_path(out_path, "interrupted");
+  check_output_path(
+      interrupted,
+      config_path.empty() ? std::vector<std::string>{} : std::vector<std::string>{config_path},
+      "--out's checkpoint");
   spdlog::set_level(spdlog::level::from_str(log_level));
   spdlog::set_pattern("[%H:%M:%S] %v");
   omp_set_num_threads(threads);
@@ -112,6 +116,15 @@ int run(int argc, char** argv) {
     spdlog::info("{}", resumed_note);
   } else {
     scene = load_scene_file(config_path, sets);
+    // The files the scene names (a LAMMPS data file) are inputs too: no output may replace them.
+    if (!scene.read_files.empty()) {
+      std::vector<std::string> inputs = scene.read_files;
+      inputs.push_back(config_path);
+      check_output_path(out_path, inputs);
+      check_output_path(interrupted, inputs, "--out's checkpoint");
+      check_output_path(sibling_path(out_path, "postmortem"), inputs, "--out's post-mortem file");
+    }
+    throw_if_interrupted("the set-up of the run");
     scene.simulation->initialize(scene.run.dt, scene.run.dt_override);
   }
   Simulation& sim = *scene.simulation;
@@ -134,10 +147,10 @@ int run(int argc, char** argv) {
     if (rs.bench) throw InputError("--until cannot be combined with a [bench] scene");
     stop_step = until_step(until, 0, 0.0, dt, end_step);
   }
-  const std::string interrupted = sibling_path(out_path, "interrupted");
+  std::error_code ec;
   const bool resumed_from_interrupted = !resume_path.empty() &&
-                                        std::filesystem::exists(interrupted) &&
-                                        std::filesystem::equivalent(resume_path, interrupted);
+                                        std::filesystem::exists(interrupted, ec) &&
+                                        std::filesystem::equivalent(resume_path, interrupted, ec);
   const long long output_every =
       rs.output_interval > 0.0 ? std::max(1LL, std::llround(rs.output_interval / dt)) : end_step;
 

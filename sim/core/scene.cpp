@@ -59,7 +59,7 @@ Vec3 unit_vector(const ConfigTable& t, const std::string& key) {
 }
 
 void read_particles(const ConfigTable& t, const MaterialTable& mats, ParticleArrays& p, Rng& rng,
-                    const std::string& base_dir) {
+                    const std::string& base_dir, std::vector<std::string>& read_files) {
   // An explicit particle, a generator, or both in the same table (TOML nests [particles.random]
   // into the last [[particles]] element).
   if (t.has("position")) {
@@ -95,6 +95,7 @@ void read_particles(const ConfigTable& t, const MaterialTable& mats, ParticleArr
     if (file.is_relative()) file = std::filesystem::path(base_dir) / file;
     const int m = material_index(mats, *g, "material");
     const LammpsData data = read_lammps_data(file.string());
+    read_files.push_back(file.string());
     const std::size_t first = p.size();
     for (const LammpsSphere& s : data.atoms)
       p.add(s.position, s.velocity, s.angular_velocity, 0.5 * s.diameter, mats.material(m).density,
@@ -196,10 +197,10 @@ Scene build_scene(Config& config, const std::string& base_dir, const State* rest
     state = *restored;
   } else if (root.is_array("particles")) {
     for (const ConfigTable& t : root.table_array("particles"))
-      read_particles(t, mats, state.particles, rng, base_dir);
+      read_particles(t, mats, state.particles, rng, base_dir, scene.read_files);
   } else if (auto t = root.table("particles")) {
     // `particles` as a plain table: [particles.random] and/or [particles.lammps_data].
-    read_particles(*t, mats, state.particles, rng, base_dir);
+    read_particles(*t, mats, state.particles, rng, base_dir, scene.read_files);
   }
   if (!restored) state.rng_state = rng.raw_state();
   for (std::size_t i = 0; i < state.particles.size(); ++i)

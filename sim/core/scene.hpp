@@ -33,6 +33,8 @@ struct Scene {
   RunSettings run;
   MaterialTable materials;
   std::vector<std::string> effect_names;
+  std::vector<std::string> read_files;  // files the scene itself names and that were read
+                                        // (a LAMMPS data file): inputs an output must not replace
   std::unique_ptr<Simulation> simulation;
 };
 

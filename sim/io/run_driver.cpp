@@ -78,6 +78,8 @@ DriveResult drive(Simulation& sim, const DriveOptions& o) {
     throw InputError(fmt::format("{}: the initial state is already unstable: {}",
                                  o.resumed_note.empty() ? o.output.config_source : o.resumed_note,
                                  *bad));
+  // A signal received during set-up stops here, before any file is created (exit 3).
+  if (o.signal_in_setup_stops) throw_if_interrupted("the set-up of the run");
   const auto t0 = std::chrono::steady_clock::now();
   const double cpu0 = process_cpu_seconds();
   TrajectoryWriter writer(o.out_path, sim, o.output);

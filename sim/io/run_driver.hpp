@@ -40,6 +40,9 @@ struct DriveOptions {
   // the stage is done before end_step (e.g. a target volume fraction reached).
   std::function<bool(Simulation&)> finished;
   long long check_interval = 100;
+  // A signal received before the writer is created stops with SetupInterrupted (exit 3, nothing
+  // written); false where an earlier phase wrote a file: the loop then checkpoints at once.
+  bool signal_in_setup_stops = true;
   // Frames at steps s with (s - frame_origin) % output_every == 0 (plus the first and last).
   long long frame_origin = 0;
   // Optional stage hooks: before every step; after every frame written; once before a complete

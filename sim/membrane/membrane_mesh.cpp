@@ -128,7 +128,9 @@ std::vector<std::uint32_t> mesh_edges(const std::vector<std::uint32_t>& tri) {
       const std::uint32_t a = tri[t + k], b = tri[t + (k + 1) % 3];
       e.emplace_back(std::min(a, b), std::max(a, b));
     }
+  throw_if_interrupted("the membrane mesh");
   std::sort(e.begin(), e.end());
+  throw_if_interrupted("the membrane mesh");
   e.erase(std::unique(e.begin(), e.end()), e.end());
   std::vector<std::uint32_t> out;
   out.reserve(2 * e.size());
@@ -146,6 +148,7 @@ MembraneState membrane_from_mesh(const TriangleMesh& mesh, double youngs_modulus
   m.mass.assign(nv, 0.0);
   m.fixed.assign(nv, 0);
   m.triangles = mesh.triangles;
+  throw_if_interrupted("the membrane mesh");
   m.edges = mesh_edges(mesh.triangles);
   const std::size_t ne = m.edge_count();
   // Area of the triangles adjacent to each edge, found by binary search in the sorted edges.
@@ -164,6 +167,7 @@ MembraneState membrane_from_mesh(const TriangleMesh& mesh, double youngs_modulus
     return l;
   };
   for (std::size_t t = 0; t + 2 < m.triangles.size(); t += 3) {
+    if ((t & 0x3ffff) == 0) throw_if_interrupted("the membrane mesh");
     const std::uint32_t v[3] = {m.triangles[t], m.triangles[t + 1], m.triangles[t + 2]};
     const double area = norm(area_vector(m.position[v[0]], m.position[v[1]], m.position[v[2]]));
     for (int k = 0; k < 3; ++k) {
@@ -180,6 +184,7 @@ MembraneState membrane_from_mesh(const TriangleMesh& mesh, double youngs_modulus
   }
   m.inv_mass.resize(nv);
   for (std::size_t i = 0; i < nv; ++i) m.inv_mass[i] = 1.0 / m.mass[i];
+  throw_if_interrupted("the membrane mesh");
   return m;
 }
 

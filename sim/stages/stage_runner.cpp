@@ -49,6 +49,9 @@ struct Args {
   int threads = 1;
   double until = -1.0;
   bool until_given = false;
+  // Set once a first phase (prepare's growth, bend's relaxation) has written its file: a signal
+  // in the next phase's set-up then checkpoints at its first step instead of stopping at once.
+  bool earlier_phase_written = false;
   double checkpoint_minutes = kDefaultCheckpointMinutes;
   std::string command_line;
   int periodic_checkpoints = 0;  // written by this process, over all scenes of the stage
@@ -213,6 +216,7 @@ StageRun run_scene(Scene& scene, const StageInfo& info, const BeamConfig& b, con
   for (const auto& n : scene.effect_names) o.output.radius_changes |= n == "radius_growth";
   o.finished = criterion(info.name, b, scene.resolved_toml, r.done);
   o.check_interval = info.name == "prepare.grow" ? 10 : 100;
+  o.signal_in_setup_stops = !a.earlier_phase_written;
   o.frame_origin = info.start_step;
   // prepare's growth writes an intermediate file; a signal checkpoint still goes to
   // <out stem>.interrupted.h5, continued with --out <out> (docs/stages.md).
@@ -374,8 +378,10 @@ int run(StageKind kind, int argc, char** argv) {
     check_output_path(sibling_path(a.out, suffix), fixed_inputs,
                       fmt::format("--out's {} file", suffix));
   const std::string interrupted = sibling_path(a.out, "interrupted");
-  const bool resumed_from_interrupted = !a.resume.empty() && std::filesystem::exists(interrupted) &&
-                                        std::filesystem::equivalent(a.resume, interrupted);
+  std::error_code ec;
+  const bool resumed_from_interrupted = !a.resume.empty() &&
+                                        std::filesystem::exists(interrupted, ec) &&
+                                        std::filesystem::equivalent(a.resume, interrupted, ec);
   spdlog::set_level(spdlog::level::from_str(a.log_level));
   spdlog::set_pattern("[%H:%M:%S] %v");
   omp_set_num_threads(a.threads);
@@ -428,6 +434,7 @@ int run(StageKind kind, int argc, char** argv) {
     info = read_stage_info(text, b.source);
     scene = load_scene_text(text, b.source, {}, ".", kind == StageKind::Prepare ? nullptr : &input);
     find_monitor(*scene.simulation)->attach(scene.simulation->effects());
+    throw_if_interrupted("the set-up of the stage");
     scene.simulation->initialize(std::nullopt, false);
   }
 
@@ -442,11 +449,14 @@ int run(StageKind kind, int argc, char** argv) {
         std::fprintf(stderr,
                      "%s: stopped during growth; checkpoint %s; continue with --resume %s\n",
                      name.c_str(), grow_out.c_str(), grow_out.c_str());
-      else
+      else {
+        // Known only once the growth ran: exit 2 like any bad config, no growth file left.
+        remove_output(grow_out);
         throw InputError(
             fmt::format("{}: phi_init = {} not reached within the growth time "
                         "(phi = {:.4f}): the packing jammed; lower grains.phi_init",
                         b.source, b.phi_init, volume_fraction(scene.simulation->state())));
+      }
       return kExitOk;
     }
     spdlog::info("prepare: phi = {:.6f} reached at t = {:.4g} s",
@@ -460,6 +470,7 @@ int run(StageKind kind, int argc, char** argv) {
     remove_output(grow_out);
     resumed_note.clear();
     a.resume.clear();
+    a.earlier_phase_written = true;
   }
   // bend runs two scenes: relaxation on the supports (no rods), then loading.
   if (info.name == "bend.relax") {
@@ -494,6 +505,7 @@ int run(StageKind kind, int argc, char** argv) {
     remove_output(relax_out);
     resumed_note.clear();
     a.resume.clear();
+    a.earlier_phase_written = true;
   }
   const StageRun r =
       run_scene(scene, info, b, a, a.out, resumed_note, a.resume, cost, a.periodic_checkpoints);
