@@ -67,9 +67,14 @@ void check_dat_tables(const std::vector<std::string>& paths) {
       throw InputError(
           fmt::format("{}: is an HDF5 file; strength-table reads friction-fit tables (.dat)", p));
     try {
-      (void)read_dat_table(p);
+      const DatTable d = read_dat_table(p);
+      // The notes strength-table reads as numbers.
+      for (const char* key :
+           {"E_p", "Y0", "Y0_stderr", "Yinf", "Yinf_stderr", "a", "a_stderr", "a_lower_bound"})
+        (void)d.note(key);
     } catch (const std::exception& e) {
-      throw InputError(fmt::format("{}: not a friction-fit table (.dat): {}", p, e.what()));
+      // The message names the file, the line (or note) and the token.
+      throw InputError(fmt::format("{} (not a friction-fit table, .dat)", e.what()));
     }
   }
 }

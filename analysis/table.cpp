@@ -5,11 +5,13 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <limits>
+#include <optional>
 #include <sstream>
 #include <stdexcept>
 
@@ -77,14 +79,31 @@ std::string DatTable::note_text(const std::string& key) const {
   return "";
 }
 
+namespace {
+
+// A whole token as a number ("NaN" as the tables write it), or nullopt: no prefix is taken
+// ("1.5x" is not 1.5), and a value out of double range is not a number either.
+std::optional<double> parse_number(const std::string& tok) {
+  if (tok == "NaN") return std::numeric_limits<double>::quiet_NaN();
+  double v = 0.0;
+  const char* end = tok.data() + tok.size();
+  const auto [ptr, ec] = std::from_chars(tok.data(), end, v);
+  if (ec != std::errc() || ptr != end) return std::nullopt;
+  return v;
+}
+
+}  // namespace
+
 double DatTable::note(const std::string& key) const {
   const std::string v = note_text(key);
   if (v.empty() || v.rfind("NaN", 0) == 0) return std::numeric_limits<double>::quiet_NaN();
-  try {
-    return std::stod(v);
-  } catch (const std::exception&) {
-    return std::numeric_limits<double>::quiet_NaN();
-  }
+  // "key = value unit": the value is the first word.
+  const std::string tok = v.substr(0, v.find(' '));
+  const std::optional<double> x = parse_number(tok);
+  if (!x)
+    throw std::runtime_error(
+        fmt::format("{}: note '{} = {}': '{}' is not a number", path, key, v, tok));
+  return *x;
 }
 
 std::vector<std::string> DatTable::inputs() const {
@@ -100,7 +119,9 @@ DatTable read_dat_table(const std::string& path) {
   DatTable d;
   d.path = path;
   std::string line;
+  std::size_t line_number = 0;
   while (std::getline(in, line)) {
+    ++line_number;
     if (line.empty()) continue;
     if (line[0] == '#') {
       d.header.push_back(line.size() > 2 ? line.substr(2) : "");
@@ -109,8 +130,13 @@ DatTable read_dat_table(const std::string& path) {
     std::istringstream s(line);
     std::vector<double> row;
     std::string tok;
-    while (s >> tok)
-      row.push_back(tok == "NaN" ? std::numeric_limits<double>::quiet_NaN() : std::stod(tok));
+    while (s >> tok) {
+      const std::optional<double> x = parse_number(tok);
+      if (!x)
+        throw std::runtime_error(
+            fmt::format("{}: line {}: '{}' is not a number", path, line_number, tok.substr(0, 40)));
+      row.push_back(*x);
+    }
     d.rows.push_back(std::move(row));
   }
   return d;

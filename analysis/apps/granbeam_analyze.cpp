@@ -1154,6 +1154,15 @@ int analyze(int argc, char** argv) {
     std::fprintf(stderr, "%s: error: %s\n", "granbeam-analyze", e.what());
     return 2;
   }
+  // An option given with an empty value (`--out ''`) is refused by name: an option not given is
+  // empty too, so the file checks below cannot tell the two apart.
+  for (const CLI::App* sub : app.get_subcommands())
+    for (const CLI::Option* o : sub->get_options())
+      if (o->count() > 0)
+        for (const std::string& v : o->results())
+          if (v.empty())
+            throw InputError(fmt::format("{} {} '': empty value (expected a file name or number)",
+                                         sub->get_name(), o->get_name()));
   {  // Files, numbers and memory before any work (argument_checks.hpp).
     std::vector<std::string> inputs = ins;
     if (!in.empty()) inputs.push_back(in);
