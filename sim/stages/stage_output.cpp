@@ -7,6 +7,7 @@
 
 #include <fmt/format.h>
 
+#include "sim/core/error.hpp"
 #include "sim/io/checkpoint.hpp"
 #include "sim/io/hdf5_util.hpp"
 #include "sim/io/xdmf.hpp"
@@ -161,30 +162,60 @@ void write_snapshots(hid_t file, const ContactSnapshots& c, double mu) {
   h5::write_doubles_checked(g, "overlap", {m}, c.overlap.data(), "m");
 }
 
+namespace {
+
+std::string file_name(hid_t file) {
+  const ssize_t len = H5Fget_name(file, nullptr, 0);
+  if (len <= 0) return "the file resumed from";
+  std::string name(static_cast<std::size_t>(len) + 1, '\0');
+  H5Fget_name(file, name.data(), name.size());
+  name.resize(static_cast<std::size_t>(len));
+  return name;
+}
+
+}  // namespace
+
 ContactSnapshots read_snapshots(hid_t file, long long frames) {
   ContactSnapshots c;
   if (!h5::exists(file, kGroup)) return c;
   const std::string g = kGroup;
-  const auto step = h5::read_i64s(file, g + "/step", {0});
-  const auto n = step.size();
-  const auto frame = h5::read_i64s(file, g + "/frame", {n});
-  std::size_t keep = 0;
-  while (keep < n && frame[keep] < frames) ++keep;
-  const auto offset = h5::read_i64s(file, g + "/offset", {n + 1});
-  const auto rows = static_cast<std::size_t>(offset[keep]);
-  const auto m = static_cast<hsize_t>(offset[n]);
-  c.step = slice(step, 0, keep);
-  c.frame = slice(frame, 0, keep);
-  c.time = slice(h5::read_doubles(file, g + "/time", {n}), 0, keep);
-  c.epsilon = slice(h5::read_doubles(file, g + "/epsilon", {n}), 0, keep);
-  c.sigma = slice(h5::read_doubles(file, g + "/sigma", {n}), 0, keep);
-  c.offset = slice(offset, 0, keep + 1);
-  c.pair = slice(h5::read_i64s(file, g + "/pair", {m, 2}), 0, 2 * rows);
-  c.normal_force = slice(h5::read_doubles(file, g + "/normal_force", {m}), 0, rows);
-  c.tangential_force = slice(h5::read_doubles(file, g + "/tangential_force", {m}), 0, rows);
-  c.coulomb_ratio = slice(h5::read_doubles(file, g + "/coulomb_ratio", {m}), 0, rows);
-  c.normal = slice(h5::read_doubles(file, g + "/normal", {m, 3}), 0, 3 * rows);
-  c.overlap = slice(h5::read_doubles(file, g + "/overlap", {m}), 0, rows);
+  // The snapshots continue into the resumed output: a damaged table is bad input named by file
+  // and dataset, and the offsets must index the contact rows that are there (slices below).
+  try {
+    const auto step = h5::read_i64s(file, g + "/step", {0});
+    const auto n = step.size();
+    const auto frame = h5::read_i64s(file, g + "/frame", {n});
+    std::size_t keep = 0;
+    while (keep < n && frame[keep] < frames) ++keep;
+    const auto offset = h5::read_i64s(file, g + "/offset", {n + 1});
+    const hsize_t m = h5::dataset_shape(file, g + "/normal_force").at(0);
+    if (offset.front() != 0 || offset.back() != static_cast<long long>(m))
+      throw InputError(
+          fmt::format("{}: {}/offset must run from 0 to the {} contact rows of {}/"
+                      "normal_force (it runs from {} to {})",
+                      file_name(file), g, m, g, offset.front(), offset.back()));
+    for (std::size_t k = 0; k < n; ++k)
+      if (offset[k + 1] < offset[k])
+        throw InputError(
+            fmt::format("{}: {}/offset decreases at snapshot {}", file_name(file), g, k));
+    const auto rows = static_cast<std::size_t>(offset[keep]);
+    c.step = slice(step, 0, keep);
+    c.frame = slice(frame, 0, keep);
+    c.time = slice(h5::read_doubles(file, g + "/time", {n}), 0, keep);
+    c.epsilon = slice(h5::read_doubles(file, g + "/epsilon", {n}), 0, keep);
+    c.sigma = slice(h5::read_doubles(file, g + "/sigma", {n}), 0, keep);
+    c.offset = slice(offset, 0, keep + 1);
+    c.pair = slice(h5::read_i64s(file, g + "/pair", {m, 2}), 0, 2 * rows);
+    c.normal_force = slice(h5::read_doubles(file, g + "/normal_force", {m}), 0, rows);
+    c.tangential_force = slice(h5::read_doubles(file, g + "/tangential_force", {m}), 0, rows);
+    c.coulomb_ratio = slice(h5::read_doubles(file, g + "/coulomb_ratio", {m}), 0, rows);
+    c.normal = slice(h5::read_doubles(file, g + "/normal", {m, 3}), 0, 3 * rows);
+    c.overlap = slice(h5::read_doubles(file, g + "/overlap", {m}), 0, rows);
+  } catch (const InputError&) {
+    throw;
+  } catch (const std::exception& e) {
+    throw InputError(fmt::format("{}: {}", file_name(file), e.what()));
+  }
   return c;
 }
 
