@@ -170,3 +170,47 @@ TEST(FuzzCli, Run_StoppedByUntil_IsInterruptedAndItsCheckpointGoesOnceResumedToT
   EXPECT_FALSE(fs::exists(d / "o.interrupted.h5.xdmf"));
   fs::remove_all(d);
 }
+
+// The files a scene names (a LAMMPS data file) are inputs: neither --out nor the files written
+// beside it may replace them.
+TEST(FuzzCli, Run_OutEqualToAFileTheSceneReads_IsRefusedBeforeAnyWork) {
+  const fs::path d = case_dir("out_is_scene_file");
+  fs::create_directories(d / "sub");
+  write_bytes(d / "g.data",
+              "LAMMPS data\n\n2 atoms\n1 atom types\n0 1 xlo xhi\n0 1 ylo yhi\n0 1 zlo zhi\n\n"
+              "Atoms # sphere\n\n1 1 0.002 2000 0.2 0.2 0.2\n2 1 0.002 2000 0.6 0.6 0.6\n");
+  fs::copy_file(d / "g.data", d / "o.interrupted.data");
+  write_bytes(d / "s.toml",
+              "[run]\nduration = 1e-4\n[materials.grain]\n[effects.contacts]\n"
+              "[particles.lammps_data]\nmaterial = \"grain\"\nfile = \"g.data\"\n");
+  write_bytes(d / "t.toml",
+              "[run]\nduration = 1e-4\n[materials.grain]\n[effects.contacts]\n"
+              "[particles.lammps_data]\nmaterial = \"grain\"\nfile = \"o.interrupted.data\"\n");
+  const std::string run = exe("granbeam-run") + " --log-level warn";
+  for (const std::string out : {"g.data", "./sub/../g.data"})
+    expect_clean_failure(d, run + " --config s.toml --out " + out, 2, {"--out", out, "g.data"},
+                         "--out " + out);
+  // --out o.data writes its checkpoints to o.interrupted.data.
+  expect_clean_failure(d, run + " --config t.toml --out o.data", 2,
+                       {"checkpoint", "o.interrupted.data", "input"}, "checkpoint over the data");
+  // The scene itself is fine: it runs.
+  const CommandResult r =
+      run_command("cd " + d.string() + " && " + run + " --config s.toml --out ok.h5");
+  EXPECT_EQ(r.code, 0) << r.output;
+  fs::remove_all(d);
+}
+
+// A resume checks the checkpoint path beside --out as well: a loop of links or a folder there is
+// bad input named by path, not a library error after the run.
+TEST(FuzzCli, Run_ResumeWithABadCheckpointPathBesideOut_IsRefusedNamingIt) {
+  const fs::path d = case_dir("resume_bad_interrupted");
+  copy_fixture("part.h5", d);
+  fs::create_symlink("loop_b", d / "o.interrupted.h5");
+  fs::create_symlink("o.interrupted.h5", d / "loop_b");
+  fs::create_directories(d / "p.interrupted.h5");
+  expect_clean_failure(d, exe("granbeam-run") + " --resume part.h5 --out o.h5", 2,
+                       {"o.interrupted.h5", "loop"}, "interrupted path is a loop");
+  expect_clean_failure(d, exe("granbeam-run") + " --resume part.h5 --out p.h5", 2,
+                       {"p.interrupted.h5", "directory"}, "interrupted path is a folder");
+  fs::remove_all(d);
+}

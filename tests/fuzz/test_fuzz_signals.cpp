@@ -47,6 +47,42 @@ TEST(FuzzSignals, SigtermDuringRandomPlacement_ExitsThreeAtOnceWithNothingWritte
   fs::remove_all(d);
 }
 
+// A membrane of ~6e5 vertices: its mesh, its springs (mesh_edges sorts ~2e6 edges) and the first
+// neighbour lists and forces take about a second. A signal in any of them stops with exit 3 and
+// nothing written; before, one after the mesh loop went unnoticed until the first step, which
+// wrote <out>.interrupted.h5.
+TEST(FuzzSignals, SigtermDuringMembraneSetUp_ExitsThreeWithNothingWritten) {
+  const fs::path d = case_dir("setup_signal_membrane");
+  write_bytes(d / "o.h5", "previous output\n");
+  const auto before = snapshot(d);
+  const std::string cmd = "cd " + d.string() + " && GRANBEAM_MEMORY_LIMIT=8G exec " +
+                          exe("granbeam-run") + " --config " + kScene +
+                          " --set membrane.edge_length=8e-5 --set run.duration=1e-9"
+                          " --out o.h5 > log.txt 2>&1";
+  const pid_t pid = ::fork();
+  ASSERT_GE(pid, 0);
+  if (pid == 0) {
+    ::execl("/bin/sh", "sh", "-c", cmd.c_str(), nullptr);
+    ::_exit(127);
+  }
+  std::this_thread::sleep_for(std::chrono::milliseconds(600));
+  const auto t0 = std::chrono::steady_clock::now();
+  ::kill(pid, SIGTERM);
+  int status = 0;
+  ::waitpid(pid, &status, 0);
+  const double waited =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const std::string log = read_bytes(d / "log.txt");
+  fs::remove(d / "log.txt");
+  ASSERT_TRUE(WIFEXITED(status)) << log;
+  EXPECT_EQ(WEXITSTATUS(status), 3) << log;
+  EXPECT_NE(log.find("SIGTERM received during"), std::string::npos) << log;
+  EXPECT_NE(log.find("nothing written"), std::string::npos) << log;
+  EXPECT_LT(waited, 3.0) << log;
+  EXPECT_EQ(snapshot(d), before) << log;
+  fs::remove_all(d);
+}
+
 TEST(FuzzSignals, DiskFullWhileWritingFrames_ExitsOneNamingTheFileAndLeavesNothing) {
   // A file-size limit makes writes fail as on a full disk (SIGXFSZ ignored: write() returns
   // EFBIG). Before: "HDF5 error: write frame" without the file, then SIGSEGV at exit.

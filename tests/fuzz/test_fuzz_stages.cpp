@@ -1,6 +1,13 @@
 // Fuzz family "stages": inputs and resumes of granbeam-prepare, -jam and -bend, and
 // granbeam-analyze's options and files.
+#include <fmt/ranges.h>
+
+#include <chrono>
+
+#include "sim/core/error.hpp"
 #include "sim/io/checkpoint.hpp"
+#include "sim/stages/stage_output.hpp"
+#include "tests/fuzz/edit_files.hpp"
 #include "tests/fuzz/fixtures.hpp"
 
 using namespace granbeam;
@@ -25,8 +32,33 @@ TEST(FuzzStages, OutEqualToInput_IsRefusedBeforeAnyWork) {
       {stage("jam", "--config b.toml --in p.interrupted.h5 --out p.h5"), "p.interrupted.h5"},
       {exe("granbeam-analyze") + " stress-strain --in j.h5 --out j.h5", "j.h5"},
       {exe("granbeam-analyze") + " coordination --in p.h5 --in j.h5 --out ./sub/../j.h5", "j.h5"},
-      {exe("granbeam-analyze") + " stress-strain --in j.h5 --out x.dat --summary j.h5", "j.h5"}};
+      {exe("granbeam-analyze") + " stress-strain --in j.h5 --out x.dat --summary j.h5", "j.h5"},
+      // Through a folder that does not exist: granbeam-analyze would create `missing`, and the
+      // rename would then land on the input.
+      {exe("granbeam-analyze") + " voronoi --in j.h5 --out missing/../j.h5", "j.h5"},
+      {exe("granbeam-analyze") + " coordination --in j.h5 --out missing/deeper/../../j.h5", "j.h5"},
+      {stage("jam", "--config b.toml --in p.h5 --out missing/../p.h5"), "p.h5"}};
   for (const auto& [cmd, file] : cases) expect_clean_failure(d, cmd, 2, {file, "input"}, cmd);
+  fs::remove_all(d);
+}
+
+// A missing output folder: the stages and granbeam-run refuse it by name before any work;
+// granbeam-analyze creates the folders of its tables (docs/checkpoint-format.md, "Crash safety").
+TEST(FuzzStages, MissingOutputFolder_IsRefusedByTheStagesAndCreatedByAnalyze) {
+  const fs::path d = case_dir("stage_out_missing_folder");
+  copy_fixture("packing.h5", d, "p.h5");
+  copy_fixture("jammed.h5", d, "j.h5");
+  fs::copy_file(kTinyBeam, d / "b.toml");
+  expect_clean_failure(d, stage("jam", "--config b.toml --in p.h5 --out missing/j2.h5"), 2,
+                       {"--out", "missing", "does not exist"}, "jam into a missing folder");
+  expect_clean_failure(d, stage("prepare", "--config b.toml --out missing/p2.h5"), 2,
+                       {"--out", "missing", "does not exist"}, "prepare into a missing folder");
+  expect_clean_failure(d, exe("granbeam-run") + " --config b.toml --out missing/r.h5", 2,
+                       {"--out", "missing", "does not exist"}, "run into a missing folder");
+  const CommandResult r = run_command("cd " + d.string() + " && " + exe("granbeam-analyze") +
+                                      " coordination --in j.h5 --out new/t.dat");
+  EXPECT_EQ(r.code, 0) << r.output;
+  EXPECT_TRUE(fs::is_regular_file(d / "new" / "t.dat"));
   fs::remove_all(d);
 }
 
@@ -105,5 +137,88 @@ TEST(FuzzStages, Analyze_OptionsOutOfRange_AreRefusedNamingTheOption) {
   expect_clean_failure(
       d, "env GRANBEAM_MEMORY_LIMIT=1M " + a + " displacement --in j.h5 --out t.dat --spacing 0.05",
       2, {"displacement", "needs an estimated"}, "memory limit");
+  fs::remove_all(d);
+}
+
+// An output option given with an empty value is refused by name before the analysis runs (an
+// option not given is empty as well: the count of the option tells them apart).
+TEST(FuzzStages, Analyze_OutputOptionGivenEmpty_IsRefusedByNameBeforeAnyWork) {
+  const fs::path d = case_dir("analyze_empty_out");
+  copy_fixture("jammed.h5", d, "j.h5");
+  const std::string a = exe("granbeam-analyze");
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"voronoi --in j.h5 --out ''", "--out"},
+      {"coordination --in j.h5 --out ''", "--out"},
+      {"beam-properties --in j.h5 --markdown ''", "--markdown"},
+      {"stress-strain --in j.h5 --out t.dat --summary ''", "--summary"},
+      {"d2min --in j.h5 --out t.dat --autocorrelation ''", "--autocorrelation"},
+  };
+  for (const auto& [args, option] : cases) {
+    const auto t0 = std::chrono::steady_clock::now();
+    expect_clean_failure(d, a + " " + args, 2, {option, "empty"}, args);
+    EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), 5.0)
+        << args << ": refused only after the analysis";
+  }
+  fs::remove_all(d);
+}
+
+// A malformed friction-fit table: the message names the file, the line (or note) and the token,
+// never the library call that failed.
+TEST(FuzzStages, StrengthTable_MalformedDat_IsRefusedNamingFileLineAndToken) {
+  const fs::path d = case_dir("strength_bad_dat");
+  const std::string head = "# friction-fit\n# E_p = 1e7 Pa\n# Y0 = 2e4 Pa\n";
+  write_bytes(d / "bad.dat", head + "0.1 2.5\n0.2 abc\n");
+  write_bytes(d / "prefix.dat", head + "0.1 2.5x\n");
+  write_bytes(d / "note.dat", "# friction-fit\n# E_p = ten Pa\n# Y0 = 2e4 Pa\n0.1 2.5\n");
+  write_bytes(d / "t.md", "previous table\n");
+  const std::string a = exe("granbeam-analyze") + " strength-table --markdown t.md --in ";
+  expect_clean_failure(d, a + "bad.dat", 2, {"bad.dat", "line 5", "'abc'"}, "bad token");
+  expect_clean_failure(d, a + "prefix.dat", 2, {"prefix.dat", "line 4", "'2.5x'"},
+                       "number with a tail");
+  expect_clean_failure(d, a + "note.dat", 2, {"note.dat", "E_p", "'ten'"}, "bad note");
+  fs::remove_all(d);
+}
+
+// Bend's --resume carries the contact snapshots of the file resumed from into its output: the
+// offsets into the contact rows are checked (from 0, never decreasing, ending at the row count)
+// before they slice anything. (A unit-level case: no bend checkpoint among the fixtures.)
+TEST(FuzzStages, BendResume_ContactSnapshotOffsetsOutOfRange_AreBadInputNamingTheDataset) {
+  const fs::path d = case_dir("snapshot_offsets");
+  ContactSnapshots c;
+  c.step = {10, 20};
+  c.frame = {1, 2};
+  c.time = {1e-3, 2e-3};
+  c.epsilon = {1e-4, 2e-4};
+  c.sigma = {1.0, 2.0};
+  c.offset = {0, 1, 3};
+  c.pair = {0, 1, 0, 2, 1, 2};
+  c.normal_force = {1.0, 2.0, 3.0};
+  c.tangential_force = {0.1, 0.2, 0.3};
+  c.coulomb_ratio = {0.1, 0.2, 0.3};
+  c.overlap = {1e-6, 2e-6, 3e-6};
+  c.normal = {1, 0, 0, 0, 1, 0, 0, 0, 1};
+  const fs::path file = d / "bend_part.h5";
+  {
+    h5::Id f(H5Fcreate(file.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT));
+    write_snapshots(f, c, 0.5);
+  }
+  auto read = [&] {
+    h5::Id f(H5Fopen(file.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT));
+    return read_snapshots(f, 3);
+  };
+  EXPECT_EQ(read().normal_force.size(), 3u);
+  const std::vector<std::vector<long long>> bad = {
+      {0, 100, 3}, {0, 2, 1}, {0, 1, 1000000}, {-5, 1, 3}, {0, -9000000000, 3}};
+  for (const auto& offset : bad) {
+    replace_dataset(file, "/contacts/grains/offset", offset, {3}, H5T_STD_I64LE, H5T_NATIVE_LLONG);
+    try {
+      (void)read();
+      ADD_FAILURE() << "offsets " << fmt::format("{}", fmt::join(offset, ", ")) << " accepted";
+    } catch (const InputError& e) {
+      const std::string what = e.what();
+      EXPECT_NE(what.find("bend_part.h5"), std::string::npos) << what;
+      EXPECT_NE(what.find("/contacts/grains/offset"), std::string::npos) << what;
+    }
+  }
   fs::remove_all(d);
 }
