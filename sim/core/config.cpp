@@ -19,7 +19,33 @@ bool is_index(const std::string& s) {
   return !s.empty() && s.find_first_not_of("0123456789") == std::string::npos;
 }
 
+ConfigKeyRecorder* active_recorder = nullptr;
+
 }  // namespace
+
+ConfigKeyRecorder::ConfigKeyRecorder() : previous_(active_recorder) {
+  active_recorder = this;
+}
+
+ConfigKeyRecorder::~ConfigKeyRecorder() {
+  active_recorder = previous_;
+}
+
+void ConfigKeyRecorder::record(const std::string& path, const char* kind, bool present, double lo,
+                               double hi) {
+  auto [it, fresh] = keys_.try_emplace(path);
+  ConfigKeyUse& u = it->second;
+  if (fresh || (u.kind == "query" && std::string(kind) != "query")) {
+    u.kind = kind;
+    u.lo = lo;
+    u.hi = hi;
+  }
+  u.present = u.present || present;
+}
+
+void ConfigTable::record(const std::string& key, const char* kind, double lo, double hi) const {
+  if (active_recorder) active_recorder->record(key_path(key), kind, t_->contains(key), lo, hi);
+}
 
 std::vector<std::string> split_dotted(const std::string& key) {
   std::vector<std::string> parts;
@@ -51,6 +77,7 @@ const toml::node* ConfigTable::get(const std::string& key) const {
 }
 
 bool ConfigTable::has(const std::string& key) const {
+  record(key, "query");
   return t_->contains(key);
 }
 
@@ -59,11 +86,13 @@ void ConfigTable::note(const std::string& key, const std::string& value) const {
 }
 
 bool ConfigTable::is_array(const std::string& key) const {
+  record(key, "query");
   const toml::node* n = t_->get(key);
   return n && n->is_array();
 }
 
 double ConfigTable::number(const std::string& key, double lo, double hi, const char* unit) const {
+  record(key, "number", lo, hi);
   const toml::node* n = get(key);
   if (!n) fail(key, fmt::format("missing (a number in {})", unit));
   double v;
@@ -80,6 +109,7 @@ double ConfigTable::number(const std::string& key, double lo, double hi, const c
 
 double ConfigTable::number(const std::string& key, double fallback, double lo, double hi,
                            const char* unit) const {
+  record(key, "number", lo, hi);
   if (has(key)) return number(key, lo, hi, unit);
   note(key, fmt::format("{:.17g}", fallback));
   return fallback;
@@ -87,6 +117,7 @@ double ConfigTable::number(const std::string& key, double fallback, double lo, d
 
 std::int64_t ConfigTable::integer(const std::string& key, std::int64_t fallback, std::int64_t lo,
                                   std::int64_t hi) const {
+  record(key, "integer", static_cast<double>(lo), static_cast<double>(hi));
   const toml::node* n = get(key);
   std::int64_t v = fallback;
   if (n) {
@@ -99,6 +130,7 @@ std::int64_t ConfigTable::integer(const std::string& key, std::int64_t fallback,
 }
 
 bool ConfigTable::boolean(const std::string& key, bool fallback) const {
+  record(key, "boolean");
   const toml::node* n = get(key);
   bool v = fallback;
   if (n) {
@@ -110,6 +142,7 @@ bool ConfigTable::boolean(const std::string& key, bool fallback) const {
 }
 
 std::string ConfigTable::string(const std::string& key, const std::string& fallback) const {
+  record(key, "string");
   const toml::node* n = get(key);
   std::string v = fallback;
   if (n) {
@@ -123,11 +156,13 @@ std::string ConfigTable::string(const std::string& key, const std::string& fallb
 }
 
 std::string ConfigTable::string(const std::string& key) const {
+  record(key, "string");
   if (!has(key)) fail(key, "missing (a string)");
   return string(key, "");
 }
 
 std::vector<double> ConfigTable::numbers(const std::string& key, std::size_t count) const {
+  record(key, "numbers");
   const toml::node* n = get(key);
   if (!n) fail(key, fmt::format("missing (an array of {} numbers)", count));
   const toml::array* a = n->as_array();
@@ -144,6 +179,7 @@ std::vector<double> ConfigTable::numbers(const std::string& key, std::size_t cou
 }
 
 std::vector<std::string> ConfigTable::strings(const std::string& key) const {
+  record(key, "strings");
   const toml::node* n = get(key);
   const toml::array* a = n ? n->as_array() : nullptr;
   if (!a) fail(key, "expected an array of strings");
@@ -156,11 +192,13 @@ std::vector<std::string> ConfigTable::strings(const std::string& key) const {
 }
 
 Vec3 ConfigTable::vec3(const std::string& key) const {
+  record(key, "vec3");
   const auto v = numbers(key, 3);
   return {v[0], v[1], v[2]};
 }
 
 Vec3 ConfigTable::vec3(const std::string& key, const Vec3& fallback) const {
+  record(key, "vec3");
   if (has(key)) return vec3(key);
   note(key, fmt::format("[{:.17g}, {:.17g}, {:.17g}]", fallback.x, fallback.y, fallback.z));
   return fallback;
@@ -168,6 +206,7 @@ Vec3 ConfigTable::vec3(const std::string& key, const Vec3& fallback) const {
 
 std::optional<double> ConfigTable::number_or_auto(const std::string& key, double lo, double hi,
                                                   const char* unit) const {
+  record(key, "number_or_auto", lo, hi);
   if (!has(key)) {
     note(key, "\"auto\"");
     return std::nullopt;
@@ -182,6 +221,7 @@ std::optional<double> ConfigTable::number_or_auto(const std::string& key, double
 }
 
 void ConfigTable::skip(const std::string& key) const {
+  record(key, "skip");
   const toml::node* n = get(key);
   if (!n) return;
   std::function<void(const toml::node&, const std::string&)> mark = [&](const toml::node& x,
@@ -197,6 +237,7 @@ void ConfigTable::skip(const std::string& key) const {
 }
 
 std::optional<ConfigTable> ConfigTable::table(const std::string& key) const {
+  record(key, "table");
   const toml::node* n = get(key);
   if (!n) return std::nullopt;
   const toml::table* t = n->as_table();
@@ -205,6 +246,7 @@ std::optional<ConfigTable> ConfigTable::table(const std::string& key) const {
 }
 
 std::vector<ConfigTable> ConfigTable::table_array(const std::string& key) const {
+  record(key, "table_array");
   std::vector<ConfigTable> out;
   const toml::node* n = get(key);
   if (!n) return out;

@@ -2,6 +2,7 @@
 // Checked access to a TOML config: every key read is recorded, so unknown keys (typos) are
 // reported with their full dotted name and the file; values are range-checked with units.
 #include <cstdint>
+#include <limits>
 #include <map>
 #include <optional>
 #include <set>
@@ -16,6 +17,36 @@ namespace granbeam {
 
 // "a.b.c" -> {"a", "b", "c"} (empty parts kept: callers check them).
 std::vector<std::string> split_dotted(const std::string& key);
+
+// What a reader asked of one key: the accessor ("number", "integer", "boolean", "string",
+// "vec3", "numbers", "strings", "number_or_auto", "table", "table_array", "skip", or "query" for
+// has()/is_array() alone), whether the key was present, and the accessor's plausible range
+// (NaN where it has none).
+struct ConfigKeyUse {
+  std::string kind;
+  bool present = false;
+  double lo = std::numeric_limits<double>::quiet_NaN();
+  double hi = std::numeric_limits<double>::quiet_NaN();
+};
+
+// Opt-in record of every key the readers ask for, present or absent, by dotted path (array
+// elements by index: walls.cylinder.0.radius). While one exists it is the process's recorder
+// (the newest, if nested); with none, lookups record nothing and cost one pointer test. Not
+// thread-safe: readers run on one thread. The fuzz suite draws its keys from it.
+class ConfigKeyRecorder {
+ public:
+  ConfigKeyRecorder();
+  ~ConfigKeyRecorder();
+  ConfigKeyRecorder(const ConfigKeyRecorder&) = delete;
+  ConfigKeyRecorder& operator=(const ConfigKeyRecorder&) = delete;
+  const std::map<std::string, ConfigKeyUse>& keys() const { return keys_; }
+  // The first kind other than "query" wins; present is true once any lookup found the key.
+  void record(const std::string& path, const char* kind, bool present, double lo, double hi);
+
+ private:
+  std::map<std::string, ConfigKeyUse> keys_;
+  ConfigKeyRecorder* previous_;
+};
 
 class ConfigTable {
  public:
@@ -62,6 +93,10 @@ class ConfigTable {
  private:
   const toml::node* get(const std::string& key) const;
   void note(const std::string& key, const std::string& value) const;
+  // Tells the active ConfigKeyRecorder, if any, that `key` was asked for.
+  void record(const std::string& key, const char* kind,
+              double lo = std::numeric_limits<double>::quiet_NaN(),
+              double hi = std::numeric_limits<double>::quiet_NaN()) const;
   const toml::table* t_;
   std::string path_, source_;
   std::set<std::string>* used_;

@@ -80,3 +80,28 @@ TEST(Config, UnknownMaterialReference_IsRejected) {
   const std::string err = error_of(kMinimal, {"particles.0.material=\"sand\""});
   EXPECT_NE(err.find("unknown material 'sand'"), std::string::npos) << err;
 }
+
+TEST(Config, KeyRecorder_RecordsEveryKeyAskedForWithKindPresenceAndRange_OnlyWhileItExists) {
+  const std::string before = test_support::scene_from(kMinimal).effective_config;
+  std::map<std::string, ConfigKeyUse> keys;
+  {
+    ConfigKeyRecorder rec;
+    EXPECT_EQ(test_support::scene_from(kMinimal).effective_config, before);  // same reading
+    keys = rec.keys();
+  }
+  ASSERT_TRUE(keys.count("run.duration"));
+  EXPECT_EQ(keys["run.duration"].kind, "number");
+  EXPECT_TRUE(keys["run.duration"].present);
+  EXPECT_EQ(keys["run.duration"].hi, 1.0e6);
+  ASSERT_TRUE(keys.count("run.max_speed"));  // absent, read with its default
+  EXPECT_FALSE(keys["run.max_speed"].present);
+  EXPECT_EQ(keys["run.seed"].kind, "integer");
+  EXPECT_EQ(keys["particles.0.position"].kind, "vec3");  // array elements by index
+  EXPECT_EQ(keys["particles.0.material"].kind, "string");
+  EXPECT_EQ(keys["walls"].kind, "table");
+  EXPECT_FALSE(keys["walls"].present);
+  // Without a recorder nothing is recorded (a new one starts empty).
+  test_support::scene_from(kMinimal);
+  ConfigKeyRecorder later;
+  EXPECT_TRUE(later.keys().empty());
+}
