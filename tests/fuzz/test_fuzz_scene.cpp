@@ -1,12 +1,23 @@
 // Fuzz family "scene" and "beam": every key the readers know, given an out-of-range value, is
-// refused naming it (the keys are those of the readers' own tables: a scene output's
-// /parameters/config_effective, every key of the fuzz beam), plus the inputs that ran with
-// nonsense before (vanishing radii, a spin of 1e300 rad/s, a fractional vertex index, LAMMPS
-// files with absurd diameters or repeated ids, a membrane of millions of vertices).
+// refused naming it. The keys are those the readers themselves ask for (ConfigKeyRecorder, with
+// the readers run in this process): the beam reader on the fuzz beam, the scene reader on the
+// membrane scene, on the stage scenes of the fuzz beam (prepare's growth and relaxation, jam,
+// bend's relaxation and loading) and on a scene of the remaining inputs (explicit particles, a
+// LAMMPS file, gravity, a fixed membrane region, a moving plane, a finite cylinder, [bench]).
+// Plus the inputs that ran with nonsense before (vanishing radii, a spin of 1e300 rad/s, a
+// fractional vertex index, LAMMPS files with absurd diameters or repeated ids, a membrane of
+// millions of vertices).
+#include <functional>
+#include <regex>
+#include <set>
 #include <sstream>
 
 #include <toml++/toml.h>
 
+#include "sim/core/config.hpp"
+#include "sim/core/scene.hpp"
+#include "sim/stages/beam_config.hpp"
+#include "sim/stages/stage_scenes.hpp"
 #include "tests/fuzz/fixtures.hpp"
 
 using namespace granbeam;
@@ -14,8 +25,11 @@ using namespace granbeam::fuzz;
 
 namespace {
 
-// Values no reader may accept, whatever the key's type and range.
+// Values no reader may accept, whatever the key's type and range: a number where a string,
+// boolean, array or table is expected, and outside every range otherwise.
 const std::vector<std::string> kBadValues = {"nan", "inf", "-inf", "1e300", "-1e300"};
+
+using KeyUses = std::map<std::string, ConfigKeyUse>;
 
 std::string effective_config(const fs::path& file) {
   H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
@@ -23,66 +37,209 @@ std::string effective_config(const fs::path& file) {
   return h5::read_string_dataset(f, "/parameters/config_effective");
 }
 
-std::string leaf(const std::string& key) {
-  return key.substr(key.rfind('.') + 1);
+// The keys `read` asks for (it must succeed: the input is a valid one).
+KeyUses recorded_keys(const std::function<void()>& read, const std::string& what) {
+  ConfigKeyRecorder rec;
+  try {
+    read();
+  } catch (const std::exception& e) {
+    ADD_FAILURE() << what << " does not read: " << e.what();
+  }
+  return rec.keys();
 }
 
-// Dotted keys of every leaf of a TOML table (arrays count as leaves).
-void leaves(const toml::table& t, const std::string& prefix, std::vector<std::string>& out) {
-  for (const auto& [k, v] : t) {
-    const std::string key =
-        prefix.empty() ? std::string(k.str()) : prefix + "." + std::string(k.str());
-    if (const toml::table* sub = v.as_table())
-      leaves(*sub, key, out);
-    else
-      out.push_back(key);
+// walls.plane.3.point -> walls.plane.#.point: one pattern per reader key, whatever the element.
+std::string pattern(const std::string& key) {
+  static const std::regex index(R"((^|\.)[0-9]+(\.|$))");
+  std::string p = key, prev;
+  while (p != prev) {
+    prev = p;
+    p = std::regex_replace(p, index, "$1#$2");
   }
+  return p;
+}
+
+// `text` with `key` (dotted) set to the bare TOML `value`, tables created as needed.
+std::string with_value(const std::string& text, const std::string& key, const std::string& value) {
+  toml::table t = toml::parse(text);
+  const std::vector<std::string> parts = split_dotted(key);
+  toml::table* cur = &t;
+  for (std::size_t i = 0; i + 1 < parts.size(); ++i) {
+    if (!cur->contains(parts[i])) cur->insert(parts[i], toml::table{});
+    cur = (*cur)[parts[i]].as_table();
+    if (!cur) throw std::runtime_error(key + ": not a table path");
+  }
+  cur->insert_or_assign(parts.back(), toml::value<std::string>("FUZZVALUE"));
+  std::ostringstream os;
+  os << t;
+  std::string out = os.str();
+  // The placeholder string (with its quotes) becomes the bare value: nan, inf, 1e300, ...
+  const std::size_t at = out.find("FUZZVALUE");
+  if (at == std::string::npos || at == 0) throw std::runtime_error(key + ": placeholder lost");
+  return out.replace(at - 1, 11, value);
 }
 
 }  // namespace
 
 TEST(FuzzScene, EveryKeyOfTheSceneReaders_WithAnOutOfRangeValue_IsRefusedNamingTheKey) {
-  std::istringstream lines(effective_config(fixtures() / "run.h5"));
-  std::vector<std::string> keys;
-  for (std::string line; std::getline(lines, line);)
-    if (const std::size_t eq = line.find(" = "); eq != std::string::npos)
-      keys.push_back(line.substr(0, eq));
-  ASSERT_GT(keys.size(), 40u);
   const fs::path d = case_dir("scene_keys");
   write_bytes(d / "prev.h5", "previous output\n");
+  // The stage scenes of the fuzz beam, each with the grains of prepare's growth (the stages
+  // give them from the previous stage's state), so that granbeam-run builds them alone.
+  const BeamConfig b = read_beam_config_file(kTinyBeam);
+  LoadedCheckpoint packing = read_checkpoint((fixtures() / "packing.h5").string());
+  State jammed = read_checkpoint((fixtures() / "jammed.h5").string()).state;
+  const std::string grow = prepare_grow_scene(b);
+  const std::string grains = grow.substr(grow.find("[particles.random]"));
+  std::vector<std::pair<std::string, std::string>> texts = {{"grow.toml", grow}};
+  {
+    State s = packing.state;
+    texts.emplace_back("relax.toml", prepare_relax_scene(b, s, packing.state.step) + grains);
+  }
+  texts.emplace_back("jam.toml", jam_scene(b, packing.state) + grains);
+  texts.emplace_back("bend_relax.toml", bend_relax_scene(b, jammed) + grains);
+  texts.emplace_back("bend.toml", bend_scene(b, jammed) + grains);
+  // The inputs no stage scene has.
+  write_bytes(d / "ok.data",
+              "LAMMPS data\n\n1 atoms\n1 atom types\n0 1 xlo xhi\n0 1 ylo yhi\n0 1 zlo zhi\n\n"
+              "Atoms # sphere\n\n1 1 0.002 2000 0.2 0.2 0.5\n");
+  texts.emplace_back("extras.toml", R"([run]
+duration = 1e-4
+[bench]
+warmup_steps = 1
+timed_steps = 1
+[materials.grain]
+[effects.contacts]
+[effects.gravity]
+acceleration = [0.0, 0.0, -9.81]
+[[particles]]
+material = "grain"
+radius = 1e-3
+position = [0.5, 0.5, 0.5]
+velocity = [0.0, 0.0, 0.0]
+angular_velocity = [0.0, 0.0, 0.0]
+[[particles]]
+[particles.lammps_data]
+material = "grain"
+file = "ok.data"
+[membrane]
+centre = [0.5, 0.5, 0.5]
+size = [0.4, 0.4, 0.4]
+edge_length = 0.1
+material = "grain"
+[[membrane.fixed]]
+box_min = [0.0, 0.0, 0.0]
+box_max = [1.0, 1.0, 0.31]
+[[walls.plane]]
+point = [0.0, 0.0, 0.0]
+normal = [0.0, 0.0, 1.0]
+velocity = [0.0, 0.0, 1e-3]
+material = "grain"
+[[walls.cylinder]]
+point = [0.5, 0.5, 0.9]
+axis = [0.0, 1.0, 0.0]
+radius = 0.01
+length = 0.1
+side = "outside"
+material = "grain"
+)");
+  struct Source {
+    std::string file;     // named in every refusal
+    std::string command;  // granbeam-run on it, without --set
+    KeyUses keys;
+  };
+  std::vector<Source> sources;
+  sources.push_back(
+      {"membrane_jamming.toml", scene_run("--out prev.h5"),
+       recorded_keys(
+           [] {
+             load_scene_file(kScene, {"run.duration=2e-3", "run.output_interval=2.5e-4"});
+           },
+           kScene)});
+  for (const auto& [name, text] : texts) {
+    write_bytes(d / name, text);
+    const std::string path = (d / name).string();
+    sources.push_back(
+        {name, exe("granbeam-run") + " --log-level warn --config " + name + " --out prev.h5",
+         recorded_keys([&] { load_scene_file(path); }, name)});
+  }
+  // One key per reader key (pattern), fuzzed on the first scene that holds it, else the first
+  // that asks for it; [stage] is skipped by the reader (the stages' own record).
+  std::map<std::string, std::pair<const Source*, std::string>> chosen;
+  std::set<std::string> switches;
+  for (const Source& src : sources)
+    for (const auto& [key, use] : src.keys) {
+      if (use.kind == "skip") continue;
+      // A key only tested for presence, and absent: a switch whose table needs other keys.
+      if (use.kind == "query" && !use.present) {
+        switches.insert(key);
+        continue;
+      }
+      auto it = chosen.find(pattern(key));
+      if (it == chosen.end())
+        chosen.emplace(pattern(key), std::make_pair(&src, key));
+      else if (use.present && !it->second.first->keys.at(it->second.second).present)
+        it->second = {&src, key};
+    }
+  // The keys the membrane scene's effective config lists (the former source) are all among them.
+  {
+    std::istringstream lines(effective_config(fixtures() / "run.h5"));
+    for (std::string line; std::getline(lines, line);)
+      if (const std::size_t eq = line.find(" = "); eq != std::string::npos) {
+        EXPECT_TRUE(chosen.count(pattern(line.substr(0, eq)))) << line;
+      }
+  }
+  for (const char* k :
+       {"walls.cylinder.#.velocity_ramp_time", "walls.cylinder.#.velocity_ramp_start",
+        "particles.#.lammps_data.file", "effects.beam_monitor.deflection_vertices",
+        "walls.plane.#.servo.gain", "bench.timed_steps", "membrane.fixed.#.box_max"})
+    EXPECT_TRUE(chosen.count(k)) << k;
+  EXPECT_GT(chosen.size(), 140u);
+  // The presence tests no scene answers with the key present: only `position` of a plain
+  // [particles] table (the same reader fuzzes it as particles.#.position). Another one needs a
+  // scene above that holds it.
+  for (const std::string& k : switches)
+    if (!chosen.count(pattern(k))) {
+      EXPECT_EQ(k, "particles.position") << "not fuzzed";
+    }
   std::mt19937 rng(kSeed);
-  for (const std::string& key : keys) {
+  for (const auto& [p, where] : chosen) {
+    const auto& [src, key] = where;
     const std::string value = kBadValues[rng() % kBadValues.size()];
-    expect_clean_failure(d, scene_run("--out prev.h5 --set " + key + "=" + value), 2, {leaf(key)},
-                         key + " = " + value);
+    expect_clean_failure(d, src->command + " --set " + key + "=" + value, 2, {src->file, key},
+                         src->file + ": " + key + " = " + value);
   }
   fs::remove_all(d);
 }
 
 TEST(FuzzScene, EveryKeyOfTheBeamReaders_WithAnOutOfRangeValue_IsRefusedNamingTheKey) {
-  const toml::table beam = toml::parse_file(kTinyBeam);
-  std::vector<std::string> keys;
-  leaves(beam, "", keys);
-  ASSERT_GT(keys.size(), 20u);
+  // The beam reader on the fuzz beam, each optional table it asks for and misses added (empty)
+  // until it asks for nothing new: then every key it reads is known.
+  std::string beam = read_bytes(kTinyBeam);
+  KeyUses keys;
+  for (int round = 0; round < 10; ++round) {
+    keys = recorded_keys([&] { read_beam_config_text(beam, "tiny_beam.toml"); }, "tiny_beam.toml");
+    bool added = false;
+    for (const auto& [key, use] : keys)
+      if (use.kind == "table" && !use.present) {
+        beam += "\n[" + key + "]\n";
+        added = true;
+      }
+    if (!added) break;
+  }
+  for (const char* k : {"bend.loading_ramp_time", "bend.rod_positions", "bend.cyclic_epsilon",
+                        "tools.youngs_modulus", "grains.count", "run.output_interval"})
+    EXPECT_TRUE(keys.count(k)) << k;
+  EXPECT_GT(keys.size(), 60u);
   const fs::path d = case_dir("beam_keys");
   write_bytes(d / "prev.h5", "previous output\n");
   std::mt19937 rng(kSeed + 1);
-  for (const std::string& key : keys) {
+  // granbeam-prepare reads the whole beam file (every stage's keys) before anything else.
+  for (const auto& [key, use] : keys) {
     const std::string value = kBadValues[rng() % kBadValues.size()];
-    toml::table t = beam;
-    const std::size_t dot = key.find('.');
-    t[key.substr(0, dot)].as_table()->insert_or_assign(key.substr(dot + 1),
-                                                       toml::value<std::string>("FUZZVALUE"));
-    std::ostringstream os;
-    os << t;
-    std::string text = os.str();
-    // The placeholder string (with its quotes) becomes the bare value: nan, inf, 1e300, ...
-    const std::size_t at = text.find("FUZZVALUE");
-    ASSERT_NE(at, std::string::npos) << text;
-    text.replace(at - 1, 11, value);
-    write_bytes(d / "b.toml", text);
-    expect_clean_failure(d, stage("prepare", "--config b.toml --out prev.h5"), 2,
-                         {"b.toml", leaf(key)}, key + " = " + value);
+    write_bytes(d / "b.toml", with_value(beam, key, value));
+    expect_clean_failure(d, stage("prepare", "--config b.toml --out prev.h5"), 2, {"b.toml", key},
+                         key + " (" + use.kind + ") = " + value);
   }
   fs::remove_all(d);
 }
