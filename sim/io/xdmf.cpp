@@ -10,27 +10,41 @@ namespace granbeam {
 
 namespace {
 
-// A hyperslab selecting frame f of a [frames][n][comp] (or [frames][n]) dataset.
+// Frame f of a [frames][n][comp] (or [frames][n]) float64 dataset, written so that both ParaView
+// readers take it. The legacy XDMF 2 reader ("XDMF Reader") reads the classic hyperslab: a
+// Type="HyperSlab" item whose children are the start/stride/count block and the whole dataset.
+// The XDMF 3 reader, ParaView's default for .xdmf, skips such an item (its array type is never
+// set: "Skipping unrecognized array type [None]"); it ignores Type and the children and reads
+// instead the item's own text, the XDMF 3 selection file:dataset|start:stride:count:dataspace.
 std::string slab(const XdmfLayout& l, const std::string& dataset, std::size_t f, int comp,
                  std::size_t n) {
   const std::size_t frames = l.times.size();
-  const std::string dims = comp > 0 ? fmt::format("1 {} {}", n, comp) : fmt::format("1 {}", n);
+  const std::string count = comp > 0 ? fmt::format("1 {} {}", n, comp) : fmt::format("1 {}", n);
   const std::string full =
       comp > 0 ? fmt::format("{} {} {}", frames, n, comp) : fmt::format("{} {}", frames, n);
   const std::string start = comp > 0 ? fmt::format("{} 0 0", f) : fmt::format("{} 0", f);
   const std::string stride = comp > 0 ? "1 1 1" : "1 1";
-  const std::string count = dims;
   const int rank = comp > 0 ? 3 : 2;
   return fmt::format(
-      "<DataItem ItemType=\"HyperSlab\" Dimensions=\"{dims}\" Type=\"HyperSlab\">\n"
+      "<DataItem Type=\"HyperSlab\" Dimensions=\"{count}\" NumberType=\"Float\" Precision=\"8\" "
+      "Format=\"HDF\">{file}:{ds}|{start}:{stride}:{count}:{full}\n"
       "            <DataItem Dimensions=\"3 {rank}\" Format=\"XML\">{start} {stride} "
       "{count}</DataItem>\n"
       "            <DataItem Dimensions=\"{full}\" NumberType=\"Float\" Precision=\"8\" "
       "Format=\"HDF\">{file}:{ds}</DataItem>\n"
       "          </DataItem>",
-      fmt::arg("dims", dims), fmt::arg("rank", rank), fmt::arg("start", start),
-      fmt::arg("stride", stride), fmt::arg("count", count), fmt::arg("full", full),
-      fmt::arg("file", l.h5_file), fmt::arg("ds", dataset));
+      fmt::arg("rank", rank), fmt::arg("start", start), fmt::arg("stride", stride),
+      fmt::arg("count", count), fmt::arg("full", full), fmt::arg("file", l.h5_file),
+      fmt::arg("ds", dataset));
+}
+
+// A whole (static) dataset: float64, or 4-byte Int/UInt.
+std::string whole(const XdmfLayout& l, const std::string& dims, const char* number_type,
+                  int precision, const std::string& dataset) {
+  return fmt::format(
+      "<DataItem Dimensions=\"{}\" NumberType=\"{}\" Precision=\"{}\" "
+      "Format=\"HDF\">{}:{}</DataItem>",
+      dims, number_type, precision, l.h5_file, dataset);
 }
 
 }  // namespace
@@ -40,29 +54,37 @@ std::string xdmf_text(const XdmfLayout& l) {
       "<?xml version=\"1.0\" ?>\n<Xdmf Version=\"3.0\">\n  <Domain>\n"
       "    <Grid Name=\"grains\" GridType=\"Collection\" CollectionType=\"Temporal\">\n";
   const std::size_t n = l.particle_count;
+  const std::string ns = std::to_string(n);
+  auto attr = [&](const std::string& name, const std::string& type, const std::string& item) {
+    out += fmt::format(
+        "        <Attribute Name=\"{}\" AttributeType=\"{}\" Center=\"Node\">\n          {}\n    "
+        "    </Attribute>\n",
+        name, type, item);
+  };
   for (std::size_t f = 0; f < l.times.size(); ++f) {
     out += fmt::format("      <Grid Name=\"frame_{}\" GridType=\"Uniform\">\n", f);
     out += fmt::format("        <Time Value=\"{:.17g}\"/>\n", l.times[f]);
-    out +=
-        fmt::format("        <Topology TopologyType=\"Polyvertex\" NumberOfElements=\"{}\"/>\n", n);
+    // One vertex cell per grain: the ids are 0 .. n-1 in row order (checked when a file is read),
+    // so /particles/grains/id is the vertex list. Without it the XDMF 3 reader makes no cells.
+    out += fmt::format(
+        "        <Topology TopologyType=\"Polyvertex\" NumberOfElements=\"{}\">\n          {}\n"
+        "        </Topology>\n",
+        n, whole(l, ns, "UInt", 4, "/particles/grains/id"));
     out += "        <Geometry GeometryType=\"XYZ\">\n          " +
            slab(l, "/particles/grains/position/value", f, 3, n) + "\n        </Geometry>\n";
-    auto attr = [&](const std::string& name, const std::string& type, const std::string& item) {
-      out += fmt::format(
-          "        <Attribute Name=\"{}\" AttributeType=\"{}\" Center=\"Node\">\n          {}\n    "
-          "    </Attribute>\n",
-          name, type, item);
-    };
-    if (l.radius_changes) {
+    if (l.radius_changes)
       attr("radius", "Scalar", slab(l, "/particles/grains/radius/value", f, 0, n));
-    } else {
-      attr("radius", "Scalar",
-           fmt::format("<DataItem Dimensions=\"{}\" NumberType=\"Float\" Precision=\"8\" "
-                       "Format=\"HDF\">{}:/particles/grains/radius</DataItem>",
-                       n, l.h5_file));
-    }
+    else
+      attr("radius", "Scalar", whole(l, ns, "Float", 8, "/particles/grains/radius"));
     attr("velocity", "Vector", slab(l, "/particles/grains/velocity/value", f, 3, n));
-    if (l.forces) attr("force", "Vector", slab(l, "/particles/grains/force/value", f, 3, n));
+    attr("angular_velocity", "Vector",
+         slab(l, "/particles/grains/angular_velocity/value", f, 3, n));
+    if (l.forces) {
+      attr("force", "Vector", slab(l, "/particles/grains/force/value", f, 3, n));
+      attr("torque", "Vector", slab(l, "/particles/grains/torque/value", f, 3, n));
+    }
+    attr("species", "Scalar", whole(l, ns, "Int", 4, "/particles/grains/species"));
+    attr("id", "Scalar", whole(l, ns, "UInt", 4, "/particles/grains/id"));
     out += "      </Grid>\n";
   }
   out += "    </Grid>\n";
@@ -72,16 +94,14 @@ std::string xdmf_text(const XdmfLayout& l) {
       out += fmt::format("      <Grid Name=\"membrane_{}\" GridType=\"Uniform\">\n", f);
       out += fmt::format("        <Time Value=\"{:.17g}\"/>\n", l.times[f]);
       out += fmt::format(
-          "        <Topology TopologyType=\"Triangle\" NumberOfElements=\"{0}\">\n"
-          "          <DataItem Dimensions=\"{0} 3\" NumberType=\"UInt\" Precision=\"4\" "
-          "Format=\"HDF\">{1}:/particles/membrane/triangles</DataItem>\n        </Topology>\n",
-          l.membrane_triangle_count, l.h5_file);
+          "        <Topology TopologyType=\"Triangle\" NumberOfElements=\"{}\">\n          {}\n"
+          "        </Topology>\n",
+          l.membrane_triangle_count,
+          whole(l, fmt::format("{} 3", l.membrane_triangle_count), "UInt", 4,
+                "/particles/membrane/triangles"));
       out += "        <Geometry GeometryType=\"XYZ\">\n          " +
              slab(l, "/particles/membrane/position/value", f, 3, nv) + "\n        </Geometry>\n";
-      out +=
-          "        <Attribute Name=\"velocity\" AttributeType=\"Vector\" Center=\"Node\">\n        "
-          "  " +
-          slab(l, "/particles/membrane/velocity/value", f, 3, nv) + "\n        </Attribute>\n";
+      attr("velocity", "Vector", slab(l, "/particles/membrane/velocity/value", f, 3, nv));
       out += "      </Grid>\n";
     }
     out += "    </Grid>\n";

@@ -1,7 +1,9 @@
 #pragma once
 // ParaView/VisIt sidecar: XDMF 3 temporal collections pointing into the H5MD frames, so the
-// grains (position, radius, velocity, force) open as a time series of point clouds and the
-// membrane (vertex position and velocity on its triangles) as a time series of surfaces.
+// grains (vertex cells with radius, velocity, angular velocity, force and torque where written,
+// species, id) open as a time series of point clouds and the membrane (vertex position and
+// velocity on its triangles) as a time series of surfaces. Each frame's slice is written so that
+// both ParaView 5.11 readers read it: the default XDMF 3 reader and the legacy XDMF 2 one.
 #include <string>
 #include <vector>
 

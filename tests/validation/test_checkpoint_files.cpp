@@ -100,6 +100,31 @@ int check_sidecar(const std::string& h5) {
     EXPECT_EQ((*it)[1].str(), dims) << (*it)[3].str();
     ++refs;
   }
+  // Every frame slice also carries the XDMF 3 selection (read by ParaView's default reader):
+  // file:/path|start:stride:count:dataspace, its dataspace the dataset's shape, its count the
+  // item's Dimensions, one per hyperslab.
+  const std::regex sel(
+      "<DataItem Type=\"HyperSlab\" Dimensions=\"([0-9 ]+)\"[^>]*Format=\"HDF\">([^:<]+):([^|<]+)"
+      "\\|([0-9 ]+):([0-9 ]+):([0-9 ]+):([0-9 ]+)\n");
+  int slabs = 0;
+  for (auto it = std::sregex_iterator(xml.begin(), xml.end(), sel); it != std::sregex_iterator();
+       ++it) {
+    EXPECT_EQ((*it)[2].str(), fs::path(h5).filename().string());
+    EXPECT_EQ((*it)[6].str(), (*it)[1].str()) << (*it)[3].str();
+    const auto shape = h5::dataset_shape(f, (*it)[3].str());
+    std::string dims;
+    for (std::size_t i = 0; i < shape.size(); ++i) {
+      if (i) dims += ' ';
+      dims += std::to_string(shape[i]);
+    }
+    EXPECT_EQ((*it)[7].str(), dims) << (*it)[3].str();
+    ++slabs;
+  }
+  std::size_t n_slab = 0;
+  for (std::size_t p = xml.find("Type=\"HyperSlab\""); p != std::string::npos;
+       p = xml.find("Type=\"HyperSlab\"", p + 1))
+    ++n_slab;
+  EXPECT_EQ(static_cast<std::size_t>(slabs), n_slab);
   return refs;
 }
 
@@ -110,8 +135,9 @@ TEST(Xdmf, Sidecar_PointsAtExistingDatasetsWithMatchingShapes) {
   H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
   h5::Id f(H5Fopen(reference_file().c_str(), H5F_ACC_RDONLY, H5P_DEFAULT));
   const auto times = h5::read_doubles(f, "/particles/grains/position/time", {0});
-  // position, radius, velocity, force per frame.
-  EXPECT_EQ(refs, 4 * static_cast<int>(times.size()));
+  // Per frame: the vertex list (id), position, radius, velocity, angular velocity, force, torque,
+  // species, id.
+  EXPECT_EQ(refs, 9 * static_cast<int>(times.size()));
   const std::string xml = file_bytes(reference_file() + ".xdmf");
   std::size_t n_time = 0;
   for (std::size_t p = xml.find("<Time Value="); p != std::string::npos;
@@ -131,8 +157,9 @@ TEST(Xdmf, MembraneSidecar_AddsTriangleSurfacesPointingAtTheMembraneFrames) {
   H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
   h5::Id f(H5Fopen(out.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT));
   const auto frames = h5::read_doubles(f, "/particles/grains/position/time", {0}).size();
-  // grains: position, radius, velocity; membrane: triangles, position, velocity; per frame.
-  EXPECT_EQ(refs, 6 * static_cast<int>(frames));
+  // Per frame, grains: vertex list, position, radius, velocity, angular velocity, species, id;
+  // membrane: triangles, position, velocity.
+  EXPECT_EQ(refs, 10 * static_cast<int>(frames));
   EXPECT_NE(xml.find("TopologyType=\"Triangle\""), std::string::npos);
 }
 
