@@ -209,6 +209,19 @@ add_test(NAME PipelineCheckFindings
                  ${CMAKE_BINARY_DIR}/pipeline-findings-check
          WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
 set_tests_properties(PipelineCheckFindings PROPERTIES LABELS "unit;analysis" TIMEOUT 60)
+# The XDMF sidecars in ParaView (label "paraview", docs/checkpoint-format.md): small outputs of
+# every kind opened with ParaView's default reader for .xdmf and the legacy one, checked against
+# the HDF5. Needs pvpython (make deps-viz); without it the test reports itself skipped.
+find_program(GRANBEAM_PVPYTHON pvpython)
+if(GRANBEAM_PVPYTHON)
+  add_test(NAME ParaviewSidecars
+           COMMAND ${GRANBEAM_PVPYTHON} ${CMAKE_SOURCE_DIR}/tests/paraview/check_sidecars.py
+                   ${CMAKE_RUNTIME_OUTPUT_DIRECTORY} ${CMAKE_BINARY_DIR}/paraview-check ${CMAKE_SOURCE_DIR})
+else()
+  add_test(NAME ParaviewSidecars
+           COMMAND sh -c "echo 'ParaviewSidecars skipped: no pvpython at configure time (make deps-viz)'; exit 77")
+endif()
+set_tests_properties(ParaviewSidecars PROPERTIES LABELS paraview TIMEOUT 300 SKIP_RETURN_CODE 77)
 # The fuzz suite (label "fuzz"): bad inputs per family (scene, beam, HDF5 damage, CLI, signals,
 # analyses) fail cleanly, nothing is left behind and no existing file changes.
 granbeam_test_suite(granbeam_fuzz_tests fuzz TIMEOUT 600 ${CMAKE_SOURCE_DIR}/tests/fuzz/test_*.cpp)

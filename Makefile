@@ -1,7 +1,7 @@
 # granbeam: build, test and the experiment DAG (docs/pipeline.md).
 #   make                    every figure and table of the default profile (quick)
 #   make PROFILE=smoke      the same DAG in minutes (CI); PROFILE=paper: the paper's full scale
-#   make test               the test suite
+#   make test               the test suite (make test-paraview: the sidecars in ParaView)
 #   make -n / make -q       the plan / whether everything is up to date
 #   make status / cost      done and pending stages / wall and CPU time of every stage and figure
 #   make runs/<profile>/<case>/bending.h5    one stage (and what it needs)
@@ -47,7 +47,7 @@ ANALYZE = $(LAUNCH) $(BIN)/granbeam-analyze
 
 .PHONY: all deps build test test-unit test-validation test-slurm bench bench-deps bench-effects \
   bench-beam clean format runs packings jams bends status cost deps-slurm check-dag accuracy \
-  publish-gallery
+  publish-gallery deps-viz test-paraview
 # The default goal; its prerequisites (every run, figure, table and the gallery) follow the
 # included fragments below.
 all:
@@ -97,11 +97,29 @@ test-unit: build
 test-validation: build
 	cd $(BUILD_DIR) && ctest --output-on-failure -L validation
 
+# ParaView (pvpython) and h5py for the sidecar test and analysis/python/render_frame.py. Idempotent
+# like make deps.
+VIZ_PACKAGES := paraview python3-paraview python3-h5py xvfb
+deps-viz:
+	@missing=""; for p in $(VIZ_PACKAGES); do \
+	  dpkg-query -W -f='$${Status}' $$p 2>/dev/null | grep -q 'install ok installed' || missing="$$missing $$p"; \
+	done; \
+	if [ -n "$$missing" ]; then \
+	  echo "make deps-viz: installing$$missing"; \
+	  SUDO=""; [ "$$(id -u)" -ne 0 ] && SUDO=sudo; \
+	  $$SUDO apt-get update -qq && DEBIAN_FRONTEND=noninteractive $$SUDO apt-get install -y -qq --no-install-recommends $$missing; \
+	else echo "make deps-viz: all Debian packages present"; fi
+
+# The sidecars in ParaView (ctest label paraview). Configures again so that CMake finds pvpython.
+test-paraview: deps-viz build
+	cmake -S . -B $(BUILD_DIR) >/dev/null
+	cd $(BUILD_DIR) && ctest --output-on-failure -L paraview
+
 # --- the experiment DAG ----------------------------------------------------------------------
 # experiments/<profile>/{beam,sweep}.toml -> runs/<profile>/cases.mk (cases, resolved stage
 # configs named by their hash, one rule per stage output) -> runs -> results -> figures, tables.
 NON_PIPELINE_GOALS := deps build test test-unit test-validation test-slurm deps-slurm bench \
-  bench-deps bench-effects bench-beam clean format accuracy
+  bench-deps bench-effects bench-beam clean format accuracy deps-viz test-paraview
 PIPELINE_GOALS := $(filter-out $(NON_PIPELINE_GOALS),$(or $(MAKECMDGOALS),all))
 CASES_MK := $(RUNS)/cases.mk
 SWEEP_CMD = $(BIN)/granbeam-sweep --profile $(PROFILE_DIR) --runs $(RUNS) --makefile $(CASES_MK)

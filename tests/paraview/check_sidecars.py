@@ -1,0 +1,168 @@
+"""Opens the XDMF sidecars of small granbeam outputs in ParaView and checks them against the HDF5.
+
+Run by pvpython (ctest label "paraview"):
+    pvpython tests/paraview/check_sidecars.py <bin dir> <scratch dir> <source dir>
+Makes a granbeam-run output with forces, a membrane scene and the tiny beam's prepare, jam and bend
+outputs, then opens every sidecar with the reader ParaView picks for .xdmf (OpenDataFile: the XDMF 3
+reader) and with the legacy "XDMF Reader", and checks for the first, a middle and the last frame:
+the time values, point and cell counts, cell types (vertex cells for the grains, triangles for the
+membrane), the array names, and positions and velocities equal to the HDF5 frame (read by h5py).
+"""
+import os
+import shutil
+import subprocess
+import sys
+import time
+
+import h5py
+import numpy as np
+from paraview import servermanager
+from paraview.simple import Delete, OpenDataFile, XDMFReader
+from vtkmodules.util.numpy_support import vtk_to_numpy
+
+VTK_VERTEX, VTK_POLY_VERTEX, VTK_TRIANGLE = 1, 2, 5
+failures = []
+
+
+def check(cond, what):
+    if not cond:
+        failures.append(what)
+        print("FAIL:", what)
+
+
+def make_outputs(bin_dir, work, src):
+    if os.path.isdir(work):
+        shutil.rmtree(work)
+    os.makedirs(work)
+    run = os.path.join(bin_dir, "granbeam-run")
+    scenes = os.path.join(src, "experiments", "validation")
+    beam = os.path.join(src, "tests", "fuzz", "tiny_beam.toml")
+    env = dict(os.environ, OMP_NUM_THREADS="1")
+    out = {k: os.path.join(work, k + ".h5") for k in ("run", "membrane", "packing", "jammed", "bending")}
+    commands = [
+        [run, "--config", os.path.join(scenes, "settling_column.toml"), "--out", out["run"],
+         "--set", "run.duration=2e-4", "--set", "run.output_interval=5e-5",
+         "--set", "run.output_forces=true"],
+        [run, "--config", os.path.join(scenes, "membrane_jamming.toml"), "--out", out["membrane"],
+         "--set", "run.duration=2e-4", "--set", "run.output_interval=1e-4"],
+        [os.path.join(bin_dir, "granbeam-prepare"), "--config", beam, "--out", out["packing"]],
+        [os.path.join(bin_dir, "granbeam-jam"), "--config", beam, "--in", out["packing"],
+         "--out", out["jammed"]],
+        [os.path.join(bin_dir, "granbeam-bend"), "--config", beam, "--in", out["jammed"],
+         "--out", out["bending"]],
+    ]
+    for c in commands:
+        t0 = time.time()
+        r = subprocess.run(c + ["--log-level", "warn"], env=env, capture_output=True, text=True)
+        print(f"{os.path.basename(c[0])} -> {os.path.basename(c[c.index('--out') + 1])}: "
+              f"{time.time() - t0:.1f} s")
+        if r.returncode != 0:
+            sys.exit(f"{' '.join(c)} failed ({r.returncode}):\n{r.stdout}{r.stderr}")
+    return out
+
+
+def leaves(d):
+    """The data sets of a reader's output in order (a multiblock's blocks, or the data set)."""
+    if not d.IsA("vtkCompositeDataSet"):
+        return [d]
+    out = []
+    it = d.NewIterator()
+    it.InitTraversal()
+    while not it.IsDoneWithTraversal():
+        out.append(it.GetCurrentDataObject())
+        it.GoToNextItem()
+    return out
+
+
+def arrays(ds):
+    pd = ds.GetPointData()
+    return {pd.GetArrayName(i): vtk_to_numpy(pd.GetArray(i)) for i in range(pd.GetNumberOfArrays())}
+
+
+def check_grid(tag, ds, n_points, n_cells, cell_types, names, frame):
+    check(ds is not None, f"{tag}: block present")
+    if ds is None:
+        return
+    check(ds.GetNumberOfPoints() == n_points, f"{tag}: {ds.GetNumberOfPoints()} points, want {n_points}")
+    check(ds.GetNumberOfCells() == n_cells, f"{tag}: {ds.GetNumberOfCells()} cells, want {n_cells}")
+    types = {ds.GetCellType(i) for i in range(ds.GetNumberOfCells())}
+    check(types <= cell_types and types, f"{tag}: cell types {types}, want {cell_types}")
+    if VTK_POLY_VERTEX in cell_types:
+        sizes = {ds.GetCell(i).GetNumberOfPoints() for i in range(ds.GetNumberOfCells())}
+        check(sizes == {1}, f"{tag}: points per vertex cell {sizes}, want 1")
+    a = arrays(ds)
+    check(set(names) <= set(a), f"{tag}: arrays {sorted(a)}, want {sorted(names)}")
+    if ds.GetNumberOfPoints() == n_points:
+        pos = vtk_to_numpy(ds.GetPoints().GetData())
+        check(np.array_equal(pos, frame["position"]), f"{tag}: positions differ from the HDF5 frame")
+        for k, v in frame.items():
+            if k != "position" and k in a:
+                check(np.array_equal(a[k].reshape(v.shape), v), f"{tag}: {k} differs from the HDF5")
+
+
+def check_sidecar(h5):
+    with h5py.File(h5, "r") as f:
+        g = f["/particles/grains"]
+        times = g["position/time"][()]
+        n = g["id"].shape[0]
+        forces = "force" in g
+        names = ["radius", "velocity", "angular_velocity", "species", "id"] + (
+            ["force", "torque"] if forces else [])
+        membrane = "/particles/membrane" in f
+        frames = sorted({0, len(times) // 2, len(times) - 1})
+        grain_frames, membrane_frames = {}, {}
+        for k in frames:
+            gf = {"position": g["position/value"][k], "velocity": g["velocity/value"][k],
+                  "angular_velocity": g["angular_velocity/value"][k], "id": g["id"][()],
+                  "species": g["species"][()]}
+            gf["radius"] = g["radius/value"][k] if "value" in g["radius"] else g["radius"][()]
+            if forces:
+                gf["force"] = g["force/value"][k]
+            grain_frames[k] = gf
+            if membrane:
+                m = f["/particles/membrane"]
+                membrane_frames[k] = {"position": m["position/value"][k],
+                                      "velocity": m["velocity/value"][k]}
+        nv = f["/particles/membrane/mass"].shape[0] if membrane else 0
+        nt = f["/particles/membrane/triangles"].shape[0] if membrane else 0
+    name = os.path.basename(h5)
+    print(f"{name}: {n} grains, {len(times)} frames" +
+          (f", membrane {nv} vertices {nt} triangles" if membrane else "") +
+          (", forces" if forces else ""))
+    for label, open_reader in (("default", OpenDataFile), ("legacy", None)):
+        path = os.path.abspath(h5 + ".xdmf")
+        r = OpenDataFile(path) if open_reader else XDMFReader(FileNames=[path])
+        tag = f"{name} [{label} {r.GetXMLName()}]"
+        if label == "default":
+            check(r.GetXMLName() == "Xdmf3ReaderS", f"{tag}: default reader")
+        tv = list(r.TimestepValues) if len(times) > 1 else [float(r.TimestepValues)]
+        check(np.allclose(tv, times, rtol=1e-14, atol=0), f"{tag}: time values {tv}, want {list(times)}")
+        for k in frames:
+            r.UpdatePipeline(float(times[k]))
+            blocks = leaves(servermanager.Fetch(r))
+            check(len(blocks) == (2 if membrane else 1), f"{tag}: {len(blocks)} blocks")
+            check_grid(f"{tag} frame {k} grains", blocks[0] if blocks else None, n, n,
+                       {VTK_VERTEX, VTK_POLY_VERTEX}, names, grain_frames[k])
+            if membrane:
+                check_grid(f"{tag} frame {k} membrane", blocks[1] if len(blocks) > 1 else None,
+                           nv, nt, {VTK_TRIANGLE}, ["velocity"], membrane_frames[k])
+        Delete(r)
+
+
+def main():
+    if len(sys.argv) != 4:
+        sys.exit(__doc__)
+    bin_dir, work, src = (os.path.abspath(a) for a in sys.argv[1:])
+    t0 = time.time()
+    outputs = make_outputs(bin_dir, work, src)
+    t1 = time.time()
+    for h5 in outputs.values():
+        check_sidecar(h5)
+    print(f"outputs {t1 - t0:.1f} s, ParaView checks {time.time() - t1:.1f} s")
+    if failures:
+        sys.exit(f"{len(failures)} check(s) failed")
+    print("all sidecars open in both readers")
+
+
+if __name__ == "__main__":
+    main()
