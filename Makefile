@@ -99,7 +99,9 @@ test-validation: build
 
 # ParaView (pvpython) and h5py for the sidecar test and analysis/python/render_frame.py. Idempotent
 # like make deps.
-VIZ_PACKAGES := paraview python3-paraview python3-h5py xvfb
+# mpi-default-bin is only a Recommends of paraview, but its pvpython is an MPI program: install it
+# explicitly since apt here skips recommended packages.
+VIZ_PACKAGES := paraview python3-paraview mpi-default-bin python3-h5py xvfb
 deps-viz:
 	@missing=""; for p in $(VIZ_PACKAGES); do \
 	  dpkg-query -W -f='$${Status}' $$p 2>/dev/null | grep -q 'install ok installed' || missing="$$missing $$p"; \
