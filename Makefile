@@ -97,7 +97,7 @@ test-unit: build
 test-validation: build
 	cd $(BUILD_DIR) && ctest --output-on-failure -L validation
 
-# ParaView (pvpython) and h5py for the sidecar test and analysis/python/render_frame.py. Idempotent
+# ParaView (pvpython) and h5py for the sidecar test (ctest -L paraview). Idempotent
 # like make deps.
 # mpi-default-bin is only a Recommends of paraview, but its pvpython is an MPI program: install it
 # explicitly since apt here skips recommended packages.
