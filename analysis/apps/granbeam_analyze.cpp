@@ -1224,7 +1224,7 @@ int main(int argc, char** argv) {
   try {
     return analyze(argc, argv);
   } catch (const InputError& e) {
-    std::fprintf(stderr, "granbeam-analyze: error: %s\n", e.what());
+    print_error("granbeam-analyze", e.what());
     return 2;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "granbeam-analyze: error: %s\n", e.what());

@@ -287,7 +287,7 @@ int main(int argc, char** argv) {
   try {
     return inspect(argc, argv);
   } catch (const InputError& e) {
-    std::fprintf(stderr, "granbeam-inspect: error: %s\n", e.what());
+    print_error("granbeam-inspect", e.what());
     return 2;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "granbeam-inspect: error: %s\n", e.what());

@@ -200,7 +200,7 @@ int main(int argc, char** argv) {
   try {
     return run(argc, argv);
   } catch (const InputError& e) {
-    std::fprintf(stderr, "granbeam-run: error: %s\n", e.what());
+    print_error("granbeam-run", e.what());
     return kExitBadInput;
   } catch (const SetupInterrupted& e) {
     std::fprintf(stderr, "granbeam-run: %s\n", e.what());

@@ -1,9 +1,12 @@
 #include "sim/core/config.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <fstream>
 #include <functional>
 #include <sstream>
+#include <tuple>
 
 #include <fmt/format.h>
 #include <fmt/ranges.h>
@@ -21,7 +24,95 @@ bool is_index(const std::string& s) {
 
 ConfigKeyRecorder* active_recorder = nullptr;
 
+// 1e+13 rather than 10000000000000, but every digit of 1.2345678: %g where it is exact.
+std::string short_number(double v) {
+  const std::string g = fmt::format("{:g}", v);
+  return std::strtod(g.c_str(), nullptr) == v ? g : fmt::format("{}", v);
+}
+
+// "2 m" or, for dimensionless values (unit "-" or empty), "2".
+std::string with_unit(double v, const char* unit) {
+  const std::string u = unit ? unit : "";
+  return u.empty() || u == "-" ? short_number(v) : short_number(v) + " " + u;
+}
+
+// "[1e-05, 1] m" or "[1e-06, 1] (dimensionless)".
+std::string range_text(double lo, double hi, const char* unit) {
+  const std::string u = unit ? unit : "";
+  const std::string r = "[" + short_number(lo) + ", " + short_number(hi) + "]";
+  return u.empty() || u == "-" ? r + " (dimensionless)" : r + " " + u;
+}
+
+// "a number in m" or "a dimensionless number".
+std::string number_text(const char* unit) {
+  const std::string u = unit ? unit : "";
+  return u.empty() || u == "-" ? "a dimensionless number" : "a number in " + u;
+}
+
+std::string parent_of(const std::string& path) {
+  const auto dot = path.rfind('.');
+  return dot == std::string::npos ? "" : path.substr(0, dot);
+}
+
+std::string last_of(const std::string& path) {
+  const auto dot = path.rfind('.');
+  return dot == std::string::npos ? path : path.substr(dot + 1);
+}
+
+// The names asked for directly below `parent` (the keys its reader knows), present or not.
+std::vector<std::string> asked_below(const std::set<std::string>& asked, const std::string& parent,
+                                     const std::set<std::string>* absent_only_used) {
+  std::vector<std::string> out;
+  for (const std::string& k : asked)
+    if (parent_of(k) == parent && !(absent_only_used && absent_only_used->count(k)))
+      out.push_back(last_of(k));
+  return out;
+}
+
+// One line per problem, "... and N more" beyond kMaxListedProblems.
+std::string problem_list(const std::vector<std::string>& lines, const std::string& source,
+                         const char* what) {
+  std::string out;
+  for (std::size_t i = 0; i < lines.size() && i < kMaxListedProblems; ++i)
+    out += (i ? "\n" : "") + lines[i];
+  if (lines.size() > kMaxListedProblems)
+    out += fmt::format("\n{}: ... and {} more {}", source, lines.size() - kMaxListedProblems, what);
+  return out;
+}
+
 }  // namespace
+
+std::size_t edit_distance(const std::string& a, const std::string& b) {
+  const std::size_t n = a.size(), m = b.size();
+  std::vector<std::vector<std::size_t>> d(n + 1, std::vector<std::size_t>(m + 1));
+  for (std::size_t i = 0; i <= n; ++i) d[i][0] = i;
+  for (std::size_t j = 0; j <= m; ++j) d[0][j] = j;
+  for (std::size_t i = 1; i <= n; ++i)
+    for (std::size_t j = 1; j <= m; ++j) {
+      const std::size_t cost = a[i - 1] == b[j - 1] ? 0 : 1;
+      d[i][j] = std::min({d[i - 1][j] + 1, d[i][j - 1] + 1, d[i - 1][j - 1] + cost});
+      if (i > 1 && j > 1 && a[i - 1] == b[j - 2] && a[i - 2] == b[j - 1])
+        d[i][j] = std::min(d[i][j], d[i - 2][j - 2] + 1);
+    }
+  return d[n][m];
+}
+
+std::optional<std::string> closest_word(const std::string& word,
+                                        const std::vector<std::string>& candidates) {
+  std::optional<std::string> best;
+  std::size_t best_d = 0;
+  for (const std::string& c : candidates) {
+    if (c == word) continue;
+    const std::size_t d = edit_distance(word, c);
+    if (d > std::max<std::size_t>(1, word.size() / 3) || d >= std::min(word.size(), c.size()))
+      continue;
+    if (!best || d < best_d) {
+      best = c;
+      best_d = d;
+    }
+  }
+  return best;
+}
 
 ConfigKeyRecorder::ConfigKeyRecorder() : previous_(active_recorder) {
   active_recorder = this;
@@ -44,6 +135,7 @@ void ConfigKeyRecorder::record(const std::string& path, const char* kind, bool p
 }
 
 void ConfigTable::record(const std::string& key, const char* kind, double lo, double hi) const {
+  asked_->insert(key_path(key));
   if (active_recorder) active_recorder->record(key_path(key), kind, t_->contains(key), lo, hi);
 }
 
@@ -94,15 +186,15 @@ bool ConfigTable::is_array(const std::string& key) const {
 double ConfigTable::number(const std::string& key, double lo, double hi, const char* unit) const {
   record(key, "number", lo, hi);
   const toml::node* n = get(key);
-  if (!n) fail(key, fmt::format("missing (a number in {})", unit));
+  if (!n) fail(key, fmt::format("missing ({})", number_text(unit)));
   double v;
   if (auto f = n->value<double>(); f && (n->is_floating_point() || n->is_integer()))
     v = *f;
   else
-    fail(key, fmt::format("expected a number in {}", unit));
+    fail(key, fmt::format("expected {}", number_text(unit)));
   if (!std::isfinite(v) || v < lo || v > hi)
-    fail(key, fmt::format("value {} {} is outside the plausible range [{}, {}] {}", v, unit, lo, hi,
-                          unit));
+    fail(key, fmt::format("value {} is outside the plausible range {}", with_unit(v, unit),
+                          range_text(lo, hi, unit)));
   note(key, fmt::format("{:.17g}", v));
   return v;
 }
@@ -123,7 +215,9 @@ std::int64_t ConfigTable::integer(const std::string& key, std::int64_t fallback,
   if (n) {
     if (!n->is_integer()) fail(key, "expected an integer");
     v = *n->value<std::int64_t>();
-    if (v < lo || v > hi) fail(key, fmt::format("value {} is outside [{}, {}]", v, lo, hi));
+    if (v < lo || v > hi)
+      fail(key,
+           fmt::format("value {} is outside the plausible range [{}, {}] (an integer)", v, lo, hi));
   }
   note(key, std::to_string(v));
   return v;
@@ -214,7 +308,7 @@ std::optional<double> ConfigTable::number_or_auto(const std::string& key, double
   const toml::node* n = t_->get(key);
   if (n->is_string()) {
     if (string(key, "") != "auto")
-      fail(key, fmt::format("expected \"auto\" or a number in {}", unit));
+      fail(key, fmt::format("expected \"auto\" or {}", number_text(unit)));
     return std::nullopt;
   }
   return number(key, lo, hi, unit);
@@ -242,7 +336,7 @@ std::optional<ConfigTable> ConfigTable::table(const std::string& key) const {
   if (!n) return std::nullopt;
   const toml::table* t = n->as_table();
   if (!t) fail(key, "expected a table");
-  return ConfigTable(t, key_path(key), source_, used_, effective_);
+  return ConfigTable(t, key_path(key), source_, used_, effective_, asked_);
 }
 
 std::vector<ConfigTable> ConfigTable::table_array(const std::string& key) const {
@@ -255,7 +349,8 @@ std::vector<ConfigTable> ConfigTable::table_array(const std::string& key) const 
   for (std::size_t i = 0; i < a->size(); ++i) {
     const toml::table* t = (*a)[i].as_table();
     if (!t) fail(key, "expected an array of tables ([[" + key_path(key) + "]])");
-    out.emplace_back(t, key_path(key) + "." + std::to_string(i), source_, used_, effective_);
+    out.emplace_back(t, key_path(key) + "." + std::to_string(i), source_, used_, effective_,
+                     asked_);
     used_->insert(out.back().path());
   }
   return out;
@@ -331,7 +426,7 @@ void Config::set(const std::string& assignment) {
 }
 
 ConfigTable Config::root() {
-  return ConfigTable(&table_, "", source_, &used_, &effective_);
+  return ConfigTable(&table_, "", source_, &used_, &effective_, &asked_);
 }
 
 std::string Config::effective_text() const {
@@ -340,23 +435,66 @@ std::string Config::effective_text() const {
   return out;
 }
 
-void Config::check_unknown() const {
-  // Walk every table and leaf: each must have been asked for by some reader.
+namespace {
+
+struct Unknown {
+  std::size_t line, column, order;
+  std::string path;
+};
+
+// Keys (tables, arrays of tables and leaves) that no reader asked for, in file order; below an
+// unknown table only the table itself. Keys added by --set have no position and come first.
+std::vector<Unknown> unknown_keys(const toml::table& root, const std::set<std::string>& used) {
+  std::vector<Unknown> out;
   std::function<void(const toml::node&, const std::string&)> walk = [&](const toml::node& n,
                                                                         const std::string& p) {
+    const bool known = p.empty() || used.count(p);
+    if (!known) {
+      out.push_back({n.source().begin.line, n.source().begin.column, out.size(), p});
+      return;
+    }
     if (const toml::table* t = n.as_table()) {
-      if (!p.empty() && !used_.count(p))
-        throw InputError(fmt::format("{}: unknown key '{}'", source_, p));
       for (const auto& [k, v] : *t)
         walk(v, p.empty() ? std::string(k.str()) : p + "." + std::string(k.str()));
     } else if (const toml::array* a = n.as_array(); a && !a->empty() && a->front().is_table()) {
-      if (!used_.count(p)) throw InputError(fmt::format("{}: unknown key '{}'", source_, p));
       for (std::size_t i = 0; i < a->size(); ++i) walk((*a)[i], p + "." + std::to_string(i));
-    } else if (!used_.count(p)) {
-      throw InputError(fmt::format("{}: unknown key '{}'", source_, p));
     }
   };
-  walk(table_, "");
+  walk(root, "");
+  std::sort(out.begin(), out.end(), [](const Unknown& x, const Unknown& y) {
+    return std::tie(x.line, x.column, x.order) < std::tie(y.line, y.column, y.order);
+  });
+  return out;
+}
+
+}  // namespace
+
+void Config::check_unknown() const {
+  std::vector<std::string> lines;
+  for (const Unknown& u : unknown_keys(table_, used_)) {
+    const std::string parent = parent_of(u.path);
+    const auto near = closest_word(last_of(u.path), asked_below(asked_, parent, nullptr));
+    lines.push_back(near ? fmt::format("{}: unknown key '{}' (did you mean '{}'?)", source_, u.path,
+                                       parent.empty() ? *near : parent + "." + *near)
+                         : fmt::format("{}: unknown key '{}'", source_, u.path));
+  }
+  if (!lines.empty()) throw UnknownKeyError(problem_list(lines, source_, "unknown keys"));
+}
+
+void Config::rethrow_with_typos(const InputError& e) const {
+  std::vector<std::string> lines;
+  for (const Unknown& u : unknown_keys(table_, used_)) {
+    if (asked_.count(u.path)) continue;  // asked for and refused: the reader's own complaint
+    const std::string parent = parent_of(u.path);
+    // Only near misses of keys the reader asked for and did not find.
+    const auto near = closest_word(last_of(u.path), asked_below(asked_, parent, &used_));
+    if (near)
+      lines.push_back(fmt::format("{}: unknown key '{}' (did you mean '{}'?)", source_, u.path,
+                                  parent.empty() ? *near : parent + "." + *near));
+  }
+  if (lines.empty()) throw;
+  lines.push_back(e.what());
+  throw InputError(problem_list(lines, source_, "problems"));
 }
 
 std::string Config::text() const {

@@ -11,12 +11,31 @@
 
 #include <toml++/toml.h>
 
+#include "sim/core/error.hpp"
 #include "sim/core/vec3.hpp"
 
 namespace granbeam {
 
 // "a.b.c" -> {"a", "b", "c"} (empty parts kept: callers check them).
 std::vector<std::string> split_dotted(const std::string& key);
+
+// Optimal-string-alignment (Damerau-Levenshtein) distance: insertions, deletions,
+// substitutions and swaps of two adjacent characters each cost 1.
+std::size_t edit_distance(const std::string& a, const std::string& b);
+
+// The candidate closest to `word` by edit_distance, if close enough to be a likely typo:
+// distance <= max(1, |word| / 3) (one typo in a short word, one in three letters in a long one) and
+// below the length of both (ties: the first candidate).
+std::optional<std::string> closest_word(const std::string& word,
+                                        const std::vector<std::string>& candidates);
+
+// What check_unknown throws: the list of unknown keys, complete (rethrow_with_typos passes it on).
+struct UnknownKeyError : InputError {
+  using InputError::InputError;
+};
+
+// At most this many problems are listed, then "... and N more".
+inline constexpr std::size_t kMaxListedProblems = 20;
 
 // What a reader asked of one key: the accessor ("number", "integer", "boolean", "string",
 // "vec3", "numbers", "strings", "number_or_auto", "table", "table_array", "skip", or "query" for
@@ -51,12 +70,14 @@ class ConfigKeyRecorder {
 class ConfigTable {
  public:
   ConfigTable(const toml::table* t, std::string path, std::string source,
-              std::set<std::string>* used, std::map<std::string, std::string>* effective)
+              std::set<std::string>* used, std::map<std::string, std::string>* effective,
+              std::set<std::string>* asked)
       : t_(t),
         path_(std::move(path)),
         source_(std::move(source)),
         used_(used),
-        effective_(effective) {}
+        effective_(effective),
+        asked_(asked) {}
 
   bool has(const std::string& key) const;
   bool is_array(const std::string& key) const;
@@ -93,7 +114,8 @@ class ConfigTable {
  private:
   const toml::node* get(const std::string& key) const;
   void note(const std::string& key, const std::string& value) const;
-  // Tells the active ConfigKeyRecorder, if any, that `key` was asked for.
+  // Notes that `key` was asked for (the names unknown keys are compared with) and tells the
+  // active ConfigKeyRecorder, if any.
   void record(const std::string& key, const char* kind,
               double lo = std::numeric_limits<double>::quiet_NaN(),
               double hi = std::numeric_limits<double>::quiet_NaN()) const;
@@ -101,6 +123,7 @@ class ConfigTable {
   std::string path_, source_;
   std::set<std::string>* used_;
   std::map<std::string, std::string>* effective_;
+  std::set<std::string>* asked_;
 };
 
 class Config {
@@ -112,8 +135,17 @@ class Config {
   // Applies `KEY=VALUE` (dotted key, TOML value; bare words become strings).
   void set(const std::string& assignment);
   ConfigTable root();
-  // Throws InputError naming the first key that no reader asked for.
+  // Throws InputError listing every key that no reader asked for, one line each in file order
+  // (at most kMaxListedProblems, then "... and N more"), each with the closest key its table's
+  // reader knows when that is a likely typo: "unknown key 'run.duratoin' (did you mean
+  // 'run.duration'?)".
   void check_unknown() const;
+  // For a reader that stopped at `e` before check_unknown: rethrows `e` preceded by a line for
+  // each key present but not yet asked for whose closest key asked for so far in its table is
+  // absent and a likely typo of it (the reader's complaint is then often a consequence of the
+  // typo). Keys not yet asked for with no such near miss are not listed: a reader may still
+  // have asked for them later. Must be called from a catch block.
+  [[noreturn]] void rethrow_with_typos(const InputError& e) const;
   // The resolved TOML text (overrides applied).
   std::string text() const;
   // Every value the readers used, defaults included, as sorted `dotted.key = value` lines.
@@ -126,6 +158,7 @@ class Config {
   std::string source_;
   std::set<std::string> used_;
   std::map<std::string, std::string> effective_;
+  std::set<std::string> asked_;
 };
 
 }  // namespace granbeam

@@ -125,9 +125,7 @@ void add_contact_effects(EffectList& effects, State& state, const MaterialTable&
   add_membrane_contacts<Normal, Tangential>(effects, mats, membrane, skin, policy);
 }
 
-}  // namespace
-
-Scene build_scene(Config& config, const std::string& base_dir, const State* restored) {
+Scene read_scene(Config& config, const std::string& base_dir, const State* restored) {
   Scene scene;
   scene.source = config.source();
   ConfigTable root = config.root();
@@ -384,6 +382,19 @@ Scene build_scene(Config& config, const std::string& base_dir, const State* rest
   scene.effective_config = config.effective_text();
   scene.simulation = std::make_unique<Simulation>(std::move(state), std::move(effects), skin);
   return scene;
+}
+
+}  // namespace
+
+Scene build_scene(Config& config, const std::string& base_dir, const State* restored) {
+  try {
+    return read_scene(config, base_dir, restored);
+  } catch (const UnknownKeyError&) {
+    throw;
+  } catch (const InputError& e) {
+    // A check that stopped the reading may be a typo's consequence: name the typo first.
+    config.rethrow_with_typos(e);
+  }
 }
 
 Scene load_scene_text(const std::string& text, const std::string& source,

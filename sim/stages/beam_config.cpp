@@ -175,16 +175,27 @@ double BeamConfig::final_mean_radius() const {
   return std::cbrt(s3) * initial_mean_radius();
 }
 
+// read(), with a typo named before the check it made fail (Config::rethrow_with_typos).
+static BeamConfig read_checked(Config& c) {
+  try {
+    return read(c);
+  } catch (const UnknownKeyError&) {
+    throw;
+  } catch (const InputError& e) {
+    c.rethrow_with_typos(e);
+  }
+}
+
 BeamConfig read_beam_config_file(const std::string& path) {
   Config c = Config::from_file(path);
-  BeamConfig b = read(c);
+  BeamConfig b = read_checked(c);
   b.text = c.text();
   return b;
 }
 
 BeamConfig read_beam_config_text(const std::string& text, const std::string& source) {
   Config c = Config::from_string(text, source);
-  BeamConfig b = read(c);
+  BeamConfig b = read_checked(c);
   b.text = text;
   return b;
 }

@@ -530,7 +530,7 @@ int stage_main(StageKind kind, int argc, char** argv) {
   try {
     return run(kind, argc, argv);
   } catch (const InputError& e) {
-    std::fprintf(stderr, "%s: error: %s\n", name, e.what());
+    print_error(name, e.what());
     return kExitBadInput;
   } catch (const SetupInterrupted& e) {
     std::fprintf(stderr, "%s: %s\n", name, e.what());

@@ -1,3 +1,5 @@
+#include <algorithm>
+
 #include <gtest/gtest.h>
 
 #include "sim/core/config.hpp"
@@ -104,4 +106,93 @@ TEST(Config, KeyRecorder_RecordsEveryKeyAskedForWithKindPresenceAndRange_OnlyWhi
   test_support::scene_from(kMinimal);
   ConfigKeyRecorder later;
   EXPECT_TRUE(later.keys().empty());
+}
+
+TEST(Config, EditDistance_CountsInsertionsDeletionsSubstitutionsAndAdjacentSwaps) {
+  EXPECT_EQ(edit_distance("duration", "duration"), 0u);
+  EXPECT_EQ(edit_distance("duratoin", "duration"), 1u);  // swap
+  EXPECT_EQ(edit_distance("durration", "duration"), 1u);
+  EXPECT_EQ(edit_distance("", "abc"), 3u);
+  EXPECT_EQ(edit_distance("kitten", "sitting"), 3u);
+}
+
+TEST(Config, ClosestWord_SuggestsOnlyLikelyTypos) {
+  const std::vector<std::string> keys = {"duration", "dt", "seed", "output_interval"};
+  EXPECT_EQ(closest_word("duratoin", keys), "duration");
+  EXPECT_EQ(closest_word("outptu_intervl", keys), "output_interval");
+  EXPECT_EQ(closest_word("dtt", keys), "dt");
+  EXPECT_EQ(closest_word("colour", keys), std::nullopt);
+  EXPECT_EQ(closest_word("xy", keys), std::nullopt);       // distance 2 = the whole word
+  EXPECT_EQ(closest_word("junk", {"run"}), std::nullopt);  // 2 edits in 4 letters
+}
+
+TEST(Config, UnknownKey_SuggestsTheClosestKeyOfItsTable) {
+  std::string toml = kMinimal;
+  toml.replace(toml.find("duration"), 8, "duratoin");
+  // The missing run.duration is a consequence of the typo, which is named first.
+  const std::string err = error_of(toml);
+  EXPECT_EQ(err.find("test.toml: unknown key 'run.duratoin' (did you mean 'run.duration'?)"), 0u)
+      << err;
+  EXPECT_NE(err.find("\ntest.toml: key 'run.duration': missing"), std::string::npos) << err;
+  const std::string sub =
+      error_of(std::string(kMinimal) + "\n[effects.gravity]\naceleration = [0,0,-9.81]\n");
+  EXPECT_NE(sub.find("unknown key 'effects.gravity.aceleration' (did you mean "
+                     "'effects.gravity.acceleration'?)"),
+            std::string::npos)
+      << sub;
+  const std::string far = error_of(std::string(kMinimal) + "\n[effects.gravity]\ncolour = 1\n");
+  EXPECT_NE(far.find("unknown key 'effects.gravity.colour'"), std::string::npos) << far;
+  EXPECT_EQ(far.find("did you mean"), std::string::npos) << far;
+}
+
+TEST(Config, SeveralUnknownKeys_AreAllListedOneLineEachInFileOrder) {
+  const std::string err = error_of(
+      std::string(kMinimal) + "\n[effects.gravity]\nzzz = 1\n[run2]\nx = 1\n", {"run.sed=3"});
+  // --set keys have no line in the file and come first.
+  const auto a = err.find("test.toml: unknown key 'run.sed' (did you mean 'run.seed'?)");
+  const auto b = err.find("test.toml: unknown key 'effects.gravity.zzz'");
+  const auto c = err.find("test.toml: unknown key 'run2'");
+  ASSERT_NE(a, std::string::npos) << err;
+  ASSERT_NE(b, std::string::npos) << err;
+  ASSERT_NE(c, std::string::npos) << err;
+  EXPECT_LT(a, b);
+  EXPECT_LT(b, c);
+  EXPECT_EQ(std::count(err.begin(), err.end(), '\n'), 2) << err;
+  EXPECT_EQ(err.find("run2.x"), std::string::npos) << "only the unknown table itself\n" << err;
+}
+
+TEST(Config, ManyUnknownKeys_AreListedUpToALimitThenCounted) {
+  std::string toml = std::string(kMinimal) + "\n[junk]\n";
+  std::vector<std::string> sets;
+  for (int i = 0; i < 25; ++i) sets.push_back("run.junk" + std::to_string(i) + "=1");
+  const std::string err = error_of(toml, sets);
+  EXPECT_EQ(std::count(err.begin(), err.end(), '\n'), static_cast<long>(kMaxListedProblems)) << err;
+  EXPECT_NE(err.find("test.toml: ... and 6 more unknown keys"), std::string::npos) << err;
+}
+
+TEST(Config, TypoOfAMissingTable_IsReportedBeforeTheReadersComplaint) {
+  // A scene with an unknown key and no materials: the user's first fix comes first.
+  std::string toml = kMinimal;
+  toml.replace(toml.find("[materials.grain]"), 17, "[material.grain]");
+  const std::string err = error_of(toml);
+  EXPECT_EQ(err.find("test.toml: unknown key 'material' (did you mean 'materials'?)"), 0u) << err;
+  EXPECT_NE(err.find("\ntest.toml: no [materials.NAME] defined"), std::string::npos) << err;
+}
+
+TEST(Config, OutOfRange_NamesTheRangeAndTheUnit) {
+  const std::string err = error_of(kMinimal, {"materials.grain.youngs_modulus=-5"});
+  EXPECT_NE(err.find("key 'materials.grain.youngs_modulus': value -5 Pa is outside the plausible "
+                     "range [1000, 1e+13] Pa"),
+            std::string::npos)
+      << err;
+  const std::string dimless = error_of(kMinimal, {"materials.grain.poisson_ratio=0.9"});
+  EXPECT_NE(
+      dimless.find("value 0.9 is outside the plausible range [-0.99, 0.4999] (dimensionless)"),
+      std::string::npos)
+      << dimless;
+  const std::string integer = error_of(kMinimal, {"run.watchdog_interval=0"});
+  EXPECT_NE(integer.find("key 'run.watchdog_interval': value 0 is outside the plausible range "
+                         "[1, 1000000000] (an integer)"),
+            std::string::npos)
+      << integer;
 }
