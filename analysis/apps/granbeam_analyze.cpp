@@ -1035,6 +1035,10 @@ int provenance_cmd(const std::vector<std::string>& ins, const std::string& out) 
 
 int analyze(int argc, char** argv) {
   CLI::App app{"granbeam-analyze: tables (.dat) from granbeam HDF5 files (docs/analysis.md)"};
+  app.option_defaults()->always_capture_default();
+  app.footer(
+      "Tables and their columns: docs/analysis.md; granbeam-analyze SUBCOMMAND --help lists a "
+      "subcommand's options and defaults");
   app.require_subcommand(1);
   StressStrainOptions sso;
   std::string in, out, summary, curve, ac_out, label, mu_key = "materials.grain.friction";

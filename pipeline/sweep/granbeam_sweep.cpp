@@ -408,6 +408,8 @@ int main(int argc, char** argv) {
   CLI::App app{
       "granbeam-sweep: expand a profile's sweeps into cases, resolved stage configs and a "
       "make fragment (docs/pipeline.md)"};
+  app.option_defaults()->always_capture_default();
+  app.footer("Profile and sweep format: docs/pipeline.md; beam format: docs/beam-format.md");
   std::string profile, runs, out;
   bool list = false;
   app.add_option("--profile", profile, "profile folder (experiments/<profile>)")->required();

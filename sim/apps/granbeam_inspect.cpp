@@ -114,6 +114,8 @@ herr_t visit(hid_t obj, const char* name, const H5O_info_t* info, void* data) {
 
 int inspect(int argc, char** argv) {
   CLI::App app{"granbeam-inspect: summary of a granbeam checkpoint or output file"};
+  app.option_defaults()->always_capture_default();
+  app.footer("Checkpoint format: docs/checkpoint-format.md");
   std::string path;
   bool json = false;
   app.add_option("file", path, "HDF5 file written by a granbeam executable")->required();

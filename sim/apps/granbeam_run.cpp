@@ -36,6 +36,8 @@ std::string join_args(int argc, char** argv) {
 
 int run(int argc, char** argv) {
   CLI::App app{"granbeam-run: run a DEM scene (docs/scene-format.md) and write H5MD output"};
+  app.option_defaults()->always_capture_default();
+  app.footer("Scene format (keys, units, ranges, how errors are reported): docs/scene-format.md");
   std::string config_path, resume_path, out_path, log_level = "info";
   int threads = 1;
   double until = -1.0, checkpoint_minutes = kDefaultCheckpointMinutes;
@@ -46,7 +48,8 @@ int run(int argc, char** argv) {
   config_opt->excludes(resume_opt);
   app.add_option("--out", out_path, "output HDF5 (H5MD) file with a restart checkpoint")
       ->required();
-  app.add_option("--until", until, "stop at this simulated time (s), before run.duration");
+  app.add_option("--until", until,
+                 "stop at this simulated time (s), before run.duration (-1: no stop)");
   app.add_option("--threads", threads, "OpenMP threads (results are identical for any count)")
       ->check(CLI::Range(1, 1024));
   app.add_option("--checkpoint-minutes", checkpoint_minutes, kCheckpointMinutesHelp)

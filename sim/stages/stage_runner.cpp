@@ -333,6 +333,10 @@ void check_compatible(const LoadedCheckpoint& cp, const std::string& path,
 int run(StageKind kind, int argc, char** argv) {
   const std::string name = program(kind);
   CLI::App app{name + ": a stage of the beam protocol (docs/stages.md, docs/beam-format.md)"};
+  app.option_defaults()->always_capture_default();
+  app.footer(
+      "Beam format (keys, units, ranges, how errors are reported): docs/beam-format.md; "
+      "stages: docs/stages.md");
   Args a;
   for (int i = 0; i < argc; ++i) a.command_line += (i ? " " : "") + std::string(argv[i]);
   auto* config_opt = app.add_option("--config", a.config, "beam TOML file (docs/beam-format.md)");
@@ -344,7 +348,8 @@ int run(StageKind kind, int argc, char** argv) {
   config_opt->excludes(resume_opt);
   if (in_opt) in_opt->excludes(resume_opt);
   app.add_option("--out", a.out, "output HDF5 (H5MD) checkpoint")->required();
-  app.add_option("--until", a.until, "stop at this simulated time (s); continue with --resume");
+  app.add_option("--until", a.until,
+                 "stop at this simulated time (s); continue with --resume (-1: no stop)");
   app.add_option("--threads", a.threads, "OpenMP threads (results are identical for any count)")
       ->check(CLI::Range(1, 1024));
   app.add_option("--checkpoint-minutes", a.checkpoint_minutes, kCheckpointMinutesHelp)

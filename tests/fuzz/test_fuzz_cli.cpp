@@ -2,6 +2,10 @@
 // regular files, out-of-range options and --set assignments, resume semantics of granbeam-run.
 #include <sys/stat.h>
 
+#include <fstream>
+#include <sstream>
+#include <tuple>
+
 #include "sim/io/checkpoint.hpp"
 #include "tests/fuzz/fixtures.hpp"
 
@@ -213,4 +217,75 @@ TEST(FuzzCli, Run_ResumeWithABadCheckpointPathBesideOut_IsRefusedNamingIt) {
   expect_clean_failure(d, exe("granbeam-run") + " --resume part.h5 --out p.h5", 2,
                        {"p.interrupted.h5", "directory"}, "interrupted path is a folder");
   fs::remove_all(d);
+}
+
+namespace {
+
+std::vector<std::string> error_lines(const std::string& output, const std::string& exe_name) {
+  std::vector<std::string> out;
+  std::istringstream in(output);
+  for (std::string line; std::getline(in, line);)
+    if (line.find(exe_name + ": error: ") == 0) out.push_back(line);
+  return out;
+}
+
+}  // namespace
+
+TEST(FuzzCli, Run_SceneWithSeveralUnknownKeys_PrintsOneErrorLineEachInFileOrder) {
+  const fs::path d = case_dir("several_problems");
+  std::ifstream in(kScene);
+  std::string text(std::istreambuf_iterator<char>(in), {});
+  write_bytes(d / "s.toml", text + "\n[effects.gravty]\n[junk]\nx = 1\n");
+  const auto r = run_command("cd " + d.string() + " && " + kRun +
+                             " --set run.sed=4 --config s.toml --out o.h5");
+  EXPECT_EQ(r.code, 2) << r.output;
+  const auto lines = error_lines(r.output, "granbeam-run");
+  ASSERT_EQ(lines.size(), 3u) << r.output;
+  EXPECT_EQ(lines[0],
+            "granbeam-run: error: s.toml: unknown key 'run.sed' (did you mean "
+            "'run.seed'?)");
+  EXPECT_EQ(lines[1],
+            "granbeam-run: error: s.toml: unknown key 'effects.gravty' (did you mean "
+            "'effects.gravity'?)");
+  EXPECT_EQ(lines[2], "granbeam-run: error: s.toml: unknown key 'junk'");
+  EXPECT_FALSE(fs::exists(d / "o.h5"));
+  fs::remove_all(d);
+}
+
+TEST(FuzzCli, Stage_BeamWithAMisspelledTable_NamesTheTypoBeforeTheMissingTable) {
+  const fs::path d = case_dir("beam_typo");
+  std::ifstream in(kTinyBeam);
+  std::string text(std::istreambuf_iterator<char>(in), {});
+  text.replace(text.find("[grains]"), 8, "[grain]");
+  write_bytes(d / "b.toml", text);
+  const auto r = run_command("cd " + d.string() + " && " + exe("granbeam-prepare") +
+                             " --config b.toml --out p.h5 --log-level warn");
+  EXPECT_EQ(r.code, 2) << r.output;
+  const auto lines = error_lines(r.output, "granbeam-prepare");
+  ASSERT_EQ(lines.size(), 2u) << r.output;
+  EXPECT_EQ(lines[0],
+            "granbeam-prepare: error: b.toml: unknown key 'grain' (did you mean 'grains'?)");
+  EXPECT_NE(lines[1].find("b.toml: missing table [grains]"), std::string::npos) << r.output;
+  fs::remove_all(d);
+}
+
+TEST(FuzzCli, Help_OfEveryExecutable_ExitsZeroShowsDefaultsAndPointsToItsFormatDoc) {
+  const std::vector<std::tuple<std::string, std::string, std::string>> cases = {
+      {"granbeam-run", "docs/scene-format.md", "--threads INT:INT in [1 - 1024]=1"},
+      {"granbeam-prepare", "docs/beam-format.md", "warn,error}=info"},
+      {"granbeam-jam", "docs/beam-format.md", "warn,error}=info"},
+      {"granbeam-bend", "docs/beam-format.md", "warn,error}=info"},
+      {"granbeam-inspect", "docs/checkpoint-format.md", "--json"},
+      {"granbeam-analyze", "docs/analysis.md", "SUBCOMMAND --help"},
+      {"granbeam-sweep", "docs/pipeline.md", "--list"}};
+  for (const auto& [name, doc, shown] : cases) {
+    const auto r = run_command(exe(name) + " --help");
+    EXPECT_EQ(r.code, 0) << name << "\n" << r.output;
+    EXPECT_NE(r.output.find(doc), std::string::npos) << name << "\n" << r.output;
+    EXPECT_NE(r.output.find(shown), std::string::npos) << name << "\n" << r.output;
+  }
+  // A subcommand's options with their defaults.
+  const auto pc = run_command(exe("granbeam-analyze") + " pair-correlation --help");
+  EXPECT_EQ(pc.code, 0) << pc.output;
+  EXPECT_NE(pc.output.find("--bins INT:POSITIVE=100"), std::string::npos) << pc.output;
 }
