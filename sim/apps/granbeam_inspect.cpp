@@ -114,6 +114,8 @@ herr_t visit(hid_t obj, const char* name, const H5O_info_t* info, void* data) {
 
 int inspect(int argc, char** argv) {
   CLI::App app{"granbeam-inspect: summary of a granbeam checkpoint or output file"};
+  app.option_defaults()->always_capture_default();
+  app.footer("Checkpoint format: docs/checkpoint-format.md");
   std::string path;
   bool json = false;
   app.add_option("file", path, "HDF5 file written by a granbeam executable")->required();
@@ -287,7 +289,7 @@ int main(int argc, char** argv) {
   try {
     return inspect(argc, argv);
   } catch (const InputError& e) {
-    std::fprintf(stderr, "granbeam-inspect: error: %s\n", e.what());
+    print_error("granbeam-inspect", e.what());
     return 2;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "granbeam-inspect: error: %s\n", e.what());
