@@ -45,10 +45,15 @@ printf '%-58s %10s %10s %8s\n' "figure" "wall [s]" "CPU [s]" "stages"
         stem = substr(t, length(pre) + 1, length(t) - length(pre) - length(suf))
         d = pdeps[k]; gsub(/%/, stem, d); return d } }
     return "" }
-  function walk(t, f,   n, a, i, d) { if (seen[f, t]++) return; if (t ~ /\.h5$/) print f, t
-    d = deps[t]; if (d !~ /[^ ]/) d = pattern_deps(t)
-    n = split(d, a, " "); for (i = 1; i <= n; i++) walk(a[i], f) }
-  END { n = split(figs, F, " "); for (i = 1; i <= n; i++) walk(F[i], F[i]) }' |
+  # Depth first with a stack of its own: awk recursion overflows mawk'"'"'s evaluation stack on
+  # the quick profile'"'"'s graph.
+  function walk(f,   sp, st, t, n, a, i, d) {
+    sp = 1; st[1] = f
+    while (sp > 0) {
+      t = st[sp--]; if (seen[f, t]++) continue; if (t ~ /\.h5$/) print f, t
+      d = deps[t]; if (d !~ /[^ ]/) d = pattern_deps(t)
+      n = split(d, a, " "); for (i = 1; i <= n; i++) st[++sp] = a[i] } }
+  END { n = split(figs, F, " "); for (i = 1; i <= n; i++) walk(F[i]) }' |
 while read -r fig h5; do
   if [ -e "$h5" ]; then echo "$fig $(readlink -f "$h5")"; fi
 done | sort -u | {
