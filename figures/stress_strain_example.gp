@@ -15,6 +15,8 @@ number(t) = (t eq "NaN" || t eq "nan" || t eq "") ? NaN : real(t)
 E_b = number(summary_field(1))
 c_b = number(summary_field(3))
 Y_b = number(summary_field(4))
+# The curve's largest strain: tics every 0.02 beyond 0.04, so that their labels do not run together.
+eps_max = real(system(sprintf("awk '!/^#/ && NF { if ($1 > m) m = $1 } END { print m + 0 }' '%s'", curve)))
 do for [t in TERMINALS] {
   call "figures/terminal.gp" t "stress_strain_example"
   set multiplot
@@ -22,6 +24,9 @@ do for [t in TERMINALS] {
   set ylabel "stress {/Symbol s} (kPa)"
   set key bottom right
   set origin 0, 0; set size 1, 1
+  # The main plot's tics (the inset of the previous terminal set its own).
+  set xtics autofreq format "% h" font ""; set ytics autofreq format "% h" font ""
+  if (eps_max > 0.04) { set xtics 0.02 }
   set samples 500
   # The inset's region (the cyclic run's range) as a red rectangle in the main plot.
   if (file_exists(cyclic)) {
