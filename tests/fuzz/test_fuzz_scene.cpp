@@ -73,9 +73,9 @@ std::string with_value(const std::string& text, const std::string& key, const st
   std::ostringstream os;
   os << t;
   std::string out = os.str();
-  // The placeholder string (with its quotes) becomes the bare value: nan, inf, 1e300, ...
+  // The marker string (with its quotes) becomes the bare value: nan, inf, 1e300, ...
   const std::size_t at = out.find("FUZZVALUE");
-  if (at == std::string::npos || at == 0) throw std::runtime_error(key + ": placeholder lost");
+  if (at == std::string::npos || at == 0) throw std::runtime_error(key + ": marker string lost");
   return out.replace(at - 1, 11, value);
 }
 

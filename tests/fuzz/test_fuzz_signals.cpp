@@ -5,12 +5,41 @@
 #include <sys/wait.h>
 
 #include <chrono>
+#include <stdexcept>
 #include <thread>
 
 #include "tests/fuzz/fixtures.hpp"
 
 using namespace granbeam;
 using namespace granbeam::fuzz;
+
+namespace {
+// The outcome of a shell command sent SIGTERM after a delay: its wait status, the seconds from
+// the signal to its exit, and its log (d / "log.txt", which the command writes and this removes).
+struct SignalledRun {
+  int status = 0;
+  double waited = 0.0;
+  std::string log;
+};
+
+SignalledRun sigterm_after(const fs::path& d, const std::string& cmd, int delay_ms) {
+  SignalledRun r;
+  const pid_t pid = ::fork();
+  if (pid < 0) throw std::runtime_error("fork failed");
+  if (pid == 0) {
+    ::execl("/bin/sh", "sh", "-c", cmd.c_str(), nullptr);
+    ::_exit(127);
+  }
+  std::this_thread::sleep_for(std::chrono::milliseconds(delay_ms));
+  const auto t0 = std::chrono::steady_clock::now();
+  ::kill(pid, SIGTERM);
+  ::waitpid(pid, &r.status, 0);
+  r.waited = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  r.log = read_bytes(d / "log.txt");
+  fs::remove(d / "log.txt");
+  return r;
+}
+}  // namespace
 
 TEST(FuzzSignals, SigtermDuringRandomPlacement_ExitsThreeAtOnceWithNothingWritten) {
   const fs::path d = case_dir("setup_signal");
@@ -24,21 +53,10 @@ TEST(FuzzSignals, SigtermDuringRandomPlacement_ExitsThreeAtOnceWithNothingWritte
       " --set particles.0.random.box_max=[1,1,1] --set membrane.lo=[-1.1,-1.1,-1.1]"
       " --set membrane.hi=[1.1,1.1,1.1] --set membrane.edge_length=0.2 --out o.h5"
       " > log.txt 2>&1";
-  const pid_t pid = ::fork();
-  ASSERT_GE(pid, 0);
-  if (pid == 0) {
-    ::execl("/bin/sh", "sh", "-c", cmd.c_str(), nullptr);
-    ::_exit(127);
-  }
-  std::this_thread::sleep_for(std::chrono::milliseconds(700));
-  const auto t0 = std::chrono::steady_clock::now();
-  ::kill(pid, SIGTERM);
-  int status = 0;
-  ::waitpid(pid, &status, 0);
-  const double waited =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  const std::string log = read_bytes(d / "log.txt");
-  fs::remove(d / "log.txt");
+  const SignalledRun r = sigterm_after(d, cmd, 700);
+  const int status = r.status;
+  const double waited = r.waited;
+  const std::string& log = r.log;
   ASSERT_TRUE(WIFEXITED(status)) << log;
   EXPECT_EQ(WEXITSTATUS(status), 3) << log;
   EXPECT_NE(log.find("SIGTERM received during random placement"), std::string::npos) << log;
@@ -59,21 +77,10 @@ TEST(FuzzSignals, SigtermDuringMembraneSetUp_ExitsThreeWithNothingWritten) {
                           exe("granbeam-run") + " --config " + kScene +
                           " --set membrane.edge_length=8e-5 --set run.duration=1e-9"
                           " --out o.h5 > log.txt 2>&1";
-  const pid_t pid = ::fork();
-  ASSERT_GE(pid, 0);
-  if (pid == 0) {
-    ::execl("/bin/sh", "sh", "-c", cmd.c_str(), nullptr);
-    ::_exit(127);
-  }
-  std::this_thread::sleep_for(std::chrono::milliseconds(600));
-  const auto t0 = std::chrono::steady_clock::now();
-  ::kill(pid, SIGTERM);
-  int status = 0;
-  ::waitpid(pid, &status, 0);
-  const double waited =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  const std::string log = read_bytes(d / "log.txt");
-  fs::remove(d / "log.txt");
+  const SignalledRun r = sigterm_after(d, cmd, 600);
+  const int status = r.status;
+  const double waited = r.waited;
+  const std::string& log = r.log;
   ASSERT_TRUE(WIFEXITED(status)) << log;
   EXPECT_EQ(WEXITSTATUS(status), 3) << log;
   EXPECT_NE(log.find("SIGTERM received during"), std::string::npos) << log;
