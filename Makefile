@@ -54,19 +54,48 @@ all:
 
 # --- Debian packages, configure, build ---------------------------------------------------------
 # Idempotent: asks apt only for packages dpkg does not already report as installed.
-# $(call apt_install,<goal>,<packages>,<message when all are present>): the recipe of every deps goal.
-define apt_install
-@missing=""; for p in $(2); do \
+deps:
+	@missing=""; for p in $(DEB_PACKAGES); do \
 	  dpkg-query -W -f='$${Status}' $$p 2>/dev/null | grep -q 'install ok installed' || missing="$$missing $$p"; \
 	done; \
 	if [ -n "$$missing" ]; then \
-	  echo "make $(1): installing$$missing"; \
+	  echo "make deps: installing$$missing"; \
 	  SUDO=""; [ "$$(id -u)" -ne 0 ] && SUDO=sudo; \
 	  $$SUDO apt-get update -qq && DEBIAN_FRONTEND=noninteractive $$SUDO apt-get install -y -qq --no-install-recommends $$missing; \
-	else $(if $(3),echo "make $(1): $(3)",true); fi
-endef
-deps:
-	$(call apt_install,deps,$(DEB_PACKAGES),all Debian packages present)
+	else echo "make deps: all Debian packages present"; fi
+
+# Configuring needs the packages: a fresh machine gets them from here (make deps is idempotent).
+$(BUILD_DIR)/CMakeCache.txt: CMakeLists.txt
+	@$(MAKE) --no-print-directory deps
+	cmake -S . -B $(BUILD_DIR) -DCMAKE_BUILD_TYPE=$(BUILD_TYPE) -DGRANBEAM_ARCH=$(ARCH)
+	@touch $@
+
+build: deps $(BUILD_DIR)/CMakeCache.txt
+	cmake --build $(BUILD_DIR) -j $(JOBS)
+
+# The executables the pipeline runs, rebuilt when a source is newer (touched after the build, so
+# that a build that changes nothing leaves make with nothing to do). Simulations depend on them
+# order-only: a code change does not rerun finished simulations (their provenance records the
+# version); delete an output to recompute it.
+PIPELINE_EXES := granbeam-prepare granbeam-jam granbeam-bend granbeam-analyze granbeam-inspect \
+  granbeam-sweep granbeam-run
+PIPELINE_BINARIES := $(addprefix $(BIN)/,$(PIPELINE_EXES))
+CODE := CMakeLists.txt $(shell find sim analysis pipeline/sweep -name '*.cpp' -o -name '*.hpp' 2>/dev/null)
+$(PIPELINE_BINARIES) &: $(CODE) | $(BUILD_DIR)/CMakeCache.txt
+	cmake --build $(BUILD_DIR) -j $(JOBS) --target $(PIPELINE_EXES)
+	@touch $(PIPELINE_BINARIES)
+STAGE_BIN_prepare := $(BIN)/granbeam-prepare
+STAGE_BIN_jam := $(BIN)/granbeam-jam
+STAGE_BIN_bend := $(BIN)/granbeam-bend
+
+test: build
+	cd $(BUILD_DIR) && ctest --output-on-failure -j $(JOBS) $(CTEST_ARGS)
+
+test-unit: build
+	cd $(BUILD_DIR) && ctest --output-on-failure -L unit
+
+test-validation: build
+	cd $(BUILD_DIR) && ctest --output-on-failure -L validation
 
 # ParaView (pvpython) and h5py for the sidecar test (ctest -L paraview). Idempotent
 # like make deps.
@@ -74,7 +103,14 @@ deps:
 # explicitly since apt here skips recommended packages.
 VIZ_PACKAGES := paraview python3-paraview mpi-default-bin python3-h5py xvfb
 deps-viz:
-	$(call apt_install,deps-viz,$(VIZ_PACKAGES),all Debian packages present)
+	@missing=""; for p in $(VIZ_PACKAGES); do \
+	  dpkg-query -W -f='$${Status}' $$p 2>/dev/null | grep -q 'install ok installed' || missing="$$missing $$p"; \
+	done; \
+	if [ -n "$$missing" ]; then \
+	  echo "make deps-viz: installing$$missing"; \
+	  SUDO=""; [ "$$(id -u)" -ne 0 ] && SUDO=sudo; \
+	  $$SUDO apt-get update -qq && DEBIAN_FRONTEND=noninteractive $$SUDO apt-get install -y -qq --no-install-recommends $$missing; \
+	else echo "make deps-viz: all Debian packages present"; fi
 
 # The sidecars in ParaView (ctest label paraview). Configures again so that CMake finds pvpython.
 test-paraview: deps-viz build
@@ -146,7 +182,11 @@ print-%:
 # A second case for test-slurm's one-job-per-recipe run (the first is ROLE_reference).
 SLURM_TEST_CASE ?= $(firstword $(SWEEP_A))
 deps-slurm:
-	$(call apt_install,deps-slurm,slurm-wlm munge,)
+	@for p in slurm-wlm munge; do \
+	  dpkg-query -W -f='$${Status}' $$p 2>/dev/null | grep -q 'install ok installed' || missing="$$missing $$p"; \
+	done; \
+	if [ -n "$$missing" ]; then echo "make deps-slurm: installing$$missing"; SUDO=""; [ "$$(id -u)" -ne 0 ] && SUDO=sudo; \
+	  $$SUDO apt-get update -qq && DEBIAN_FRONTEND=noninteractive $$SUDO apt-get install -y -qq --no-install-recommends $$missing; fi
 
 # Starts a single-node SLURM on localhost, runs smoke stages through srun (inside one allocation,
 # and one job per recipe with a pre-timeout signal and resume), compares with local runs, stops.
