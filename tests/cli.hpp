@@ -83,6 +83,11 @@ inline std::string state_difference(const State& a, const State& b) {
     if (!same(u.point, v.point) || !same(u.axis, v.axis) || !same(u.velocity, v.velocity) ||
         !same(u.force, v.force))
       return "cylinder state";
+    const VelocityChange &c = u.change, &d = v.change;
+    if (!same(c.from, d.from) || !same(c.to, d.to) || !same(c.force, d.force) ||
+        std::memcmp(&c.start, &d.start, sizeof(double)) != 0 ||
+        std::memcmp(&c.duration, &d.duration, sizeof(double)) != 0)
+      return "cylinder velocity change";
   }
   const MembraneState &m = a.membrane, &o = b.membrane;
   if (!same_bits(m.position, o.position)) return "membrane position";

@@ -82,6 +82,19 @@ class WallContacts final : public Effect, public ContactReport {
           walls[w].travel += step;
           continue;
         }
+        // A velocity change a stage started (CylinderState::change), the same way: the distance
+        // of the step at the old velocity plus the ramp's share of the difference.
+        if (const VelocityChange& c = walls[w].change; c.active_at(t0)) {
+          const double a = (t0 - c.start) / c.duration, b = (t1 - c.start) / c.duration;
+          const Vec3 dv = c.to - c.from;
+          const Vec3 step =
+              c.from * dt +
+              dv * (c.duration * (velocity_ramp_distance(b) - velocity_ramp_distance(a)));
+          walls[w].velocity = b >= 1.0 ? c.to : c.from + dv * velocity_ramp_fraction(b);
+          walls[w].point += step;
+          walls[w].travel += step;
+          continue;
+        }
       }
       const Vec3 step = walls[w].velocity * dt;
       walls[w].point += step;

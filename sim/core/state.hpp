@@ -31,6 +31,22 @@ struct PlaneState {
   Vec3 travel;    // m, displacement since the last neighbour rebuild
 };
 
+// A velocity change a stage started at run time (the cyclic bend's reversals): the velocity goes
+// from `from` to `to` over [start, start + duration] with the cycloidal profile of
+// velocity_ramp_fraction() (sim/boundaries/wall_geometry.hpp), then stays at `to`. `force` is the
+// wall's force when the change began (the stage's record of the turning load). duration = 0: no
+// change so far. The last change stays recorded after it is over (the stage reads its phase
+// from it), and is checkpointed, so a resumed run continues it exactly.
+struct VelocityChange {
+  Vec3 from;
+  Vec3 to;
+  Vec3 force;             // N
+  double start = 0.0;     // s
+  double duration = 0.0;  // s
+  bool recorded() const { return duration > 0.0; }
+  bool active_at(double t) const { return recorded() && t < start + duration; }
+};
+
 // A cylinder (axis through point along unit axis), moving rigidly.
 struct CylinderState {
   Vec3 point;
@@ -38,6 +54,7 @@ struct CylinderState {
   Vec3 velocity;
   Vec3 force;
   Vec3 travel;
+  VelocityChange change;
 };
 
 // The membrane: a closed triangulated skin of mass points joined by edge springs

@@ -106,6 +106,42 @@ std::vector<W> read_walls(hid_t parent, const std::string& name, bool plane) {
   return out;
 }
 
+// The cylinders' run-time velocity changes (CylinderState::change), beside their walls datasets.
+void write_velocity_changes(hid_t parent, const std::string& name,
+                            const std::vector<CylinderState>& walls) {
+  h5::Id g(H5Gopen2(parent, name.c_str(), H5P_DEFAULT));
+  std::vector<Vec3> from, to, force;
+  std::vector<double> window;
+  for (const CylinderState& w : walls) {
+    from.push_back(w.change.from), to.push_back(w.change.to), force.push_back(w.change.force);
+    window.push_back(w.change.start), window.push_back(w.change.duration);
+  }
+  const hsize_t n = walls.size();
+  h5::write_doubles_checked(g, "change_from", {n, 3}, flat(from), "m s-1");
+  h5::write_doubles_checked(g, "change_to", {n, 3}, flat(to), "m s-1");
+  h5::write_doubles_checked(g, "change_force", {n, 3}, flat(force), "N");
+  h5::write_doubles_checked(g, "change_window", {n, 2}, window.data(), "s");
+}
+
+// Files written before the datasets existed have none: no change recorded.
+void read_velocity_changes(hid_t file, const std::string& name, std::vector<CylinderState>& walls) {
+  if (!h5::exists(file, name + "/change_window")) return;
+  const hsize_t n = walls.size();
+  const auto from = to_vec3(h5::read_doubles(file, name + "/change_from", {n, 3}));
+  const auto to = to_vec3(h5::read_doubles(file, name + "/change_to", {n, 3}));
+  const auto force = to_vec3(h5::read_doubles(file, name + "/change_force", {n, 3}));
+  const auto window = h5::read_doubles(file, name + "/change_window", {n, 2});
+  for (std::size_t i = 0; i < n; ++i) {
+    VelocityChange& c = walls[i].change;
+    c.from = from[i], c.to = to[i], c.force = force[i];
+    c.start = window[2 * i], c.duration = window[2 * i + 1];
+    if (!is_finite(c.from) || !is_finite(c.to) || !is_finite(c.force) || !std::isfinite(c.start) ||
+        !std::isfinite(c.duration) || c.duration < 0.0)
+      throw std::runtime_error(
+          fmt::format("{}: velocity change {} is non-finite or has a negative duration", name, i));
+  }
+}
+
 }  // namespace
 
 void write_checkpoint(hid_t file, const State& s, const CheckpointMeta& meta) {
@@ -148,6 +184,7 @@ void write_checkpoint(hid_t file, const State& s, const CheckpointMeta& meta) {
     h5::Id g = h5::create_group(cp, "walls");
     write_walls(g, "planes", s.planes, true);
     write_walls(g, "cylinders", s.cylinders, false);
+    write_velocity_changes(g, "cylinders", s.cylinders);
   }
   if (const MembraneState& m = s.membrane; m.size() > 0) {
     h5::Id g = h5::create_group(cp, "membrane");
@@ -274,6 +311,7 @@ LoadedCheckpoint read_checkpoint(const std::string& path) {
                     false);
     s.planes = read_walls<PlaneState>(file, "/checkpoint/walls/planes", true);
     s.cylinders = read_walls<CylinderState>(file, "/checkpoint/walls/cylinders", false);
+    read_velocity_changes(file, "/checkpoint/walls/cylinders", s.cylinders);
     for (const PlaneState& w : s.planes)
       if (!is_finite(w.point) || !is_finite(w.normal) || !is_finite(w.velocity) ||
           !is_finite(w.force) || !is_finite(w.travel))

@@ -111,6 +111,9 @@ BeamConfig read(Config& c) {
                            b.snapshot_strain, b.output_strain));
     b.cyclic = bt->boolean("cyclic", b.cyclic);
     b.cyclic_epsilon = bt->number("cyclic_epsilon", b.cyclic_epsilon, 1.0e-7, 0.5, "-");
+    if (bt->has("reversal_time"))
+      b.reversal_time = bt->number("reversal_time", 0.0, 0.0, 1.0e3, "s");
+    b.cyclic_reload_force = bt->number("cyclic_reload_force", b.cyclic_reload_force, 0.0, 0.9, "-");
     b.bend_damping_rate = bt->number("damping_rate", 0.0, 0.0, 1.0e7, "1/s");
     b.inertial_number_warning =
         bt->number("inertial_number_warning", b.inertial_number_warning, 1.0e-9, 1.0, "-");

@@ -64,6 +64,12 @@ struct BeamConfig {
   double snapshot_strain = 2.5e-3;  // strain between contact snapshots (a multiple of the above)
   bool cyclic = false;              // unload at cyclic_epsilon, reload to epsilon_max
   double cyclic_epsilon = 2.0e-3;
+  // Cyclic reversals: the rods' velocity goes from -v to +v (and back) over reversal_time with
+  // the loading ramp's cycloidal profile; < 0: loading_ramp_time. The unloading turns back into
+  // reloading when the rod force would have fallen to cyclic_reload_force x the force at the top.
+  double reversal_time = -1.0;       // s
+  double cyclic_reload_force = 0.1;  // fraction of the turning force
+  double reversal_ramp() const { return reversal_time >= 0.0 ? reversal_time : loading_ramp_time; }
   double bend_damping_rate = 0.0;  // 1/s
   double inertial_number_warning = 1.0e-3;
   // Relaxation before loading (mold removed, supports fixed, rods not yet placed).

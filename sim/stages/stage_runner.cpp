@@ -77,12 +77,6 @@ ContactReport* find_pair_contacts(const Simulation& sim) {
   throw InputError("the stage scene has no grain-grain contacts");
 }
 
-// z of the first rod's axis when bending started, from the stored scene.
-double rod_start_z(const std::string& scene_text) {
-  const toml::table t = toml::parse(scene_text);
-  return t["walls"]["cylinder"][0]["point"][2].value_or(0.0);
-}
-
 // Time at which the jam's pressure ramp ends, from its stored scene.
 double ramp_end(const std::string& scene_text) {
   const toml::table t = toml::parse(scene_text);
@@ -130,8 +124,7 @@ std::function<bool(Simulation&)> criterion(const std::string& stage, const BeamC
       return done = m.rms_speed < b.relax_speed() && m.force_balance < b.relax_force_balance();
     };
   const StageInfo info = read_stage_info(scene_text, b.source);
-  const double z0 = rod_start_z(scene_text);
-  return [&b, &done, info, z0, warned = false](Simulation& sim) mutable {
+  return [&b, &done, info, warned = false](Simulation& sim) mutable {
     const BeamMeasures m =
         measure_beam(std::as_const(sim).state(), find_monitor(sim)->settings(), false);
     if (!warned && m.inertial_number > b.inertial_number_warning) {
@@ -142,28 +135,53 @@ std::function<bool(Simulation&)> criterion(const std::string& stage, const BeamC
       warned = true;
     }
     if (!b.cyclic) return done = m.epsilon >= b.epsilon_max;
-    // Cyclic: down to cyclic_epsilon, up until the rod force is gone (or epsilon back to 0),
-    // down to epsilon_max. The phase follows from the state alone (exact after --resume): the
-    // rods' path length (steps x speed x dt) exceeds their net travel once they have moved up.
-    // With a loading ramp the rods covered half the ramp time less than at full speed, and they
-    // reverse only once it is over (the ramp drives their velocity until then).
+    // Cyclic: down to cyclic_epsilon, up until the rod force has fallen to cyclic_reload_force
+    // of its value at the top (or epsilon or the force to 0), down to epsilon_max. Each reversal
+    // is a velocity change of the rods from v to -v over reversal_ramp() with the loading ramp's
+    // cycloidal profile (CylinderState::change, checkpointed), started only once the loading ramp
+    // is over. The phase follows from the last change recorded (none: first loading; towards +z:
+    // unloading; towards -z: reloading), so --resume continues it exactly. A reversal starts
+    // early enough for the rods to come to rest about where its phase should end: while they slow
+    // down they cover a further (1/4 + 1/pi^2) v T (velocity_ramp_distance), which changes
+    // epsilon and the force by that fraction of T times their rates at full speed, estimated as
+    // secants: epsilon over the time the rods took at full speed for their path (half the
+    // loading ramp less than the time elapsed), the force's fall since the top over the rods'
+    // path since they came to rest there.
     State& st = sim.state();
-    const double ramp = b.loading_ramp_time;
     const double elapsed = static_cast<double>(st.step - info.start_step) * st.dt;
-    if (elapsed < ramp) return false;
-    const double v = std::abs(st.cylinders[0].velocity.z);
-    const double path = (elapsed - 0.5 * ramp) * v;
-    const double travel = z0 - st.cylinders[0].point.z;
-    const bool up = st.cylinders[0].velocity.z > 0.0;
-    const bool reloading = !up && path - travel > 50.0 * v * st.dt;
+    if (elapsed < b.loading_ramp_time) return false;
+    const VelocityChange& last = st.cylinders[0].change;
+    if (last.active_at(st.time)) return false;
+    // An instantaneous reversal (reversal_ramp() = 0) takes one step.
+    const double T = std::max(b.reversal_ramp(), st.dt);
+    constexpr double kSlowDown = 0.25 + 1.0 / (std::numbers::pi * std::numbers::pi);
     auto reverse = [&](const char* what) {
-      for (CylinderState& c : st.cylinders) c.velocity.z = -c.velocity.z;
-      spdlog::info("bend: {} at epsilon = {:.5g} (sigma = {:.5g} Pa, F = {:.4g} N)", what,
-                   m.epsilon, m.sigma, m.rod_force);
+      for (CylinderState& c : st.cylinders)
+        c.change = {c.velocity, -c.velocity, c.force, st.time, T};
+      spdlog::info(
+          "bend: {} at epsilon = {:.5g} (sigma = {:.5g} Pa, F = {:.4g} N; the rods reverse over "
+          "{:.4g} s)",
+          what, m.epsilon, m.sigma, m.rod_force, T);
     };
-    if (!up && !reloading && m.epsilon >= b.cyclic_epsilon) reverse("unloading");
-    if (up && (m.rod_force <= 0.0 || m.epsilon <= 0.0)) reverse("reloading");
-    return done = reloading && m.epsilon >= b.epsilon_max;
+    if (!last.recorded()) {
+      const double full_speed_time = elapsed - 0.5 * b.loading_ramp_time;
+      const double rate = full_speed_time > 0.0 ? std::max(0.0, m.epsilon / full_speed_time) : 0.0;
+      if (m.epsilon + kSlowDown * T * rate >= b.cyclic_epsilon) reverse("unloading");
+      return false;
+    }
+    if (last.to.z > 0.0) {
+      double top = 0.0;
+      for (const CylinderState& c : st.cylinders) top += c.change.force.z;
+      // The rods came to rest at start + T/2 and have since moved up for kSlowDown T (the rest
+      // of the ramp, the mirror of its slowing down) plus the time since it ended, at full speed.
+      const double since_rest = kSlowDown * T + (st.time - (last.start + last.duration));
+      const double rate = std::max(0.0, (top - m.rod_force) / since_rest);
+      if (m.rod_force - kSlowDown * T * rate <= b.cyclic_reload_force * top || m.rod_force <= 0.0 ||
+          m.epsilon <= 0.0)
+        reverse("reloading");
+      return false;
+    }
+    return done = m.epsilon >= b.epsilon_max;
   };
 }
 

@@ -7,8 +7,10 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
+#include <map>
 #include <thread>
 
 #include <toml++/toml.h>
@@ -369,6 +371,153 @@ TEST(StagesOutputs, Bend_SigkillAfterPeriodicCheckpointsThenResumeGivesTheUninte
   for (const auto& e : fs::directory_iterator(fs::temp_directory_path()))
     if (e.path().filename().string().rfind(fs::path(base).filename().string(), 0) == 0)
       fs::remove(e.path());  // the temporary files the kills left
+}
+
+namespace {
+
+// The smoke beam bent cyclically at speed-up 100 to epsilon 0.005 (unloading at 0.002), its
+// loading ramped over 10 ms (2.5 periods of its ~4 ms bending mode) and its reversals taking
+// `reversal` seconds (0: one step). Returns the output's base path ("" when the run failed).
+std::string cyclic_smoke_run(const std::string& name, double reversal, const std::string& extra) {
+  std::string text = smoke_text();
+  for (const auto& [from, to] : std::vector<std::pair<std::string, std::string>>{
+           {"speed_up = 500.0", "speed_up = 100.0"},
+           {"loading_ramp_time = 0.0", "loading_ramp_time = 0.01"},
+           {"epsilon_max = 0.01", "epsilon_max = 0.005\ncyclic = true\ncyclic_epsilon = 0.002\n" +
+                                      fmt::format("reversal_time = {}\n#", reversal)},
+           {"output_strain = 2.5e-4", "output_strain = 1.0e-4"}}) {
+    const auto at = text.find(from);
+    if (at == std::string::npos) throw std::runtime_error("smoke config lacks " + from);
+    text.replace(at, from.size(), to);
+  }
+  const std::string base =
+      (fs::temp_directory_path() / ("gb_" + name + "_" + std::to_string(::getpid()))).string();
+  std::ofstream(base + ".toml") << text;
+  const CommandResult r = run_command(stage_cmd(
+      "bend", "--config " + base + ".toml --in " + (smoke_outputs() / "jammed.h5").string() +
+                  " --out " + base + ".h5" + extra));
+  fs::remove(base + ".toml");
+  EXPECT_EQ(r.code, 0) << r.output;
+  return r.code == 0 ? base : "";
+}
+
+// Frames [first, end) of each run of equal loading_direction.
+std::vector<std::pair<std::size_t, std::size_t>> loading_phases(const std::vector<double>& dir) {
+  std::vector<std::pair<std::size_t, std::size_t>> phase{{0, dir.size()}};
+  for (std::size_t k = 1; k < dir.size(); ++k)
+    if (dir[k] != dir[k - 1]) phase.back().second = k, phase.push_back({k, dir.size()});
+  return phase;
+}
+
+// rms of y about its least-squares cubic in x over [from, to), relative to y's range there: the
+// share of an oscillation about a smooth branch.
+double wobble(const std::vector<double>& x, const std::vector<double>& y, std::size_t from,
+              std::size_t to) {
+  const std::size_t n = to - from;
+  double mx = 0.0, sx = 0.0;
+  for (std::size_t k = from; k < to; ++k) mx += x[k] / n;
+  for (std::size_t k = from; k < to; ++k) sx += (x[k] - mx) * (x[k] - mx) / n;
+  sx = std::sqrt(sx);
+  // Normal equations of the cubic in u = (x - mean) / sd, solved by Gaussian elimination.
+  std::array<std::array<double, 5>, 4> m{};
+  for (std::size_t k = from; k < to; ++k) {
+    const double u = (x[k] - mx) / sx;
+    const std::array<double, 4> p{1.0, u, u * u, u * u * u};
+    for (int i = 0; i < 4; ++i) {
+      for (int j = 0; j < 4; ++j) m[i][j] += p[i] * p[j];
+      m[i][4] += p[i] * y[k];
+    }
+  }
+  for (int c = 0; c < 4; ++c)
+    for (int r = c + 1; r < 4; ++r) {
+      const double f = m[r][c] / m[c][c];
+      for (int j = c; j < 5; ++j) m[r][j] -= f * m[c][j];
+    }
+  std::array<double, 4> coef{};
+  for (int r = 3; r >= 0; --r) {
+    double v = m[r][4];
+    for (int j = r + 1; j < 4; ++j) v -= m[r][j] * coef[j];
+    coef[r] = v / m[r][r];
+  }
+  double ss = 0.0, lo = y[from], hi = y[from];
+  for (std::size_t k = from; k < to; ++k) {
+    const double u = (x[k] - mx) / sx;
+    const double d = coef[0] + u * (coef[1] + u * (coef[2] + u * coef[3])) - y[k];
+    ss += d * d, lo = std::min(lo, y[k]), hi = std::max(hi, y[k]);
+  }
+  return std::sqrt(ss / n) / (hi - lo);
+}
+
+}  // namespace
+
+TEST(StagesOutputs, Bend_CyclicRampedReversals_KeepTheRodsOnTheBeamAndHalveTheUnloadingsWobble) {
+  // Reversals over 10 ms (2.5 bending periods) against reversals within one step, same beam.
+  const std::string ramped = cyclic_smoke_run("cyc_ramped", 0.01, "");
+  const std::string sudden = cyclic_smoke_run("cyc_sudden", 0.0, "");
+  ASSERT_FALSE(ramped.empty());
+  ASSERT_FALSE(sudden.empty());
+  const double cyclic_epsilon = 0.002, reload_force = 0.1;  // the run's and the default
+  std::map<std::string, double> unloading_wobble;
+  for (const std::string& base : {ramped, sudden}) {
+    SCOPED_TRACE(base);
+    const auto eps = observable(base + ".h5", "epsilon");
+    const auto time = doubles(base + ".h5", "/observables/epsilon/time");
+    const auto sigma = observable(base + ".h5", "sigma");
+    const auto force = observable(base + ".h5", "rod_force");
+    const auto phase = loading_phases(observable(base + ".h5", "loading_direction"));
+    ASSERT_EQ(phase.size(), 3u);
+    ASSERT_GE(phase[1].second - phase[1].first, 10u);
+    EXPECT_GE(eps.back(), 0.005);
+    unloading_wobble[base] = wobble(time, sigma, phase[1].first, phase[1].second);
+    if (base != ramped) continue;
+    // The rods come to rest at the top near cyclic_epsilon: the reversal starts early by the
+    // secant estimate of the strain the rods still add while they slow down (20%: the measured
+    // strain's lag behind the rods' path, which the secant leaves out).
+    const double top = *std::max_element(eps.begin(), eps.begin() + phase[1].second);
+    EXPECT_NEAR(top, cyclic_epsilon, 0.2 * cyclic_epsilon);
+    // From first contact to the end the rods never leave the beam: the unloading turns back
+    // before the force is gone (at reload_force of the top force, predicted the same way).
+    const auto first = std::find_if(force.begin(), force.end(), [](double f) { return f > 0.0; });
+    ASSERT_NE(first, force.end());
+    const double f_top = *std::max_element(force.begin(), force.begin() + phase[1].second);
+    const double f_low =
+        *std::min_element(force.begin() + phase[1].first, force.begin() + phase[2].first + 10);
+    EXPECT_GT(*std::min_element(first, force.end()), 0.0);
+    EXPECT_GT(f_low, 0.0);
+    EXPECT_LT(f_low, 2.0 * reload_force * f_top);
+  }
+  // sigma about a smooth unloading branch: the ramped reversal excites at most half the
+  // oscillation of the sudden one (the residual of a mode of period P after a cycloidal ramp of
+  // duration T falls as (P/T)^3, docs/physics.md; T/P = 2.5 here).
+  EXPECT_LT(unloading_wobble[ramped], 0.5 * unloading_wobble[sudden])
+      << "ramped " << unloading_wobble[ramped] << " sudden " << unloading_wobble[sudden];
+  remove_outputs(ramped);
+  remove_outputs(sudden);
+}
+
+TEST(StagesOutputs, Bend_CyclicStoppedInTheMiddleOfAReversal_ResumesToTheSameBits) {
+  // The reversal in progress is part of the checkpoint (the rods' velocity change): a run
+  // stopped half-way through the second one and resumed ends with the uninterrupted run's bits.
+  const std::string full = cyclic_smoke_run("cyc_full", 0.01, "");
+  ASSERT_FALSE(full.empty());
+  const LoadedCheckpoint f = read_checkpoint(full + ".h5");
+  const VelocityChange& second = f.state.cylinders[0].change;
+  ASSERT_TRUE(second.recorded());
+  ASSERT_LT(second.to.z, 0.0);  // the last reversal recorded is the one into reloading
+  const double until = second.start + 0.5 * second.duration;
+  const std::string part =
+      cyclic_smoke_run("cyc_part", 0.01, fmt::format(" --until {:.17g}", until));
+  ASSERT_FALSE(part.empty());
+  const LoadedCheckpoint p = read_checkpoint(part + ".h5");
+  ASSERT_EQ(p.meta.status, "interrupted");
+  ASSERT_TRUE(p.state.cylinders[0].change.active_at(p.state.time));
+  const CommandResult r =
+      run_command(stage_cmd("bend", "--resume " + part + ".h5 --out " + part + ".cont.h5"));
+  ASSERT_EQ(r.code, 0) << r.output;
+  EXPECT_EQ(test_support::state_difference(f.state, read_checkpoint(part + ".cont.h5").state), "");
+  remove_outputs(full);
+  remove_outputs(part);
+  remove_outputs(part + ".cont");
 }
 
 TEST(StagesOutputs, Bend_CyclicUnloadsAndReloadsToEpsilonMax) {

@@ -87,6 +87,68 @@ TEST(WallRamp, RampedPath_DoesNotDependOnTheTimeStep) {
   EXPECT_NEAR(sa.state().cylinders[0].point.z, ramp_z(sa.state().time), 1e-13);
 }
 
+// One grain far from one rod moving down at kV from the start (no ramp).
+Scene steady_rod_scene(double dt) {
+  return test_support::scene_from(fmt::format(R"(
+[run]
+duration = 4.0e-3
+dt = {}
+[materials.grain]
+density = 2000.0
+youngs_modulus = 1.0e8
+poisson_ratio = 0.245
+[effects.contacts]
+normal = "hertz_brilliantov"
+tangential = "none"
+[[walls.cylinder]]
+point = [0.0, 0.0, {}]
+axis = [0.0, 1.0, 0.0]
+radius = 5.0e-3
+velocity = [0.0, 0.0, {}]
+material = "grain"
+[[particles]]
+position = [0.0, 0.0, 0.0]
+radius = 2.0e-3
+material = "grain"
+)",
+                                              dt, kZ0, -kV));
+}
+
+TEST(WallRamp, ReversalStartedAtRunTime_FollowsTheCycloidThroughZeroAndEndsAtTheStartPoint) {
+  // The cyclic bend's reversal (CylinderState::change): -kV to +kV over [kT0, kT0 + kT].
+  // Closed form z = z(kT0) - kV (t - kT0) + 2 kV kT D(tau): at rest at mid-reversal (tau = 1/2)
+  // after a further (1/4 + 1/pi^2) kV kT, back at z(kT0) at its end, then up at kV.
+  Scene s = steady_rod_scene(1.0e-6);
+  Simulation& sim = test_support::start(s);
+  while (sim.state().time < kT0 - 1e-12) sim.step();
+  const double z_start = sim.state().cylinders[0].point.z;
+  sim.state().cylinders[0].change = {{0.0, 0.0, -kV}, {0.0, 0.0, kV}, {}, sim.state().time, kT};
+  const double t_start = sim.state().time;
+  auto closed_form = [&](double t) {
+    const double tau = (t - t_start) / kT;
+    const double d = tau >= 1.0 ? tau - 0.5
+                                : 0.5 * tau * tau + (std::cos(2.0 * std::numbers::pi * tau) - 1.0) /
+                                                        (4.0 * std::numbers::pi * std::numbers::pi);
+    return z_start - kV * (t - t_start) + 2.0 * kV * kT * d;
+  };
+  double max_err = 0.0, max_accel = 0.0, v_prev = -kV, z_min = z_start;
+  while (sim.state().time < t_start + 1.5 * kT) {
+    sim.step();
+    const CylinderState& c = sim.state().cylinders[0];
+    max_err = std::max(max_err, std::abs(c.point.z - closed_form(sim.state().time)));
+    max_accel = std::max(max_accel, std::abs(c.velocity.z - v_prev) / 1.0e-6);
+    v_prev = c.velocity.z;
+    z_min = std::min(z_min, c.point.z);
+  }
+  // Round-off of summing ~1500 steps of at most 8e-8 m to 0.05 m.
+  EXPECT_LT(max_err, 1500 * 0.05 * 2.3e-16);
+  EXPECT_NEAR(z_start - z_min, (0.25 + 1.0 / (std::numbers::pi * std::numbers::pi)) * kV * kT,
+              kV * 1.0e-6);  // the lowest point, to one step of travel
+  EXPECT_DOUBLE_EQ(sim.state().cylinders[0].velocity.z, kV);
+  // The largest acceleration is 2 (2 kV) / kT at mid-reversal: no jump at either end.
+  EXPECT_NEAR(max_accel, 4.0 * kV / kT, 1e-3 * 4.0 * kV / kT);
+}
+
 TEST(WallRamp, RampStartWithoutRampTime_IsRejectedNamingTheKey) {
   try {
     test_support::scene_from(R"(
