@@ -55,7 +55,8 @@ void check_complete_inputs(const std::vector<std::string>& paths) {
     if (status != "complete")
       throw InputError(fmt::format(
           "{}: checkpoint status is '{}', not 'complete': this analysis needs a finished stage "
-          "(continue it with --resume first)",
+          "(continue it with --resume first; stress-strain and beam-properties read the frames "
+          "so far with --allow-partial)",
           p, status));
   }
 }

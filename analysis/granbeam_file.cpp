@@ -29,6 +29,10 @@ GranbeamFile::GranbeamFile(const std::string& path) : path_(path), file_(open_gr
       if (h5::has_attribute(prov, "git_describe"))
         git_describe_ = h5::read_string_attribute(prov, "git_describe");
     }
+    if (h5::exists(file_, "/checkpoint")) {
+      h5::Id cp(H5Oopen(file_, "/checkpoint", H5P_DEFAULT));
+      if (h5::has_attribute(cp, "status")) status_ = h5::read_string_attribute(cp, "status");
+    }
     if (h5::exists(file_, "/particles/grains/position/value")) {
       const auto shape = h5::dataset_shape(file_, "/particles/grains/position/value");
       if (shape.size() != 3 || shape[2] != 3)

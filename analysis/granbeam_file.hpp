@@ -24,6 +24,9 @@ class GranbeamFile {
   // Provenance of the run that wrote the file ("unknown" where absent).
   const std::string& config_sha256() const { return config_sha256_; }
   const std::string& git_describe() const { return git_describe_; }
+  // /checkpoint@status: "complete", "interrupted" (a stage still running or stopped), ... ("" when
+  // the file has no checkpoint).
+  const std::string& status() const { return status_; }
 
   // Frames of /particles/grains/position; a negative frame counts from the end (-1 = last).
   std::size_t frame_count() const { return frames_; }
@@ -73,7 +76,7 @@ class GranbeamFile {
 
   std::string path_;
   h5::Id file_;
-  std::string config_sha256_ = "unknown", git_describe_ = "unknown";
+  std::string config_sha256_ = "unknown", git_describe_ = "unknown", status_;
   std::size_t frames_ = 0, particles_ = 0;
 };
 

@@ -52,8 +52,11 @@ void write_text_file(const std::string& path, const std::string& text) {
 void Table::write(const std::string& path) const {
   std::string out = fmt::format("# granbeam-analyze {} ({})\n", analysis, GRANBEAM_GIT_DESCRIBE);
   for (const InputProvenance& in : inputs)
-    out += fmt::format("# input = {} config_sha256={} git_describe={}\n", in.path, in.config_sha256,
-                       in.git_describe);
+    out += fmt::format("# input = {} config_sha256={} git_describe={}{}\n", in.path,
+                       in.config_sha256, in.git_describe,
+                       in.status.empty() || in.status == "complete"
+                           ? std::string()
+                           : fmt::format(" status={} (partial: the frames so far)", in.status));
   for (const std::string& n : notes) out += "# " + n + "\n";
   out += "# columns:";
   for (std::size_t c = 0; c < columns.size(); ++c)

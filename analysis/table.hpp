@@ -13,6 +13,7 @@ struct Column {
 
 struct InputProvenance {
   std::string path, config_sha256, git_describe;
+  std::string status;  // the input's checkpoint status; written when it is not "complete"
 };
 
 struct Table {

@@ -32,7 +32,7 @@ namespace {
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 InputProvenance provenance(const GranbeamFile& f) {
-  return {f.path(), f.config_sha256(), f.git_describe()};
+  return {f.path(), f.config_sha256(), f.git_describe(), f.status()};
 }
 
 void bounding_box(const std::vector<Vec3>& x, Vec3& lo, Vec3& hi) {
@@ -856,8 +856,11 @@ std::string fmt_num(double v, const char* spec) {
 }
 
 std::string provenance_line(const GranbeamFile& f) {
-  return fmt::format("{} config_sha256={} git_describe={}", f.path(), f.config_sha256(),
-                     f.git_describe());
+  return fmt::format("{} config_sha256={} git_describe={}{}", f.path(), f.config_sha256(),
+                     f.git_describe(),
+                     f.status().empty() || f.status() == "complete"
+                         ? std::string()
+                         : fmt::format(" status={} (partial: the frames so far)", f.status()));
 }
 
 int beam_properties_cmd(const std::vector<std::string>& ins, const std::string& out,
@@ -1060,6 +1063,11 @@ int analyze(int argc, char** argv) {
   ss->add_option("--out", out, "table of the curve and its derivatives")->required();
   ss->add_option("--summary", summary, "one-row table E_b, Y_b");
   filter(ss);
+  bool allow_partial = false;
+  const char* partial_help =
+      "also read an interrupted stage's file (a periodic checkpoint of a run in progress, a "
+      "--until stop): the frames so far, noted as status=interrupted in the header";
+  ss->add_flag("--allow-partial", allow_partial, partial_help);
   auto* ff = app.add_subcommand("friction-fit", "Y_b(mu_p) exponential fit over several runs");
   ff->add_option("--in", ins, "bending HDF5 files")->required();
   ff->add_option("--out", out, "one row per run, fit parameters in the header")->required();
@@ -1143,6 +1151,7 @@ int analyze(int argc, char** argv) {
   bp->add_option("--markdown", md, "table as Markdown");
   bp->add_option("--latex", tex, "table as LaTeX");
   filter(bp);
+  bp->add_flag("--allow-partial", allow_partial, partial_help);
   auto* st = app.add_subcommand("strength-table", "Y_b(mu_p) fit parameters table");
   st->add_option("--in", ins, "friction-fit tables (.dat, with --label)")->required();
   st->add_option("--markdown", md, "table as Markdown");
@@ -1203,7 +1212,8 @@ int analyze(int argc, char** argv) {
           1.5 * std::max(n, 1.0) / std::pow(spacing, 3) * 256.0,
           fmt::format("displacement grid of {} ({} particles, --spacing {})", in, n, spacing));
     if (st->parsed()) check_dat_tables(ins);
-    if (ss->parsed() || ff->parsed() || fp->parsed() || dw->parsed() || bp->parsed())
+    if ((ss->parsed() || ff->parsed() || fp->parsed() || dw->parsed() || bp->parsed()) &&
+        !allow_partial)
       check_complete_inputs(inputs);
   }
   if (ss->parsed()) return stress_strain(in, out, summary, sso);

@@ -87,6 +87,21 @@ TEST(FuzzStages, Analyze_OfAStageStoppedByUntil_IsRefusedWhereAFinishedStageIsNe
   fs::remove_all(d);
 }
 
+TEST(FuzzStages, Analyze_WithAllowPartial_ReadsAStoppedStageAndNotesItsStatusInTheHeader) {
+  // Monitoring a long stage from its periodic checkpoint: the frames so far, marked as partial.
+  const fs::path d = case_dir("analyze_partial");
+  copy_fixture("jam_part.h5", d);
+  const CommandResult r =
+      run_command(exe("granbeam-analyze") + " beam-properties --allow-partial --in " +
+                  q(d / "jam_part.h5") + " --out " + q(d / "t.dat"));
+  ASSERT_EQ(r.code, 0) << r.output;
+  std::ifstream in(d / "t.dat");
+  const std::string text{std::istreambuf_iterator<char>(in), {}};
+  EXPECT_NE(text.find("jam_part.h5 config_sha256="), std::string::npos) << text;
+  EXPECT_NE(text.find("status=interrupted (partial"), std::string::npos) << text;
+  fs::remove_all(d);
+}
+
 TEST(FuzzStages, ResumeOfACompleteOutput_IsRefused) {
   const fs::path d = case_dir("stage_resume_complete");
   copy_fixture("packing.h5", d);
