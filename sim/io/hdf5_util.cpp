@@ -46,6 +46,7 @@ Id create_group(hid_t parent, const std::string& name) {
 }
 
 namespace {
+// Fixed-length UTF-8 (the string datasets: HDF5 filters, and so Fletcher-32, need a fixed size).
 Id string_type(std::size_t len) {
   Id t(H5Tcopy(H5T_C_S1));
   H5Tset_size(t, len == 0 ? 1 : len);
@@ -53,29 +54,35 @@ Id string_type(std::size_t len) {
   H5Tset_cset(t, H5T_CSET_UTF8);
   return t;
 }
+// Variable-length UTF-8 (the attributes: h5py and other readers return them as text).
+Id vlen_string_type() {
+  Id t(H5Tcopy(H5T_C_S1));
+  H5Tset_size(t, H5T_VARIABLE);
+  H5Tset_strpad(t, H5T_STR_NULLTERM);
+  H5Tset_cset(t, H5T_CSET_UTF8);
+  return t;
+}
 }  // namespace
 
 void write_string_attribute(hid_t obj, const std::string& name, const std::string& value) {
-  Id type = string_type(value.size() + 1);
+  Id type = vlen_string_type();
   Id space(H5Screate(H5S_SCALAR));
   Id attr(check(H5Acreate2(obj, name.c_str(), type, space, H5P_DEFAULT, H5P_DEFAULT),
                 "create attribute " + name));
-  check(H5Awrite(attr, type, value.c_str()), "write attribute " + name);
+  const char* text = value.c_str();
+  check(H5Awrite(attr, type, &text), "write attribute " + name);
 }
 
 void write_string_array_attribute(hid_t obj, const std::string& name,
                                   const std::vector<std::string>& values) {
-  std::size_t len = 1;
-  for (const auto& v : values) len = std::max(len, v.size() + 1);
-  std::vector<char> buf(len * values.size(), '\0');
-  for (std::size_t i = 0; i < values.size(); ++i)
-    values[i].copy(buf.data() + i * len, values[i].size());
-  Id type = string_type(len);
+  std::vector<const char*> text;
+  for (const auto& v : values) text.push_back(v.c_str());
+  Id type = vlen_string_type();
   const hsize_t n = values.size();
   Id space(H5Screate_simple(1, &n, nullptr));
   Id attr(check(H5Acreate2(obj, name.c_str(), type, space, H5P_DEFAULT, H5P_DEFAULT),
                 "create attribute " + name));
-  check(H5Awrite(attr, type, buf.data()), "write attribute " + name);
+  check(H5Awrite(attr, type, text.data()), "write attribute " + name);
 }
 
 void write_double_attribute(hid_t obj, const std::string& name, double value) {
@@ -304,11 +311,22 @@ std::string read_string_attribute(hid_t obj, const std::string& name) {
   if (!has_attribute(obj, name)) throw std::runtime_error("attribute " + name + " is missing");
   Id attr(H5Aopen(obj, name.c_str(), H5P_DEFAULT));
   Id type(H5Aget_type(attr));
-  if (H5Tget_class(type) != H5T_STRING || H5Tis_variable_str(type) > 0)
-    throw std::runtime_error("attribute " + name + " is not a fixed-length string");
+  if (H5Tget_class(type) != H5T_STRING)
+    throw std::runtime_error("attribute " + name + " is not a string");
   Id space(H5Aget_space(attr));
   if (H5Sget_simple_extent_npoints(space) != 1)
     throw std::runtime_error("attribute " + name + " is not a single string");
+  // Both kinds: variable-length (written since string attributes became text for h5py) and
+  // fixed-length (the files written before).
+  if (H5Tis_variable_str(type) > 0) {
+    Id mem = vlen_string_type();
+    char* text = nullptr;
+    if (H5Aread(attr, mem, &text) < 0 || text == nullptr)
+      throw std::runtime_error("attribute " + name + " is unreadable");
+    std::string out(text);
+    H5free_memory(text);
+    return out;
+  }
   std::string out(H5Tget_size(type), '\0');
   if (H5Aread(attr, type, out.data()) < 0)
     throw std::runtime_error("attribute " + name + " is unreadable");
