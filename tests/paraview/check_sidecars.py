@@ -3,14 +3,14 @@
 Run by pvpython (ctest label "paraview"):
     pvpython tests/paraview/check_sidecars.py <bin dir> <scratch dir> <source dir>
 Makes a granbeam-run output with forces, a membrane scene and the tiny beam's prepare, jam and bend
-outputs, then opens every sidecar with the reader ParaView picks for .xdmf (OpenDataFile: the XDMF 3
-reader) and with the legacy "XDMF Reader", and checks for the first, a middle and the last frame:
-the time values, point and cell counts, cell types (vertex cells for the grains, triangles for the
-membrane), the array names, and positions and velocities equal to the HDF5 frame (read by h5py).
+outputs (tests/python/stage_outputs.py), then opens every sidecar with the reader ParaView picks for
+.xdmf (OpenDataFile: the XDMF 3 reader) and with the legacy "XDMF Reader", and checks for the first,
+a middle and the last frame: the time values, point and cell counts, cell types (vertex cells for
+the grains, triangles for the membrane), the array names, and positions and velocities equal to the
+HDF5 frame (read by h5py).
 """
 import os
 import shutil
-import subprocess
 import sys
 import time
 
@@ -19,6 +19,10 @@ import numpy as np
 from paraview import servermanager
 from paraview.simple import Delete, OpenDataFile, XDMFReader
 from vtkmodules.util.numpy_support import vtk_to_numpy
+
+sys.dont_write_bytecode = True  # the helper below lives in the source tree
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "python"))
+from stage_outputs import TINY_BEAM_STAGES, run_commands, tiny_beam_commands  # noqa: E402
 
 VTK_VERTEX, VTK_POLY_VERTEX, VTK_TRIANGLE = 1, 2, 5
 failures = []
@@ -36,28 +40,14 @@ def make_outputs(bin_dir, work, src):
     os.makedirs(work)
     run = os.path.join(bin_dir, "granbeam-run")
     scenes = os.path.join(src, "experiments", "validation")
-    beam = os.path.join(src, "tests", "fuzz", "tiny_beam.toml")
-    env = dict(os.environ, OMP_NUM_THREADS="1")
-    out = {k: os.path.join(work, k + ".h5") for k in ("run", "membrane", "packing", "jammed", "bending")}
-    commands = [
+    out = {k: os.path.join(work, k + ".h5") for k in ("run", "membrane") + TINY_BEAM_STAGES}
+    run_commands([
         [run, "--config", os.path.join(scenes, "settling_column.toml"), "--out", out["run"],
          "--set", "run.duration=2e-4", "--set", "run.output_interval=5e-5",
          "--set", "run.output_forces=true"],
         [run, "--config", os.path.join(scenes, "membrane_jamming.toml"), "--out", out["membrane"],
          "--set", "run.duration=2e-4", "--set", "run.output_interval=1e-4"],
-        [os.path.join(bin_dir, "granbeam-prepare"), "--config", beam, "--out", out["packing"]],
-        [os.path.join(bin_dir, "granbeam-jam"), "--config", beam, "--in", out["packing"],
-         "--out", out["jammed"]],
-        [os.path.join(bin_dir, "granbeam-bend"), "--config", beam, "--in", out["jammed"],
-         "--out", out["bending"]],
-    ]
-    for c in commands:
-        t0 = time.time()
-        r = subprocess.run(c + ["--log-level", "warn"], env=env, capture_output=True, text=True)
-        print(f"{os.path.basename(c[0])} -> {os.path.basename(c[c.index('--out') + 1])}: "
-              f"{time.time() - t0:.1f} s")
-        if r.returncode != 0:
-            sys.exit(f"{' '.join(c)} failed ({r.returncode}):\n{r.stdout}{r.stderr}")
+    ] + tiny_beam_commands(bin_dir, src, out))
     return out
 
 
