@@ -222,6 +222,20 @@ else()
            COMMAND sh -c "echo 'ParaviewSidecars skipped: no pvpython at configure time (make deps-viz)'; exit 77")
 endif()
 set_tests_properties(ParaviewSidecars PROPERTIES LABELS paraview TIMEOUT 300 SKIP_RETURN_CODE 77)
+# analysis/python/plot_bending.py on the tiny beam's bending file (label "python",
+# docs/outputs.md): a valid PNG, and a summary whose numbers are the file's (read with h5py).
+# Runs Debian's Python, which has h5py, numpy and matplotlib after make deps (a python3 earlier on
+# PATH may lack them); without them the test reports itself skipped.
+set(GRANBEAM_PYTHON /usr/bin/python3 CACHE FILEPATH "Python with h5py, numpy and matplotlib (label python)")
+if(EXISTS ${GRANBEAM_PYTHON})
+  add_test(NAME PythonPlotBending
+           COMMAND ${GRANBEAM_PYTHON} ${CMAKE_SOURCE_DIR}/tests/python/check_plot_bending.py
+                   ${CMAKE_RUNTIME_OUTPUT_DIRECTORY} ${CMAKE_BINARY_DIR}/python-check ${CMAKE_SOURCE_DIR})
+else()
+  add_test(NAME PythonPlotBending
+           COMMAND sh -c "echo 'PythonPlotBending skipped: no ${GRANBEAM_PYTHON} (make deps)'; exit 77")
+endif()
+set_tests_properties(PythonPlotBending PROPERTIES LABELS python TIMEOUT 300 SKIP_RETURN_CODE 77)
 # The fuzz suite (label "fuzz"): bad inputs per family (scene, beam, HDF5 damage, CLI, signals,
 # analyses) fail cleanly, nothing is left behind and no existing file changes.
 granbeam_test_suite(granbeam_fuzz_tests fuzz TIMEOUT 600 ${CMAKE_SOURCE_DIR}/tests/fuzz/test_*.cpp)

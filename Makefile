@@ -19,10 +19,11 @@ ARCH ?= auto
 JOBS ?= $(shell nproc)
 BIN := $(BUILD_DIR)/bin
 
-# Debian 12 packages the project needs (build, tests, figures).
+# Debian 12 packages the project needs (build, tests, figures; h5py, numpy and matplotlib for
+# /usr/bin/python3: analysis/python/ and ctest -L python).
 DEB_PACKAGES := g++ cmake make pkg-config libeigen3-dev libhdf5-dev hdf5-tools libtomlplusplus-dev \
   libfmt-dev libspdlog-dev libgtest-dev libgmock-dev libcli11-dev voro++-dev libomp-dev gnuplot-nox \
-  time
+  time python3-h5py python3-numpy python3-matplotlib
 
 # --- the profile and its folders -------------------------------------------------------------
 # A goal under runs/<p>/, results/<p>/, tables/<p>/ or figures/out/<p>/ selects profile <p>.
