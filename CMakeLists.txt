@@ -236,6 +236,20 @@ else()
            COMMAND sh -c "echo 'PythonPlotBending skipped: no ${GRANBEAM_PYTHON} (make deps)'; exit 77")
 endif()
 set_tests_properties(PythonPlotBending PROPERTIES LABELS python TIMEOUT 300 SKIP_RETURN_CODE 77)
+# The published galleries in a browser (label "browser", make test-browser): headless Chromium
+# opens every docs/gallery/*/index.html; every image must load and every link resolve
+# (tests/browser/check_gallery.py). Needs chromium (make deps-viz); without it the test reports
+# itself skipped.
+find_program(GRANBEAM_CHROMIUM NAMES chromium chromium-browser)
+if(GRANBEAM_CHROMIUM AND EXISTS ${GRANBEAM_PYTHON})
+  add_test(NAME BrowserGallery
+           COMMAND ${GRANBEAM_PYTHON} ${CMAKE_SOURCE_DIR}/tests/browser/check_gallery.py
+                   --chromium ${GRANBEAM_CHROMIUM} ${CMAKE_SOURCE_DIR}/docs/gallery)
+else()
+  add_test(NAME BrowserGallery
+           COMMAND sh -c "echo 'BrowserGallery skipped: no chromium at configure time (make deps-viz)'; exit 77")
+endif()
+set_tests_properties(BrowserGallery PROPERTIES LABELS browser TIMEOUT 300 SKIP_RETURN_CODE 77)
 # The fuzz suite (label "fuzz"): bad inputs per family (scene, beam, HDF5 damage, CLI, signals,
 # analyses) fail cleanly, nothing is left behind and no existing file changes.
 granbeam_test_suite(granbeam_fuzz_tests fuzz TIMEOUT 600 ${CMAKE_SOURCE_DIR}/tests/fuzz/test_*.cpp)

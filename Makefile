@@ -1,7 +1,8 @@
 # granbeam: build, test and the experiment DAG (docs/pipeline.md).
 #   make                    every figure and table of the default profile (quick)
 #   make PROFILE=smoke      the same DAG in minutes (CI); PROFILE=paper: the paper's full scale
-#   make test               the test suite (make test-paraview: the sidecars in ParaView)
+#   make test               the test suite (make test-paraview: the sidecars in ParaView;
+#                           make test-browser, make check-gallery: the galleries in Chromium)
 #   make -n / make -q       the plan / whether everything is up to date
 #   make status / cost      done and pending stages / wall and CPU time of every stage and figure
 #   make runs/<profile>/<case>/bending.h5    one stage (and what it needs)
@@ -48,7 +49,7 @@ ANALYZE = $(LAUNCH) $(BIN)/granbeam-analyze
 
 .PHONY: all deps build test test-unit test-validation test-slurm bench bench-deps bench-effects \
   bench-beam clean format runs packings jams bends status cost deps-slurm check-dag accuracy \
-  publish-gallery deps-viz test-paraview
+  publish-gallery deps-viz test-paraview test-browser check-gallery
 # The default goal; its prerequisites (every run, figure, table and the gallery) follow the
 # included fragments below.
 all:
@@ -98,11 +99,11 @@ test-unit: build
 test-validation: build
 	cd $(BUILD_DIR) && ctest --output-on-failure -L validation
 
-# ParaView (pvpython) and h5py for the sidecar test (ctest -L paraview). Idempotent
-# like make deps.
+# ParaView (pvpython) and h5py for the sidecar test (ctest -L paraview), Chromium for the gallery
+# in a browser (ctest -L browser, make check-gallery). Idempotent like make deps.
 # mpi-default-bin is only a Recommends of paraview, but its pvpython is an MPI program: install it
 # explicitly since apt here skips recommended packages.
-VIZ_PACKAGES := paraview python3-paraview mpi-default-bin python3-h5py xvfb
+VIZ_PACKAGES := paraview python3-paraview mpi-default-bin python3-h5py xvfb chromium
 deps-viz:
 	@missing=""; for p in $(VIZ_PACKAGES); do \
 	  dpkg-query -W -f='$${Status}' $$p 2>/dev/null | grep -q 'install ok installed' || missing="$$missing $$p"; \
@@ -118,11 +119,24 @@ test-paraview: deps-viz build
 	cmake -S . -B $(BUILD_DIR) >/dev/null
 	cd $(BUILD_DIR) && ctest --output-on-failure -L paraview
 
+# The published galleries (docs/gallery/*/index.html) in headless Chromium (ctest label browser):
+# every image loads, every link resolves. Configures again so that CMake finds chromium.
+test-browser: deps-viz build
+	cmake -S . -B $(BUILD_DIR) >/dev/null
+	cd $(BUILD_DIR) && ctest --output-on-failure -L browser
+
+# A profile's own gallery (figures/out/<p>/index.html, written by make) in headless Chromium, the
+# same checks (chromium: make deps-viz). CI runs it on the smoke profile's.
+check-gallery:
+	@test -f $(FIGS)/index.html || { echo "make check-gallery: no $(FIGS)/index.html (make PROFILE=$(PROFILE) gallery first)" >&2; exit 2; }
+	python3 tests/browser/check_gallery.py $(FIGS)/index.html
+
 # --- the experiment DAG ----------------------------------------------------------------------
 # experiments/<profile>/{beam,sweep}.toml -> runs/<profile>/cases.mk (cases, resolved stage
 # configs named by their hash, one rule per stage output) -> runs -> results -> figures, tables.
 NON_PIPELINE_GOALS := deps build test test-unit test-validation test-slurm deps-slurm bench \
-  bench-deps bench-effects bench-beam clean format accuracy deps-viz test-paraview
+  bench-deps bench-effects bench-beam clean format accuracy deps-viz test-paraview test-browser \
+  check-gallery
 PIPELINE_GOALS := $(filter-out $(NON_PIPELINE_GOALS),$(or $(MAKECMDGOALS),all))
 CASES_MK := $(RUNS)/cases.mk
 SWEEP_CMD = $(BIN)/granbeam-sweep --profile $(PROFILE_DIR) --runs $(RUNS) --makefile $(CASES_MK)

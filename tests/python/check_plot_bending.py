@@ -15,10 +15,8 @@ matplotlib.
 import os
 import re
 import shutil
-import struct
 import subprocess
 import sys
-import zlib
 
 try:
     import h5py
@@ -33,6 +31,7 @@ from matplotlib import image as mpimg  # noqa: E402
 
 sys.dont_write_bytecode = True  # the helper below lives in the source tree
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from png_file import png_chunks  # noqa: E402
 from stage_outputs import TINY_BEAM_STAGES, run_commands, tiny_beam_commands  # noqa: E402
 
 FIG_PIXELS = (round(9.0 * 110), round(6.5 * 110))  # plot_bending.py: figsize (9, 6.5) in, 110 dpi
@@ -46,29 +45,6 @@ def check(cond, what):
     if not cond:
         failures.append(what)
         print("FAIL:", what)
-
-
-def png_info(path):
-    """(width, height, chunk names) of a PNG whose signature and chunk CRCs are right, else an
-    error string."""
-    data = open(path, "rb").read()
-    if data[:8] != b"\x89PNG\r\n\x1a\n":
-        return "no PNG signature"
-    pos, names, size = 8, [], None
-    while pos + 12 <= len(data):
-        (length,) = struct.unpack(">I", data[pos:pos + 4])
-        name = data[pos + 4:pos + 8]
-        body = data[pos + 8:pos + 8 + length]
-        (crc,) = struct.unpack(">I", data[pos + 8 + length:pos + 12 + length])
-        if zlib.crc32(name + body) != crc:
-            return f"bad CRC in chunk {name!r}"
-        if name == b"IHDR":
-            size = struct.unpack(">II", body[:8])
-        names.append(name.decode("ascii"))
-        pos += 12 + length
-    if pos != len(data) or not names or names[0] != "IHDR" or names[-1] != "IEND":
-        return f"chunks {names} end at byte {pos} of {len(data)}"
-    return size[0], size[1], names
 
 
 SUMMARY = re.compile(
@@ -121,7 +97,7 @@ def check_plot(script, h5, png, frame):
         check(np.isclose(got, want[key], rtol=RTOL, atol=0),
               f"{tag}: {key} {got!r}, the file has {want[key]!r}")
     check(m["out"] == png, f"{tag}: summary names {m['out']}, want {png}")
-    info = png_info(png)
+    info = png_chunks(png)
     check(not isinstance(info, str), f"{tag}: {png}: {info}")
     if isinstance(info, str):
         return
