@@ -6,6 +6,7 @@
 #   make -n / make -q       the plan / whether everything is up to date
 #   make status / cost      done and pending stages / wall and CPU time of every stage and figure
 #   make runs/<profile>/<case>/bending.h5    one stage (and what it needs)
+#   make render CASE=<case> FRAME=<n>        one frame of a bend rendered by ParaView
 #   make LAUNCH="srun --exclusive -n1 -c1"   every simulation and analysis as a SLURM step
 SHELL := /bin/bash
 .DELETE_ON_ERROR:
@@ -49,7 +50,7 @@ ANALYZE = $(LAUNCH) $(BIN)/granbeam-analyze
 
 .PHONY: all deps build test test-unit test-validation test-slurm bench bench-deps bench-effects \
   bench-beam clean format runs packings jams bends status cost deps-slurm check-dag accuracy \
-  publish-gallery deps-viz test-paraview test-browser check-gallery
+  publish-gallery deps-viz test-paraview test-browser check-gallery render
 # The default goal; its prerequisites (every run, figure, table and the gallery) follow the
 # included fragments below.
 all:
@@ -131,12 +132,25 @@ check-gallery:
 	@test -f $(FIGS)/index.html || { echo "make check-gallery: no $(FIGS)/index.html (make PROFILE=$(PROFILE) gallery first)" >&2; exit 2; }
 	python3 tests/browser/check_gallery.py $(FIGS)/index.html
 
+# One frame of a bend in ParaView (make deps-viz), from its XDMF sidecar: grains as spheres of
+# their radius coloured by speed, the membrane translucent (analysis/python/render_frame.py).
+#   make render CASE=A_E100_mu0.3 FRAME=200 [PROFILE=quick]
+#     -> figures/out/quick/render_A_E100_mu0.3_200.png (FRAME=-1: the last frame)
+# pvpython needs an X display even offscreen: xvfb-run gives it one; -noreset keeps that Xvfb
+# from resetting when ParaView closes its first connection and opens the next.
+RENDER_X := xvfb-run -a -s "-screen 0 1280x1024x24 -noreset"
+render:
+	@test -n "$(CASE)" -a -n "$(FRAME)" || { echo "make render: give CASE=<run folder in $(RUNS)/> and FRAME=<frame, from 0; -1: the last>" >&2; exit 2; }
+	@mkdir -p $(FIGS)
+	$(RENDER_X) pvpython --force-offscreen-rendering analysis/python/render_frame.py \
+	  --in $(RUNS)/$(CASE)/bending.h5 --frame $(FRAME) --out $(FIGS)/render_$(CASE)_$(FRAME).png
+
 # --- the experiment DAG ----------------------------------------------------------------------
 # experiments/<profile>/{beam,sweep}.toml -> runs/<profile>/cases.mk (cases, resolved stage
 # configs named by their hash, one rule per stage output) -> runs -> results -> figures, tables.
 NON_PIPELINE_GOALS := deps build test test-unit test-validation test-slurm deps-slurm bench \
   bench-deps bench-effects bench-beam clean format accuracy deps-viz test-paraview test-browser \
-  check-gallery
+  check-gallery render
 PIPELINE_GOALS := $(filter-out $(NON_PIPELINE_GOALS),$(or $(MAKECMDGOALS),all))
 CASES_MK := $(RUNS)/cases.mk
 SWEEP_CMD = $(BIN)/granbeam-sweep --profile $(PROFILE_DIR) --runs $(RUNS) --makefile $(CASES_MK)

@@ -7,10 +7,14 @@ outputs (tests/python/stage_outputs.py), then opens every sidecar with the reade
 .xdmf (OpenDataFile: the XDMF 3 reader) and with the legacy "XDMF Reader", and checks for the first,
 a middle and the last frame: the time values, point and cell counts, cell types (vertex cells for
 the grains, triangles for the membrane), the array names, and positions and velocities equal to the
-HDF5 frame (read by h5py).
+HDF5 frame (read by h5py). Then renders a frame of the bending file with
+analysis/python/render_frame.py (under xvfb-run) and checks its summary (frame, counts, the speed
+range against the HDF5) and its PNG (size, whole, not one colour).
 """
 import os
+import re
 import shutil
+import subprocess
 import sys
 import time
 
@@ -22,7 +26,12 @@ from vtkmodules.util.numpy_support import vtk_to_numpy
 
 sys.dont_write_bytecode = True  # the helper below lives in the source tree
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "python"))
+from png_file import png_chunks  # noqa: E402
 from stage_outputs import TINY_BEAM_STAGES, run_commands, tiny_beam_commands  # noqa: E402
+
+RENDER = re.compile(r"^render_frame: (?P<file>\S+): frame (?P<frame>\d+) of (?P<frames>\d+) "
+                    r"\(t = (?P<time>\S+) s\), (?P<grains>\d+) grains, (?P<vertices>\d+) membrane "
+                    r"vertices, speed (?P<vmin>\S+) \.\. (?P<vmax>\S+) m/s -> (?P<out>\S+)$")
 
 VTK_VERTEX, VTK_POLY_VERTEX, VTK_TRIANGLE = 1, 2, 5
 failures = []
@@ -139,6 +148,57 @@ def check_sidecar(h5):
         Delete(r)
 
 
+def check_render(src, h5, work):
+    """render_frame.py on frame 10 of a bending file, as make render runs it."""
+    xvfb, pvpython = shutil.which("xvfb-run"), shutil.which("pvpython")
+    if xvfb is None or pvpython is None:
+        check(False, "render_frame.py: needs xvfb-run and pvpython on PATH (make deps-viz)")
+        return
+    png, frame = os.path.join(work, "render.png"), 10
+    script = os.path.join(src, "analysis", "python", "render_frame.py")
+    cmd = [xvfb, "-a", "-s", "-screen 0 1280x1024x24 -noreset", pvpython,
+           "--force-offscreen-rendering", script, "--in", h5, "--out", png, "--frame", str(frame),
+           "--size", "800x450"]
+    t0 = time.time()
+    r = subprocess.run(cmd, capture_output=True, text=True)
+    lines = r.stdout.strip().splitlines()
+    m = RENDER.match(lines[-1]) if lines else None
+    check(r.returncode == 0 and m is not None,
+          f"render_frame.py: exit {r.returncode}, output {r.stdout.strip()!r} "
+          f"{r.stderr.strip()[-300:]!r}")
+    if m is None:
+        return
+    print(lines[-1], f"({time.time() - t0:.1f} s)")
+    with h5py.File(h5, "r") as f:
+        speed = np.linalg.norm(f["/particles/grains/velocity/value"][frame], axis=1)
+        want = {"frame": frame, "frames": f["/particles/grains/position/step"].shape[0],
+                "grains": f["/particles/grains/id"].shape[0],
+                "vertices": f["/particles/membrane/mass"].shape[0]}
+        t = float(f["/particles/grains/position/time"][frame])
+    for key, value in want.items():
+        check(int(m[key]) == value, f"render_frame.py: {key} {m[key]}, the file has {value}")
+    # The summary prints the speeds with 6 significant digits and the time with 9.
+    check(np.isclose(float(m["time"]), t, rtol=1e-8, atol=0),
+          f"render_frame.py: time {m['time']}, want {t}")
+    for key, value in (("vmin", speed.min()), ("vmax", speed.max())):
+        check(np.isclose(float(m[key]), value, rtol=1e-5, atol=0),
+              f"render_frame.py: {key} {m[key]}, |velocity| of the frame gives {value:.9g}")
+    info = png_chunks(png)
+    check(not isinstance(info, str) and info[:2] == (800, 450), f"render_frame.py: {png}: {info}")
+    from vtkmodules.vtkIOImage import vtkPNGReader
+    reader = vtkPNGReader()
+    reader.SetFileName(png)
+    reader.Update()
+    image = reader.GetOutput()
+    rgb = vtk_to_numpy(image.GetPointData().GetScalars())[:, :3]
+    colours = len(np.unique(rgb, axis=0))
+    drawn = float((rgb < 250).any(axis=1).mean())
+    check(colours >= 64 and 0.1 < drawn < 0.95,
+          f"render_frame.py: {colours} colours, {drawn:.3f} of the pixels not white")
+    leftovers = [n for n in os.listdir(work) if ".tmp." in n]
+    check(not leftovers, f"render_frame.py: temporary files left: {leftovers}")
+
+
 def main():
     if len(sys.argv) != 4:
         sys.exit(__doc__)
@@ -149,9 +209,10 @@ def main():
     for h5 in outputs.values():
         check_sidecar(h5)
     print(f"outputs {t1 - t0:.1f} s, ParaView checks {time.time() - t1:.1f} s")
+    check_render(src, outputs["bending"], work)
     if failures:
         sys.exit(f"{len(failures)} check(s) failed")
-    print("all sidecars open in both readers")
+    print("all sidecars open in both readers; render_frame.py renders the bend")
 
 
 if __name__ == "__main__":
