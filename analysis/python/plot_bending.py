@@ -28,8 +28,9 @@ class BadInput(Exception):
 
 
 def text(value):
-    """A string attribute or dataset element as str: granbeam writes fixed-length byte strings,
-    which h5py returns as bytes; other writers' variable-length strings come back as str."""
+    """A string attribute or dataset element as str: h5py returns fixed-length strings (the text
+    datasets, and the attributes of files written before they became variable-length) as bytes,
+    variable-length ones as str."""
     return value.decode() if isinstance(value, bytes) else str(value)
 
 
