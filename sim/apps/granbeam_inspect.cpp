@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <map>
 #include <numbers>
 #include <sstream>
@@ -16,6 +17,7 @@
 #include "sim/core/error.hpp"
 #include "sim/io/checkpoint.hpp"
 #include "sim/io/hdf5_util.hpp"
+#include "sim/io/xdmf.hpp"
 #include "sim/neighbors/neighbor_list.hpp"
 
 using namespace granbeam;
@@ -112,6 +114,32 @@ herr_t visit(hid_t obj, const char* name, const H5O_info_t* info, void* data) {
   return 0;
 }
 
+// The sidecar the writer would write for the frames in `path` (TrajectoryWriter::write_sidecar):
+// the layout read back from the datasets.
+int rewrite_sidecar(const std::string& path) {
+  h5::Id f(open_granbeam_file(path));
+  const std::string pos = "/particles/grains/position/";
+  if (!h5::exists(f, pos + "value"))
+    throw InputError(
+        fmt::format("{}: has no grain frames ({}value): no sidecar to write", path, pos));
+  XdmfLayout layout;
+  layout.h5_file = std::filesystem::path(path).filename().string();
+  const auto shape = h5::dataset_shape(f, pos + "value");
+  if (shape.size() != 3) throw InputError(fmt::format("{}: {}value is not [F][N][3]", path, pos));
+  layout.particle_count = shape[1];
+  layout.times = h5::read_doubles(f, pos + "time", {shape[0]});
+  layout.radius_changes = h5::exists(f, "/particles/grains/radius/value");
+  layout.forces = h5::exists(f, "/particles/grains/force/value");
+  if (h5::exists(f, "/particles/membrane/position/value")) {
+    layout.membrane_vertex_count = h5::dataset_shape(f, "/particles/membrane/position/value").at(1);
+    layout.membrane_triangle_count = h5::dataset_shape(f, "/particles/membrane/triangles").at(0);
+  }
+  write_xdmf_sidecar(path + ".xdmf", layout);
+  std::printf("wrote %s.xdmf (%zu frames, %zu grains%s)\n", path.c_str(), layout.times.size(),
+              layout.particle_count, layout.membrane_vertex_count ? ", membrane" : "");
+  return 0;
+}
+
 int inspect(int argc, char** argv) {
   CLI::App app{"granbeam-inspect: summary of a granbeam checkpoint or output file"};
   app.option_defaults()->always_capture_default();
@@ -120,6 +148,10 @@ int inspect(int argc, char** argv) {
   bool json = false;
   app.add_option("file", path, "HDF5 file written by a granbeam executable")->required();
   app.add_flag("--json", json, "print one JSON object (keys in docs/checkpoint-format.md)");
+  bool write_xdmf = false;
+  app.add_flag("--write-xdmf", write_xdmf,
+               "(re)write the file's ParaView sidecar <file>.xdmf from its frames, in the "
+               "current layout (for files written by earlier builds)");
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -129,6 +161,7 @@ int inspect(int argc, char** argv) {
     return 2;
   }
   const LoadedCheckpoint cp = read_checkpoint(path);
+  if (write_xdmf) return rewrite_sidecar(path);
   const State& s = cp.state;
   const ParticleArrays& p = s.particles;
   const std::size_t n = p.size();

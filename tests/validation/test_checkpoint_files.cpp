@@ -163,6 +163,23 @@ TEST(Xdmf, MembraneSidecar_AddsTriangleSurfacesPointingAtTheMembraneFrames) {
   EXPECT_NE(xml.find("TopologyType=\"Triangle\""), std::string::npos);
 }
 
+TEST(Inspect, WriteXdmf_RegeneratesTheSidecarTheRunWroteByteForByte) {
+  // With and without a membrane: the layout read back from the datasets is the writer's.
+  const std::string membrane = (tmp_dir() / "membrane_rewrite.h5").string();
+  auto r =
+      run_command(exe("granbeam-run") + " --config " + validation_scene("membrane_jamming.toml") +
+                  " --out " + membrane + " --set run.duration=2e-4 --set run.output_interval=1e-4");
+  ASSERT_EQ(r.code, 0) << r.output;
+  for (const std::string& f : {reference_file(), membrane}) {
+    const std::string written = file_bytes(f + ".xdmf");
+    ASSERT_FALSE(written.empty()) << f;
+    fs::remove(f + ".xdmf");
+    const CommandResult w = run_command(exe("granbeam-inspect") + " --write-xdmf " + f);
+    ASSERT_EQ(w.code, 0) << w.output;
+    EXPECT_EQ(file_bytes(f + ".xdmf"), written) << f;
+  }
+}
+
 TEST(Inspect, JsonSummary_HasDocumentedKeysAndTheCheckpointValues) {
   auto r = run_command(exe("granbeam-inspect") + " --json " + reference_file());
   ASSERT_EQ(r.code, 0) << r.output;
