@@ -5,10 +5,11 @@
 # never leaves a partial <output>. On SIGINT/SIGTERM/SIGUSR1 (SLURM's --signal=USR1@120 before
 # the time limit) the stage writes <output minus .h5>.interrupted.h5 and exits 3; the next run of this
 # script with the same config and the same input resumes from it (bit-identical to an
-# uninterrupted run). An interrupted checkpoint made from another config or input is discarded,
-# and so is one made by another build of the stage executable, unless GRANBEAM_RESUME_ANY_BUILD=1
-# is set (for a rebuild known to leave the bits unchanged, e.g. a faster kernel checked with
-# h5diff: the log says that the build changed, and the stage's provenance records each segment).
+# uninterrupted run). An interrupted checkpoint made from another config or input is discarded;
+# one made by another build of the stage executable is kept and the stage refuses to start (exit
+# 2, saying so) until GRANBEAM_RESUME_ANY_BUILD=1 resumes it (for a rebuild known to leave the
+# bits unchanged, e.g. a faster kernel checked with h5diff: the log says that the build changed,
+# and the stage's provenance records each segment) or the user removes it.
 # The stage also writes that checkpoint every GRANBEAM_CHECKPOINT_MINUTES minutes of wall time
 # (default 30; 0: only on signals), so a SIGKILL, an OOM kill or a node failure loses at most that.
 set -uo pipefail
@@ -47,8 +48,13 @@ if [ -f "$resume" ] && { [ "$stored" = "$key" ] || [ $other_build = 1 ]; }; then
     echo "[$(date -u +%FT%TZ)] $stage $out: resuming from $resume" | tee -a "$log"
   fi
 else
-  [ -f "$resume" ] && [ -n "$stored" ] && [ "$(without_exe "$stored")" = "$(without_exe "$key")" ] &&
-    echo "run_stage: $resume was made by another build of $exe: starting over (GRANBEAM_RESUME_ANY_BUILD=1 resumes it)" >&2
+  # A checkpoint of the same config and input made by another build is hours of work, perhaps:
+  # never discarded here. The stage refuses to start over until the user resumes it (the rebuild
+  # leaves the bits unchanged) or removes it.
+  if [ -f "$resume" ] && [ -n "$stored" ] && [ "$(without_exe "$stored")" = "$(without_exe "$key")" ]; then
+    echo "run_stage: $resume was made by another build of $exe: kept; rerun with GRANBEAM_RESUME_ANY_BUILD=1 to resume it, or remove it to start over" >&2
+    exit 2
+  fi
   rm -f "$resume"
   echo "$key" > "$keyfile"
   args=(--config "$cfg")

@@ -2,8 +2,8 @@
 # pipeline/run_stage.sh's resume rules (docs/pipeline.md, "Interrupted runs and resume"), with a
 # stand-in stage executable. ctest PipelineResumeKey. Usage: run_stage_resume.sh <scratch folder>
 # Claims: an interrupted stage resumes on the next run with the same config, input and build; a
-# rebuilt executable discards the checkpoint (and says how to keep it) unless
-# GRANBEAM_RESUME_ANY_BUILD=1, which resumes and logs the change of build; a changed config
+# rebuilt executable keeps the checkpoint and refuses to start over (exit 2, saying how to resume
+# it) unless GRANBEAM_RESUME_ANY_BUILD=1, which resumes and logs the change of build; a changed config
 # discards the checkpoint even then; a stage killed outright (SIGKILL) after a periodic checkpoint
 # resumes from it, and GRANBEAM_CHECKPOINT_MINUTES sets the period the stage is given.
 set -u
@@ -47,11 +47,11 @@ grep -q "^resume segment of config" out.h5 || fail "1: same build did not resume
 
 rm -f out.h5; touch interrupt; run > /dev/null; rm interrupt
 touch -d '2 minutes ago' granbeam-fake  # another build: other mtime
-[ "$(run)" = 0 ] || fail "2: the restarted stage failed"
-grep -q "^config cfg.toml" out.h5 || fail "2: a checkpoint of another build was resumed: $(cat out.h5)"
+[ "$(run)" = 2 ] || fail "2: the stage with another build's checkpoint did not refuse (exit 2)"
+[ "$(cat out.interrupted.h5)" = "segment of config cfg.toml" ] || fail "2: another build's checkpoint was not kept as it was"
+[ ! -e out.h5 ] || fail "2: an output was written over another build's checkpoint: $(cat out.h5)"
 grep -q "GRANBEAM_RESUME_ANY_BUILD=1" run.out || fail "2: no hint at GRANBEAM_RESUME_ANY_BUILD: $(cat run.out)"
 
-rm -f out.h5; touch interrupt; run > /dev/null; rm interrupt
 touch -d '1 minute ago' granbeam-fake
 rc=$(GRANBEAM_RESUME_ANY_BUILD=1 run)
 [ "$rc" = 0 ] || fail "3: the stage resumed with the override failed"
