@@ -15,11 +15,12 @@ namespace {
 
 constexpr double kV = 0.08, kT0 = 2.0e-4, kT = 1.0e-3, kZ0 = 0.05;
 
-// One grain at rest far from one rod that ramps up to kV downwards over [kT0, kT0 + kT].
-Scene ramp_scene(double dt) {
+// One grain at rest far from one rod moving down at kV, with `ramp` (the rod's velocity ramp
+// keys, or none) in its [[walls.cylinder]] table.
+Scene rod_scene(double dt, double duration, const std::string& ramp) {
   return test_support::scene_from(fmt::format(R"(
 [run]
-duration = 2.0e-3
+duration = {}
 dt = {}
 [materials.grain]
 density = 2000.0
@@ -33,15 +34,19 @@ point = [0.0, 0.0, {}]
 axis = [0.0, 1.0, 0.0]
 radius = 5.0e-3
 velocity = [0.0, 0.0, {}]
-velocity_ramp_start = {}
-velocity_ramp_time = {}
-material = "grain"
+{}material = "grain"
 [[particles]]
 position = [0.0, 0.0, 0.0]
 radius = 2.0e-3
 material = "grain"
 )",
-                                              dt, kZ0, -kV, kT0, kT));
+                                              duration, dt, kZ0, -kV, ramp));
+}
+
+// The rod ramps up to kV downwards over [kT0, kT0 + kT].
+Scene ramp_scene(double dt) {
+  return rod_scene(dt, 2.0e-3,
+                   fmt::format("velocity_ramp_start = {}\nvelocity_ramp_time = {}\n", kT0, kT));
 }
 
 // The ramp's closed form: distance v T D(tau), velocity v S(tau).
@@ -87,31 +92,9 @@ TEST(WallRamp, RampedPath_DoesNotDependOnTheTimeStep) {
   EXPECT_NEAR(sa.state().cylinders[0].point.z, ramp_z(sa.state().time), 1e-13);
 }
 
-// One grain far from one rod moving down at kV from the start (no ramp).
+// The rod moves down at kV from the start (no ramp).
 Scene steady_rod_scene(double dt) {
-  return test_support::scene_from(fmt::format(R"(
-[run]
-duration = 4.0e-3
-dt = {}
-[materials.grain]
-density = 2000.0
-youngs_modulus = 1.0e8
-poisson_ratio = 0.245
-[effects.contacts]
-normal = "hertz_brilliantov"
-tangential = "none"
-[[walls.cylinder]]
-point = [0.0, 0.0, {}]
-axis = [0.0, 1.0, 0.0]
-radius = 5.0e-3
-velocity = [0.0, 0.0, {}]
-material = "grain"
-[[particles]]
-position = [0.0, 0.0, 0.0]
-radius = 2.0e-3
-material = "grain"
-)",
-                                              dt, kZ0, -kV));
+  return rod_scene(dt, 4.0e-3, "");
 }
 
 TEST(WallRamp, ReversalStartedAtRunTime_FollowsTheCycloidThroughZeroAndEndsAtTheStartPoint) {
