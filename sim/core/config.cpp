@@ -135,7 +135,7 @@ void ConfigKeyRecorder::record(const std::string& path, const char* kind, bool p
 }
 
 void ConfigTable::record(const std::string& key, const char* kind, double lo, double hi) const {
-  asked_->insert(key_path(key));
+  ledger_->asked.insert(key_path(key));
   if (active_recorder) active_recorder->record(key_path(key), kind, t_->contains(key), lo, hi);
 }
 
@@ -158,13 +158,38 @@ std::string ConfigTable::key_path(const std::string& key) const {
   return path_.empty() ? key : path_ + "." + key;
 }
 
+std::pair<std::size_t, std::size_t> ConfigTable::position(const std::string& key) const {
+  if (const toml::node* n = t_->get(key)) return {n->source().begin.line, n->source().begin.column};
+  // An absent key is missed where its table ends: after the table's keys (and their typos).
+  std::pair<std::size_t, std::size_t> end{t_->source().begin.line, t_->source().begin.column};
+  for (const auto& [k, v] : *t_)
+    end = std::max(end,
+                   std::pair<std::size_t, std::size_t>{v.source().end.line, v.source().end.column});
+  return end;
+}
+
+void ConfigTable::problem(const std::string& key, const std::string& what) const {
+  if (!ledger_->problem_keys.insert(key_path(key)).second) return;
+  const auto [line, column] = position(key);
+  ledger_->problems.push_back({line, column, ledger_->problems.size(),
+                               fmt::format("{}: key '{}': {}", source_, key_path(key), what)});
+}
+
+void ConfigTable::problem(const std::string& key, const std::string& what,
+                          std::initializer_list<std::string> given) const {
+  for (const std::string& g : given)
+    if (ledger_->problem_keys.count(g)) return;
+  problem(key, what);
+}
+
 void ConfigTable::fail(const std::string& key, const std::string& what) const {
-  throw InputError(fmt::format("{}: key '{}': {}", source_, key_path(key), what));
+  const auto [line, column] = position(key);
+  throw ConfigKeyError(fmt::format("{}: key '{}': {}", source_, key_path(key), what), line, column);
 }
 
 const toml::node* ConfigTable::get(const std::string& key) const {
   const toml::node* n = t_->get(key);
-  if (n) used_->insert(key_path(key));
+  if (n) ledger_->used.insert(key_path(key));
   return n;
 }
 
@@ -174,7 +199,7 @@ bool ConfigTable::has(const std::string& key) const {
 }
 
 void ConfigTable::note(const std::string& key, const std::string& value) const {
-  (*effective_)[key_path(key)] = value;
+  ledger_->effective[key_path(key)] = value;
 }
 
 bool ConfigTable::is_array(const std::string& key) const {
@@ -183,18 +208,43 @@ bool ConfigTable::is_array(const std::string& key) const {
   return n && n->is_array();
 }
 
+namespace {
+
+// What is wrong with `n` as a number in [lo, hi] (nullopt: nothing; its value in *v).
+std::optional<std::string> number_problem(const toml::node& n, double lo, double hi,
+                                          const char* unit, double* v) {
+  const auto f = n.value<double>();
+  if (!f || !(n.is_floating_point() || n.is_integer()))
+    return fmt::format("expected {}", number_text(unit));
+  if (!std::isfinite(*f) || *f < lo || *f > hi)
+    return fmt::format("value {} is outside the plausible range {}", with_unit(*f, unit),
+                       range_text(lo, hi, unit));
+  *v = *f;
+  return std::nullopt;
+}
+
+// What is wrong with `n` as an array of `count` finite numbers (values in *out).
+std::optional<std::string> numbers_problem(const toml::node& n, std::size_t count,
+                                           std::vector<double>* out) {
+  const toml::array* a = n.as_array();
+  if (!a || a->size() != count) return fmt::format("expected an array of {} numbers", count);
+  for (const toml::node& e : *a) {
+    auto v = e.value<double>();
+    if (!v || !(e.is_floating_point() || e.is_integer()) || !std::isfinite(*v))
+      return fmt::format("expected an array of {} finite numbers", count);
+    out->push_back(*v);
+  }
+  return std::nullopt;
+}
+
+}  // namespace
+
 double ConfigTable::number(const std::string& key, double lo, double hi, const char* unit) const {
   record(key, "number", lo, hi);
   const toml::node* n = get(key);
   if (!n) fail(key, fmt::format("missing ({})", number_text(unit)));
-  double v;
-  if (auto f = n->value<double>(); f && (n->is_floating_point() || n->is_integer()))
-    v = *f;
-  else
-    fail(key, fmt::format("expected {}", number_text(unit)));
-  if (!std::isfinite(v) || v < lo || v > hi)
-    fail(key, fmt::format("value {} is outside the plausible range {}", with_unit(v, unit),
-                          range_text(lo, hi, unit)));
+  double v = 0.0;
+  if (const auto p = number_problem(*n, lo, hi, unit, &v)) fail(key, *p);
   note(key, fmt::format("{:.17g}", v));
   return v;
 }
@@ -202,9 +252,14 @@ double ConfigTable::number(const std::string& key, double lo, double hi, const c
 double ConfigTable::number(const std::string& key, double fallback, double lo, double hi,
                            const char* unit) const {
   record(key, "number", lo, hi);
-  if (has(key)) return number(key, lo, hi, unit);
-  note(key, fmt::format("{:.17g}", fallback));
-  return fallback;
+  double v = fallback;
+  if (const toml::node* n = get(key))
+    if (const auto p = number_problem(*n, lo, hi, unit, &v)) {
+      problem(key, *p);
+      v = fallback;
+    }
+  note(key, fmt::format("{:.17g}", v));
+  return v;
 }
 
 std::int64_t ConfigTable::integer(const std::string& key, std::int64_t fallback, std::int64_t lo,
@@ -228,8 +283,10 @@ bool ConfigTable::boolean(const std::string& key, bool fallback) const {
   const toml::node* n = get(key);
   bool v = fallback;
   if (n) {
-    if (!n->is_boolean()) fail(key, "expected true or false");
-    v = *n->value<bool>();
+    if (n->is_boolean())
+      v = *n->value<bool>();
+    else
+      problem(key, "expected true or false");
   }
   note(key, v ? "true" : "false");
   return v;
@@ -240,8 +297,10 @@ std::string ConfigTable::string(const std::string& key, const std::string& fallb
   const toml::node* n = get(key);
   std::string v = fallback;
   if (n) {
-    if (!n->is_string()) fail(key, "expected a string");
-    v = *n->value<std::string>();
+    if (n->is_string())
+      v = *n->value<std::string>();
+    else
+      problem(key, "expected a string");
   }
   std::ostringstream os;
   os << toml::value<std::string>(v);
@@ -251,7 +310,9 @@ std::string ConfigTable::string(const std::string& key, const std::string& fallb
 
 std::string ConfigTable::string(const std::string& key) const {
   record(key, "string");
-  if (!has(key)) fail(key, "missing (a string)");
+  const toml::node* n = get(key);
+  if (!n) fail(key, "missing (a string)");
+  if (!n->is_string()) fail(key, "expected a string");
   return string(key, "");
 }
 
@@ -259,15 +320,8 @@ std::vector<double> ConfigTable::numbers(const std::string& key, std::size_t cou
   record(key, "numbers");
   const toml::node* n = get(key);
   if (!n) fail(key, fmt::format("missing (an array of {} numbers)", count));
-  const toml::array* a = n->as_array();
-  if (!a || a->size() != count) fail(key, fmt::format("expected an array of {} numbers", count));
   std::vector<double> out;
-  for (const toml::node& e : *a) {
-    auto v = e.value<double>();
-    if (!v || !(e.is_floating_point() || e.is_integer()) || !std::isfinite(*v))
-      fail(key, fmt::format("expected an array of {} finite numbers", count));
-    out.push_back(*v);
-  }
+  if (const auto p = numbers_problem(*n, count, &out)) fail(key, *p);
   note(key, fmt::format("[{:.17g}]", fmt::join(out, ", ")));
   return out;
 }
@@ -293,9 +347,16 @@ Vec3 ConfigTable::vec3(const std::string& key) const {
 
 Vec3 ConfigTable::vec3(const std::string& key, const Vec3& fallback) const {
   record(key, "vec3");
-  if (has(key)) return vec3(key);
-  note(key, fmt::format("[{:.17g}, {:.17g}, {:.17g}]", fallback.x, fallback.y, fallback.z));
-  return fallback;
+  Vec3 v = fallback;
+  if (const toml::node* n = get(key)) {
+    std::vector<double> out;
+    if (const auto p = numbers_problem(*n, 3, &out))
+      problem(key, *p);
+    else
+      v = {out[0], out[1], out[2]};
+  }
+  note(key, fmt::format("[{:.17g}, {:.17g}, {:.17g}]", v.x, v.y, v.z));
+  return v;
 }
 
 std::optional<double> ConfigTable::number_or_auto(const std::string& key, double lo, double hi,
@@ -305,13 +366,22 @@ std::optional<double> ConfigTable::number_or_auto(const std::string& key, double
     note(key, "\"auto\"");
     return std::nullopt;
   }
-  const toml::node* n = t_->get(key);
+  const toml::node* n = get(key);
+  double v = 0.0;
   if (n->is_string()) {
-    if (string(key, "") != "auto")
-      fail(key, fmt::format("expected \"auto\" or {}", number_text(unit)));
+    if (string(key, "") != "auto") {
+      problem(key, fmt::format("expected \"auto\" or {}", number_text(unit)));
+      note(key, "\"auto\"");
+    }
     return std::nullopt;
   }
-  return number(key, lo, hi, unit);
+  if (const auto p = number_problem(*n, lo, hi, unit, &v)) {
+    problem(key, *p);
+    note(key, "\"auto\"");
+    return std::nullopt;
+  }
+  note(key, fmt::format("{:.17g}", v));
+  return v;
 }
 
 void ConfigTable::skip(const std::string& key) const {
@@ -320,7 +390,7 @@ void ConfigTable::skip(const std::string& key) const {
   if (!n) return;
   std::function<void(const toml::node&, const std::string&)> mark = [&](const toml::node& x,
                                                                         const std::string& p) {
-    used_->insert(p);
+    ledger_->used.insert(p);
     if (const toml::table* t = x.as_table()) {
       for (const auto& [k, v] : *t) mark(v, p + "." + std::string(k.str()));
     } else if (const toml::array* a = x.as_array()) {
@@ -336,7 +406,7 @@ std::optional<ConfigTable> ConfigTable::table(const std::string& key) const {
   if (!n) return std::nullopt;
   const toml::table* t = n->as_table();
   if (!t) fail(key, "expected a table");
-  return ConfigTable(t, key_path(key), source_, used_, effective_, asked_);
+  return ConfigTable(t, key_path(key), source_, ledger_);
 }
 
 std::vector<ConfigTable> ConfigTable::table_array(const std::string& key) const {
@@ -345,13 +415,12 @@ std::vector<ConfigTable> ConfigTable::table_array(const std::string& key) const 
   const toml::node* n = get(key);
   if (!n) return out;
   const toml::array* a = n->as_array();
-  if (!a) fail(key, "expected an array of tables ([[" + key_path(key) + "]])");
+  const auto is_table = [](const toml::node& e) { return e.is_table(); };
+  if (!a || !std::all_of(a->begin(), a->end(), is_table))
+    fail(key, "expected an array of tables ([[" + key_path(key) + "]])");
   for (std::size_t i = 0; i < a->size(); ++i) {
-    const toml::table* t = (*a)[i].as_table();
-    if (!t) fail(key, "expected an array of tables ([[" + key_path(key) + "]])");
-    out.emplace_back(t, key_path(key) + "." + std::to_string(i), source_, used_, effective_,
-                     asked_);
-    used_->insert(out.back().path());
+    out.emplace_back((*a)[i].as_table(), key_path(key) + "." + std::to_string(i), source_, ledger_);
+    ledger_->used.insert(out.back().path());
   }
   return out;
 }
@@ -426,12 +495,12 @@ void Config::set(const std::string& assignment) {
 }
 
 ConfigTable Config::root() {
-  return ConfigTable(&table_, "", source_, &used_, &effective_, &asked_);
+  return ConfigTable(&table_, "", source_, &ledger_);
 }
 
 std::string Config::effective_text() const {
   std::string out;
-  for (const auto& [k, v] : effective_) out += k + " = " + v + "\n";
+  for (const auto& [k, v] : ledger_.effective) out += k + " = " + v + "\n";
   return out;
 }
 
@@ -469,32 +538,60 @@ std::vector<Unknown> unknown_keys(const toml::table& root, const std::set<std::s
 
 }  // namespace
 
-void Config::check_unknown() const {
+namespace {
+
+// "<source>: unknown key 'a.b'" with " (did you mean 'a.c'?)" where a likely typo.
+std::string unknown_key_line(const std::string& source, const Unknown& u,
+                             const std::optional<std::string>& near) {
+  const std::string parent = parent_of(u.path);
+  return near ? fmt::format("{}: unknown key '{}' (did you mean '{}'?)", source, u.path,
+                            parent.empty() ? *near : parent + "." + *near)
+              : fmt::format("{}: unknown key '{}'", source, u.path);
+}
+
+// The texts of `problems` in file order (ties: in the order met).
+std::vector<std::string> in_file_order(std::vector<ConfigProblem> problems) {
+  std::stable_sort(problems.begin(), problems.end(),
+                   [](const ConfigProblem& x, const ConfigProblem& y) {
+                     return std::tie(x.line, x.column) < std::tie(y.line, y.column);
+                   });
   std::vector<std::string> lines;
-  for (const Unknown& u : unknown_keys(table_, used_)) {
-    const std::string parent = parent_of(u.path);
-    const auto near = closest_word(last_of(u.path), asked_below(asked_, parent, nullptr));
-    lines.push_back(near ? fmt::format("{}: unknown key '{}' (did you mean '{}'?)", source_, u.path,
-                                       parent.empty() ? *near : parent + "." + *near)
-                         : fmt::format("{}: unknown key '{}'", source_, u.path));
+  for (ConfigProblem& p : problems) lines.push_back(std::move(p.text));
+  return lines;
+}
+
+}  // namespace
+
+void Config::check() const {
+  std::vector<ConfigProblem> all;
+  for (const Unknown& u : unknown_keys(table_, ledger_.used)) {
+    const auto near =
+        closest_word(last_of(u.path), asked_below(ledger_.asked, parent_of(u.path), nullptr));
+    all.push_back({u.line, u.column, all.size(), unknown_key_line(source_, u, near)});
   }
-  if (!lines.empty()) throw UnknownKeyError(problem_list(lines, source_, "unknown keys"));
+  for (const ConfigProblem& p : ledger_.problems)
+    all.push_back({p.line, p.column, all.size(), p.text});
+  if (!all.empty())
+    throw ConfigProblemsError(problem_list(in_file_order(all), source_, "problems"));
 }
 
 void Config::rethrow_with_typos(const InputError& e) const {
-  std::vector<std::string> lines;
-  for (const Unknown& u : unknown_keys(table_, used_)) {
-    if (asked_.count(u.path)) continue;  // asked for and refused: the reader's own complaint
-    const std::string parent = parent_of(u.path);
+  std::vector<ConfigProblem> all;
+  for (const Unknown& u : unknown_keys(table_, ledger_.used)) {
+    if (ledger_.asked.count(u.path)) continue;  // asked for and refused: the reader's complaint
     // Only near misses of keys the reader asked for and did not find.
-    const auto near = closest_word(last_of(u.path), asked_below(asked_, parent, &used_));
-    if (near)
-      lines.push_back(fmt::format("{}: unknown key '{}' (did you mean '{}'?)", source_, u.path,
-                                  parent.empty() ? *near : parent + "." + *near));
+    const auto near =
+        closest_word(last_of(u.path), asked_below(ledger_.asked, parent_of(u.path), &ledger_.used));
+    if (near) all.push_back({u.line, u.column, all.size(), unknown_key_line(source_, u, near)});
   }
-  if (lines.empty()) throw;
-  lines.push_back(e.what());
-  throw InputError(problem_list(lines, source_, "problems"));
+  for (const ConfigProblem& p : ledger_.problems)
+    all.push_back({p.line, p.column, all.size(), p.text});
+  if (all.empty()) throw;
+  // The check that stopped the reading: at its key's place, or last if it has none.
+  const auto* k = dynamic_cast<const ConfigKeyError*>(&e);
+  all.push_back({k ? k->line : std::numeric_limits<std::size_t>::max(), k ? k->column : 0,
+                 all.size(), e.what()});
+  throw InputError(problem_list(in_file_order(all), source_, "problems"));
 }
 
 std::string Config::text() const {

@@ -2,11 +2,13 @@
 // Checked access to a TOML config: every key read is recorded, so unknown keys (typos) are
 // reported with their full dotted name and the file; values are range-checked with units.
 #include <cstdint>
+#include <initializer_list>
 #include <limits>
 #include <map>
 #include <optional>
 #include <set>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <toml++/toml.h>
@@ -29,9 +31,35 @@ std::size_t edit_distance(const std::string& a, const std::string& b);
 std::optional<std::string> closest_word(const std::string& word,
                                         const std::vector<std::string>& candidates);
 
-// What check_unknown throws: the list of unknown keys, complete (rethrow_with_typos passes it on).
-struct UnknownKeyError : InputError {
+// What Config::check throws: every unknown key and every problem the readers met, complete
+// (rethrow_with_typos passes it on unchanged).
+struct ConfigProblemsError : InputError {
   using InputError::InputError;
+};
+
+// What ConfigTable::fail throws: a problem that stops the reading, with the position of the key
+// (line 0: a key without one, e.g. set by --set) so that it can be listed in file order.
+struct ConfigKeyError : InputError {
+  ConfigKeyError(const std::string& what, std::size_t line, std::size_t column)
+      : InputError(what), line(line), column(column) {}
+  std::size_t line, column;
+};
+
+// One problem of a config, where it is in the file (line 0 for keys without a position: they
+// come first) and in what order it was met (ties).
+struct ConfigProblem {
+  std::size_t line = 0, column = 0, order = 0;
+  std::string text;
+};
+
+// What the readers of one Config share: the keys read (used), the values used with defaults
+// (effective), the keys asked for (asked, present or not) and the problems met so far.
+struct ConfigLedger {
+  std::set<std::string> used;
+  std::map<std::string, std::string> effective;
+  std::set<std::string> asked;
+  std::vector<ConfigProblem> problems;
+  std::set<std::string> problem_keys;  // the dotted paths that have a problem
 };
 
 // At most this many problems are listed, then "... and N more".
@@ -67,17 +95,15 @@ class ConfigKeyRecorder {
   ConfigKeyRecorder* previous_;
 };
 
+// One table of a Config. Accessors of values with a fallback (number, boolean, string, vec3,
+// number_or_auto) do not stop at a bad value: they note the problem (Config::check lists them
+// all, in file order) and return the fallback, so a reader goes on and finds the next one.
+// Accessors without a fallback (required keys), integers (counts and seeds, which decide what
+// is built) and tables stop the reading with fail(): there is nothing safe to go on with.
 class ConfigTable {
  public:
-  ConfigTable(const toml::table* t, std::string path, std::string source,
-              std::set<std::string>* used, std::map<std::string, std::string>* effective,
-              std::set<std::string>* asked)
-      : t_(t),
-        path_(std::move(path)),
-        source_(std::move(source)),
-        used_(used),
-        effective_(effective),
-        asked_(asked) {}
+  ConfigTable(const toml::table* t, std::string path, std::string source, ConfigLedger* ledger)
+      : t_(t), path_(std::move(path)), source_(std::move(source)), ledger_(ledger) {}
 
   bool has(const std::string& key) const;
   bool is_array(const std::string& key) const;
@@ -109,11 +135,22 @@ class ConfigTable {
   std::vector<ConfigTable> table_array(const std::string& key) const;
   // Names of the sub-tables (e.g. the materials).
   std::vector<std::string> keys() const;
+  // Notes a problem with `key` ("<source>: key '<path>': <what>") at the key's place in the file
+  // (the table's place if the key is absent) and returns: the reader goes on.
+  // A key has at most one problem: later ones are its consequences and are dropped.
+  void problem(const std::string& key, const std::string& what) const;
+  // A check computed from other keys too (`given`: their dotted paths from the root): not noted
+  // if one of them already has a problem, since it would be a consequence of that one.
+  void problem(const std::string& key, const std::string& what,
+               std::initializer_list<std::string> given) const;
+  // Stops the reading with that problem (ConfigKeyError).
   [[noreturn]] void fail(const std::string& key, const std::string& what) const;
 
  private:
   const toml::node* get(const std::string& key) const;
   void note(const std::string& key, const std::string& value) const;
+  // Where the key is in the file: its own position, or its table's if it is absent.
+  std::pair<std::size_t, std::size_t> position(const std::string& key) const;
   // Notes that `key` was asked for (the names unknown keys are compared with) and tells the
   // active ConfigKeyRecorder, if any.
   void record(const std::string& key, const char* kind,
@@ -121,9 +158,7 @@ class ConfigTable {
               double hi = std::numeric_limits<double>::quiet_NaN()) const;
   const toml::table* t_;
   std::string path_, source_;
-  std::set<std::string>* used_;
-  std::map<std::string, std::string>* effective_;
-  std::set<std::string>* asked_;
+  ConfigLedger* ledger_;
 };
 
 class Config {
@@ -135,16 +170,19 @@ class Config {
   // Applies `KEY=VALUE` (dotted key, TOML value; bare words become strings).
   void set(const std::string& assignment);
   ConfigTable root();
-  // Throws InputError listing every key that no reader asked for, one line each in file order
-  // (at most kMaxListedProblems, then "... and N more"), each with the closest key its table's
-  // reader knows when that is a likely typo: "unknown key 'run.duratoin' (did you mean
+  // Called when the readers are done: throws ConfigProblemsError listing every key that no
+  // reader asked for and every problem the readers noted, one line each in file order (at most
+  // kMaxListedProblems, then "... and N more"), each unknown key with the closest key its
+  // table's reader knows when that is a likely typo: "unknown key 'run.duratoin' (did you mean
   // 'run.duration'?)".
-  void check_unknown() const;
-  // For a reader that stopped at `e` before check_unknown: rethrows `e` preceded by a line for
-  // each key present but not yet asked for whose closest key asked for so far in its table is
-  // absent and a likely typo of it (the reader's complaint is then often a consequence of the
-  // typo). Keys not yet asked for with no such near miss are not listed: a reader may still
-  // have asked for them later. Must be called from a catch block.
+  void check() const;
+  // For a reader that stopped at `e` before check: rethrows `e` together with the problems noted
+  // so far and a line for each key present but not yet asked for whose closest key asked for so
+  // far in its table is absent and a likely typo of it (the reader's complaint is then often a
+  // consequence of the typo), all in file order (`e` at its key's place if it is a
+  // ConfigKeyError, else last). Keys not yet asked for with no such near miss are not listed: a
+  // reader may still have asked for them later. With nothing to add, `e` itself is rethrown.
+  // Must be called from a catch block.
   [[noreturn]] void rethrow_with_typos(const InputError& e) const;
   // The resolved TOML text (overrides applied).
   std::string text() const;
@@ -156,9 +194,7 @@ class Config {
  private:
   toml::table table_;
   std::string source_;
-  std::set<std::string> used_;
-  std::map<std::string, std::string> effective_;
-  std::set<std::string> asked_;
+  ConfigLedger ledger_;
 };
 
 }  // namespace granbeam

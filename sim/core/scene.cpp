@@ -147,15 +147,17 @@ Scene read_scene(Config& config, const std::string& base_dir, const State* resto
   policy.auto_fraction = run->number("dt_factor", 0.02, 1.0e-6, 1.0, "-");
   policy.limit_fraction = run->number("dt_limit_factor", 0.1, 1.0e-6, 1.0, "-");
   if (policy.auto_fraction > policy.limit_fraction)
-    run->fail("dt_factor", fmt::format("{} exceeds run.dt_limit_factor = {}", policy.auto_fraction,
-                                       policy.limit_fraction));
+    run->problem("dt_factor",
+                 fmt::format("{} exceeds run.dt_limit_factor = {}", policy.auto_fraction,
+                             policy.limit_fraction),
+                 {"run.dt_limit_factor"});
   if (auto b = root.table("bench")) {
     rs.bench = true;
     rs.bench_warmup_steps = b->integer("warmup_steps", 1000, 0, 1000000000);
     rs.bench_timed_steps = b->integer("timed_steps", 20000, 1, 1000000000);
   }
   if (!rs.bench && !(rs.duration > 0.0))
-    run->fail("duration", "missing or zero (simulated time in s)");
+    run->problem("duration", "missing or zero (simulated time in s)");
 
   // [materials.NAME] and [[interactions]]
   std::vector<Material> materials;
@@ -231,7 +233,8 @@ Scene read_scene(Config& config, const std::string& base_dir, const State* resto
       sp.motion = ps.velocity == Vec3{} ? WallMotion::Fixed : WallMotion::Prescribed;
       if (auto servo = t.table("servo")) {
         if (t.has("velocity"))
-          t.fail("servo", "a servo plane cannot also have a prescribed velocity");
+          t.problem("servo", "a servo plane cannot also have a prescribed velocity",
+                    {t.key_path("velocity")});
         sp.motion = WallMotion::Servo;
         sp.servo_target_force = servo->number("target_force", 0.0, 1.0e9, "N");
         sp.servo_gain = servo->number("gain", 0.0, 1.0e6, "m/(s N)");
@@ -249,10 +252,11 @@ Scene read_scene(Config& config, const std::string& base_dir, const State* resto
       sp.length = t.number("length", 0.0, 0.0, 1.0e3, "m");
       const std::string side = t.string("side", "outside");
       if (side != "inside" && side != "outside")
-        t.fail("side", "expected \"inside\" or \"outside\"");
+        t.problem("side", "expected \"inside\" or \"outside\"");
       sp.inside = side == "inside";
       if (sp.inside && sp.length > 0.0)
-        t.fail("length", "a container cylinder (side = \"inside\") is always infinite");
+        t.problem("length", "a container cylinder (side = \"inside\") is always infinite",
+                  {t.key_path("side")});
       CylinderState cs;
       cs.point = t.vec3("point");
       cs.axis = unit_vector(t, "axis");
@@ -260,7 +264,8 @@ Scene read_scene(Config& config, const std::string& base_dir, const State* resto
       sp.ramp_time = t.number("velocity_ramp_time", 0.0, 0.0, 1.0e3, "s");
       sp.ramp_start = t.number("velocity_ramp_start", 0.0, 0.0, 1.0e9, "s");
       if (t.has("velocity_ramp_start") && !(sp.ramp_time > 0.0))
-        t.fail("velocity_ramp_start", "needs velocity_ramp_time > 0");
+        t.problem("velocity_ramp_start", "needs velocity_ramp_time > 0",
+                  {t.key_path("velocity_ramp_time")});
       if (sp.ramp_time > 0.0) {
         // The velocity key is the ramp's final velocity; the rod is at rest before the ramp.
         sp.ramp_velocity = cs.velocity;
@@ -312,14 +317,14 @@ Scene read_scene(Config& config, const std::string& base_dir, const State* resto
     if (contacts) {
       const std::string normal = contacts->string("normal", "hertz_brilliantov");
       if (normal != HertzBrilliantovNormal::kName)
-        contacts->fail(
+        contacts->problem(
             "normal",
             fmt::format("unknown normal law '{}' (available: hertz_brilliantov)", normal));
       const std::string tangential = contacts->string("tangential", "kruggel_emden");
       policy.reference_speed = contacts->number("reference_speed", 1.0, 1.0e-6, 1.0e3, "m/s");
       const std::string kernel = contacts->string("kernel", "vectorized");
       if (kernel != "vectorized" && kernel != "scalar")
-        contacts->fail("kernel", "expected \"vectorized\" or \"scalar\" (the reference path)");
+        contacts->problem("kernel", "expected \"vectorized\" or \"scalar\" (the reference path)");
       policy.kernel = kernel == "scalar" ? ContactKernel::Scalar : ContactKernel::Vectorized;
       policy.radii_fixed = !eff->has("radius_growth");
       const bool pairs = contacts->boolean("between_particles", true);
@@ -377,7 +382,7 @@ Scene read_scene(Config& config, const std::string& base_dir, const State* resto
   root.skip("stage");
   for (const auto& e : effects) scene.effect_names.push_back(e->name());
 
-  config.check_unknown();
+  config.check();
   scene.resolved_toml = config.text();
   scene.effective_config = config.effective_text();
   scene.simulation = std::make_unique<Simulation>(std::move(state), std::move(effects), skin);
@@ -389,7 +394,7 @@ Scene read_scene(Config& config, const std::string& base_dir, const State* resto
 Scene build_scene(Config& config, const std::string& base_dir, const State* restored) {
   try {
     return read_scene(config, base_dir, restored);
-  } catch (const UnknownKeyError&) {
+  } catch (const ConfigProblemsError&) {
     throw;
   } catch (const InputError& e) {
     // A check that stopped the reading may be a typo's consequence: name the typo first.

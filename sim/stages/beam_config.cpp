@@ -40,8 +40,9 @@ BeamConfig read(Config& c) {
   b.radius_min = g.number("radius_min", b.radius_min, 1.0e-6, 1.0, "m");
   b.radius_max = g.number("radius_max", b.radius_max, 1.0e-6, 1.0, "m");
   if (b.radius_max < b.radius_min)
-    g.fail("radius_max",
-           fmt::format("{} m is below grains.radius_min = {} m", b.radius_max, b.radius_min));
+    g.problem("radius_max",
+              fmt::format("{} m is below grains.radius_min = {} m", b.radius_max, b.radius_min),
+              {"grains.radius_min"});
   // Random close packing (~0.64) bounds what a frictionless growth can reach.
   b.phi_init = g.number("phi_init", b.phi_init, 0.01, 0.64, "-");
   b.youngs_modulus = g.number("youngs_modulus", b.youngs_modulus, 1.0e3, 1.0e12, "Pa");
@@ -106,9 +107,10 @@ BeamConfig read(Config& c) {
     b.snapshot_strain = bt->number("snapshot_strain", b.snapshot_strain, 1.0e-7, 0.5, "-");
     const double ratio = b.snapshot_strain / b.output_strain;
     if (std::abs(ratio - std::round(ratio)) > 1.0e-9 * ratio || std::round(ratio) < 1.0)
-      bt->fail("snapshot_strain",
-               fmt::format("{} is not a positive multiple of bend.output_strain = {}",
-                           b.snapshot_strain, b.output_strain));
+      bt->problem("snapshot_strain",
+                  fmt::format("{} is not a positive multiple of bend.output_strain = {}",
+                              b.snapshot_strain, b.output_strain),
+                  {"bend.output_strain"});
     b.cyclic = bt->boolean("cyclic", b.cyclic);
     b.cyclic_epsilon = bt->number("cyclic_epsilon", b.cyclic_epsilon, 1.0e-7, 0.5, "-");
     if (bt->has("reversal_time"))
@@ -121,19 +123,32 @@ BeamConfig read(Config& c) {
     b.bend_relax_force_balance = bt->number("relax_force_balance", 0.0, 0.0, 1.0, "-");
     b.bend_max_relax_time = bt->number("max_relax_time", b.bend_max_relax_time, 1.0e-6, 1.0e3, "s");
     if (b.cyclic && b.cyclic_epsilon >= b.epsilon_max)
-      bt->fail("cyclic_epsilon", fmt::format("{} is not below bend.epsilon_max = {}",
-                                             b.cyclic_epsilon, b.epsilon_max));
+      bt->problem(
+          "cyclic_epsilon",
+          fmt::format("{} is not below bend.epsilon_max = {}", b.cyclic_epsilon, b.epsilon_max),
+          {"bend.epsilon_max", "bend.cyclic"});
     const double sb = b.support_width(), db = b.deflection_width();
     if (!(b.rod_position_1 > 0.0 && b.rod_position_1 < b.rod_position_2 && b.rod_position_2 < 1.0))
-      bt->fail("rod_positions", fmt::format("[{}, {}] must satisfy 0 < x1 < x2 < 1 (fractions of "
-                                            "beam.length): the rods must lie on the beam",
-                                            b.rod_position_1, b.rod_position_2));
-    if (b.rod_position_1 * b.length <= sb + b.rod_radius ||
-        (1.0 - b.rod_position_2) * b.length <= sb + b.rod_radius)
-      bt->fail("rod_positions", "a rod overlaps a support band (support_band + rod_radius)");
-    if (sb >= b.length / 4.0) bt->fail("support_band", fmt::format("{} m is not below L/4", sb));
+      bt->problem("rod_positions",
+                  fmt::format("[{}, {}] must satisfy 0 < x1 < x2 < 1 (fractions of "
+                              "beam.length): the rods must lie on the beam",
+                              b.rod_position_1, b.rod_position_2));
+    else if (b.rod_position_1 * b.length <= sb + b.rod_radius ||
+             (1.0 - b.rod_position_2) * b.length <= sb + b.rod_radius)
+      bt->problem("rod_positions", "a rod overlaps a support band (support_band + rod_radius)",
+                  {"beam.length", "bend.rod_radius", "bend.support_band"});
+    if (sb >= b.length / 4.0)
+      bt->problem("support_band", fmt::format("{} m is not below L/4", sb), {"beam.length"});
     if (db >= (b.rod_position_2 - b.rod_position_1) * b.length)
-      bt->fail("deflection_band", fmt::format("{} m is wider than the span between the rods", db));
+      bt->problem("deflection_band",
+                  fmt::format("{} m is wider than the span between the rods", db),
+                  {"beam.length", "bend.rod_positions"});
+  }
+  if (b.rod_radius > b.length / 6.0) {  // also the default rod on a short beam
+    const auto bt = root.table("bend");
+    (bt ? *bt : root)
+        .problem(bt ? "rod_radius" : "bend.rod_radius",
+                 fmt::format("{} m is larger than L/6", b.rod_radius), {"beam.length"});
   }
   if (auto r = root.table("run")) {
     b.dt_factor = r->number("dt_factor", b.dt_factor, 1.0e-6, 0.1, "-");
@@ -141,23 +156,24 @@ BeamConfig read(Config& c) {
         r->integer("seed", 1, 0, std::numeric_limits<std::int64_t>::max()));
     b.output_interval_time = r->number("output_interval", 0.0, 0.0, 1.0e3, "s");
   }
-  c.check_unknown();
 
-  // Cross-checks that need several keys.
+  // Cross-checks of the grains and the membrane against the beam's size.
   const double smallest = std::min({b.length, b.height, b.depth});
+  const std::initializer_list<std::string> sizes{
+      "beam.length",        "beam.height",       "beam.depth",        "grains.count",
+      "grains.mean_radius", "grains.radius_min", "grains.radius_max", "grains.phi_init"};
   if (2.0 * b.radius_max * (b.final_mean_radius() / b.initial_mean_radius()) > smallest)
-    throw InputError(fmt::format(
-        "{}: key 'grains.count': {} grains give a final radius {:.3g} m that does not fit the "
-        "beam's smallest side {} m",
-        b.source, b.particle_count(), b.final_mean_radius(), smallest));
+    g.problem("count",
+              fmt::format("{} grains give a final radius {:.3g} m that does not fit the "
+                          "beam's smallest side {} m",
+                          b.particle_count(), b.final_mean_radius(), smallest),
+              sizes);
   if (b.membrane_edge() > 0.5 * smallest)
-    throw InputError(
-        fmt::format("{}: key 'membrane.edge_length': {} m exceeds half the beam's "
-                    "smallest side {} m",
-                    b.source, b.membrane_edge(), smallest));
-  if (b.rod_radius > b.length / 6.0)
-    throw InputError(
-        fmt::format("{}: key 'bend.rod_radius': {} m is larger than L/6", b.source, b.rod_radius));
+    m.problem(
+        "edge_length",
+        fmt::format("{} m exceeds half the beam's smallest side {} m", b.membrane_edge(), smallest),
+        sizes);
+  c.check();
   return b;
 }
 
@@ -182,7 +198,7 @@ double BeamConfig::final_mean_radius() const {
 static BeamConfig read_checked(Config& c) {
   try {
     return read(c);
-  } catch (const UnknownKeyError&) {
+  } catch (const ConfigProblemsError&) {
     throw;
   } catch (const InputError& e) {
     c.rethrow_with_typos(e);

@@ -328,3 +328,34 @@ TEST(BeamConfig, InvalidValues_FailNamingKeyAndFile) {
             "accepted");
   EXPECT_EQ(error_of("seed = 1", "seed = 2"), "accepted");
 }
+
+TEST(BeamConfig, SeveralProblems_AreAllListedInFileOrder) {
+  std::ifstream src(kSmoke);
+  std::string t((std::istreambuf_iterator<char>(src)), {});
+  // Written in reverse file order, so that a list in reading order would fail the test.
+  for (const auto& [from, to] : std::vector<std::pair<std::string, std::string>>{
+           {"speed_up = 500.0", "speed_up = 0.5"},
+           {"dp_target = 9.0e4", "dp_traget = 9.0e4"},
+           {"youngs_modulus = 1.0e8", "youngs_modulus = -5.0"}}) {
+    const auto at = t.find(from);
+    ASSERT_NE(at, std::string::npos) << from;
+    t.replace(at, from.size(), to);
+  }
+  std::string what;
+  try {
+    read_beam_config_text(t, "bad.toml");
+  } catch (const InputError& e) {
+    what = e.what();
+  }
+  const std::vector<std::string> expected{
+      "bad.toml: key 'grains.youngs_modulus': value -5 Pa is outside the plausible range",
+      "bad.toml: unknown key 'jam.dp_traget' (did you mean 'jam.dp_target'?)",
+      "bad.toml: key 'bend.speed_up': value 0.5 is outside the plausible range"};
+  std::size_t from = 0;
+  for (const std::string& line : expected) {
+    const auto at = what.find(line, from);
+    ASSERT_NE(at, std::string::npos) << "missing or out of order: " << line << "\n" << what;
+    from = at + line.size();
+  }
+  EXPECT_EQ(std::count(what.begin(), what.end(), '\n'), 2) << what;
+}

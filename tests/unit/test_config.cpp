@@ -167,7 +167,58 @@ TEST(Config, ManyUnknownKeys_AreListedUpToALimitThenCounted) {
   for (int i = 0; i < 25; ++i) sets.push_back("run.junk" + std::to_string(i) + "=1");
   const std::string err = error_of(toml, sets);
   EXPECT_EQ(std::count(err.begin(), err.end(), '\n'), static_cast<long>(kMaxListedProblems)) << err;
-  EXPECT_NE(err.find("test.toml: ... and 6 more unknown keys"), std::string::npos) << err;
+  EXPECT_NE(err.find("test.toml: ... and 6 more problems"), std::string::npos) << err;
+}
+
+// Finds each of `lines` in `what` after the previous one; exactly those lines.
+static void expect_lines_in_order(const std::string& what, const std::vector<std::string>& lines) {
+  std::size_t from = 0;
+  for (const std::string& line : lines) {
+    const auto at = what.find(line, from);
+    ASSERT_NE(at, std::string::npos) << "missing or out of order: " << line << "\n" << what;
+    from = at + line.size();
+  }
+  EXPECT_EQ(std::count(what.begin(), what.end(), '\n'), static_cast<long>(lines.size()) - 1)
+      << what;
+}
+
+TEST(Config, SeveralProblems_AreAllListedInFileOrder) {
+  // Two bad values, an unknown key and a bad choice, in three tables: the reader meets the
+  // unknown key last (at the end) and the kernel before the run's values (contacts are read after
+  // the run table but written before it here), yet the list follows the file.
+  const std::string toml = R"(
+[effects.contacts]
+tangential = "none"
+kernel = "fast"
+[run]
+duration = 1.0e-4
+max_speed = -1.0
+output_forces = 3
+[materials.grain]
+density = 2000.0
+youngs_modulus = 1.0e8
+poisson_ratio = 0.245
+colour = "red"
+[[particles]]
+position = [0.0, 0.0, 0.0]
+radius = 1.0e-3
+material = "grain"
+)";
+  expect_lines_in_order(
+      error_of(toml),
+      {"test.toml: key 'effects.contacts.kernel': expected \"vectorized\" or \"scalar\"",
+       "test.toml: key 'run.max_speed': value -1 m/s is outside the plausible range",
+       "test.toml: key 'run.output_forces': expected true or false",
+       "test.toml: unknown key 'materials.grain.colour'"});
+}
+
+TEST(Config, ProblemsBeforeAStoppingOne_AreListedWithIt) {
+  // A missing required key stops the reading (there is no value to go on with); what was found
+  // wrong before it is listed too, in file order.
+  std::string toml = std::string(kMinimal) + "\n[[particles]]\nposition = [1.0, 0.0, 0.0]\n";
+  toml.replace(toml.find("duration = 1.0e-4"), 17, "duration = 1.0e-4\nmax_speed = 0.0");
+  expect_lines_in_order(error_of(toml), {"test.toml: key 'run.max_speed': value 0 m/s is outside",
+                                         "test.toml: key 'particles.1.material': missing"});
 }
 
 TEST(Config, TypoOfAMissingTable_IsReportedBeforeTheReadersComplaint) {
