@@ -249,10 +249,15 @@ bench: build
 bench-effects: build
 	pipeline/bench/effects_bench.sh $(BIN) 2000
 
-# The beam stages (quick profile's beam, shortened jam and bend, 1 thread): grain-steps/s and
-# membrane-vertex-steps/s per phase. Writes results/bench/beam.json and results/bench/beam.md.
+# The beam stage of PROFILE's reference case (its jammed state from the pipeline, made once):
+# BENCH_BEAM_STEPS steps each of the hold on the supports and the loading, at 1 and 2 threads;
+# with BASE=<commit>, that commit too (built in build-base/), alternately, and the ratios.
+# Writes results/bench/beam_$(PROFILE).md and .json.
+BASE ?=
 bench-beam: build
-	pipeline/bench/beam_bench.sh $(BIN) $(BENCH_REPEATS)
+	$(if $(BASE),base_bin=$$(pipeline/bench/build_base.sh $(BASE) $(BUILD_TYPE) $(ARCH) $(JOBS)) &&) \
+	BENCH_BASE=$(BASE) pipeline/bench/beam_bench.sh $(BIN) $(BENCH_REPEATS) $(PROFILE) \
+	  $(if $(BASE),"$$base_bin")
 
 bench-deps:
 	@for p in lammps openmpi-bin time; do \

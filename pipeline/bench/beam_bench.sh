@@ -1,24 +1,45 @@
 #!/usr/bin/env bash
-# Beam benchmark (issue 9): the quick profile's beam (experiments/quick/beam.toml: 564 grains in a
-# membrane of 2942 vertices) through granbeam-prepare, then the jam and bend stages on a shortened
-# copy of the config (jam.ramp_time = jam.max_hold_time = 5 ms, bend.max_relax_time = 5 ms,
-# bend.epsilon_max = 0.002, no loading ramp: rates, not physics), REPEATS times on 1 thread. Reports grain-steps/s and
-# membrane-vertex-steps/s (grains or vertices x steps / wall time of the stage phase, output
-# frames included) per phase: jam, bend.relax (relaxation on the supports) and bend (loading).
-# Writes results/bench/beam.json and results/bench/beam.md. Usage: beam_bench.sh BIN_DIR REPEATS
+# Beam-stage benchmark: the bend stage of a profile's reference case (its jammed state, made once
+# by the pipeline itself: `make PROFILE=<profile> runs/<profile>/<reference>/jammed.h5`, cached
+# there with its own provenance), shortened to STEPS steps of each phase: bend.relax (the jammed
+# beam held by dp on its supports, no rods: the hold) and bend (loading, rods at full speed from
+# the first step, no loading ramp: rates, not physics). Each run is cut by --until after 2 STEPS
+# time steps; bend.max_relax_time = STEPS time steps. Times every phase at 1 and 2 threads,
+# REPEATS times; with BASE_BIN_DIR, the other build too, alternately with this one in every
+# repeat (same machine state for both), and the ratios this / base.
+# Reports per phase ms per step, grain-steps/s and membrane-vertex-steps/s (wall time of the phase
+# as the stage logs it, output frames included), medians over the repeats; where the time goes
+# (perf, when installed and allowed, one 1-thread run of this build: the top functions).
+# Writes results/bench/beam_<profile>.md and .json.
+# Usage: beam_bench.sh BIN_DIR REPEATS PROFILE [BASE_BIN_DIR]   (env BENCH_BEAM_STEPS, default 2000)
 set -euo pipefail
-bin=$(cd "${1:?bin dir}" && pwd); repeats=${2:-3}
+bin=$(cd "${1:?bin dir}" && pwd); repeats=${2:-3}; profile=${3:-quick}
+base=${4:+$(cd "$4" && pwd)}
+steps=${BENCH_BEAM_STEPS:-2000}
 root=$(cd "$(dirname "$0")/../.." && pwd)
 out="$root/results/bench"; mkdir -p "$out"
 work=$(mktemp -d); trap 'rm -rf "$work"' EXIT
-sed -e 's/^\(ramp_time *=\).*/\1 0.005/' -e 's/^\(max_hold_time *=\).*/\1 0.005/' \
-  -e 's/^\(epsilon_max *=\).*/\1 0.002/' -e 's/^\(loading_ramp_time *=\).*/\1 0.0/' \
-  -e '/^\[bend\]/a max_relax_time = 0.005' \
-  "$root/experiments/quick/beam.toml" > "$work/beam.toml"
-for key in 'ramp_time = 0.005' 'max_hold_time = 0.005' 'epsilon_max = 0.002' 'max_relax_time = 0.005' \
-  'loading_ramp_time = 0.0'; do
-  grep -q "^$key" "$work/beam.toml" || { echo "beam_bench: could not set $key in beam.toml" >&2; exit 1; }
-done
+cd "$root"
+ref=$(make -s --no-print-directory print-ROLE_reference PROFILE="$profile" | tail -1)
+[ -n "$ref" ] || { echo "beam_bench: profile $profile has no reference case" >&2; exit 2; }
+jammed="runs/$profile/$ref/jammed.h5"
+if [ ! -f "$jammed" ]; then
+  echo "beam_bench: making the reference jammed state $jammed (once; the pipeline keeps it)"
+  make --no-print-directory PROFILE="$profile" "$jammed"
+fi
+# The case's own bend config, as the pipeline runs it (cases.mk: its first prerequisite), shortened.
+cfg=$(awk -v t="runs/$profile/$ref/bending.h5:" '$1 == t {print $2; exit}' "runs/$profile/cases.mk")
+[ -f "$cfg" ] || make --no-print-directory PROFILE="$profile" "$cfg"
+info=$("$bin/granbeam-inspect" --json "$jammed")
+t0=$(printf '%s' "$info" | grep -o '"time":[^,]*' | head -1 | cut -d: -f2)
+dt=$(printf '%s' "$info" | grep -o '"dt":[^,]*' | head -1 | cut -d: -f2)
+relax=$(awk -v n="$steps" -v dt="$dt" 'BEGIN {printf "%.6g", n * dt}')
+until=$(awk -v t="$t0" -v n="$steps" -v dt="$dt" 'BEGIN {printf "%.17g", t + 2.0 * n * dt}')
+sed -e 's/^\(loading_ramp_time *=\).*/\1 0.0/' -e '/^max_relax_time *=/d' \
+  -e "/^\[bend\]/a max_relax_time = $relax" "$cfg" > "$work/beam.toml"
+grep -q '^\[bend\]' "$work/beam.toml" || printf '[bend]\nmax_relax_time = %s\n' "$relax" >> "$work/beam.toml"
+grep -q "^loading_ramp_time = 0.0" "$work/beam.toml" ||
+  sed -i "/^\[bend\]/a loading_ramp_time = 0.0" "$work/beam.toml"
 
 # "<phase> <grains> <vertices> <steps> <wall s>" for every phase a stage log reports.
 phases() {
@@ -28,58 +49,107 @@ phases() {
          match($0, /[0-9]+ steps, [0-9.e+]+ s wall/); split(substr($0, RSTART, RLENGTH), a, " ")
          print cur, g, v, a[1], a[3] }' "$1"
 }
-run_stage() {  # exe, log, args...
-  local exe=$1 log=$2; shift 2
-  "$bin/$exe" "$@" --threads 1 --log-level info > "$log" 2>&1 || {
-    echo "beam_bench: $exe failed:" >&2; tail -5 "$log" >&2; exit 1; }
+run_bend() {  # bin dir, threads, log[, output stem]
+  local rc=0 o=${4:-b}
+  "$1/granbeam-bend" --config "$work/beam.toml" --in "$root/$jammed" --out "$work/$o.h5" \
+    --threads "$2" --until "$until" --checkpoint-minutes 0 --log-level info > "$3" 2>&1 || rc=$?
+  rm -f "$work/$o".h5 "$work/$o".interrupted.h5 "$work/$o".*.xdmf "$work/$o".h5.*
+  # 3: stopped by --until, as asked.
+  [ $rc = 0 ] || [ $rc = 3 ] || { echo "beam_bench: $1/granbeam-bend failed:" >&2; tail -5 "$3" >&2; exit 1; }
 }
 
-cd "$work"
-echo "beam_bench: granbeam-prepare (the input of the jam; not repeated)"
-run_stage granbeam-prepare prepare.log --config beam.toml --out packing.h5
-phases prepare.log | sed 's/^/1 /' > rates
+builds="this"; [ -n "$base" ] && builds="this base"
+: > "$work/rates"
+echo "beam_bench: $profile reference case $ref, $steps steps per phase (dt = $dt s), $repeats repeats"
 for rep in $(seq "$repeats"); do
-  run_stage granbeam-jam "jam_$rep.log" --config beam.toml --in packing.h5 --out "jam_$rep.h5"
-  run_stage granbeam-bend "bend_$rep.log" --config beam.toml --in jam_1.h5 --out "bend_$rep.h5"
-  phases "jam_$rep.log" | sed "s/^/$rep /" >> rates
-  phases "bend_$rep.log" | sed "s/^/$rep /" >> rates
-  awk -v r="$rep" '$1 == r {printf "repeat %s: %-12s %8d steps %7.2f s  %.3g grain-steps/s  %.3g vertex-steps/s\n",
-       r, $2, $5, $6, $3 * $5 / $6, $4 * $5 / $6}' rates
+  for th in 1 2; do
+    for b in $builds; do
+      d=$bin; [ $b = base ] && d=$base
+      run_bend "$d" "$th" "$work/log"
+      phases "$work/log" | sed "s/^/$b $th $rep /" >> "$work/rates"
+    done
+  done
+  # The machine's parallel capacity: two 1-thread runs of this build side by side.
+  run_bend "$bin" 1 "$work/log_a" a & pa=$!
+  run_bend "$bin" 1 "$work/log_b" c & pb=$!
+  wait $pa; wait $pb
+  for l in log_a log_b; do phases "$work/$l" | sed "s/^/pair 1 $rep /" >> "$work/rates"; done
+  awk -v r="$rep" '$3 == r {printf "repeat %s: %-4s %s thread(s) %-10s %6d steps %7.2f s  %.3f ms/step\n",
+       r, $1, $2, $4, $7, $8, 1000 * $8 / $7}' "$work/rates"
 done
 
 median() { sort -g | awk '{a[NR]=$1} END {print (NR%2) ? a[(NR+1)/2] : (a[NR/2]+a[NR/2+1])/2}'; }
-# The build measured, from the provenance of one of its outputs (not the tree's commit: BIN may
-# hold another build).
-commit=$("$bin/granbeam-inspect" --json "$work/jam_1.h5" 2>/dev/null | grep -o '"git_describe":"[^"]*"' |
-  head -1 | cut -d'"' -f4)
-[ -n "$commit" ] || commit=unknown
+# The builds measured: this tree's version, and the base as the Makefile names it.
+this_desc=${BENCH_THIS:-$(git -C "$root" describe --always --dirty 2>/dev/null || echo unknown)}
+base_desc=""; [ -n "$base" ] && base_desc=${BENCH_BASE:-$base}
 cpu=$(lscpu | awk -F: '/Model name/ {gsub(/^ +/, "", $2); print $2; exit}')
 date=$(date -u +%Y-%m-%dT%H:%M:%SZ)
+md="$out/beam_$profile.md.tmp"
 {
-  echo "| phase | grains | membrane vertices | steps | wall s | grain-steps/s | membrane-vertex-steps/s | ms per step |"
-  echo "|---|---|---|---|---|---|---|---|"
-} > "$out/beam.md.tmp"
-json="{\"config\": \"experiments/quick/beam.toml (shortened)\", \"repeats\": $repeats, \"threads\": 1,"
-json="$json \"machine\": \"$cpu, $(nproc) cores\", \"date\": \"$date\", \"commit\": \"$commit\", \"phases\": {"
+  echo "| build | phase | threads | grains | membrane vertices | steps | wall s (median) | ms per step | grain-steps/s | membrane-vertex-steps/s |"
+  echo "|---|---|---|---|---|---|---|---|---|---|"
+} > "$md"
+json="{\"profile\": \"$profile\", \"case\": \"$ref\", \"steps_per_phase\": $steps, \"repeats\": $repeats,"
+json="$json \"machine\": \"$cpu, $(nproc) cores\", \"date\": \"$date\", \"this\": \"$this_desc\", \"base\": \"$base_desc\", \"rows\": ["
 sep=""
-for ph in prepare.grow prepare jam bend.relax bend; do
-  awk -v p="$ph" '$2 == p' rates > "$ph.rows"
-  [ -s "$ph.rows" ] || continue
-  g=$(awk 'NR==1 {print $3}' "$ph.rows"); v=$(awk 'NR==1 {print $4}' "$ph.rows")
-  steps=$(awk 'NR==1 {print $5}' "$ph.rows")
-  wall=$(awk '{print $6}' "$ph.rows" | median)
-  gs=$(awk -v g="$g" -v s="$steps" -v w="$wall" 'BEGIN {printf "%.4g", g * s / w}')
-  vs=$(awk -v g="$v" -v s="$steps" -v w="$wall" 'BEGIN {printf "%.4g", g * s / w}')
-  ms=$(awk -v s="$steps" -v w="$wall" 'BEGIN {printf "%.3f", 1000 * w / s}')
-  echo "| $ph | $g | $v | $steps | $wall | $gs | $vs | $ms |" >> "$out/beam.md.tmp"
-  json="$json$sep \"$ph\": {\"grains\": $g, \"membrane_vertices\": $v, \"steps\": $steps, \"wall_s\": $wall, \"grain_steps_per_s\": $gs, \"membrane_vertex_steps_per_s\": $vs}"
-  sep=","
+declare -A ms
+for b in $builds; do
+  for ph in bend.relax bend; do
+    for th in 1 2; do
+      awk -v b="$b" -v p="$ph" -v t="$th" '$1 == b && $4 == p && $2 == t' "$work/rates" > "$work/rows"
+      [ -s "$work/rows" ] || continue
+      g=$(awk 'NR==1 {print $5}' "$work/rows"); v=$(awk 'NR==1 {print $6}' "$work/rows")
+      n=$(awk '{print $7}' "$work/rows" | median)
+      w=$(awk '{print $8}' "$work/rows" | median)
+      m=$(awk '{print 1000 * $8 / $7}' "$work/rows" | median)
+      ms[$b,$ph,$th]=$m
+      gs=$(awk -v g="$g" -v m="$m" 'BEGIN {printf "%.4g", g * 1000 / m}')
+      vs=$(awk -v g="$v" -v m="$m" 'BEGIN {printf "%.4g", g * 1000 / m}')
+      label=$this_desc; [ $b = base ] && label="base $base_desc"
+      echo "| $label | $ph | $th | $g | $v | $n | $w | $(printf %.3f "$m") | $gs | $vs |" >> "$md"
+      json="$json$sep {\"build\": \"$b\", \"phase\": \"$ph\", \"threads\": $th, \"grains\": $g, \"membrane_vertices\": $v, \"steps\": $n, \"ms_per_step\": $m}"
+      sep=","
+    done
+  done
 done
-echo "$json}}" > "$out/beam.json"
+# Two concurrent 1-thread runs against one run alone: 2 where the two cores are real, 1 where
+# they share one.
+pair=$(awk '$1 == "pair" && $4 == "bend" {print 1000 * $8 / $7}' "$work/rates" | median)
+capacity=$(awk -v p="$pair" -v s="${ms[this,bend,1]:-}" 'BEGIN {if (p == "" || s == "") print "-"; else printf "%.2f", 2 * s / p}')
 {
   echo
-  echo "1 thread, medians of $repeats repeats of jam and bend (prepare once) on $cpu ($(nproc) cores), $date,"
-  echo "commit $commit. Wall time of each phase includes its output frames."
-} >> "$out/beam.md.tmp"
-mv "$out/beam.md.tmp" "$out/beam.md"
-cat "$out/beam.md"
+  echo "Ratios (steps per second, medians of the ms per step):"
+  echo
+  echo "The machine's parallel capacity (bend loading: two concurrent 1-thread runs of this build,"
+  echo "their combined steps per second over one run alone; 2.00 for two real cores): **$capacity**."
+  echo
+  echo "| phase | 2 threads / 1 thread | this / base, 1 thread | this / base, 2 threads | this 2 threads / base 1 thread |"
+  echo "|---|---|---|---|---|"
+} >> "$md"
+ratio() { awk -v a="${1:-}" -v b="${2:-}" 'BEGIN {if (a == "" || b == "") print "-"; else printf "%.2f", b / a}'; }
+for ph in bend.relax bend; do
+  echo "| $ph | $(ratio "${ms[this,$ph,2]:-}" "${ms[this,$ph,1]:-}") | $(ratio "${ms[this,$ph,1]:-}" "${ms[base,$ph,1]:-}") | $(ratio "${ms[this,$ph,2]:-}" "${ms[base,$ph,2]:-}") | $(ratio "${ms[this,$ph,2]:-}" "${ms[base,$ph,1]:-}") |" >> "$md"
+done
+{
+  echo
+  echo "$profile profile, case $ref (\`$jammed\`), $steps steps per phase, medians of $repeats alternating"
+  echo "repeats, on $cpu ($(nproc) cores), $date. Builds: this = $this_desc${base:+, base = $base_desc}."
+} >> "$md"
+if command -v perf > /dev/null && perf record -q -o "$work/perf.data" -F 499 -- \
+    "$bin/granbeam-bend" --config "$work/beam.toml" --in "$root/$jammed" --out "$work/p.h5" \
+    --threads 1 --until "$until" --checkpoint-minutes 0 --log-level warn > /dev/null 2>&1; then
+  {
+    echo
+    echo "Where the time goes (perf, one 1-thread run of this build, both phases, self time):"
+    echo
+    echo "| share | function |"
+    echo "|---|---|"
+    perf report -q -i "$work/perf.data" --no-children --sort symbol 2>/dev/null |
+      awk '$1 ~ /%$/ && $1 + 0 >= 1.0 {s = $1; $1 = ""; $2 = ""; sub(/^ +/, ""); sub(/ +- +-$/, "");
+             gsub(/\|/, "\\|"); print "| " s " | `" $0 "` |"}' | head -15
+  } >> "$md"
+fi
+rm -f "$work"/p.h5 "$work"/p.interrupted.h5
+echo "$json], \"parallel_capacity\": \"$capacity\"}" > "$out/beam_$profile.json"
+mv "$md" "$out/beam_$profile.md"
+cat "$out/beam_$profile.md"

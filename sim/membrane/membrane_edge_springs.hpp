@@ -6,10 +6,12 @@
 #include <cmath>
 
 #include <fmt/format.h>
+#include <omp.h>
 
 #include "sim/contact/simd.hpp"
 #include "sim/core/effect.hpp"
 #include "sim/membrane/membrane_geometry.hpp"
+#include "sim/membrane/vertex_incidence.hpp"
 
 namespace granbeam {
 
@@ -18,51 +20,66 @@ class MembraneEdgeSprings final : public Effect {
   explicit MembraneEdgeSprings(double damping) : damping_(damping) {}
   std::string name() const override { return "membrane_springs"; }
 
+  // Edge forces W at a time with the vector type of the contact kernels (the same IEEE
+  // operations as edge_force, lane by lane: same bits), added to the vertices in edge order. On
+  // one thread each group's forces go straight to its vertices (no memory held); on several, the
+  // forces are stored per edge and each vertex adds its edges' in edge order (VertexIncidence):
+  // the same summation order, so the same bits, for any thread count and vector width.
   void add_forces(State& s, Workspace&) override {
     MembraneState& m = s.membrane;
     const std::size_t ne = m.edge_count();
-    // Edge forces W at a time with the vector type of the contact kernels (the same IEEE
-    // operations as edge_force, lane by lane: same bits), then added to the vertices serially in
-    // edge order: a fixed summation order for any thread count and vector width. Holds no
-    // memory: the W forces live on the stack.
-    using V = simd::Vd;
-    constexpr int W = V::kWidth;
-    const V two_gamma(2.0 * damping_);
-    const double* x = &m.position.data()->x;
-    const double* v = &m.velocity.data()->x;
-    std::size_t e = 0;
-    for (; e + W <= ne; e += W) {
-      alignas(64) std::uint32_t ia[W], ib[W];
-      for (int l = 0; l < W; ++l) ia[l] = m.edges[2 * (e + l)], ib[l] = m.edges[2 * (e + l) + 1];
-      V ax, ay, az, bx, by, bz;
-      simd::load_vec3s(x, ia, ax, ay, az);
-      simd::load_vec3s(x, ib, bx, by, bz);
-      const V dx = bx - ax, dy = by - ay, dz = bz - az;
-      const V l = simd::sqrt(dx * dx + dy * dy + dz * dz);
-      const V inv_l = V(1.0) / l;
-      const V ex = dx * inv_l, ey = dy * inv_l, ez = dz * inv_l;
-      const V k = V::load(m.stiffness.data() + e);
-      const V ma = V::gather(m.mass.data(), ia), mb = V::gather(m.mass.data(), ib);
-      const V m_red = ma * mb / (ma + mb);
-      simd::load_vec3s(v, ia, ax, ay, az);
-      simd::load_vec3s(v, ib, bx, by, bz);
-      const V rate = (bx - ax) * ex + (by - ay) * ey + (bz - az) * ez;
-      const V f =
-          k * (l - V::load(m.rest_length.data() + e)) + two_gamma * simd::sqrt(m_red * k) * rate;
-      alignas(64) double fx[W], fy[W], fz[W];
-      (ex * f).store(fx), (ey * f).store(fy), (ez * f).store(fz);
-      for (int q = 0; q < W; ++q) {
-        const Vec3 fa{fx[q], fy[q], fz[q]};
-        m.force[ia[q]] += fa;
-        m.force[ib[q]] -= fa;
+    const std::size_t groups = ne / W;
+    if (omp_get_max_threads() == 1) {
+      for (std::size_t e = 0; e < groups * W; e += W) {
+        alignas(64) std::uint32_t ia[W], ib[W];
+        alignas(64) double fx[W], fy[W], fz[W];
+        group_forces(m, e, ia, ib, fx, fy, fz);
+        for (int q = 0; q < W; ++q) {
+          const Vec3 fa{fx[q], fy[q], fz[q]};
+          m.force[ia[q]] += fa;
+          m.force[ib[q]] -= fa;
+        }
+      }
+      for (std::size_t e = groups * W; e < ne; ++e) {
+        const std::uint32_t a = m.edges[2 * e], b = m.edges[2 * e + 1];
+        const Vec3 fa = edge_force(m, e, a, b);
+        m.force[a] += fa;
+        m.force[b] -= fa;
+      }
+      return;
+    }
+    incidence_.update(m.edges, m.size());
+    force_.resize(ne);
+    const long long ng = static_cast<long long>(groups), nv = static_cast<long long>(m.size());
+#pragma omp parallel
+    {
+#pragma omp for schedule(static)
+      for (long long g = 0; g < ng; ++g) {
+        const std::size_t e = static_cast<std::size_t>(g) * W;
+        alignas(64) std::uint32_t ia[W], ib[W];
+        alignas(64) double fx[W], fy[W], fz[W];
+        group_forces(m, e, ia, ib, fx, fy, fz);
+        for (int q = 0; q < W; ++q) force_[e + q] = {fx[q], fy[q], fz[q]};
+      }
+#pragma omp single
+      for (std::size_t e = groups * W; e < ne; ++e)
+        force_[e] = edge_force(m, e, m.edges[2 * e], m.edges[2 * e + 1]);
+        // Vertex a of edge e gets +f_e, vertex b gets -f_e (entries 2e and 2e + 1).
+#pragma omp for schedule(static)
+      for (long long i = 0; i < nv; ++i) {
+        Vec3& f = m.force[static_cast<std::size_t>(i)];
+        for (const std::uint32_t* k = incidence_.begin(i); k != incidence_.end(i); ++k) {
+          if (*k & 1u)
+            f -= force_[*k >> 1];
+          else
+            f += force_[*k >> 1];
+        }
       }
     }
-    for (; e < ne; ++e) {
-      const std::uint32_t a = m.edges[2 * e], b = m.edges[2 * e + 1];
-      const Vec3 fa = edge_force(m, e, a, b);
-      m.force[a] += fa;
-      m.force[b] -= fa;
-    }
+  }
+
+  std::size_t allocated_bytes(const State&) const override {
+    return incidence_.allocated_bytes() + force_.capacity() * sizeof(Vec3);
   }
 
   // The force on vertex a of edge e = (a, b): the spring pulls a towards b when stretched;
@@ -121,10 +138,43 @@ class MembraneEdgeSprings final : public Effect {
             {"membrane/enclosed_volume", "m^3", {enclosed_volume(m.position, m.triangles)}}};
   }
 
-  double damping() const { return damping_; }
+  double damping() const {
+    return damping_;
+  }
 
  private:
+  using V = simd::Vd;
+  static constexpr int W = V::kWidth;
+
+  // The forces on vertex a of edges e .. e + W - 1 (their vertices go to ia, ib).
+  void group_forces(const MembraneState& m, std::size_t e, std::uint32_t* ia, std::uint32_t* ib,
+                    double* fx, double* fy, double* fz) const {
+    const double* x = &m.position.data()->x;
+    const double* v = &m.velocity.data()->x;
+    for (int l = 0; l < W; ++l) ia[l] = m.edges[2 * (e + l)], ib[l] = m.edges[2 * (e + l) + 1];
+    V ax, ay, az, bx, by, bz;
+    simd::load_vec3s(x, ia, ax, ay, az);
+    simd::load_vec3s(x, ib, bx, by, bz);
+    const V dx = bx - ax, dy = by - ay, dz = bz - az;
+    const V l = simd::sqrt(dx * dx + dy * dy + dz * dz);
+    const V inv_l = V(1.0) / l;
+    const V ex = dx * inv_l, ey = dy * inv_l, ez = dz * inv_l;
+    const V k = V::load(m.stiffness.data() + e);
+    const V ma = V::gather(m.mass.data(), ia), mb = V::gather(m.mass.data(), ib);
+    const V m_red = ma * mb / (ma + mb);
+    simd::load_vec3s(v, ia, ax, ay, az);
+    simd::load_vec3s(v, ib, bx, by, bz);
+    const V rate = (bx - ax) * ex + (by - ay) * ey + (bz - az) * ez;
+    const V f = k * (l - V::load(m.rest_length.data() + e)) +
+                V(2.0 * damping_) * simd::sqrt(m_red * k) * rate;
+    (ex * f).store(fx), (ey * f).store(fy), (ez * f).store(fz);
+  }
+
   double damping_;  // gamma_m
+  // Derived from the mesh (never checkpointed), held only when several threads add the forces:
+  // each vertex's edges, and the edge forces of the current step.
+  VertexIncidence incidence_;
+  std::vector<Vec3> force_;
 };
 
 }  // namespace granbeam

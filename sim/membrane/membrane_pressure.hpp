@@ -4,8 +4,11 @@
 // dp_target (from start_time + ramp_time on). dp > 0 is a vacuum inside.
 #include <algorithm>
 
+#include <omp.h>
+
 #include "sim/core/effect.hpp"
 #include "sim/membrane/membrane_geometry.hpp"
+#include "sim/membrane/vertex_incidence.hpp"
 
 namespace granbeam {
 
@@ -27,16 +30,43 @@ class MembranePressure final : public Effect {
   explicit MembranePressure(PressureRamp ramp) : ramp_(ramp) {}
   std::string name() const override { return "membrane_pressure"; }
 
+  // Each triangle's pressure force, a third on each of its vertices, added in triangle order: on
+  // one thread straight to the vertices (no memory held); on several, stored per triangle and
+  // added by each vertex in triangle order (VertexIncidence): the same summation order, so the
+  // same bits, for any thread count.
   void add_forces(State& s, Workspace&) override {
     MembraneState& m = s.membrane;
     const double third = -ramp_.at(s.time) / 3.0;
-    for (std::size_t t = 0; t + 2 < m.triangles.size(); t += 3) {
-      const std::uint32_t a = m.triangles[t], b = m.triangles[t + 1], c = m.triangles[t + 2];
-      const Vec3 f = area_vector(m.position[a], m.position[b], m.position[c]) * third;
-      m.force[a] += f;
-      m.force[b] += f;
-      m.force[c] += f;
+    const std::size_t nt = m.triangle_count();
+    auto triangle_force = [&](std::size_t t) {
+      const std::uint32_t* v = &m.triangles[3 * t];
+      return area_vector(m.position[v[0]], m.position[v[1]], m.position[v[2]]) * third;
+    };
+    if (omp_get_max_threads() == 1) {
+      for (std::size_t t = 0; t < nt; ++t) {
+        const Vec3 f = triangle_force(t);
+        for (int j = 0; j < 3; ++j) m.force[m.triangles[3 * t + j]] += f;
+      }
+      return;
     }
+    incidence_.update(m.triangles, m.size());
+    force_.resize(nt);
+    const long long ntl = static_cast<long long>(nt), nv = static_cast<long long>(m.size());
+#pragma omp parallel
+    {
+#pragma omp for schedule(static)
+      for (long long t = 0; t < ntl; ++t) force_[t] = triangle_force(static_cast<std::size_t>(t));
+#pragma omp for schedule(static)
+      for (long long i = 0; i < nv; ++i) {
+        Vec3& f = m.force[static_cast<std::size_t>(i)];
+        for (const std::uint32_t* k = incidence_.begin(i); k != incidence_.end(i); ++k)
+          f += force_[*k / 3];
+      }
+    }
+  }
+
+  std::size_t allocated_bytes(const State&) const override {
+    return incidence_.allocated_bytes() + force_.capacity() * sizeof(Vec3);
   }
 
   std::vector<Observable> observables(const State& s) const override {
@@ -55,10 +85,16 @@ class MembranePressure final : public Effect {
             {"membrane/area", "m^2", {area}}};
   }
 
-  const PressureRamp& ramp() const { return ramp_; }
+  const PressureRamp& ramp() const {
+    return ramp_;
+  }
 
  private:
   PressureRamp ramp_;
+  // Derived from the mesh (never checkpointed), held only when several threads add the forces:
+  // each vertex's triangles, and the triangle forces of the current step.
+  VertexIncidence incidence_;
+  std::vector<Vec3> force_;
 };
 
 }  // namespace granbeam

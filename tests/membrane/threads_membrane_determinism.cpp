@@ -31,14 +31,18 @@ bool same_bits(const std::vector<Vec3>& a, const std::vector<Vec3>& b) {
 
 }  // namespace
 
-TEST(MembraneDeterminism, OneAndTwoThreads_GiveBitIdenticalGrainsMembraneAndSprings) {
+TEST(MembraneDeterminism, OneTwoAndThreeThreads_GiveBitIdenticalGrainsMembraneAndSprings) {
+  // One thread adds the membrane forces straight to the vertices, several through the vertex
+  // lists (VertexIncidence) with work split by thread count: all in the same order.
   const State one = run_with_threads(1);
-  const State two = run_with_threads(2);
-  EXPECT_TRUE(same_bits(one.particles.position, two.particles.position));
-  EXPECT_TRUE(same_bits(one.particles.velocity, two.particles.velocity));
-  EXPECT_TRUE(same_bits(one.membrane.position, two.membrane.position));
-  EXPECT_TRUE(same_bits(one.membrane.velocity, two.membrane.velocity));
-  EXPECT_TRUE(same_bits(one.membrane.contact_spring, two.membrane.contact_spring));
-  EXPECT_EQ(one.membrane.contact_particle, two.membrane.contact_particle);
+  for (int threads : {2, 3}) {
+    const State other = run_with_threads(threads);
+    EXPECT_TRUE(same_bits(one.particles.position, other.particles.position)) << threads;
+    EXPECT_TRUE(same_bits(one.particles.velocity, other.particles.velocity)) << threads;
+    EXPECT_TRUE(same_bits(one.membrane.position, other.membrane.position)) << threads;
+    EXPECT_TRUE(same_bits(one.membrane.velocity, other.membrane.velocity)) << threads;
+    EXPECT_TRUE(same_bits(one.membrane.contact_spring, other.membrane.contact_spring)) << threads;
+    EXPECT_EQ(one.membrane.contact_particle, other.membrane.contact_particle) << threads;
+  }
   EXPECT_GT(one.membrane.contact_spring.size(), 20u);  // grains touch the membrane
 }

@@ -4,6 +4,7 @@
 // (the engine must drop the tangential law itself), no membrane, no walls, and what granbeam-run
 // reports.
 #include <gtest/gtest.h>
+#include <omp.h>
 
 #include <filesystem>
 #include <map>
@@ -129,8 +130,27 @@ TEST(EffectsCostNothing, FrictionlessMoldOnTheMembraneOnly_PlanesHoldOnlyTheirVe
   // Reference positions of vertices and planes, and per plane at most every vertex (push_back
   // capacity below twice the size).
   EXPECT_LE(vertex_bytes, 24 * (nv + nw) + 2 * 4 * nv * nw);
-  EXPECT_EQ(b.at("membrane_springs"), 0u);
-  EXPECT_EQ(b.at("membrane_pressure"), 0u);
   EXPECT_EQ(b.at("background_damping"), 0u);
   for (const auto& h : s.simulation->state().plane_history) EXPECT_EQ(h.bytes(), 0u);
+}
+
+TEST(EffectsCostNothing, MembraneSpringsAndPressure_HoldNothingOnOneThread_TheirVertexListsOnTwo) {
+  // On one thread the springs and the pressure add their forces straight to the vertices; on
+  // several they hold what adding them in parallel in a fixed order needs (VertexIncidence): each
+  // vertex's edges or triangles (one entry per element vertex, plus the vertex offsets) and one
+  // force per element, nothing per grain or per plane.
+  std::map<std::string, std::size_t> bytes[2];
+  std::size_t nv = 0, ne = 0, nt = 0;
+  for (int threads : {1, 2}) {
+    omp_set_num_threads(threads);
+    Scene s = load_validation("membrane_jamming.toml");
+    bytes[threads - 1] = bytes_after(s, 200);
+    const MembraneState& m = s.simulation->state().membrane;
+    nv = m.size(), ne = m.edge_count(), nt = m.triangle_count();
+  }
+  omp_set_num_threads(1);
+  EXPECT_EQ(bytes[0].at("membrane_springs"), 0u);
+  EXPECT_EQ(bytes[0].at("membrane_pressure"), 0u);
+  EXPECT_EQ(bytes[1].at("membrane_springs"), 4 * (nv + 1) + 4 * 2 * ne + sizeof(Vec3) * ne);
+  EXPECT_EQ(bytes[1].at("membrane_pressure"), 4 * (nv + 1) + 4 * 3 * nt + sizeof(Vec3) * nt);
 }
