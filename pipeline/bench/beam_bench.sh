@@ -4,7 +4,8 @@
 # there with its own provenance), shortened to STEPS steps of each phase: bend.relax (the jammed
 # beam held by dp on its supports, no rods: the hold) and bend (loading, rods at full speed from
 # the first step, no loading ramp: rates, not physics). Each run is cut by --until after 2 STEPS
-# time steps; bend.max_relax_time = STEPS time steps. Times every phase at 1 and 2 threads,
+# time steps; bend.max_relax_time = STEPS time steps; run.output_interval = the relaxation's
+# duration (one frame in it; the loading writes its frames by strain as configured). Times every phase at 1 and 2 threads,
 # REPEATS times; with BASE_BIN_DIR, the other build too, alternately with this one in every
 # repeat (same machine state for both), and the ratios this / base.
 # Reports per phase ms per step, grain-steps/s and membrane-vertex-steps/s (wall time of the phase
@@ -40,6 +41,11 @@ sed -e 's/^\(loading_ramp_time *=\).*/\1 0.0/' -e '/^max_relax_time *=/d' \
 grep -q '^\[bend\]' "$work/beam.toml" || printf '[bend]\nmax_relax_time = %s\n' "$relax" >> "$work/beam.toml"
 grep -q "^loading_ramp_time = 0.0" "$work/beam.toml" ||
   sed -i "/^\[bend\]/a loading_ramp_time = 0.0" "$work/beam.toml"
+# One output frame per phase (the relaxation writes a frame every 1/100 of its duration, which in
+# a 2000-step relaxation would be timed instead of the steps).
+sed -i '/^output_interval *=/d' "$work/beam.toml"
+grep -q '^\[run\]' "$work/beam.toml" || printf '\n[run]\n' >> "$work/beam.toml"
+sed -i "/^\[run\]/a output_interval = $relax" "$work/beam.toml"
 
 # "<phase> <grains> <vertices> <steps> <wall s>" for every phase a stage log reports.
 phases() {
