@@ -1,6 +1,9 @@
 # granbeam: build, test and the experiment DAG (docs/pipeline.md).
 #   make                    every figure and table of the default profile (quick)
 #   make PROFILE=smoke      the same DAG in minutes (CI); PROFILE=paper: the paper's full scale
+#   make ONLY=E100,E5       a partial sweep: the cases with those label components (and the
+#                           reference case), their shared stages, and every figure and table of
+#                           them; also with -n, status and cost (docs/pipeline.md, "Partial sweeps")
 #   make test               the test suite (make test-paraview: the sidecars in ParaView;
 #                           make test-browser, make check-gallery: the galleries in Chromium)
 #   make -n / make -q       the plan / whether everything is up to date
@@ -161,6 +164,9 @@ endif
 include $(CASES_MK)
 # The accuracy study (docs/accuracy.md) is a profile whose outputs are its own table and figure.
 ifeq ($(PROFILE),accuracy)
+ifneq ($(strip $(ONLY)),)
+$(error ONLY=$(ONLY): the accuracy study has no partial mode (ONLY filters the sweep profiles))
+endif
 include pipeline/accuracy.mk
 else
 include pipeline/analysis.mk
@@ -191,15 +197,16 @@ EXPECTED_OUTPUTS := $(foreach n,$(FIGURE_NAMES),$(FIGS)/$(n).pdf $(FIGS)/$(n).pn
 all: runs $(EXPECTED_OUTPUTS)
 
 check-dag:
-	MAKE="$(MAKE)" pipeline/check_dag.sh $(PROFILE)
+	$(if $(strip $(ONLY)),ONLY="$(ONLY)" )MAKE="$(MAKE)" pipeline/check_dag.sh $(PROFILE)
 
 # The README shows the quick profile's gallery and the accuracy study from committed copies
 # (figures/out/ is generated): make publish-gallery, make PROFILE=accuracy publish-gallery.
 GALLERY_COPY := docs/gallery/$(PROFILE)
+# A partial sweep's gallery holds its own outputs only (not what a complete make left beside them).
 publish-gallery: $(EXPECTED_OUTPUTS)
 	rm -rf $(GALLERY_COPY).tmp && mkdir -p $(GALLERY_COPY).tmp/tables
-	cp $(FIGS)/*.png $(FIGS)/*.pdf $(GALLERY) $(GALLERY_COPY).tmp/
-	cp $(TABLES)/*.md $(TABLES)/*.tex $(GALLERY_COPY).tmp/tables/
+	cp $(if $(ONLY_ON),$(filter $(FIGS)/%,$(EXPECTED_OUTPUTS)),$(FIGS)/*.png $(FIGS)/*.pdf $(GALLERY)) $(GALLERY_COPY).tmp/
+	cp $(if $(ONLY_ON),$(filter $(TABLES)/%,$(EXPECTED_OUTPUTS)),$(TABLES)/*.md $(TABLES)/*.tex) $(GALLERY_COPY).tmp/tables/
 	$(if $(GALLERY),sed -i 's|\.\./\.\./\.\./tables/$(PROFILE)/|tables/|g' $(GALLERY_COPY).tmp/index.html)
 	rm -rf $(GALLERY_COPY) && mv $(GALLERY_COPY).tmp $(GALLERY_COPY)
 
@@ -225,12 +232,12 @@ test-slurm: deps-slurm $(PIPELINE_BINARIES)
 status:
 	@pipeline/status.sh "$(PROFILE)" "$(OWNED_FILES_prepare)" "$(OWNED_FILES_jam)" "$(OWNED_FILES_bend)" \
 	  "$(LINKED_FILES)" "$(addprefix $(FIGS)/,$(addsuffix .pdf,$(FIGURE_NAMES)))" \
-	  "$(addprefix $(TABLES)/,$(addsuffix .md,$(TABLE_NAMES)))"
+	  "$(addprefix $(TABLES)/,$(addsuffix .md,$(TABLE_NAMES)))"$(if $(ONLY_ON), '$(ONLY_SUMMARY)')
 
 cost: | $(BIN)/granbeam-inspect
 	@pipeline/cost.sh "$(PROFILE)" $(BIN)/granbeam-inspect "$(MAKE)" \
 	  "$(OWNED_FILES_prepare) $(OWNED_FILES_jam) $(OWNED_FILES_bend)" \
-	  "$(addprefix $(FIGS)/,$(addsuffix .pdf,$(FIGURE_NAMES)))"
+	  "$(addprefix $(FIGS)/,$(addsuffix .pdf,$(FIGURE_NAMES)))"$(if $(ONLY_ON), '$(ONLY_SUMMARY)')
 
 # What accuracy costs in time: one knob at a time around the quick reference case (docs/accuracy.md).
 accuracy:

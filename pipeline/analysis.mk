@@ -51,6 +51,26 @@ FIGURE_NAMES := packing_coordination pair_correlation stress_strain_example heat
 TABLE_NAMES := strength_fit_parameters beam_properties
 GALLERY = $(FIGS)/index.html
 
+# The cases each figure and table holds: the captions of a partial sweep (make ONLY=<filter>,
+# pipeline/only.mk, which narrows the case lists these read and drops an output holding none).
+HELD_packing_coordination = $(foreach s,$(PREP_SWEEPS),$(SWEEP_$(s)))
+HELD_pair_correlation = $(or $(strip $(PAIR_CASES_phi_init) $(PAIR_CASES_dp)),$(ROLE_reference))
+HELD_stress_strain_example = $(ROLE_reference) $(ROLE_cyclic)
+HELD_heatmap_protocol_A = $(SWEEP_A)
+HELD_heatmap_protocol_B = $(SWEEP_B)
+HELD_stiffness_strength_vs_friction = $(foreach p,$(PROTOCOLS),$(foreach g,$(GROUPS_$(p)),$(SWEEP_$(p)_$(g))))
+HELD_force_per_contact = $(FORCE_CASES)
+HELD_displacement_field = $(ROLE_reference)
+HELD_d2min_snapshots = $(ROLE_reference)
+HELD_d2min_autocorrelation = $(ROLE_reference)
+HELD_d2min_vs_local_volume_fraction = $(ROLE_reference)
+HELD_d2min_vs_height_stress = $(ROLE_reference)
+HELD_d2min_vs_height_friction = $(FORCE_CASES)
+HELD_d2min_and_phi_vs_stress = $(foreach g,$(DPHI_GROUPS),$(foreach p,$(PROTOCOLS),$(SWEEP_$(p)_$(g))))
+HELD_strength_fit_parameters = $(HELD_stiffness_strength_vs_friction)
+HELD_beam_properties = $(CASES)
+include pipeline/only.mk
+
 REF := $(ROLE_reference)
 CYCLIC := $(ROLE_cyclic)
 # Run file of a case: bending.h5 where it has a bending stage, else jammed.h5.
@@ -94,27 +114,32 @@ $(RESULTS)/d2min_mean_%.dat $(RESULTS)/d2min_height_%.dat $(RESULTS)/d2min_autoc
 # Per protocol sweep: E_b, Y_b, phi_bend, z of its cases (heatmaps, findings); per sweep group the
 # Y_b(mu_p) fit (label = protocol).
 define protocol_rule
-$(RESULTS)/beam_properties_$(1).dat: $(foreach c,$(SWEEP_$(1)),$(RUNS)/$(c)/bending.h5) $(ANALYSIS_DEPS) | $(ANALYZE_BIN)
+$(RESULTS)/beam_properties_$(1).dat: $(foreach c,$(SWEEP_$(1)),$(RUNS)/$(c)/bending.h5) $(ANALYSIS_DEPS) $(ONLY_DEP) | $(ANALYZE_BIN)
 	$$(ANALYZE) beam-properties --in $(foreach c,$(SWEEP_$(1)),$(RUNS)/$(c)/bending.h5) --out $$@
 endef
 define friction_rule
 $(RESULTS)/friction_fit_$(1)_$(2).dat $(RESULTS)/friction_fit_$(1)_$(2)_curve.dat &: \
-    $(foreach c,$(SWEEP_$(1)_$(2)),$(RUNS)/$(c)/bending.h5) $(ANALYSIS_DEPS) | $(ANALYZE_BIN)
+    $(foreach c,$(SWEEP_$(1)_$(2)),$(RUNS)/$(c)/bending.h5) $(ANALYSIS_DEPS) $(ONLY_DEP) | $(ANALYZE_BIN)
 	$$(ANALYZE) friction-fit --label $(1) --in $(foreach c,$(SWEEP_$(1)_$(2)),$(RUNS)/$(c)/bending.h5) \
 	  --out $(RESULTS)/friction_fit_$(1)_$(2).dat --curve $(RESULTS)/friction_fit_$(1)_$(2)_curve.dat
 endef
 $(foreach p,$(PROTOCOLS),$(eval $(call protocol_rule,$(p)))\
   $(foreach g,$(GROUPS_$(p)),$(eval $(call friction_rule,$(p),$(g)))))
+# A partial sweep's heatmap: every case of the protocol sweep, NaN where the filter left it out.
+ifneq ($(ONLY_ON),)
+$(RESULTS)/heatmap_cells_%.dat: $(RESULTS)/beam_properties_%.dat pipeline/only.sh $(ONLY_DEP)
+	pipeline/only.sh cells $(CASES_MK) $< '$(ONLY_NOTE_heatmap_protocol_$*)' $@ $(ONLY_FULL_SWEEP_$*)
+endif
 
 # Per preparation sweep group (one mu_init each): z of the jammed packings versus the varied key.
 define coordination_rule
-$(RESULTS)/coordination_$(1)_$(2).dat: $(foreach c,$(SWEEP_$(1)_$(2)),$(RUNS)/$(c)/jammed.h5) $(ANALYSIS_DEPS) | $(ANALYZE_BIN)
+$(RESULTS)/coordination_$(1)_$(2).dat: $(foreach c,$(SWEEP_$(1)_$(2)),$(RUNS)/$(c)/jammed.h5) $(ANALYSIS_DEPS) $(ONLY_DEP) | $(ANALYZE_BIN)
 	$$(ANALYZE) coordination --key $(COORD_KEY_$(1)) --key grains.mu_init \
 	  --in $(foreach c,$(SWEEP_$(1)_$(2)),$(RUNS)/$(c)/jammed.h5) --out $$@
 endef
 $(foreach s,$(PREP_SWEEPS),$(foreach g,$(GROUPS_$(s)),$(eval $(call coordination_rule,$(s),$(g)))))
 
-$(RESULTS)/provenance.dat: $(ALL_RUN_FILES) $(ANALYSIS_DEPS) | $(ANALYZE_BIN)
+$(RESULTS)/provenance.dat: $(ALL_RUN_FILES) $(ANALYSIS_DEPS) $(ONLY_DEP) | $(ANALYZE_BIN)
 	$(ANALYZE) provenance --in $(ALL_RUN_FILES) --out $@
 
 # --- figures: the tables each reads ------------------------------------------------------------
@@ -124,8 +149,8 @@ FIG_INPUTS_pair_correlation = $(if $(PAIR_CASES_phi_init)$(PAIR_CASES_dp),\
   $(RESULTS)/pair_correlation.dat)
 FIG_INPUTS_stress_strain_example = $(RESULTS)/stress_strain_example.dat \
   $(RESULTS)/stress_strain_example_summary.dat $(if $(CYCLIC),$(RESULTS)/stress_strain_cyclic.dat)
-FIG_INPUTS_heatmap_protocol_A = $(RESULTS)/beam_properties_A.dat
-FIG_INPUTS_heatmap_protocol_B = $(RESULTS)/beam_properties_B.dat
+FIG_INPUTS_heatmap_protocol_A = $(RESULTS)/$(if $(ONLY_ON),heatmap_cells,beam_properties)_A.dat
+FIG_INPUTS_heatmap_protocol_B = $(RESULTS)/$(if $(ONLY_ON),heatmap_cells,beam_properties)_B.dat
 FIG_INPUTS_stiffness_strength_vs_friction = $(foreach p,$(PROTOCOLS),$(foreach g,$(GROUPS_$(p)),\
   $(RESULTS)/friction_fit_$(p)_$(g).dat $(RESULTS)/friction_fit_$(p)_$(g)_curve.dat))
 FIG_INPUTS_force_per_contact = $(foreach c,$(FORCE_CASES),$(RESULTS)/force_per_contact_$(c).dat)
@@ -144,12 +169,19 @@ FIG_VARS = PROFILE='$(PROFILE)'; RESULTS='$(RESULTS)'; REF='$(REF)'; \
   PREP_SWEEPS='$(PREP_SWEEPS)'; PAIR_CASES_phi_init='$(PAIR_CASES_phi_init)'; \
   PAIR_CASES_dp='$(PAIR_CASES_dp)'; $(foreach s,$(PREP_SWEEPS) $(PROTOCOLS),GROUPS_$(s)='$(GROUPS_$(s))';) \
   $(foreach p,$(PROTOCOLS),$(foreach g,$(DPHI_GROUPS),SWEEP_$(p)_$(g)='$(SWEEP_$(p)_$(g))';))
+# A partial sweep also names every sweep's groups and cases (empty where the filter left none, so
+# that no script falls back to the tables a complete make left in $(RESULTS)), the protocols, the
+# cyclic run (empty: no inset), the heatmaps' cells and each figure's note (figures/terminal.gp
+# prints it in a corner).
+ONLY_FIG_VARS = PROTOCOLS='$(PROTOCOLS)'; CYCLIC='$(CYCLIC)'; $(foreach s,$(ONLY_FULL_SWEEPS),GROUPS_$(s)='$(GROUPS_$(s))';) \
+  $(foreach p,A B,$(foreach g,$(DPHI_GROUPS),SWEEP_$(p)_$(g)='$(SWEEP_$(p)_$(g))';)) \
+  $(if $(filter heatmap_protocol_%,$(1)),CELLS='$(FIG_INPUTS_$(1))';) ONLY_NOTE='$(ONLY_NOTE_$(1))';
 
 # gnuplot writes into a scratch OUTROOT; the png then the pdf are renamed into place.
 define figure_rule
-$(FIGS)/$(1).pdf $(FIGS)/$(1).png &: figures/$(1).gp $(FIGURE_STYLE) $(FIG_INPUTS_$(1))
+$(FIGS)/$(1).pdf $(FIGS)/$(1).png &: figures/$(1).gp $(FIGURE_STYLE) $(FIG_INPUTS_$(1)) $(ONLY_DEP)
 	@rm -rf $(FIGS)/.tmp.$(1)
-	$(LAUNCH) $(GNUPLOT) -e "$(FIG_VARS) OUTROOT='$(FIGS)/.tmp.$(1)'" figures/$(1).gp
+	$(LAUNCH) $(GNUPLOT) -e "$(FIG_VARS) $(if $(ONLY_ON),$(call ONLY_FIG_VARS,$(1)) )OUTROOT='$(FIGS)/.tmp.$(1)'" figures/$(1).gp
 	mv -f $(FIGS)/.tmp.$(1)/$(PROFILE)/$(1).png $(FIGS)/$(1).png
 	mv -f $(FIGS)/.tmp.$(1)/$(PROFILE)/$(1).pdf $(FIGS)/$(1).pdf
 	@rm -rf $(FIGS)/.tmp.$(1)
@@ -157,23 +189,28 @@ endef
 $(foreach f,$(FIGURE_NAMES),$(eval $(call figure_rule,$(f))))
 
 # --- tables ---------------------------------------------------------------------------------------
+# A partial sweep's table names its filter and cases (a provenance line and a note under it).
+only_note_table = $(if $(ONLY_ON),pipeline/only.sh note-table $(TABLES)/$(1).md $(TABLES)/$(1).tex \
+  '$(ONLY_NOTE_$(1))' $(HELD_$(1)))
 STRENGTH_FITS = $(foreach p,$(PROTOCOLS),$(foreach g,$(GROUPS_$(p)),$(RESULTS)/friction_fit_$(p)_$(g).dat))
-$(TABLES)/strength_fit_parameters.md $(TABLES)/strength_fit_parameters.tex &: $(STRENGTH_FITS) $(ANALYSIS_DEPS) | $(ANALYZE_BIN)
+$(TABLES)/strength_fit_parameters.md $(TABLES)/strength_fit_parameters.tex &: $(STRENGTH_FITS) $(ANALYSIS_DEPS) $(ONLY_DEP) | $(ANALYZE_BIN)
 	$(ANALYZE) strength-table --in $(STRENGTH_FITS) --markdown $(TABLES)/strength_fit_parameters.md \
 	  --latex $(TABLES)/strength_fit_parameters.tex
+	$(call only_note_table,strength_fit_parameters)
 
 BEAM_FILES = $(foreach c,$(CASES),$(call run_file,$(c)))
-$(TABLES)/beam_properties.md $(TABLES)/beam_properties.tex &: $(BEAM_FILES) $(ANALYSIS_DEPS) | $(ANALYZE_BIN)
+$(TABLES)/beam_properties.md $(TABLES)/beam_properties.tex &: $(BEAM_FILES) $(ANALYSIS_DEPS) $(ONLY_DEP) | $(ANALYZE_BIN)
 	$(ANALYZE) beam-properties --in $(BEAM_FILES) --markdown $(TABLES)/beam_properties.md \
 	  --latex $(TABLES)/beam_properties.tex
+	$(call only_note_table,beam_properties)
 
 # --- gallery, findings, phony targets -----------------------------------------------------------
 FIGURE_FILES = $(foreach f,$(FIGURE_NAMES),$(FIGS)/$(f).pdf $(FIGS)/$(f).png)
 TABLE_FILES = $(foreach t,$(TABLE_NAMES),$(TABLES)/$(t).md $(TABLES)/$(t).tex)
-$(GALLERY): pipeline/gallery/gallery.sh $(FIGURE_FILES) $(TABLE_FILES) $(RESULTS)/provenance.dat
+$(GALLERY): pipeline/gallery/gallery.sh $(FIGURE_FILES) $(TABLE_FILES) $(RESULTS)/provenance.dat $(ONLY_DEP)
 	sh pipeline/gallery/gallery.sh --profile '$(PROFILE)' --figs $(FIGS) --tables $(TABLES) \
 	  --provenance $(RESULTS)/provenance.dat --cases '$(CASES)' --figures '$(FIGURE_NAMES)' \
-	  --table-names '$(TABLE_NAMES)' --out $@
+	  --table-names '$(TABLE_NAMES)' $(if $(ONLY_ON),--held $(ONLY_STAMP) )--out $@
 
 FINDINGS_INPUTS = $(foreach p,$(PROTOCOLS),$(RESULTS)/beam_properties_$(p).dat) \
   $(FIG_INPUTS_packing_coordination) $(STRENGTH_FITS) $(FIG_INPUTS_displacement_field)
@@ -181,7 +218,10 @@ FINDINGS_INPUTS = $(foreach p,$(PROTOCOLS),$(RESULTS)/beam_properties_$(p).dat) 
 figures: $(FIGURE_FILES) $(GALLERY)
 tables: $(TABLE_FILES)
 gallery: $(GALLERY)
+# A partial sweep's findings read only its own tables (linked into a scratch folder: tables a
+# complete make left in $(RESULTS) are not looked at).
 check-findings: $(FINDINGS_INPUTS)
-	sh pipeline/gallery/check_findings.sh $(RESULTS)
+	$(if $(ONLY_ON),@echo 'check-findings: $(ONLY_SUMMARY)'; d=$$(mktemp -d) && trap 'rm -rf "$$d"' EXIT && \
+	  ln -s $(abspath $^) "$$d"/ && sh pipeline/gallery/check_findings.sh "$$d",sh pipeline/gallery/check_findings.sh $(RESULTS))
 clean-figures:
 	rm -rf $(RESULTS) $(FIGS) $(TABLES)

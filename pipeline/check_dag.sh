@@ -6,6 +6,8 @@
 #   3. touching the profile's TOML files (timestamps only) leaves nothing to do;
 #   4. editing one value of one sweep (smoke: protocol B's mu_p = 0.9 -> 0.8, on a hard-linked
 #      copy of the runs) plans exactly the bending runs of the two new cases and no other stage.
+# Under make ONLY=<filter> (a partial sweep, passed in ONLY) checks 1-3 hold for its outputs; 4
+# is a check of the complete sweep and is left out.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 profile=${1:-smoke}
@@ -28,6 +30,7 @@ mk -q all || fail "touching the profile's TOML files made work: $(mk -n all | he
 echo "check-dag: ok: touching the profile's files reruns nothing"
 
 [ "$profile" = smoke ] || exit 0
+if [ -n "${ONLY:-}" ]; then echo "check-dag: ONLY=$ONLY: the sweep-edit check is one of the complete sweep, left out"; exit 0; fi
 tmp=$(mktemp -d /tmp/granbeam-dag.XXXXXX)
 trap 'rm -rf "$tmp"' EXIT
 mkdir -p "$tmp/profile" "$tmp/runs"

@@ -3,8 +3,10 @@
 # checkpoints (/parameters/provenance), and the total behind every figure (the stage outputs it
 # depends on, found by walking make's own dependency database; shared stages counted once per
 # figure). Usage: cost.sh <profile> <granbeam-inspect> <make> <stage outputs> <figures>
+# [<partial sweep: ONLY=... summary>] (make's ONLY reaches the make -pq below through MAKEFLAGS).
 set -uo pipefail
-profile=$1 inspect=$2 make=$3 files=$4 figures=$5
+profile=$1 inspect=$2 make=$3 files=$4 figures=$5 only=${6:-}
+[ -n "$only" ] && echo "profile $profile, $only (the stages they need, shared ones of other cases included)"
 declare -A wall cpu
 field() { sed -n "s/.*\"$1\":\([-0-9.eE+]*\).*/\1/p" <<< "$2"; }
 total_w=0 total_c=0 n=0 missing=0
