@@ -118,6 +118,21 @@ if gnuplot -e "$vars PAIR_CASES_phi_init=''; PAIR_CASES_dp=''; OUTROOT='$tmp/out
 else
   echo "FAIL pair_correlation (reference only):"; cat "$tmp/pc1.log"; status=1
 fi
+# A partial sweep (make ONLY=..., docs/pipeline.md): a heatmap over every cell of the sweep with
+# the cases left out empty (CELLS, pipeline/only.sh cells' layout: 11 columns, the case, whether
+# it was analysed), one protocol only, a panel without cases, no cyclic inset, the note.
+awk 'BEGIN { for (i = 0; i < 4; i++) for (k = 0; k < 5; k++) { ep = (i == 0 ? 5 : i == 1 ? 10 : i == 2 ? 50 : 100) * 1e6; m = 0.3 * k
+  if (i == 3) print ep, m, m, 0.5, 9e4, ep / 10, ep / 100, ep / 1e3, 0.64, 5 - m, 4.9 - m, "A_E" ep / 1e6 "_mu" m, 1
+  else print ep, m, m, 0.5, 9e4, "NaN NaN NaN NaN NaN NaN", "A_E" ep / 1e6 "_mu" m, 0 } }' > "$res/heatmap_cells_A.dat"
+partial="PROTOCOLS='A'; GROUPS_B=''; SWEEP_B_E10=''; SWEEP_B_E100=''; GROUPS_dp=''; CYCLIC=''; CELLS='$res/heatmap_cells_A.dat'; ONLY_NOTE='cases: ONLY=A_E100, 5 of 20'; OUTROOT='$tmp/out2'"
+for name in heatmap_protocol_A stiffness_strength_vs_friction d2min_and_phi_vs_stress packing_coordination stress_strain_example; do
+  if gnuplot -e "$vars $partial" "figures/$name.gp" > "$tmp/partial_$name.log" 2>&1 &&
+     [ -s "$tmp/out2/check/$name.png" ] && [ -s "$tmp/out2/check/$name.pdf" ] && ! grep -qi "warning\|error" "$tmp/partial_$name.log"; then
+    echo "ok   $name (partial sweep)"
+  else
+    echo "FAIL $name (partial sweep):"; cat "$tmp/partial_$name.log"; status=1
+  fi
+done
 # The gallery of these outputs: every figure and table linked, provenance summed.
 for t in strength_fit_parameters beam_properties; do
   printf '<!-- synthetic -->\nA table.\n\n| a | b |\n|---|---|\n| 1 | 2 |\n' > "$tmp/tables/$t.md"
@@ -136,6 +151,19 @@ if sh pipeline/gallery/gallery.sh --profile check --figs "$tmp/out/check" --tabl
   [ $status -eq 0 ] && echo "ok   gallery"
 else
   echo "FAIL gallery:"; cat "$tmp/gallery.log"; status=1
+fi
+# A partial sweep's gallery: its summary, what it did not make, each caption's cases.
+printf '%s\n' 'summary ONLY=A_E100: 5 of 20 cases' 'cases c1' 'held heatmap_protocol_A cases: ONLY=A_E100, 5 of 20: c1 c2' \
+  'skipped heatmap_protocol_B ONLY=A_E100 keeps none of its 20 cases' > "$tmp/held.txt"
+if sh pipeline/gallery/gallery.sh --profile check --figs "$tmp/out/check" --tables "$tmp/tables" \
+     --provenance "$res/provenance.dat" --cases "c1" --figures "heatmap_protocol_A" --table-names "beam_properties" \
+     --held "$tmp/held.txt" --out "$tmp/out/check/partial.html" > "$tmp/gallery2.log" 2>&1; then
+  g="$tmp/out/check/partial.html"
+  grep -q 'Partial sweep</b>: ONLY=A_E100: 5 of 20 cases. Not made: heatmap_protocol_B (ONLY=A_E100 keeps none of its 20 cases).' "$g" &&
+    grep -q 'over mu_p and E_p (paper: fig:heatmapElasticModulusProtA). \[cases: ONLY=A_E100, 5 of 20: c1 c2\]</figcaption>' "$g" &&
+    echo "ok   gallery (partial sweep)" || { echo "FAIL gallery (partial sweep): no summary or held cases in $g"; status=1; }
+else
+  echo "FAIL gallery (partial sweep):"; cat "$tmp/gallery2.log"; status=1
 fi
 # check-findings has its own test on tables built to each finding (tests/pipeline/check_findings.sh).
 exit $status

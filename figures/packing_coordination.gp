@@ -18,9 +18,18 @@ do for [t in TERMINALS] {
     set xlabel (k == 1 ? "{/Symbol f}_{init}" : "{/Symbol D}p (kPa)")
     set label 1 panel(k) at graph 0.03, 0.93
     xs = (k == 1 ? 1.0 : 1e-3)
-    plot for [i = 1:words(G)] RESULTS."/coordination_".s."_".word(G, i).".dat" \
-         using ($1 * xs):5 smooth unique with linespoints ls i \
-         title sprintf("{/Symbol m}_{init} = %g", real(system("awk '!/^#/ && NF {printf \"%.10e\\n\", $2; exit}' '".RESULTS."/coordination_".s."_".word(G, i).".dat'")))
+    # A partial sweep (make ONLY=...) may hold one of the two studies: the other panel says so.
+    if (words(G) == 0) {
+      set xrange [0:1]; set yrange [0:1]; unset key
+      set label 2 "not in this partial sweep" at graph 0.5, 0.5 center
+      plot 1/0 notitle
+      unset label 2
+      set autoscale; set key
+    } else {
+      plot for [i = 1:words(G)] RESULTS."/coordination_".s."_".word(G, i).".dat" \
+           using ($1 * xs):5 smooth unique with linespoints ls i \
+           title sprintf("{/Symbol m}_{init} = %g", real(system("awk '!/^#/ && NF {printf \"%.10e\\n\", $2; exit}' '".RESULTS."/coordination_".s."_".word(G, i).".dat'")))
+    }
   }
   unset multiplot
   unset output

@@ -23,10 +23,20 @@ do for [t in TERMINALS] {
   set key inside bottom right spacing 1.0 font ",6"
   set ylabel "E_b (MPa)"
   set label 1 panel(1) at graph 0.03, 0.93
-  plot for [i = 1:words(GROUPS_A)] RESULTS."/friction_fit_A_".word(GROUPS_A, i).".dat" using 1:($2/1e6) \
-         with linespoints lc i pt 7 dt 1 title sprintf("A, %g MPa", ep("A", word(GROUPS_A, i))), \
-       for [i = 1:words(GROUPS_B)] RESULTS."/friction_fit_B_".word(GROUPS_B, i).".dat" using 1:($2/1e6) \
-         with linespoints lc i pt 6 dt 2 title sprintf("B, %g MPa", ep("B", word(GROUPS_B, i)))
+  # A partial sweep (make ONLY=...) may hold one protocol only: gnuplot evaluates the first element
+  # of an empty plot iteration, so each protocol is plotted only when it has groups.
+  if (words(GROUPS_B) == 0) {
+    plot for [i = 1:words(GROUPS_A)] RESULTS."/friction_fit_A_".word(GROUPS_A, i).".dat" using 1:($2/1e6) \
+           with linespoints lc i pt 7 dt 1 title sprintf("A, %g MPa", ep("A", word(GROUPS_A, i)))
+  } else { if (words(GROUPS_A) == 0) {
+    plot for [i = 1:words(GROUPS_B)] RESULTS."/friction_fit_B_".word(GROUPS_B, i).".dat" using 1:($2/1e6) \
+           with linespoints lc i pt 6 dt 2 title sprintf("B, %g MPa", ep("B", word(GROUPS_B, i)))
+  } else {
+    plot for [i = 1:words(GROUPS_A)] RESULTS."/friction_fit_A_".word(GROUPS_A, i).".dat" using 1:($2/1e6) \
+           with linespoints lc i pt 7 dt 1 title sprintf("A, %g MPa", ep("A", word(GROUPS_A, i))), \
+         for [i = 1:words(GROUPS_B)] RESULTS."/friction_fit_B_".word(GROUPS_B, i).".dat" using 1:($2/1e6) \
+           with linespoints lc i pt 6 dt 2 title sprintf("B, %g MPa", ep("B", word(GROUPS_B, i)))
+  } }
   set ylabel "Y_b (kPa)"
   unset key
   set label 1 panel(2) at graph 0.03, 0.93
@@ -37,6 +47,16 @@ do for [t in TERMINALS] {
     plot 1/0 notitle
     unset label 2
     set autoscale
+  } else { if (words(GROUPS_B) == 0) {
+    plot for [i = 1:words(GROUPS_A)] RESULTS."/friction_fit_A_".word(GROUPS_A, i).".dat" using 1:($3/1e3) \
+           with points lc i pt 7 notitle, \
+         for [i = 1:words(GROUPS_A)] RESULTS."/friction_fit_A_".word(GROUPS_A, i)."_curve.dat" using 1:($2/1e3) \
+           with lines lc i dt 1 notitle
+  } else { if (words(GROUPS_A) == 0) {
+    plot for [i = 1:words(GROUPS_B)] RESULTS."/friction_fit_B_".word(GROUPS_B, i).".dat" using 1:($3/1e3) \
+           with points lc i pt 6 notitle, \
+         for [i = 1:words(GROUPS_B)] RESULTS."/friction_fit_B_".word(GROUPS_B, i)."_curve.dat" using 1:($2/1e3) \
+           with lines lc i dt 2 notitle
   } else {
     plot for [i = 1:words(GROUPS_A)] RESULTS."/friction_fit_A_".word(GROUPS_A, i).".dat" using 1:($3/1e3) \
            with points lc i pt 7 notitle, \
@@ -46,7 +66,7 @@ do for [t in TERMINALS] {
            with points lc i pt 6 notitle, \
          for [i = 1:words(GROUPS_B)] RESULTS."/friction_fit_B_".word(GROUPS_B, i)."_curve.dat" using 1:($2/1e3) \
            with lines lc i dt 2 notitle
-  }
+  } } }
   unset multiplot
   unset output
 }

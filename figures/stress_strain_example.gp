@@ -5,6 +5,10 @@ load "figures/style.gp"
 curve = RESULTS."/stress_strain_example.dat"
 summary = RESULTS."/stress_strain_example_summary.dat"
 cyclic = RESULTS."/stress_strain_cyclic.dat"
+# The inset when the cyclic table exists; a partial sweep (make ONLY=...) without the cyclic run
+# gives CYCLIC = "": no inset, whatever table a complete make left.
+has_inset = file_exists(cyclic)
+if (exists("CYCLIC")) { if (CYCLIC eq "") { has_inset = 0 } }
 # The inset: the cyclic run's first loading, the unloading and the reloading up to the strain where
 # the unloading began (column 7 loading_direction); the rest of the reloading is left out.
 inset = "< awk '!/^#/ && NF { if ($7 < 0) down = 1; if (!down && $1 > m) m = $1; if (down && $7 > 0 && $1 > m) exit; print }' '".cyclic."'"
@@ -29,7 +33,7 @@ do for [t in TERMINALS] {
   if (eps_max > 0.04) { set xtics 0.02 }
   set samples 500
   # The inset's region (the cyclic run's range) as a red rectangle in the main plot.
-  if (file_exists(cyclic)) {
+  if (has_inset) {
     stats inset using 1:2 nooutput
     set object 1 rect from STATS_min_x, STATS_min_y / 1e3 to STATS_max_x, STATS_max_y / 1e3 \
         fs empty border lc rgb "red" lw 1 front
@@ -37,7 +41,7 @@ do for [t in TERMINALS] {
   plot curve using 1:($2/1e3) with lines ls 1 title "simulation", \
        (x <= 0.005 ? (E_b * x + c_b) / 1e3 : NaN) with lines ls 9 title sprintf("E_b = %.3g MPa", E_b / 1e6), \
        Y_b / 1e3 with lines ls 2 dt 3 title (Y_b == Y_b ? sprintf("Y_b = %.3g kPa", Y_b / 1e3) : "no Y_b in range")
-  if (file_exists(cyclic)) {
+  if (has_inset) {
     set origin 0.2, 0.5; set size 0.4, 0.42
     unset xlabel; unset ylabel; unset key
     unset object 1

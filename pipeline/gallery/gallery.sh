@@ -3,14 +3,17 @@
 # table (rendered from its Markdown, linking the .md and .tex) with a one-line caption, and the
 # provenance of the runs behind them (profile, cases, config hashes, total wall and CPU seconds
 # from granbeam-analyze provenance). POSIX sh + awk; written to a temporary file and renamed.
+# A partial sweep (make ONLY=..., --held: pipeline/only.mk's results/<p>/only_cases.txt) adds its
+# summary and the outputs it did not make to the header, and to every caption the cases it holds.
 # Usage: gallery.sh --profile P --figs DIR --tables DIR --provenance FILE --cases "..."
-#                   --figures "names" --table-names "names" --out FILE
+#                   --figures "names" --table-names "names" [--held FILE] --out FILE
 set -eu
-profile= figs= tables= prov= cases= figures= table_names= out=
+profile= figs= tables= prov= cases= figures= table_names= out= held=
 while [ $# -gt 0 ]; do
   case "$1" in
     --profile) profile=$2 ;; --figs) figs=$2 ;; --tables) tables=$2 ;; --provenance) prov=$2 ;;
     --cases) cases=$2 ;; --figures) figures=$2 ;; --table-names) table_names=$2 ;; --out) out=$2 ;;
+    --held) held=$2 ;;
     *) echo "gallery.sh: unknown option $1" >&2; exit 2 ;;
   esac
   shift 2
@@ -39,6 +42,10 @@ caption() {
   esac
 }
 esc() { sed 's/&/\&amp;/g; s/</\&lt;/g; s/>/\&gt;/g'; }
+# The cases an output holds in a partial sweep (" [cases: ONLY=..., n of m: ...]"), else nothing.
+held_of() { [ -z "$held" ] || awk -v n="$1" '$1 == "held" && $2 == n { sub(/^held [^ ]* /, ""); printf " [%s]", $0 }' "$held"; }
+# Its caption, and in a partial sweep the cases it holds.
+caption_held() { printf '%s%s\n' "$(caption "$1")" "$(held_of "$1")"; }
 rel_tables=$(realpath -m --relative-to="$figs" "$tables" 2>/dev/null || echo "$tables")
 tmp="$out.tmp.$$"
 trap 'rm -f "$tmp"' EXIT
@@ -55,14 +62,19 @@ figcaption{font-size:0.85em}table{border-collapse:collapse;font-size:0.85em;marg
 td,th{border:1px solid #ccc;padding:0.2em 0.5em}code{font-size:0.85em}</style></head><body>
 <h1>granbeam reproduction: profile <code>$profile</code></h1>
 <p>$ncases cases; total cost of the runs: $wall s wall, $cpu s CPU (sum over the run files' /parameters/provenance).</p>
-<h2>Figures</h2>
 HEAD
+  if [ -n "$held" ]; then
+    summary=$(awk '$1 == "summary" { sub(/^summary /, ""); print }' "$held")
+    skipped=$(awk '$1 == "skipped" { n = $2; sub(/^skipped [^ ]* /, ""); printf "%s%s (%s)", (k++ ? "; " : ""), n, $0 }' "$held")
+    echo "<p><b>Partial sweep</b>: $(echo "$summary" | esc).${skipped:+ Not made: $(echo "$skipped" | esc).} Each caption names the cases its output holds.</p>"
+  fi
+  echo "<h2>Figures</h2>"
   for f in $figures; do
-    echo "<figure><a href=\"$f.pdf\"><img src=\"$f.png\" alt=\"$f\"></a><figcaption><b>$f</b>: $(caption "$f" | esc)</figcaption></figure>"
+    echo "<figure><a href=\"$f.pdf\"><img src=\"$f.png\" alt=\"$f\"></a><figcaption><b>$f</b>: $(caption_held "$f" | esc)</figcaption></figure>"
   done
   echo "<h2>Tables</h2>"
   for t in $table_names; do
-    echo "<h3>$t</h3><p>$(caption "$t" | esc) (<a href=\"$rel_tables/$t.md\">Markdown</a>, <a href=\"$rel_tables/$t.tex\">LaTeX</a>)</p>"
+    echo "<h3>$t</h3><p>$(caption_held "$t" | esc) (<a href=\"$rel_tables/$t.md\">Markdown</a>, <a href=\"$rel_tables/$t.tex\">LaTeX</a>)</p>"
     esc < "$tables/$t.md" | awk '
       /^&lt;!--/ { skip = 1 } skip { if (/--&gt;/) skip = 0; next }
       /^\|/ { if ($0 ~ /^\|(-+\|)+$/) next
