@@ -197,6 +197,14 @@ add_test(NAME PipelineResumeKey
                  ${CMAKE_BINARY_DIR}/pipeline-resume-check
          WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
 set_tests_properties(PipelineResumeKey PROPERTIES LABELS unit TIMEOUT 60)
+# make ONLY=<filter>, a partial sweep, planned on the smoke profile in a scratch folder
+# (docs/pipeline.md, "Partial sweeps"): exact plans, the filter's grammar and errors, status and
+# cost, the heatmaps' empty cells; no stage runs.
+add_test(NAME PipelineOnly
+         COMMAND sh ${CMAKE_SOURCE_DIR}/tests/pipeline/only_filter.sh ${CMAKE_BINARY_DIR}
+                 ${CMAKE_BINARY_DIR}/pipeline-only-check
+         WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
+set_tests_properties(PipelineOnly PROPERTIES LABELS unit TIMEOUT 120)
 # The accuracy study's aggregation over seeds on synthetic per-case rows (docs/accuracy.md).
 add_test(NAME PipelineAccuracyAggregate
          COMMAND sh ${CMAKE_SOURCE_DIR}/tests/pipeline/accuracy_aggregate.sh
