@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
 # Side-by-side benchmark on the peer scene (experiments/bench/, described there):
 # granbeam-run at 1 and 2 threads and, when the Debian `lammps` package is installed, LAMMPS at
-# 1 and 2 MPI ranks, alternating, REPEATS times. Writes results/bench/peer.json (medians, ratios)
-# and results/bench/peer.md. Usage: peer_bench.sh BIN_DIR TIMED_STEPS REPEATS
+# 1 and 2 MPI ranks, alternating, REPEATS times, and two concurrent one-thread granbeam runs
+# (the machine's parallel capacity, against which the 2-thread ratio is judged). Writes
+# results/bench/peer.json (medians, ratios) and results/bench/peer.md. Usage: peer_bench.sh BIN_DIR TIMED_STEPS REPEATS
 set -euo pipefail
 bin=${1:?bin dir}; steps=${2:-20000}; repeats=${3:-3}
 root=$(cd "$(dirname "$0")/../.." && pwd)
@@ -13,9 +14,9 @@ data="$root/experiments/bench/dense_packing_10k.data"
 lmp_in="$root/experiments/bench/lammps_bench.in"
 n=10000
 
-granbeam() {  # threads -> "rate peak_rss_kB"
-  local t=$1 log="$work/gb_$1.log"
-  /usr/bin/time -f 'RSS %M' "$bin/granbeam-run" --config "$scene" --out "$work/gb_$t.h5" \
+granbeam() {  # threads [tag] -> "rate peak_rss_kB"
+  local t=$1 tag=${2:-$1}; local log="$work/gb_$tag.log"
+  /usr/bin/time -f 'RSS %M' "$bin/granbeam-run" --config "$scene" --out "$work/gb_$tag.h5" \
     --threads "$t" --set "bench.timed_steps=$steps" --log-level warn > "$log" 2>&1
   echo "$(awk '/particle-steps\/s:/ {print $2}' "$log") $(awk '/^RSS/ {print $2}' "$log")"
 }
@@ -40,9 +41,16 @@ for rep in $(seq "$repeats"); do
       echo "repeat $rep: LAMMPS $t rank(s):    $rate particle-steps/s, peak RSS $rss kB"
     fi
   done
+  # The machine's parallel capacity: two one-thread runs side by side, their rates summed.
+  granbeam 1 pa > "$work/pa" & pa=$!
+  granbeam 1 pb > "$work/pb" & pb=$!
+  wait $pa; wait $pb
+  pair=$(awk '{s += $1} END {printf "%.6g", s}' "$work/pa" "$work/pb")
+  echo "pair 1 $pair 0" >> "$work/rates"
+  echo "repeat $rep: two concurrent granbeam 1-thread runs: $pair particle-steps/s together"
 done
 med() { awk -v e="$1" -v t="$2" '$1==e && $2==t {print $'"$3"'}' "$work/rates" | median; }
-g1=$(med granbeam 1 3); g2=$(med granbeam 2 3); gm1=$(med granbeam 1 4); gm2=$(med granbeam 2 4)
+g1=$(med granbeam 1 3); g2=$(med granbeam 2 3); gp=$(med pair 1 3); gm1=$(med granbeam 1 4); gm2=$(med granbeam 2 4)
 if [ $have_lammps = 1 ]; then
   l1=$(med lammps 1 3); l2=$(med lammps 2 3); lm1=$(med lammps 1 4); lm2=$(med lammps 2 4)
 else l1=null; l2=null; lm1=null; lm2=null; fi
@@ -60,7 +68,8 @@ cat > "$out/peer.json.tmp" <<JSON
  "granbeam": {"1": $g1, "2": $g2}, "lammps": {"1": $l1, "2": $l2},
  "peak_rss_kB": {"granbeam_1": $gm1, "granbeam_2": $gm2, "lammps_1": $lm1, "lammps_2": $lm2},
  "ratio_vs_lammps_1thread": $(ratio "$g1" "$l1"), "ratio_vs_lammps_2": $(ratio "$g2" "$l2"),
- "scaling_2_vs_1_thread": $(ratio "$g2" "$g1")}
+ "scaling_2_vs_1_thread": $(ratio "$g2" "$g1"),
+ "two_concurrent_1thread_runs_vs_one": $(ratio "$gp" "$g1")}
 JSON
 mv "$out/peer.json.tmp" "$out/peer.json"
 cat > "$out/peer.md.tmp" <<MD
@@ -71,7 +80,9 @@ cat > "$out/peer.md.tmp" <<MD
 | ratio granbeam / LAMMPS | $(ratio "$g1" "$l1") | $(ratio "$g2" "$l2") | |
 
 Particle-steps per second, medians of $repeats alternating repeats of $steps timed steps on
-$cpu ($(nproc) cores), $date. granbeam 2 threads / 1 thread: $(ratio "$g2" "$g1").
+$cpu ($(nproc) cores), $date. granbeam 2 threads / 1 thread: $(ratio "$g2" "$g1"); the
+machine's parallel capacity, two concurrent 1-thread runs together / one run: $(ratio "$gp" "$g1")
+(2 for two real cores).
 MD
 mv "$out/peer.md.tmp" "$out/peer.md"
 cat "$out/peer.md"
