@@ -79,11 +79,26 @@ std::string with_value(const std::string& text, const std::string& key, const st
   return out.replace(at - 1, 11, value);
 }
 
-}  // namespace
+// A scene the scene readers were run on, and the keys they asked for.
+struct Source {
+  std::string file;     // named in every refusal
+  std::string command;  // granbeam-run on it, without --set
+  KeyUses keys;
+};
 
-TEST(FuzzScene, EveryKeyOfTheSceneReaders_WithAnOutOfRangeValue_IsRefusedNamingTheKey) {
-  const fs::path d = case_dir("scene_keys");
-  write_bytes(d / "prev.h5", "previous output\n");
+// Every key the scene readers know, one per pattern (walls.plane.#.point), each with the scene
+// it is fuzzed on: the first scene that holds it, else the first that asks for it. The scenes
+// are written to d. `switches`: keys only tested for presence and absent everywhere.
+struct SceneKeys {
+  std::vector<Source> sources;
+  std::map<std::string, std::pair<const Source*, std::string>> chosen;
+  std::set<std::string> switches;
+};
+
+void collect_scene_keys(const fs::path& d, SceneKeys& out) {
+  std::vector<Source>& sources = out.sources;
+  std::map<std::string, std::pair<const Source*, std::string>>& chosen = out.chosen;
+  std::set<std::string>& switches = out.switches;
   // The stage scenes of the fuzz beam, each with the grains of prepare's growth (the stages
   // give them from the previous stage's state), so that granbeam-run builds them alone.
   const BeamConfig b = read_beam_config_file(kTinyBeam);
@@ -143,12 +158,6 @@ length = 0.1
 side = "outside"
 material = "grain"
 )");
-  struct Source {
-    std::string file;     // named in every refusal
-    std::string command;  // granbeam-run on it, without --set
-    KeyUses keys;
-  };
-  std::vector<Source> sources;
   sources.push_back(
       {"membrane_jamming.toml", scene_run("--out prev.h5"),
        recorded_keys(
@@ -165,8 +174,6 @@ material = "grain"
   }
   // One key per reader key (pattern), fuzzed on the first scene that holds it, else the first
   // that asks for it; [stage] is skipped by the reader (the stages' own record).
-  std::map<std::string, std::pair<const Source*, std::string>> chosen;
-  std::set<std::string> switches;
   for (const Source& src : sources)
     for (const auto& [key, use] : src.keys) {
       if (use.kind == "skip") continue;
@@ -181,6 +188,83 @@ material = "grain"
       else if (use.present && !it->second.first->keys.at(it->second.second).present)
         it->second = {&src, key};
     }
+}
+
+// The keys the beam reader asks for, on the fuzz beam (in `beam`) with each optional table it
+// asks for and misses added (empty) until it asks for nothing new: then every key it reads is
+// known.
+KeyUses beam_reader_keys(std::string& beam) {
+  beam = read_bytes(kTinyBeam);
+  KeyUses keys;
+  for (int round = 0; round < 10; ++round) {
+    keys = recorded_keys([&] { read_beam_config_text(beam, "tiny_beam.toml"); }, "tiny_beam.toml");
+    bool added = false;
+    for (const auto& [key, use] : keys)
+      if (use.kind == "table" && !use.present) {
+        beam += "\n[" + key + "]\n";
+        added = true;
+      }
+    if (!added) break;
+  }
+  return keys;
+}
+
+// A reader's key as its format doc names it: table path and key, indices dropped
+// (walls.plane.#.servo.gain -> walls.plane.servo.gain), material names as NAME.
+std::string doc_name(const std::string& pattern_key) {
+  std::vector<std::string> parts;
+  for (const std::string& part : split_dotted(pattern_key))
+    if (part != "#") parts.push_back(part);
+  if (parts.size() > 2 && parts[0] == "materials") parts[1] = "NAME";
+  std::string out;
+  for (const std::string& part : parts) out += (out.empty() ? "" : ".") + part;
+  return out;
+}
+
+// The keys a format doc lists, as "<table>.<key>": every backticked name in the first cell of a
+// table row ("| `length`, `height` | ..."), for each table the section's heading names in
+// backticks ("### `[[walls.plane]]`", "### Explicit particle (`[[particles]]` element or
+// `[particles]`)"); the heading "Membrane" names [membrane].
+std::set<std::string> documented_keys(const std::string& doc) {
+  static const std::regex table_name(R"(`\[\[?([A-Za-z_.]+)\]\]?`)"), code(R"(`([A-Za-z_0-9]+)`)");
+  std::set<std::string> out, tables;
+  std::istringstream lines(doc);
+  for (std::string line; std::getline(lines, line);) {
+    if (line.rfind("#", 0) == 0) {
+      tables.clear();
+      for (std::sregex_iterator m(line.begin(), line.end(), table_name), e; m != e; ++m)
+        tables.insert((*m)[1]);
+      if (line == "## Membrane") tables.insert("membrane");
+    } else if (line.rfind("| `", 0) == 0) {
+      const std::string cell = line.substr(1, line.find('|', 1) - 1);
+      for (std::sregex_iterator m(cell.begin(), cell.end(), code), e; m != e; ++m)
+        for (const std::string& t : tables) out.insert(t + "." + std::string((*m)[1]));
+    }
+  }
+  return out;
+}
+
+// The keys among `keys` as their doc names them: the value keys only (not tables, skips or
+// presence tests), or all.
+std::set<std::string> doc_names(const std::vector<std::pair<std::string, std::string>>& keys,
+                                bool values_only) {
+  std::set<std::string> out;
+  for (const auto& [key, kind] : keys)
+    if (!values_only ||
+        (kind != "table" && kind != "table_array" && kind != "skip" && kind != "query"))
+      out.insert(doc_name(pattern(key)));
+  return out;
+}
+
+}  // namespace
+
+TEST(FuzzScene, EveryKeyOfTheSceneReaders_WithAnOutOfRangeValue_IsRefusedNamingTheKey) {
+  const fs::path d = case_dir("scene_keys");
+  write_bytes(d / "prev.h5", "previous output\n");
+  SceneKeys k;
+  collect_scene_keys(d, k);
+  const auto& chosen = k.chosen;
+  const auto& switches = k.switches;
   // The keys the membrane scene's effective config lists (the former source) are all among them.
   {
     std::istringstream lines(effective_config(fixtures() / "run.h5"));
@@ -213,20 +297,8 @@ material = "grain"
 }
 
 TEST(FuzzScene, EveryKeyOfTheBeamReaders_WithAnOutOfRangeValue_IsRefusedNamingTheKey) {
-  // The beam reader on the fuzz beam, each optional table it asks for and misses added (empty)
-  // until it asks for nothing new: then every key it reads is known.
-  std::string beam = read_bytes(kTinyBeam);
-  KeyUses keys;
-  for (int round = 0; round < 10; ++round) {
-    keys = recorded_keys([&] { read_beam_config_text(beam, "tiny_beam.toml"); }, "tiny_beam.toml");
-    bool added = false;
-    for (const auto& [key, use] : keys)
-      if (use.kind == "table" && !use.present) {
-        beam += "\n[" + key + "]\n";
-        added = true;
-      }
-    if (!added) break;
-  }
+  std::string beam;
+  const KeyUses keys = beam_reader_keys(beam);
   for (const char* k : {"bend.loading_ramp_time", "bend.rod_positions", "bend.cyclic_epsilon",
                         "tools.youngs_modulus", "grains.count", "run.output_interval"})
     EXPECT_TRUE(keys.count(k)) << k;
@@ -319,5 +391,30 @@ TEST(FuzzScene, MembraneOfMillionsOfVertices_IsRefusedWithItsEstimateBeforeBuild
                        {"needs an estimated", "GRANBEAM_MEMORY_LIMIT"}, "64K limit");
   expect_clean_failure(d, "env GRANBEAM_MEMORY_LIMIT=lots " + scene_run("--out prev.h5"), 2,
                        {"GRANBEAM_MEMORY_LIMIT"}, "bad limit");
+  fs::remove_all(d);
+}
+
+TEST(FormatDocs, EveryKeyTheReadersAskFor_IsInItsTableInTheFormatDoc_AndNoOther) {
+  // docs/scene-format.md and docs/beam-format.md against the keys the readers themselves ask
+  // for (the fuzz suite's record): a value key added to a reader without its doc row, or a doc
+  // row whose key or sub-table no reader asks for (even only for its presence), fails.
+  const fs::path d = case_dir("doc_keys");
+  SceneKeys k;
+  collect_scene_keys(d, k);
+  std::vector<std::pair<std::string, std::string>> scene, beam;
+  for (const Source& src : k.sources)
+    for (const auto& [key, use] : src.keys) scene.emplace_back(key, use.kind);
+  std::string text;
+  for (const auto& [key, use] : beam_reader_keys(text)) beam.emplace_back(key, use.kind);
+  for (const auto& [doc, keys] : {std::pair{std::string("docs/scene-format.md"), scene},
+                                  std::pair{std::string("docs/beam-format.md"), beam}}) {
+    const std::set<std::string> listed =
+        documented_keys(read_bytes(fs::path(GRANBEAM_SOURCE_DIR) / doc));
+    const std::set<std::string> values = doc_names(keys, true), asked = doc_names(keys, false);
+    EXPECT_GT(listed.size(), 40u) << doc;
+    for (const std::string& key : values) EXPECT_TRUE(listed.count(key)) << doc << " lacks " << key;
+    for (const std::string& key : listed)
+      EXPECT_TRUE(asked.count(key)) << doc << " lists " << key << ", which no reader asks for";
+  }
   fs::remove_all(d);
 }
