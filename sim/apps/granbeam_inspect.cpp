@@ -17,6 +17,7 @@
 #include "sim/core/error.hpp"
 #include "sim/io/checkpoint.hpp"
 #include "sim/io/hdf5_util.hpp"
+#include "sim/io/schema.hpp"
 #include "sim/io/xdmf.hpp"
 #include "sim/neighbors/neighbor_list.hpp"
 
@@ -118,7 +119,7 @@ herr_t visit(hid_t obj, const char* name, const H5O_info_t* info, void* data) {
 // the layout read back from the datasets.
 int rewrite_sidecar(const std::string& path) {
   h5::Id f(open_granbeam_file(path));
-  const std::string pos = "/particles/grains/position/";
+  const std::string pos = schema::join(schema::kGrains, "position/");
   if (!h5::exists(f, pos + "value"))
     throw InputError(
         fmt::format("{}: has no grain frames ({}value): no sidecar to write", path, pos));
@@ -128,11 +129,12 @@ int rewrite_sidecar(const std::string& path) {
   if (shape.size() != 3) throw InputError(fmt::format("{}: {}value is not [F][N][3]", path, pos));
   layout.particle_count = shape[1];
   layout.times = h5::read_doubles(f, pos + "time", {shape[0]});
-  layout.radius_changes = h5::exists(f, "/particles/grains/radius/value");
-  layout.forces = h5::exists(f, "/particles/grains/force/value");
-  if (h5::exists(f, "/particles/membrane/position/value")) {
-    layout.membrane_vertex_count = h5::dataset_shape(f, "/particles/membrane/position/value").at(1);
-    layout.membrane_triangle_count = h5::dataset_shape(f, "/particles/membrane/triangles").at(0);
+  layout.radius_changes = h5::exists(f, schema::grain_series("radius"));
+  layout.forces = h5::exists(f, schema::grain_series("force"));
+  if (h5::exists(f, schema::membrane_series("position"))) {
+    layout.membrane_vertex_count = h5::dataset_shape(f, schema::membrane_series("position")).at(1);
+    layout.membrane_triangle_count =
+        h5::dataset_shape(f, schema::join(schema::kMembrane, "triangles")).at(0);
   }
   write_xdmf_sidecar(path + ".xdmf", layout);
   std::printf("wrote %s.xdmf (%zu frames, %zu grains%s)\n", path.c_str(), layout.times.size(),
@@ -203,13 +205,13 @@ int inspect(int argc, char** argv) {
   std::map<std::string, std::string> prov;
   std::string effects, dt_limited_by;
   {
-    h5::Id params(H5Gopen2(file, "/parameters", H5P_DEFAULT));
+    h5::Id params(H5Gopen2(file, schema::kParameters, H5P_DEFAULT));
     if (h5::has_attribute(params, "effects"))
       effects = h5::read_string_attribute(params, "effects");
     if (h5::has_attribute(params, "dt_limited_by"))
       dt_limited_by = h5::read_string_attribute(params, "dt_limited_by");
-    if (h5::exists(file, "/parameters/provenance")) {
-      h5::Id g(H5Gopen2(file, "/parameters/provenance", H5P_DEFAULT));
+    if (h5::exists(file, schema::kProvenance)) {
+      h5::Id g(H5Gopen2(file, schema::kProvenance, H5P_DEFAULT));
       for (const char* k :
            {"git_describe", "version", "config_sha256", "compiler", "hdf5_version", "eigen_version",
             "command_line", "host", "slurm_job_id", "start_time", "end_time"})

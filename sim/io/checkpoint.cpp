@@ -8,6 +8,7 @@
 #include "sim/core/error.hpp"
 #include "sim/io/file_checks.hpp"
 #include "sim/io/hdf5_util.hpp"
+#include "sim/io/schema.hpp"
 #include "sim/io/sha256.hpp"
 
 namespace granbeam {
@@ -145,7 +146,7 @@ void read_velocity_changes(hid_t file, const std::string& name, std::vector<Cyli
 }  // namespace
 
 void write_checkpoint(hid_t file, const State& s, const CheckpointMeta& meta) {
-  h5::Id cp = h5::create_group(file, "checkpoint");
+  h5::Id cp = h5::create_group(file, schema::name::kCheckpoint);
   h5::write_int_attribute(cp, "schema_version", kCheckpointSchemaVersion);
   h5::write_string_attribute(cp, "stage", meta.stage);
   h5::write_string_attribute(cp, "status", meta.status);
@@ -157,7 +158,7 @@ void write_checkpoint(hid_t file, const State& s, const CheckpointMeta& meta) {
   const hsize_t n = p.size();
   h5::write_int_attribute(cp, "particle_count", static_cast<long long>(n));
   {
-    h5::Id g = h5::create_group(cp, "particles");
+    h5::Id g = h5::create_group(cp, schema::name::kParticles);
     h5::write_doubles_checked(g, "position", {n, 3}, flat(p.position), "m");
     h5::write_doubles_checked(g, "velocity", {n, 3}, flat(p.velocity), "m s-1");
     h5::write_doubles_checked(g, "angular_velocity", {n, 3}, flat(p.angular_velocity), "rad s-1");
@@ -171,23 +172,23 @@ void write_checkpoint(hid_t file, const State& s, const CheckpointMeta& meta) {
     h5::write_i32s_checked(g, "material", {n}, p.material.data());
   }
   {
-    h5::Id g = h5::create_group(cp, "contacts");
-    write_history(g, "pairs", s.pair_history);
-    h5::Id pl = h5::create_group(g, "planes");
+    h5::Id g = h5::create_group(cp, schema::name::kContacts);
+    write_history(g, schema::name::kPairs, s.pair_history);
+    h5::Id pl = h5::create_group(g, schema::name::kPlanes);
     for (std::size_t w = 0; w < s.plane_history.size(); ++w)
       write_history(pl, std::to_string(w), s.plane_history[w]);
-    h5::Id cy = h5::create_group(g, "cylinders");
+    h5::Id cy = h5::create_group(g, schema::name::kCylinders);
     for (std::size_t w = 0; w < s.cylinder_history.size(); ++w)
       write_history(cy, std::to_string(w), s.cylinder_history[w]);
   }
   {
-    h5::Id g = h5::create_group(cp, "walls");
-    write_walls(g, "planes", s.planes, true);
-    write_walls(g, "cylinders", s.cylinders, false);
-    write_velocity_changes(g, "cylinders", s.cylinders);
+    h5::Id g = h5::create_group(cp, schema::name::kWalls);
+    write_walls(g, schema::name::kPlanes, s.planes, true);
+    write_walls(g, schema::name::kCylinders, s.cylinders, false);
+    write_velocity_changes(g, schema::name::kCylinders, s.cylinders);
   }
   if (const MembraneState& m = s.membrane; m.size() > 0) {
-    h5::Id g = h5::create_group(cp, "membrane");
+    h5::Id g = h5::create_group(cp, schema::name::kMembrane);
     const hsize_t nv = m.size(), ne = m.edge_count(), nt = m.triangle_count();
     const hsize_t nc = m.contact_particle.size();
     h5::write_doubles_checked(g, "position", {nv, 3}, flat(m.position), "m");
@@ -207,7 +208,7 @@ void write_checkpoint(hid_t file, const State& s, const CheckpointMeta& meta) {
   }
   const std::array<unsigned long long, 4> rng{s.rng_state[0], s.rng_state[1], s.rng_state[2],
                                               s.rng_state[3]};
-  h5::write_u64s_checked(cp, "rng_state", {4}, rng.data());
+  h5::write_u64s_checked(cp, schema::name::kRngState, {4}, rng.data());
 }
 
 hid_t open_granbeam_file(const std::string& path) {
@@ -219,13 +220,13 @@ hid_t open_granbeam_file(const std::string& path) {
   const hid_t f = H5Fopen(path.c_str(), H5F_ACC_RDONLY, fapl);
   if (f < 0) throw InputError(fmt::format("{}: cannot open as HDF5 (truncated or corrupt?)", path));
   try {
-    h5::Id creator(H5Gopen2(f, "/h5md/creator", H5P_DEFAULT));
+    h5::Id creator(H5Gopen2(f, schema::kH5mdCreator, H5P_DEFAULT));
     if (!creator.valid() || h5::read_string_attribute(creator, "name") != "granbeam")
       throw std::runtime_error("x");
   } catch (const std::exception&) {
     H5Fclose(f);
-    throw InputError(
-        fmt::format("{}: not a granbeam file (no /h5md/creator name = \"granbeam\")", path));
+    throw InputError(fmt::format("{}: not a granbeam file (no {} name = \"granbeam\")", path,
+                                 schema::kH5mdCreator));
   }
   return f;
 }
@@ -234,9 +235,10 @@ LoadedCheckpoint read_checkpoint(const std::string& path) {
   h5::Id file(open_granbeam_file(path));
   LoadedCheckpoint out;
   try {
-    if (!h5::exists(file, "/checkpoint"))
-      throw std::runtime_error("has no /checkpoint group (not a checkpoint)");
-    h5::Id cp(H5Gopen2(file, "/checkpoint", H5P_DEFAULT));
+    if (!h5::exists(file, schema::kCheckpoint))
+      throw std::runtime_error(
+          fmt::format("has no {} group (not a checkpoint)", schema::kCheckpoint));
+    h5::Id cp(H5Gopen2(file, schema::kCheckpoint, H5P_DEFAULT));
     const long long version = h5::read_int_attribute(cp, "schema_version");
     if (version != kCheckpointSchemaVersion)
       throw std::runtime_error(fmt::format("checkpoint schema version {} (this build reads {})",
@@ -257,7 +259,7 @@ LoadedCheckpoint read_checkpoint(const std::string& path) {
       throw std::runtime_error(fmt::format("unknown checkpoint status '{}'", out.meta.status));
     const hsize_t n = static_cast<hsize_t>(n_attr);
     ParticleArrays& p = s.particles;
-    const std::string g = "/checkpoint/particles/";
+    const std::string g = std::string(schema::kCheckpointParticles) + "/";
     p.position = to_vec3(h5::read_doubles(file, g + "position", {n, 3}));
     p.velocity = to_vec3(h5::read_doubles(file, g + "velocity", {n, 3}));
     p.angular_velocity = to_vec3(h5::read_doubles(file, g + "angular_velocity", {n, 3}));
@@ -288,8 +290,8 @@ LoadedCheckpoint read_checkpoint(const std::string& path) {
         throw std::runtime_error(
             fmt::format("{}id[{}] = {}: ids must be 0 .. {} in row order", g, i, p.id[i], n - 1));
     }
-    s.pair_history = read_history(file, "/checkpoint/contacts/pairs");
-    check_history(s.pair_history, "/checkpoint/contacts/pairs", n, true);
+    s.pair_history = read_history(file, schema::kPairHistory);
+    check_history(s.pair_history, schema::kPairHistory, n, true);
     auto count_groups = [&](const std::string& path) {
       h5::Id grp(H5Gopen2(file, path.c_str(), H5P_DEFAULT));
       H5G_info_t info{};
@@ -297,38 +299,37 @@ LoadedCheckpoint read_checkpoint(const std::string& path) {
         throw std::runtime_error(path + " is missing");
       return static_cast<std::size_t>(info.nlinks);
     };
-    for (std::size_t w = 0, nw = count_groups("/checkpoint/contacts/planes"); w < nw; ++w)
-      s.plane_history.push_back(
-          read_history(file, "/checkpoint/contacts/planes/" + std::to_string(w)));
-    for (std::size_t w = 0, nw = count_groups("/checkpoint/contacts/cylinders"); w < nw; ++w)
+    for (std::size_t w = 0, nw = count_groups(schema::kPlaneHistory); w < nw; ++w)
+      s.plane_history.push_back(read_history(file, schema::wall_history(schema::kPlaneHistory, w)));
+    for (std::size_t w = 0, nw = count_groups(schema::kCylinderHistory); w < nw; ++w)
       s.cylinder_history.push_back(
-          read_history(file, "/checkpoint/contacts/cylinders/" + std::to_string(w)));
+          read_history(file, schema::wall_history(schema::kCylinderHistory, w)));
     for (std::size_t w = 0; w < s.plane_history.size(); ++w)
-      check_history(s.plane_history[w], "/checkpoint/contacts/planes/" + std::to_string(w), n,
-                    false);
+      check_history(s.plane_history[w], schema::wall_history(schema::kPlaneHistory, w), n, false);
     for (std::size_t w = 0; w < s.cylinder_history.size(); ++w)
-      check_history(s.cylinder_history[w], "/checkpoint/contacts/cylinders/" + std::to_string(w), n,
+      check_history(s.cylinder_history[w], schema::wall_history(schema::kCylinderHistory, w), n,
                     false);
-    s.planes = read_walls<PlaneState>(file, "/checkpoint/walls/planes", true);
-    s.cylinders = read_walls<CylinderState>(file, "/checkpoint/walls/cylinders", false);
-    read_velocity_changes(file, "/checkpoint/walls/cylinders", s.cylinders);
+    s.planes = read_walls<PlaneState>(file, schema::kPlanes, true);
+    s.cylinders = read_walls<CylinderState>(file, schema::kCylinders, false);
+    read_velocity_changes(file, schema::kCylinders, s.cylinders);
     for (const PlaneState& w : s.planes)
       if (!is_finite(w.point) || !is_finite(w.normal) || !is_finite(w.velocity) ||
           !is_finite(w.force) || !is_finite(w.travel))
-        throw std::runtime_error("/checkpoint/walls/planes has a non-finite value");
+        throw std::runtime_error(fmt::format("{} has a non-finite value", schema::kPlanes));
     for (const CylinderState& w : s.cylinders)
       if (!is_finite(w.point) || !is_finite(w.axis) || !is_finite(w.velocity) ||
           !is_finite(w.force) || !is_finite(w.travel))
-        throw std::runtime_error("/checkpoint/walls/cylinders has a non-finite value");
-    if (h5::exists(file, "/checkpoint/membrane")) {
+        throw std::runtime_error(fmt::format("{} has a non-finite value", schema::kCylinders));
+    if (h5::exists(file, schema::kCheckpointMembrane)) {
       MembraneState& m = s.membrane;
-      const std::string mg = "/checkpoint/membrane/";
+      const std::string mg = std::string(schema::kCheckpointMembrane) + "/";
       const auto nv = h5::dataset_shape(file, mg + "position");
       const auto ne = h5::dataset_shape(file, mg + "edges");
       const auto nt = h5::dataset_shape(file, mg + "triangles");
       const auto nc = h5::dataset_shape(file, mg + "contact_particle");
       if (nv.size() != 2 || ne.size() != 2 || nt.size() != 2 || nc.size() != 1)
-        throw std::runtime_error("/checkpoint/membrane has datasets of unexpected shape");
+        throw std::runtime_error(
+            fmt::format("{} has datasets of unexpected shape", schema::kCheckpointMembrane));
       m.position = to_vec3(h5::read_doubles(file, mg + "position", {nv[0], 3}));
       m.velocity = to_vec3(h5::read_doubles(file, mg + "velocity", {nv[0], 3}));
       m.force = to_vec3(h5::read_doubles(file, mg + "force", {nv[0], 3}));
@@ -344,10 +345,9 @@ LoadedCheckpoint read_checkpoint(const std::string& path) {
       m.contact_point = to_vec3(h5::read_doubles(file, mg + "contact_point", {nc[0], 3}));
       m.contact_spring = to_vec3(h5::read_doubles(file, mg + "contact_spring", {nc[0], 3}));
       for (std::uint32_t v : m.triangles)
-        if (v >= nv[0])
-          throw std::runtime_error("/checkpoint/membrane/triangles index out of range");
+        if (v >= nv[0]) throw std::runtime_error(fmt::format("{}triangles index out of range", mg));
       for (std::uint32_t v : m.edges)
-        if (v >= nv[0]) throw std::runtime_error("/checkpoint/membrane/edges index out of range");
+        if (v >= nv[0]) throw std::runtime_error(fmt::format("{}edges index out of range", mg));
       require_finite(m.position, mg + "position");
       require_finite(m.velocity, mg + "velocity");
       require_finite(m.force, mg + "force");
@@ -377,13 +377,13 @@ LoadedCheckpoint read_checkpoint(const std::string& path) {
                           m.contact_triangle[c], m.triangle_count()));
       }
     }
-    const auto rng = h5::read_u64s(file, "/checkpoint/rng_state", {4});
+    const auto rng = h5::read_u64s(file, schema::kRngState, {4});
     for (int i = 0; i < 4; ++i) s.rng_state[i] = rng[i];
-    out.config_toml = h5::read_string_dataset(file, "/parameters/config_toml");
-    h5::Id params(H5Gopen2(file, "/parameters", H5P_DEFAULT));
+    out.config_toml = h5::read_string_dataset(file, schema::kConfigToml);
+    h5::Id params(H5Gopen2(file, schema::kParameters, H5P_DEFAULT));
     out.config_source = h5::read_string_attribute(params, "config_source");
-    if (h5::exists(file, "/parameters/provenance")) {
-      h5::Id prov(H5Gopen2(file, "/parameters/provenance", H5P_DEFAULT));
+    if (h5::exists(file, schema::kProvenance)) {
+      h5::Id prov(H5Gopen2(file, schema::kProvenance, H5P_DEFAULT));
       out.config_sha256 = h5::read_string_attribute(prov, "config_sha256");
       // Files written before the cost covered all segments have no "segments": they count as one.
       if (h5::has_attribute(prov, "wall_time"))
@@ -396,11 +396,11 @@ LoadedCheckpoint read_checkpoint(const std::string& path) {
     }
     // The stored scene is what --resume rebuilds: it must be the text its hash was taken of.
     if (out.config_sha256.empty())
-      throw std::runtime_error("/parameters/provenance has no config_sha256");
+      throw std::runtime_error(fmt::format("{} has no config_sha256", schema::kProvenance));
     if (sha256_hex(out.config_toml) != out.config_sha256)
       throw std::runtime_error(
-          "/parameters/config_toml does not match its SHA-256 in /parameters/provenance "
-          "(damaged or edited)");
+          fmt::format("{} does not match its SHA-256 in {} (damaged or edited)",
+                      schema::kConfigToml, schema::kProvenance));
   } catch (const InputError&) {
     throw;
   } catch (const std::exception& e) {

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <stdexcept>
 
+#include "sim/io/schema.hpp"
+
 namespace granbeam::h5 {
 
 void Id::reset() {
@@ -386,9 +388,9 @@ TimeSeries::TimeSeries(hid_t parent, const std::string& name, std::vector<hsize_
     return Id(check(H5Dcreate2(group_, ds_name, type, space, H5P_DEFAULT, plist, H5P_DEFAULT),
                     "create dataset " + name + "/" + ds_name));
   };
-  step_ = make("step", H5T_STD_I64LE, {});
-  time_ = make("time", H5T_IEEE_F64LE, {});
-  value_ = make("value", H5T_IEEE_F64LE, frame_shape_);
+  step_ = make(schema::name::kStep, H5T_STD_I64LE, {});
+  time_ = make(schema::name::kTime, H5T_IEEE_F64LE, {});
+  value_ = make(schema::name::kValue, H5T_IEEE_F64LE, frame_shape_);
   write_string_attribute(time_, "unit", "s");
   if (!unit.empty()) write_string_attribute(value_, "unit", unit);
 }

@@ -10,6 +10,7 @@
 
 #include "granbeam_git_version.hpp"
 #include "sim/core/error.hpp"
+#include "sim/io/schema.hpp"
 #include "sim/io/xdmf.hpp"
 
 namespace granbeam {
@@ -40,8 +41,8 @@ std::string leaf(const std::string& path) {
 
 // /parameters/provenance: what made the file and what it cost.
 void write_provenance(hid_t file, const Provenance& pv) {
-  h5::Id params(H5Gopen2(file, "parameters", H5P_DEFAULT));
-  h5::Id g = h5::create_group(params, "provenance");
+  h5::Id params(H5Gopen2(file, schema::name::kParameters, H5P_DEFAULT));
+  h5::Id g = h5::create_group(params, schema::name::kProvenance);
   h5::write_string_attribute(g, "git_describe", pv.git_describe);
   h5::write_string_attribute(g, "version", pv.version);
   h5::write_string_attribute(g, "config_sha256", pv.config_sha256);
@@ -89,18 +90,18 @@ TrajectoryWriter::TrajectoryWriter(const std::string& path, const Simulation& si
   if (!file_.valid()) throw InputError(fmt::format("{}: cannot create output file", tmp_path_));
 
   {  // /h5md
-    h5::Id h5md = h5::create_group(file_, "h5md");
+    h5::Id h5md = h5::create_group(file_, schema::name::kH5md);
     h5::write_int_array_attribute(h5md, "version", {1, 1});
-    h5::Id author = h5::create_group(h5md, "author");
+    h5::Id author = h5::create_group(h5md, schema::name::kAuthor);
     h5::write_string_attribute(author, "name", "granbeam user");
-    h5::Id creator = h5::create_group(h5md, "creator");
+    h5::Id creator = h5::create_group(h5md, schema::name::kCreator);
     h5::write_string_attribute(creator, "name", "granbeam");
     h5::write_string_attribute(creator, "version", GRANBEAM_GIT_DESCRIBE);
   }
-  h5::Id particles = h5::create_group(file_, "particles");
-  grains_ = h5::create_group(particles, "grains");
+  h5::Id particles = h5::create_group(file_, schema::name::kParticles);
+  grains_ = h5::create_group(particles, schema::name::kGrains);
   {
-    h5::Id box = h5::create_group(grains_, "box");
+    h5::Id box = h5::create_group(grains_, schema::name::kBox);
     h5::write_int_attribute(box, "dimension", 3);
     h5::write_string_array_attribute(box, "boundary", {"none", "none", "none"});
   }
@@ -122,7 +123,7 @@ TrajectoryWriter::TrajectoryWriter(const std::string& path, const Simulation& si
   h5::write_i32s_checked(grains_, "species", {n}, p.material.data());
   if (const MembraneState& m = sim.state().membrane; m.size() > 0) {
     // /particles/membrane: vertex frames plus the static mesh (triangles outward oriented).
-    membrane_ = h5::create_group(particles, "membrane");
+    membrane_ = h5::create_group(particles, schema::name::kMembrane);
     const hsize_t nv = m.size();
     membrane_vertices_ = nv;
     membrane_triangles_ = m.triangle_count();
@@ -133,11 +134,11 @@ TrajectoryWriter::TrajectoryWriter(const std::string& path, const Simulation& si
     h5::write_u32s_checked(membrane_, "fixed", {nv}, m.fixed.data());
     h5::write_doubles_checked(membrane_, "mass", {nv}, m.mass.data(), "kg");
   }
-  observables_ = h5::create_group(file_, "observables");
+  observables_ = h5::create_group(file_, schema::name::kObservables);
 
-  h5::Id params = h5::create_group(file_, "parameters");
-  h5::write_string_dataset(params, "config_toml", options_.resolved_config);
-  h5::write_string_dataset(params, "config_effective", options_.effective_config);
+  h5::Id params = h5::create_group(file_, schema::name::kParameters);
+  h5::write_string_dataset(params, schema::name::kConfigToml, options_.resolved_config);
+  h5::write_string_dataset(params, schema::name::kConfigEffective, options_.effective_config);
   h5::write_string_attribute(params, "config_source", options_.config_source);
   h5::write_string_attribute(params, "stage", options_.stage);
   std::string effects;
@@ -268,7 +269,8 @@ void TrajectoryWriter::write_copy(const State& state, const CheckpointMeta& meta
     if (!copy.valid()) throw std::runtime_error(fmt::format("{}: cannot create checkpoint", tmp));
     // The frames so far, object by object from the open output (H5Ocopy reads through the
     // library's caches, so the output needs no flush and stays as it is).
-    for (const char* group : {"h5md", "particles", "observables", "parameters"})
+    for (const char* group : {schema::name::kH5md, schema::name::kParticles,
+                              schema::name::kObservables, schema::name::kParameters})
       h5::check(H5Ocopy(file_, group, copy, group, H5P_DEFAULT, H5P_DEFAULT),
                 fmt::format("copy /{} to {}", group, tmp));
     write_checkpoint(copy, state, meta);

@@ -6,6 +6,8 @@
 
 #include <fmt/format.h>
 
+#include "sim/io/schema.hpp"
+
 namespace granbeam {
 
 namespace {
@@ -69,22 +71,21 @@ std::string xdmf_text(const XdmfLayout& l) {
     out += fmt::format(
         "        <Topology TopologyType=\"Polyvertex\" NumberOfElements=\"{}\">\n          {}\n"
         "        </Topology>\n",
-        n, whole(l, ns, "UInt", 4, "/particles/grains/id"));
+        n, whole(l, ns, "UInt", 4, schema::join(schema::kGrains, "id")));
     out += "        <Geometry GeometryType=\"XYZ\">\n          " +
-           slab(l, "/particles/grains/position/value", f, 3, n) + "\n        </Geometry>\n";
+           slab(l, schema::grain_series("position"), f, 3, n) + "\n        </Geometry>\n";
     if (l.radius_changes)
-      attr("radius", "Scalar", slab(l, "/particles/grains/radius/value", f, 0, n));
+      attr("radius", "Scalar", slab(l, schema::grain_series("radius"), f, 0, n));
     else
-      attr("radius", "Scalar", whole(l, ns, "Float", 8, "/particles/grains/radius"));
-    attr("velocity", "Vector", slab(l, "/particles/grains/velocity/value", f, 3, n));
-    attr("angular_velocity", "Vector",
-         slab(l, "/particles/grains/angular_velocity/value", f, 3, n));
+      attr("radius", "Scalar", whole(l, ns, "Float", 8, schema::join(schema::kGrains, "radius")));
+    attr("velocity", "Vector", slab(l, schema::grain_series("velocity"), f, 3, n));
+    attr("angular_velocity", "Vector", slab(l, schema::grain_series("angular_velocity"), f, 3, n));
     if (l.forces) {
-      attr("force", "Vector", slab(l, "/particles/grains/force/value", f, 3, n));
-      attr("torque", "Vector", slab(l, "/particles/grains/torque/value", f, 3, n));
+      attr("force", "Vector", slab(l, schema::grain_series("force"), f, 3, n));
+      attr("torque", "Vector", slab(l, schema::grain_series("torque"), f, 3, n));
     }
-    attr("species", "Scalar", whole(l, ns, "Int", 4, "/particles/grains/species"));
-    attr("id", "Scalar", whole(l, ns, "UInt", 4, "/particles/grains/id"));
+    attr("species", "Scalar", whole(l, ns, "Int", 4, schema::join(schema::kGrains, "species")));
+    attr("id", "Scalar", whole(l, ns, "UInt", 4, schema::join(schema::kGrains, "id")));
     out += "      </Grid>\n";
   }
   out += "    </Grid>\n";
@@ -98,10 +99,10 @@ std::string xdmf_text(const XdmfLayout& l) {
           "        </Topology>\n",
           l.membrane_triangle_count,
           whole(l, fmt::format("{} 3", l.membrane_triangle_count), "UInt", 4,
-                "/particles/membrane/triangles"));
+                schema::join(schema::kMembrane, "triangles")));
       out += "        <Geometry GeometryType=\"XYZ\">\n          " +
-             slab(l, "/particles/membrane/position/value", f, 3, nv) + "\n        </Geometry>\n";
-      attr("velocity", "Vector", slab(l, "/particles/membrane/velocity/value", f, 3, nv));
+             slab(l, schema::membrane_series("position"), f, 3, nv) + "\n        </Geometry>\n";
+      attr("velocity", "Vector", slab(l, schema::membrane_series("velocity"), f, 3, nv));
       out += "      </Grid>\n";
     }
     out += "    </Grid>\n";

@@ -10,16 +10,17 @@
 #include "sim/core/error.hpp"
 #include "sim/io/checkpoint.hpp"
 #include "sim/io/hdf5_util.hpp"
+#include "sim/io/schema.hpp"
 #include "sim/io/xdmf.hpp"
 
 namespace granbeam {
 
 namespace {
 
-constexpr const char* kGroup = "/contacts/grains";
+constexpr const char* kGroup = schema::kContactSnapshots;
 
 // Datasets of one time series group (H5MD step/time/value), each with frames along axis 0.
-const char* const kSeries[3] = {"step", "time", "value"};
+const char* const kSeries[3] = {schema::name::kStep, schema::name::kTime, schema::name::kValue};
 
 bool is_series(hid_t group) {
   for (const char* n : kSeries)
@@ -142,10 +143,10 @@ void append_snapshots(ContactSnapshots& a, const ContactSnapshots& b) {
 }
 
 void write_snapshots(hid_t file, const ContactSnapshots& c, double mu) {
-  h5::Id contacts = H5Lexists(file, "contacts", H5P_DEFAULT) > 0
-                        ? h5::Id(H5Gopen2(file, "contacts", H5P_DEFAULT))
-                        : h5::create_group(file, "contacts");
-  h5::Id g = h5::create_group(contacts, "grains");
+  h5::Id contacts = H5Lexists(file, schema::name::kContacts, H5P_DEFAULT) > 0
+                        ? h5::Id(H5Gopen2(file, schema::name::kContacts, H5P_DEFAULT))
+                        : h5::create_group(file, schema::name::kContacts);
+  h5::Id g = h5::create_group(contacts, schema::name::kGrains);
   h5::write_double_attribute(g, "mu", mu);
   const hsize_t s = c.size(), m = c.normal_force.size();
   h5::write_i64s_checked(g, "step", {s}, c.step.data());
@@ -220,7 +221,8 @@ ContactSnapshots read_snapshots(hid_t file, long long frames) {
 }
 
 long long frames_to_keep(hid_t previous, long long resume_step, long long origin, long long every) {
-  const auto steps = h5::read_i64s(previous, "/particles/grains/position/step", {0});
+  const auto steps =
+      h5::read_i64s(previous, schema::grain_series("position", schema::name::kStep), {0});
   long long keep = 0;
   for (long long s : steps)
     if (s < resume_step || (s == resume_step && (s - origin) % every == 0)) ++keep;
@@ -230,7 +232,8 @@ long long frames_to_keep(hid_t previous, long long resume_step, long long origin
 
 void prepend_frames(hid_t file, hid_t previous, long long keep) {
   std::vector<std::string> series;
-  for (const char* root : {"/particles", "/observables"}) find_series(file, root, series);
+  for (const char* root : {schema::kParticles, schema::kObservables})
+    find_series(file, root, series);
   std::vector<char> buf;
   for (const std::string& path : series)
     for (const char* name : kSeries) {
@@ -266,13 +269,14 @@ void rewrite_sidecar(const std::string& path) {
   h5::Id f(open_granbeam_file(path));
   XdmfLayout l;
   l.h5_file = std::filesystem::path(path).filename().string();
-  l.times = h5::read_doubles(f, "/particles/grains/position/time", {0});
-  l.particle_count = h5::dataset_shape(f, "/particles/grains/id")[0];
-  l.radius_changes = h5::exists(f, "/particles/grains/radius/value");
-  l.forces = h5::exists(f, "/particles/grains/force/value");
-  if (h5::exists(f, "/particles/membrane/triangles")) {
-    l.membrane_vertex_count = h5::dataset_shape(f, "/particles/membrane/mass")[0];
-    l.membrane_triangle_count = h5::dataset_shape(f, "/particles/membrane/triangles")[0];
+  l.times = h5::read_doubles(f, schema::grain_series("position", schema::name::kTime), {0});
+  l.particle_count = h5::dataset_shape(f, schema::join(schema::kGrains, "id"))[0];
+  l.radius_changes = h5::exists(f, schema::grain_series("radius"));
+  l.forces = h5::exists(f, schema::grain_series("force"));
+  if (h5::exists(f, schema::join(schema::kMembrane, "triangles"))) {
+    l.membrane_vertex_count = h5::dataset_shape(f, schema::join(schema::kMembrane, "mass"))[0];
+    l.membrane_triangle_count =
+        h5::dataset_shape(f, schema::join(schema::kMembrane, "triangles"))[0];
   }
   write_xdmf_sidecar(path + ".xdmf", l);
 }
