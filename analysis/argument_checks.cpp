@@ -10,6 +10,7 @@
 #include "sim/core/error.hpp"
 #include "sim/io/file_checks.hpp"
 #include "sim/io/hdf5_util.hpp"
+#include "sim/io/schema.hpp"
 
 namespace granbeam::analysis {
 
@@ -32,7 +33,7 @@ std::size_t frame_particle_count(const std::string& path) {
   h5::Id f(H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT));
   if (!f.valid()) return 0;
   try {
-    const auto shape = h5::dataset_shape(f, "/particles/grains/position/value");
+    const auto shape = h5::dataset_shape(f, schema::grain_series("position"));
     return shape.size() == 3 ? static_cast<std::size_t>(shape[1]) : 0;
   } catch (const std::exception&) {
     return 0;
@@ -44,8 +45,8 @@ void check_complete_inputs(const std::vector<std::string>& paths) {
   for (const std::string& p : paths) {
     if (H5Fis_hdf5(p.c_str()) <= 0) continue;  // the analysis names what is wrong
     h5::Id f(H5Fopen(p.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT));
-    if (!f.valid() || H5Lexists(f, "checkpoint", H5P_DEFAULT) <= 0) continue;
-    h5::Id cp(H5Gopen2(f, "/checkpoint", H5P_DEFAULT));
+    if (!f.valid() || H5Lexists(f, schema::name::kCheckpoint, H5P_DEFAULT) <= 0) continue;
+    h5::Id cp(H5Gopen2(f, schema::kCheckpoint, H5P_DEFAULT));
     std::string status;
     try {
       status = h5::read_string_attribute(cp, "status");

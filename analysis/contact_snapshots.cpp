@@ -6,15 +6,17 @@
 #include <cmath>
 #include <limits>
 
+#include "sim/io/schema.hpp"
+
 namespace granbeam::analysis {
 
 namespace {
 
-constexpr const char* kGroup = "/contacts/grains";
+constexpr const char* kGroup = schema::kContactSnapshots;
 
 std::vector<std::int64_t> read_int64s(const GranbeamFile& f, const std::string& name,
                                       std::size_t rows, std::size_t per_row) {
-  const std::string path = std::string(kGroup) + "/" + name;
+  const std::string path = schema::join(kGroup, name);
   if (!h5::exists(f.handle(), path)) f.fail(fmt::format("has no dataset {}", path));
   h5::Id ds(H5Dopen2(f.handle(), path.c_str(), H5P_DEFAULT));
   h5::Id space(H5Dget_space(ds));
@@ -32,7 +34,7 @@ std::vector<std::int64_t> read_int64s(const GranbeamFile& f, const std::string& 
 
 std::vector<double> read_f64s(const GranbeamFile& f, const std::string& name, std::size_t rows,
                               std::size_t per_row) {
-  const std::string path = std::string(kGroup) + "/" + name;
+  const std::string path = schema::join(kGroup, name);
   if (!h5::exists(f.handle(), path)) f.fail(fmt::format("has no dataset {}", path));
   try {
     if (per_row == 1) return h5::read_doubles(f.handle(), path, {rows});

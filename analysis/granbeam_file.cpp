@@ -9,6 +9,7 @@
 
 #include "sim/core/error.hpp"
 #include "sim/io/checkpoint.hpp"
+#include "sim/io/schema.hpp"
 
 namespace granbeam::analysis {
 
@@ -22,21 +23,22 @@ std::vector<Vec3> to_vec3(const std::vector<double>& v) {
 
 GranbeamFile::GranbeamFile(const std::string& path) : path_(path), file_(open_granbeam_file(path)) {
   try {
-    if (h5::exists(file_, "/parameters/provenance")) {
-      h5::Id prov(H5Oopen(file_, "/parameters/provenance", H5P_DEFAULT));
+    if (h5::exists(file_, schema::kProvenance)) {
+      h5::Id prov(H5Oopen(file_, schema::kProvenance, H5P_DEFAULT));
       if (h5::has_attribute(prov, "config_sha256"))
         config_sha256_ = h5::read_string_attribute(prov, "config_sha256");
       if (h5::has_attribute(prov, "git_describe"))
         git_describe_ = h5::read_string_attribute(prov, "git_describe");
     }
-    if (h5::exists(file_, "/checkpoint")) {
-      h5::Id cp(H5Oopen(file_, "/checkpoint", H5P_DEFAULT));
+    if (h5::exists(file_, schema::kCheckpoint)) {
+      h5::Id cp(H5Oopen(file_, schema::kCheckpoint, H5P_DEFAULT));
       if (h5::has_attribute(cp, "status")) status_ = h5::read_string_attribute(cp, "status");
     }
-    if (h5::exists(file_, "/particles/grains/position/value")) {
-      const auto shape = h5::dataset_shape(file_, "/particles/grains/position/value");
+    if (h5::exists(file_, schema::grain_series("position"))) {
+      const auto shape = h5::dataset_shape(file_, schema::grain_series("position"));
       if (shape.size() != 3 || shape[2] != 3)
-        throw std::runtime_error("/particles/grains/position/value is not [frames][N][3]");
+        throw std::runtime_error(
+            fmt::format("{} is not [frames][N][3]", schema::grain_series("position")));
       frames_ = shape[0], particles_ = shape[1];
     }
   } catch (const InputError&) {
@@ -53,7 +55,7 @@ void GranbeamFile::fail(const std::string& what) const {
 std::size_t GranbeamFile::frame_index(long frame) const {
   const long n = static_cast<long>(frames_);
   const long k = frame < 0 ? n + frame : frame;
-  if (frames_ == 0) fail("has no frames (/particles/grains/position/value)");
+  if (frames_ == 0) fail(fmt::format("has no frames ({})", schema::grain_series("position")));
   if (k < 0 || k >= n) fail(fmt::format("frame {} does not exist ({} frames)", frame, frames_));
   return static_cast<std::size_t>(k);
 }
@@ -81,16 +83,15 @@ std::vector<double> GranbeamFile::frame_slab(const std::string& dataset, std::si
 }
 
 std::vector<Vec3> GranbeamFile::positions(long frame) const {
-  return to_vec3(
-      frame_slab("/particles/grains/position/value", frame_index(frame), 3 * particles_));
+  return to_vec3(frame_slab(schema::grain_series("position"), frame_index(frame), 3 * particles_));
 }
 
 std::vector<double> GranbeamFile::radii(long frame) const {
   const std::size_t k = frame_index(frame);
   try {
-    if (h5::exists(file_, "/particles/grains/radius/value"))
-      return frame_slab("/particles/grains/radius/value", k, particles_);
-    return h5::read_doubles(file_, "/particles/grains/radius", {particles_});
+    if (h5::exists(file_, schema::grain_series("radius")))
+      return frame_slab(schema::grain_series("radius"), k, particles_);
+    return h5::read_doubles(file_, schema::join(schema::kGrains, "radius"), {particles_});
   } catch (const InputError&) {
     throw;
   } catch (const std::exception& e) {
@@ -101,27 +102,29 @@ std::vector<double> GranbeamFile::radii(long frame) const {
 double GranbeamFile::frame_time(long frame) const {
   const std::size_t k = frame_index(frame);
   try {
-    return h5::read_doubles(file_, "/particles/grains/position/time", {frames_})[k];
+    return h5::read_doubles(file_, schema::grain_series("position", schema::name::kTime),
+                            {frames_})[k];
   } catch (const std::exception& e) {
     fail(e.what());
   }
 }
 
 std::vector<double> GranbeamFile::frame_times() const {
-  if (frames_ == 0) fail("has no frames (/particles/grains/position/value)");
+  if (frames_ == 0) fail(fmt::format("has no frames ({})", schema::grain_series("position")));
   try {
-    return h5::read_doubles(file_, "/particles/grains/position/time", {frames_});
+    return h5::read_doubles(file_, schema::grain_series("position", schema::name::kTime),
+                            {frames_});
   } catch (const std::exception& e) {
     fail(e.what());
   }
 }
 
 bool GranbeamFile::has_observable(const std::string& name) const {
-  return h5::exists(file_, "/observables/" + name + "/value");
+  return h5::exists(file_, schema::join(schema::observable(name), schema::name::kValue));
 }
 
 Series GranbeamFile::observable(const std::string& name) const {
-  const std::string g = "/observables/" + name;
+  const std::string g = schema::observable(name);
   if (!h5::exists(file_, g)) fail(fmt::format("has no observable {}", g));
   try {
     Series s;
@@ -136,7 +139,7 @@ Series GranbeamFile::observable(const std::string& name) const {
 std::string GranbeamFile::config_value(const std::string& key) const {
   std::string text;
   try {
-    text = h5::read_string_dataset(file_, "/parameters/config_effective");
+    text = h5::read_string_dataset(file_, schema::kConfigEffective);
   } catch (const std::exception& e) {
     fail(e.what());
   }
@@ -147,16 +150,14 @@ std::string GranbeamFile::config_value(const std::string& key) const {
     if (line.rfind(prefix, 0) == 0) return line.substr(prefix.size());
   const std::string beam = beam_config_value(key);
   if (!beam.empty()) return beam;
-  fail(fmt::format(
-      "config key '{}' neither in /parameters/config_effective nor in the stored beam config",
-      key));
+  fail(fmt::format("config key '{}' neither in {} nor in the stored beam config", key,
+                   schema::kConfigEffective));
 }
 
 std::string GranbeamFile::beam_config_value(const std::string& key) const {
-  if (!h5::exists(file_, "/parameters/config_toml")) return "";
+  if (!h5::exists(file_, schema::kConfigToml)) return "";
   try {
-    const toml::table scene =
-        toml::parse(h5::read_string_dataset(file_, "/parameters/config_toml"));
+    const toml::table scene = toml::parse(h5::read_string_dataset(file_, schema::kConfigToml));
     const auto text = scene["stage"]["beam_config"].value<std::string>();
     if (!text) return "";
     const toml::table beam = toml::parse(*text);
@@ -172,9 +173,8 @@ std::string GranbeamFile::beam_config_value(const std::string& key) const {
 
 double GranbeamFile::provenance_number(const std::string& attribute) const {
   try {
-    if (!h5::exists(file_, "/parameters/provenance"))
-      return std::numeric_limits<double>::quiet_NaN();
-    h5::Id prov(H5Oopen(file_, "/parameters/provenance", H5P_DEFAULT));
+    if (!h5::exists(file_, schema::kProvenance)) return std::numeric_limits<double>::quiet_NaN();
+    h5::Id prov(H5Oopen(file_, schema::kProvenance, H5P_DEFAULT));
     if (!h5::has_attribute(prov, attribute)) return std::numeric_limits<double>::quiet_NaN();
     return h5::read_double_attribute(prov, attribute);
   } catch (const std::exception& e) {
@@ -184,8 +184,8 @@ double GranbeamFile::provenance_number(const std::string& attribute) const {
 
 std::string GranbeamFile::provenance_text(const std::string& attribute) const {
   try {
-    if (!h5::exists(file_, "/parameters/provenance")) return "unknown";
-    h5::Id prov(H5Oopen(file_, "/parameters/provenance", H5P_DEFAULT));
+    if (!h5::exists(file_, schema::kProvenance)) return "unknown";
+    h5::Id prov(H5Oopen(file_, schema::kProvenance, H5P_DEFAULT));
     if (!h5::has_attribute(prov, attribute)) return "unknown";
     return h5::read_string_attribute(prov, attribute);
   } catch (const std::exception& e) {
@@ -206,10 +206,11 @@ double GranbeamFile::config_number(const std::string& key) const {
 
 void GranbeamFile::final_planes(std::vector<Vec3>& point, std::vector<Vec3>& normal) const {
   point.clear(), normal.clear();
-  if (!h5::exists(file_, "/checkpoint/walls/planes/point")) return;
+  if (!h5::exists(file_, schema::join(schema::kPlanes, "point"))) return;
   try {
-    point = to_vec3(h5::read_doubles(file_, "/checkpoint/walls/planes/point", {0, 3}));
-    normal = to_vec3(h5::read_doubles(file_, "/checkpoint/walls/planes/normal", {point.size(), 3}));
+    point = to_vec3(h5::read_doubles(file_, schema::join(schema::kPlanes, "point"), {0, 3}));
+    normal = to_vec3(
+        h5::read_doubles(file_, schema::join(schema::kPlanes, "normal"), {point.size(), 3}));
   } catch (const std::exception& e) {
     fail(e.what());
   }
@@ -218,17 +219,22 @@ void GranbeamFile::final_planes(std::vector<Vec3>& point, std::vector<Vec3>& nor
 void GranbeamFile::final_membrane(std::vector<Vec3>& vertex,
                                   std::vector<std::array<std::uint32_t, 3>>& triangle) const {
   vertex.clear(), triangle.clear();
-  if (!h5::exists(file_, "/checkpoint/membrane/position")) return;
+  if (!h5::exists(file_, schema::join(schema::kCheckpointMembrane, "position"))) return;
   try {
-    vertex = to_vec3(h5::read_doubles(file_, "/checkpoint/membrane/position", {0, 3}));
-    const auto nt = h5::dataset_shape(file_, "/checkpoint/membrane/triangles");
-    if (nt.size() != 2 || nt[1] != 3) fail("/checkpoint/membrane/triangles is not [T][3]");
-    const auto t = h5::read_u32s(file_, "/checkpoint/membrane/triangles", {nt[0], 3});
+    vertex = to_vec3(
+        h5::read_doubles(file_, schema::join(schema::kCheckpointMembrane, "position"), {0, 3}));
+    const auto nt =
+        h5::dataset_shape(file_, schema::join(schema::kCheckpointMembrane, "triangles"));
+    if (nt.size() != 2 || nt[1] != 3)
+      fail(fmt::format("{} is not [T][3]", schema::join(schema::kCheckpointMembrane, "triangles")));
+    const auto t =
+        h5::read_u32s(file_, schema::join(schema::kCheckpointMembrane, "triangles"), {nt[0], 3});
     triangle.resize(nt[0]);
     for (std::size_t k = 0; k < nt[0]; ++k) {
       for (int j = 0; j < 3; ++j) {
         if (t[3 * k + j] >= vertex.size())
-          fail("/checkpoint/membrane/triangles index out of range");
+          fail(fmt::format("{} index out of range",
+                           schema::join(schema::kCheckpointMembrane, "triangles")));
         triangle[k][j] = t[3 * k + j];
       }
     }
@@ -242,8 +248,9 @@ void GranbeamFile::final_membrane(std::vector<Vec3>& vertex,
 bool GranbeamFile::membrane_frame(long frame, std::vector<Vec3>& vertex,
                                   std::vector<std::array<std::uint32_t, 3>>& triangle) const {
   vertex.clear(), triangle.clear();
-  const std::string pos = "/particles/membrane/position";
-  if (!h5::exists(file_, pos + "/value") || !h5::exists(file_, "/particles/membrane/triangles"))
+  const std::string pos = schema::join(schema::kMembrane, "position");
+  if (!h5::exists(file_, pos + "/value") ||
+      !h5::exists(file_, schema::join(schema::kMembrane, "triangles")))
     return false;
   const std::size_t k = frame_index(frame);
   try {
@@ -252,17 +259,20 @@ bool GranbeamFile::membrane_frame(long frame, std::vector<Vec3>& vertex,
     if (shape[0] != frames_)
       fail(fmt::format("{}/value has {} frames, the grains {}", pos, shape[0], frames_));
     const auto t_m = h5::read_doubles(file_, pos + "/time", {frames_});
-    const auto t_g = h5::read_doubles(file_, "/particles/grains/position/time", {frames_});
+    const auto t_g =
+        h5::read_doubles(file_, schema::grain_series("position", schema::name::kTime), {frames_});
     if (t_m[k] != t_g[k])
       fail(fmt::format("membrane frame {} is at t = {} s, the grains' at {} s", k, t_m[k], t_g[k]));
     vertex = to_vec3(frame_slab(pos + "/value", k, 3 * shape[1]));
-    const auto nt = h5::dataset_shape(file_, "/particles/membrane/triangles");
-    if (nt.size() != 2 || nt[1] != 3) fail("/particles/membrane/triangles is not [T][3]");
-    const auto t = h5::read_u32s(file_, "/particles/membrane/triangles", {nt[0], 3});
+    const auto nt = h5::dataset_shape(file_, schema::join(schema::kMembrane, "triangles"));
+    if (nt.size() != 2 || nt[1] != 3)
+      fail(fmt::format("{} is not [T][3]", schema::join(schema::kMembrane, "triangles")));
+    const auto t = h5::read_u32s(file_, schema::join(schema::kMembrane, "triangles"), {nt[0], 3});
     triangle.resize(nt[0]);
     for (std::size_t q = 0; q < nt[0]; ++q)
       for (int j = 0; j < 3; ++j) {
-        if (t[3 * q + j] >= vertex.size()) fail("/particles/membrane/triangles index out of range");
+        if (t[3 * q + j] >= vertex.size())
+          fail(fmt::format("{} index out of range", schema::join(schema::kMembrane, "triangles")));
         triangle[q][j] = t[3 * q + j];
       }
   } catch (const InputError&) {

@@ -23,6 +23,7 @@
 #include "analysis/voronoi.hpp"
 #include "analysis/windows.hpp"
 #include "sim/core/error.hpp"
+#include "sim/io/schema.hpp"
 
 using namespace granbeam;
 using namespace granbeam::analysis;
@@ -64,12 +65,14 @@ CurveResult analyse_curve(const GranbeamFile& f, const StressStrainOptions& o) {
   c.epsilon = f.observable("epsilon").value;
   c.sigma = f.observable("sigma").value;
   if (c.epsilon.size() != c.sigma.size())
-    throw InputError(f.path() + ": /observables/epsilon and /observables/sigma differ in length");
+    throw InputError(fmt::format("{}: {} and {} differ in length", f.path(),
+                                 schema::observable("epsilon"), schema::observable("sigma")));
   c.direction.assign(c.epsilon.size(), 1.0);
   if (f.has_observable("loading_direction")) {
     c.direction = f.observable("loading_direction").value;
     if (c.direction.size() != c.epsilon.size())
-      throw InputError(f.path() + ": /observables/loading_direction and epsilon differ in length");
+      throw InputError(fmt::format("{}: {} and epsilon differ in length", f.path(),
+                                   schema::observable("loading_direction")));
   }
   c.branch = static_cast<std::size_t>(
       std::find_if(c.direction.begin(), c.direction.end(), [](double d) { return d < 0.0; }) -
