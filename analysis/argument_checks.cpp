@@ -33,7 +33,7 @@ std::size_t frame_particle_count(const std::string& path) {
   h5::Id f(H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT));
   if (!f.valid()) return 0;
   try {
-    const auto shape = h5::dataset_shape(f, schema::grain_series("position"));
+    const auto shape = h5::dataset_shape(f, schema::grain_series(schema::name::kPosition));
     return shape.size() == 3 ? static_cast<std::size_t>(shape[1]) : 0;
   } catch (const std::exception&) {
     return 0;

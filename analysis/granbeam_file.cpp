@@ -34,11 +34,11 @@ GranbeamFile::GranbeamFile(const std::string& path) : path_(path), file_(open_gr
       h5::Id cp(H5Oopen(file_, schema::kCheckpoint, H5P_DEFAULT));
       if (h5::has_attribute(cp, "status")) status_ = h5::read_string_attribute(cp, "status");
     }
-    if (h5::exists(file_, schema::grain_series("position"))) {
-      const auto shape = h5::dataset_shape(file_, schema::grain_series("position"));
+    if (h5::exists(file_, schema::grain_series(schema::name::kPosition))) {
+      const auto shape = h5::dataset_shape(file_, schema::grain_series(schema::name::kPosition));
       if (shape.size() != 3 || shape[2] != 3)
         throw std::runtime_error(
-            fmt::format("{} is not [frames][N][3]", schema::grain_series("position")));
+            fmt::format("{} is not [frames][N][3]", schema::grain_series(schema::name::kPosition)));
       frames_ = shape[0], particles_ = shape[1];
     }
   } catch (const InputError&) {
@@ -55,7 +55,8 @@ void GranbeamFile::fail(const std::string& what) const {
 std::size_t GranbeamFile::frame_index(long frame) const {
   const long n = static_cast<long>(frames_);
   const long k = frame < 0 ? n + frame : frame;
-  if (frames_ == 0) fail(fmt::format("has no frames ({})", schema::grain_series("position")));
+  if (frames_ == 0)
+    fail(fmt::format("has no frames ({})", schema::grain_series(schema::name::kPosition)));
   if (k < 0 || k >= n) fail(fmt::format("frame {} does not exist ({} frames)", frame, frames_));
   return static_cast<std::size_t>(k);
 }
@@ -83,15 +84,17 @@ std::vector<double> GranbeamFile::frame_slab(const std::string& dataset, std::si
 }
 
 std::vector<Vec3> GranbeamFile::positions(long frame) const {
-  return to_vec3(frame_slab(schema::grain_series("position"), frame_index(frame), 3 * particles_));
+  return to_vec3(frame_slab(schema::grain_series(schema::name::kPosition), frame_index(frame),
+                            3 * particles_));
 }
 
 std::vector<double> GranbeamFile::radii(long frame) const {
   const std::size_t k = frame_index(frame);
   try {
-    if (h5::exists(file_, schema::grain_series("radius")))
-      return frame_slab(schema::grain_series("radius"), k, particles_);
-    return h5::read_doubles(file_, schema::join(schema::kGrains, "radius"), {particles_});
+    if (h5::exists(file_, schema::grain_series(schema::name::kRadius)))
+      return frame_slab(schema::grain_series(schema::name::kRadius), k, particles_);
+    return h5::read_doubles(file_, schema::join(schema::kGrains, schema::name::kRadius),
+                            {particles_});
   } catch (const InputError&) {
     throw;
   } catch (const std::exception& e) {
@@ -102,18 +105,19 @@ std::vector<double> GranbeamFile::radii(long frame) const {
 double GranbeamFile::frame_time(long frame) const {
   const std::size_t k = frame_index(frame);
   try {
-    return h5::read_doubles(file_, schema::grain_series("position", schema::name::kTime),
-                            {frames_})[k];
+    return h5::read_doubles(
+        file_, schema::grain_series(schema::name::kPosition, schema::name::kTime), {frames_})[k];
   } catch (const std::exception& e) {
     fail(e.what());
   }
 }
 
 std::vector<double> GranbeamFile::frame_times() const {
-  if (frames_ == 0) fail(fmt::format("has no frames ({})", schema::grain_series("position")));
+  if (frames_ == 0)
+    fail(fmt::format("has no frames ({})", schema::grain_series(schema::name::kPosition)));
   try {
-    return h5::read_doubles(file_, schema::grain_series("position", schema::name::kTime),
-                            {frames_});
+    return h5::read_doubles(
+        file_, schema::grain_series(schema::name::kPosition, schema::name::kTime), {frames_});
   } catch (const std::exception& e) {
     fail(e.what());
   }
@@ -219,22 +223,24 @@ void GranbeamFile::final_planes(std::vector<Vec3>& point, std::vector<Vec3>& nor
 void GranbeamFile::final_membrane(std::vector<Vec3>& vertex,
                                   std::vector<std::array<std::uint32_t, 3>>& triangle) const {
   vertex.clear(), triangle.clear();
-  if (!h5::exists(file_, schema::join(schema::kCheckpointMembrane, "position"))) return;
+  if (!h5::exists(file_, schema::join(schema::kCheckpointMembrane, schema::name::kPosition)))
+    return;
   try {
-    vertex = to_vec3(
-        h5::read_doubles(file_, schema::join(schema::kCheckpointMembrane, "position"), {0, 3}));
-    const auto nt =
-        h5::dataset_shape(file_, schema::join(schema::kCheckpointMembrane, "triangles"));
+    vertex = to_vec3(h5::read_doubles(
+        file_, schema::join(schema::kCheckpointMembrane, schema::name::kPosition), {0, 3}));
+    const auto nt = h5::dataset_shape(
+        file_, schema::join(schema::kCheckpointMembrane, schema::name::kTriangles));
     if (nt.size() != 2 || nt[1] != 3)
-      fail(fmt::format("{} is not [T][3]", schema::join(schema::kCheckpointMembrane, "triangles")));
-    const auto t =
-        h5::read_u32s(file_, schema::join(schema::kCheckpointMembrane, "triangles"), {nt[0], 3});
+      fail(fmt::format("{} is not [T][3]",
+                       schema::join(schema::kCheckpointMembrane, schema::name::kTriangles)));
+    const auto t = h5::read_u32s(
+        file_, schema::join(schema::kCheckpointMembrane, schema::name::kTriangles), {nt[0], 3});
     triangle.resize(nt[0]);
     for (std::size_t k = 0; k < nt[0]; ++k) {
       for (int j = 0; j < 3; ++j) {
         if (t[3 * k + j] >= vertex.size())
           fail(fmt::format("{} index out of range",
-                           schema::join(schema::kCheckpointMembrane, "triangles")));
+                           schema::join(schema::kCheckpointMembrane, schema::name::kTriangles)));
         triangle[k][j] = t[3 * k + j];
       }
     }
@@ -248,9 +254,9 @@ void GranbeamFile::final_membrane(std::vector<Vec3>& vertex,
 bool GranbeamFile::membrane_frame(long frame, std::vector<Vec3>& vertex,
                                   std::vector<std::array<std::uint32_t, 3>>& triangle) const {
   vertex.clear(), triangle.clear();
-  const std::string pos = schema::join(schema::kMembrane, "position");
+  const std::string pos = schema::join(schema::kMembrane, schema::name::kPosition);
   if (!h5::exists(file_, pos + "/value") ||
-      !h5::exists(file_, schema::join(schema::kMembrane, "triangles")))
+      !h5::exists(file_, schema::join(schema::kMembrane, schema::name::kTriangles)))
     return false;
   const std::size_t k = frame_index(frame);
   try {
@@ -259,20 +265,24 @@ bool GranbeamFile::membrane_frame(long frame, std::vector<Vec3>& vertex,
     if (shape[0] != frames_)
       fail(fmt::format("{}/value has {} frames, the grains {}", pos, shape[0], frames_));
     const auto t_m = h5::read_doubles(file_, pos + "/time", {frames_});
-    const auto t_g =
-        h5::read_doubles(file_, schema::grain_series("position", schema::name::kTime), {frames_});
+    const auto t_g = h5::read_doubles(
+        file_, schema::grain_series(schema::name::kPosition, schema::name::kTime), {frames_});
     if (t_m[k] != t_g[k])
       fail(fmt::format("membrane frame {} is at t = {} s, the grains' at {} s", k, t_m[k], t_g[k]));
     vertex = to_vec3(frame_slab(pos + "/value", k, 3 * shape[1]));
-    const auto nt = h5::dataset_shape(file_, schema::join(schema::kMembrane, "triangles"));
+    const auto nt =
+        h5::dataset_shape(file_, schema::join(schema::kMembrane, schema::name::kTriangles));
     if (nt.size() != 2 || nt[1] != 3)
-      fail(fmt::format("{} is not [T][3]", schema::join(schema::kMembrane, "triangles")));
-    const auto t = h5::read_u32s(file_, schema::join(schema::kMembrane, "triangles"), {nt[0], 3});
+      fail(fmt::format("{} is not [T][3]",
+                       schema::join(schema::kMembrane, schema::name::kTriangles)));
+    const auto t =
+        h5::read_u32s(file_, schema::join(schema::kMembrane, schema::name::kTriangles), {nt[0], 3});
     triangle.resize(nt[0]);
     for (std::size_t q = 0; q < nt[0]; ++q)
       for (int j = 0; j < 3; ++j) {
         if (t[3 * q + j] >= vertex.size())
-          fail(fmt::format("{} index out of range", schema::join(schema::kMembrane, "triangles")));
+          fail(fmt::format("{} index out of range",
+                           schema::join(schema::kMembrane, schema::name::kTriangles)));
         triangle[q][j] = t[3 * q + j];
       }
   } catch (const InputError&) {

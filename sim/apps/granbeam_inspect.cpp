@@ -129,12 +129,13 @@ int rewrite_sidecar(const std::string& path) {
   if (shape.size() != 3) throw InputError(fmt::format("{}: {}value is not [F][N][3]", path, pos));
   layout.particle_count = shape[1];
   layout.times = h5::read_doubles(f, pos + "time", {shape[0]});
-  layout.radius_changes = h5::exists(f, schema::grain_series("radius"));
-  layout.forces = h5::exists(f, schema::grain_series("force"));
-  if (h5::exists(f, schema::membrane_series("position"))) {
-    layout.membrane_vertex_count = h5::dataset_shape(f, schema::membrane_series("position")).at(1);
+  layout.radius_changes = h5::exists(f, schema::grain_series(schema::name::kRadius));
+  layout.forces = h5::exists(f, schema::grain_series(schema::name::kForce));
+  if (h5::exists(f, schema::membrane_series(schema::name::kPosition))) {
+    layout.membrane_vertex_count =
+        h5::dataset_shape(f, schema::membrane_series(schema::name::kPosition)).at(1);
     layout.membrane_triangle_count =
-        h5::dataset_shape(f, schema::join(schema::kMembrane, "triangles")).at(0);
+        h5::dataset_shape(f, schema::join(schema::kMembrane, schema::name::kTriangles)).at(0);
   }
   write_xdmf_sidecar(path + ".xdmf", layout);
   std::printf("wrote %s.xdmf (%zu frames, %zu grains%s)\n", path.c_str(), layout.times.size(),

@@ -34,6 +34,20 @@ inline constexpr const char* kPlanes = "planes";        // contacts/planes, wall
 inline constexpr const char* kCylinders = "cylinders";  // contacts/cylinders, walls/cylinders
 inline constexpr const char* kWalls = "walls";          // /checkpoint/walls
 inline constexpr const char* kRngState = "rng_state";   // /checkpoint/rng_state
+// Datasets (or time series groups) of /particles/grains and /particles/membrane that more than
+// one writer or reader names; /checkpoint/membrane holds its mesh under the same names.
+inline constexpr const char* kPosition = "position";
+inline constexpr const char* kVelocity = "velocity";
+inline constexpr const char* kAngularVelocity = "angular_velocity";
+inline constexpr const char* kForce = "force";          // written with output.forces
+inline constexpr const char* kTorque = "torque";        // written with output.forces
+inline constexpr const char* kRadius = "radius";        // a series when radii change
+inline constexpr const char* kId = "id";                // 0 .. N-1 in row order
+inline constexpr const char* kSpecies = "species";      // the material index
+inline constexpr const char* kTriangles = "triangles";  // [T][3] vertex indices
+inline constexpr const char* kEdges = "edges";          // [E][2] vertex indices
+inline constexpr const char* kFixed = "fixed";          // 0/1 per vertex
+inline constexpr const char* kMass = "mass";            // per vertex
 // The datasets of an H5MD time series group, each with frames along axis 0.
 inline constexpr const char* kStep = "step";
 inline constexpr const char* kTime = "time";

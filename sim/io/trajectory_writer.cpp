@@ -108,31 +108,32 @@ TrajectoryWriter::TrajectoryWriter(const std::string& path, const Simulation& si
   const ParticleArrays& p = sim.state().particles;
   const hsize_t n = p.size();
   particle_count_ = n;
-  position_ = h5::TimeSeries(grains_, "position", {n, 3}, "m");
-  velocity_ = h5::TimeSeries(grains_, "velocity", {n, 3}, "m s-1");
-  angular_velocity_ = h5::TimeSeries(grains_, "angular_velocity", {n, 3}, "rad s-1");
+  position_ = h5::TimeSeries(grains_, schema::name::kPosition, {n, 3}, "m");
+  velocity_ = h5::TimeSeries(grains_, schema::name::kVelocity, {n, 3}, "m s-1");
+  angular_velocity_ = h5::TimeSeries(grains_, schema::name::kAngularVelocity, {n, 3}, "rad s-1");
   if (options_.forces) {
-    force_ = h5::TimeSeries(grains_, "force", {n, 3}, "N");
-    torque_ = h5::TimeSeries(grains_, "torque", {n, 3}, "N m");
+    force_ = h5::TimeSeries(grains_, schema::name::kForce, {n, 3}, "N");
+    torque_ = h5::TimeSeries(grains_, schema::name::kTorque, {n, 3}, "N m");
   }
   if (options_.radius_changes)
-    radius_ = h5::TimeSeries(grains_, "radius", {n}, "m");
+    radius_ = h5::TimeSeries(grains_, schema::name::kRadius, {n}, "m");
   else
-    h5::write_doubles_checked(grains_, "radius", {n}, p.radius.data(), "m");
-  h5::write_u32s_checked(grains_, "id", {n}, p.id.data());
-  h5::write_i32s_checked(grains_, "species", {n}, p.material.data());
+    h5::write_doubles_checked(grains_, schema::name::kRadius, {n}, p.radius.data(), "m");
+  h5::write_u32s_checked(grains_, schema::name::kId, {n}, p.id.data());
+  h5::write_i32s_checked(grains_, schema::name::kSpecies, {n}, p.material.data());
   if (const MembraneState& m = sim.state().membrane; m.size() > 0) {
     // /particles/membrane: vertex frames plus the static mesh (triangles outward oriented).
     membrane_ = h5::create_group(particles, schema::name::kMembrane);
     const hsize_t nv = m.size();
     membrane_vertices_ = nv;
     membrane_triangles_ = m.triangle_count();
-    membrane_position_ = h5::TimeSeries(membrane_, "position", {nv, 3}, "m");
-    membrane_velocity_ = h5::TimeSeries(membrane_, "velocity", {nv, 3}, "m s-1");
-    h5::write_u32s_checked(membrane_, "triangles", {m.triangle_count(), 3}, m.triangles.data());
-    h5::write_u32s_checked(membrane_, "edges", {m.edge_count(), 2}, m.edges.data());
-    h5::write_u32s_checked(membrane_, "fixed", {nv}, m.fixed.data());
-    h5::write_doubles_checked(membrane_, "mass", {nv}, m.mass.data(), "kg");
+    membrane_position_ = h5::TimeSeries(membrane_, schema::name::kPosition, {nv, 3}, "m");
+    membrane_velocity_ = h5::TimeSeries(membrane_, schema::name::kVelocity, {nv, 3}, "m s-1");
+    h5::write_u32s_checked(membrane_, schema::name::kTriangles, {m.triangle_count(), 3},
+                           m.triangles.data());
+    h5::write_u32s_checked(membrane_, schema::name::kEdges, {m.edge_count(), 2}, m.edges.data());
+    h5::write_u32s_checked(membrane_, schema::name::kFixed, {nv}, m.fixed.data());
+    h5::write_doubles_checked(membrane_, schema::name::kMass, {nv}, m.mass.data(), "kg");
   }
   observables_ = h5::create_group(file_, schema::name::kObservables);
 

@@ -71,21 +71,25 @@ std::string xdmf_text(const XdmfLayout& l) {
     out += fmt::format(
         "        <Topology TopologyType=\"Polyvertex\" NumberOfElements=\"{}\">\n          {}\n"
         "        </Topology>\n",
-        n, whole(l, ns, "UInt", 4, schema::join(schema::kGrains, "id")));
+        n, whole(l, ns, "UInt", 4, schema::join(schema::kGrains, schema::name::kId)));
     out += "        <Geometry GeometryType=\"XYZ\">\n          " +
-           slab(l, schema::grain_series("position"), f, 3, n) + "\n        </Geometry>\n";
+           slab(l, schema::grain_series(schema::name::kPosition), f, 3, n) +
+           "\n        </Geometry>\n";
     if (l.radius_changes)
-      attr("radius", "Scalar", slab(l, schema::grain_series("radius"), f, 0, n));
+      attr("radius", "Scalar", slab(l, schema::grain_series(schema::name::kRadius), f, 0, n));
     else
-      attr("radius", "Scalar", whole(l, ns, "Float", 8, schema::join(schema::kGrains, "radius")));
-    attr("velocity", "Vector", slab(l, schema::grain_series("velocity"), f, 3, n));
-    attr("angular_velocity", "Vector", slab(l, schema::grain_series("angular_velocity"), f, 3, n));
+      attr("radius", "Scalar",
+           whole(l, ns, "Float", 8, schema::join(schema::kGrains, schema::name::kRadius)));
+    attr("velocity", "Vector", slab(l, schema::grain_series(schema::name::kVelocity), f, 3, n));
+    attr("angular_velocity", "Vector",
+         slab(l, schema::grain_series(schema::name::kAngularVelocity), f, 3, n));
     if (l.forces) {
-      attr("force", "Vector", slab(l, schema::grain_series("force"), f, 3, n));
-      attr("torque", "Vector", slab(l, schema::grain_series("torque"), f, 3, n));
+      attr("force", "Vector", slab(l, schema::grain_series(schema::name::kForce), f, 3, n));
+      attr("torque", "Vector", slab(l, schema::grain_series(schema::name::kTorque), f, 3, n));
     }
-    attr("species", "Scalar", whole(l, ns, "Int", 4, schema::join(schema::kGrains, "species")));
-    attr("id", "Scalar", whole(l, ns, "UInt", 4, schema::join(schema::kGrains, "id")));
+    attr("species", "Scalar",
+         whole(l, ns, "Int", 4, schema::join(schema::kGrains, schema::name::kSpecies)));
+    attr("id", "Scalar", whole(l, ns, "UInt", 4, schema::join(schema::kGrains, schema::name::kId)));
     out += "      </Grid>\n";
   }
   out += "    </Grid>\n";
@@ -99,10 +103,12 @@ std::string xdmf_text(const XdmfLayout& l) {
           "        </Topology>\n",
           l.membrane_triangle_count,
           whole(l, fmt::format("{} 3", l.membrane_triangle_count), "UInt", 4,
-                schema::join(schema::kMembrane, "triangles")));
+                schema::join(schema::kMembrane, schema::name::kTriangles)));
       out += "        <Geometry GeometryType=\"XYZ\">\n          " +
-             slab(l, schema::membrane_series("position"), f, 3, nv) + "\n        </Geometry>\n";
-      attr("velocity", "Vector", slab(l, schema::membrane_series("velocity"), f, 3, nv));
+             slab(l, schema::membrane_series(schema::name::kPosition), f, 3, nv) +
+             "\n        </Geometry>\n";
+      attr("velocity", "Vector",
+           slab(l, schema::membrane_series(schema::name::kVelocity), f, 3, nv));
       out += "      </Grid>\n";
     }
     out += "    </Grid>\n";

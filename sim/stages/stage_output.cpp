@@ -221,8 +221,8 @@ ContactSnapshots read_snapshots(hid_t file, long long frames) {
 }
 
 long long frames_to_keep(hid_t previous, long long resume_step, long long origin, long long every) {
-  const auto steps =
-      h5::read_i64s(previous, schema::grain_series("position", schema::name::kStep), {0});
+  const auto steps = h5::read_i64s(
+      previous, schema::grain_series(schema::name::kPosition, schema::name::kStep), {0});
   long long keep = 0;
   for (long long s : steps)
     if (s < resume_step || (s == resume_step && (s - origin) % every == 0)) ++keep;
@@ -269,14 +269,16 @@ void rewrite_sidecar(const std::string& path) {
   h5::Id f(open_granbeam_file(path));
   XdmfLayout l;
   l.h5_file = std::filesystem::path(path).filename().string();
-  l.times = h5::read_doubles(f, schema::grain_series("position", schema::name::kTime), {0});
-  l.particle_count = h5::dataset_shape(f, schema::join(schema::kGrains, "id"))[0];
-  l.radius_changes = h5::exists(f, schema::grain_series("radius"));
-  l.forces = h5::exists(f, schema::grain_series("force"));
-  if (h5::exists(f, schema::join(schema::kMembrane, "triangles"))) {
-    l.membrane_vertex_count = h5::dataset_shape(f, schema::join(schema::kMembrane, "mass"))[0];
+  l.times =
+      h5::read_doubles(f, schema::grain_series(schema::name::kPosition, schema::name::kTime), {0});
+  l.particle_count = h5::dataset_shape(f, schema::join(schema::kGrains, schema::name::kId))[0];
+  l.radius_changes = h5::exists(f, schema::grain_series(schema::name::kRadius));
+  l.forces = h5::exists(f, schema::grain_series(schema::name::kForce));
+  if (h5::exists(f, schema::join(schema::kMembrane, schema::name::kTriangles))) {
+    l.membrane_vertex_count =
+        h5::dataset_shape(f, schema::join(schema::kMembrane, schema::name::kMass))[0];
     l.membrane_triangle_count =
-        h5::dataset_shape(f, schema::join(schema::kMembrane, "triangles"))[0];
+        h5::dataset_shape(f, schema::join(schema::kMembrane, schema::name::kTriangles))[0];
   }
   write_xdmf_sidecar(path + ".xdmf", l);
 }
