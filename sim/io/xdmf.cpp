@@ -6,6 +6,8 @@
 
 #include <fmt/format.h>
 
+#include "sim/io/schema.hpp"
+
 namespace granbeam {
 
 namespace {
@@ -69,22 +71,25 @@ std::string xdmf_text(const XdmfLayout& l) {
     out += fmt::format(
         "        <Topology TopologyType=\"Polyvertex\" NumberOfElements=\"{}\">\n          {}\n"
         "        </Topology>\n",
-        n, whole(l, ns, "UInt", 4, "/particles/grains/id"));
+        n, whole(l, ns, "UInt", 4, schema::join(schema::kGrains, schema::name::kId)));
     out += "        <Geometry GeometryType=\"XYZ\">\n          " +
-           slab(l, "/particles/grains/position/value", f, 3, n) + "\n        </Geometry>\n";
+           slab(l, schema::grain_series(schema::name::kPosition), f, 3, n) +
+           "\n        </Geometry>\n";
     if (l.radius_changes)
-      attr("radius", "Scalar", slab(l, "/particles/grains/radius/value", f, 0, n));
+      attr("radius", "Scalar", slab(l, schema::grain_series(schema::name::kRadius), f, 0, n));
     else
-      attr("radius", "Scalar", whole(l, ns, "Float", 8, "/particles/grains/radius"));
-    attr("velocity", "Vector", slab(l, "/particles/grains/velocity/value", f, 3, n));
+      attr("radius", "Scalar",
+           whole(l, ns, "Float", 8, schema::join(schema::kGrains, schema::name::kRadius)));
+    attr("velocity", "Vector", slab(l, schema::grain_series(schema::name::kVelocity), f, 3, n));
     attr("angular_velocity", "Vector",
-         slab(l, "/particles/grains/angular_velocity/value", f, 3, n));
+         slab(l, schema::grain_series(schema::name::kAngularVelocity), f, 3, n));
     if (l.forces) {
-      attr("force", "Vector", slab(l, "/particles/grains/force/value", f, 3, n));
-      attr("torque", "Vector", slab(l, "/particles/grains/torque/value", f, 3, n));
+      attr("force", "Vector", slab(l, schema::grain_series(schema::name::kForce), f, 3, n));
+      attr("torque", "Vector", slab(l, schema::grain_series(schema::name::kTorque), f, 3, n));
     }
-    attr("species", "Scalar", whole(l, ns, "Int", 4, "/particles/grains/species"));
-    attr("id", "Scalar", whole(l, ns, "UInt", 4, "/particles/grains/id"));
+    attr("species", "Scalar",
+         whole(l, ns, "Int", 4, schema::join(schema::kGrains, schema::name::kSpecies)));
+    attr("id", "Scalar", whole(l, ns, "UInt", 4, schema::join(schema::kGrains, schema::name::kId)));
     out += "      </Grid>\n";
   }
   out += "    </Grid>\n";
@@ -98,10 +103,12 @@ std::string xdmf_text(const XdmfLayout& l) {
           "        </Topology>\n",
           l.membrane_triangle_count,
           whole(l, fmt::format("{} 3", l.membrane_triangle_count), "UInt", 4,
-                "/particles/membrane/triangles"));
+                schema::join(schema::kMembrane, schema::name::kTriangles)));
       out += "        <Geometry GeometryType=\"XYZ\">\n          " +
-             slab(l, "/particles/membrane/position/value", f, 3, nv) + "\n        </Geometry>\n";
-      attr("velocity", "Vector", slab(l, "/particles/membrane/velocity/value", f, 3, nv));
+             slab(l, schema::membrane_series(schema::name::kPosition), f, 3, nv) +
+             "\n        </Geometry>\n";
+      attr("velocity", "Vector",
+           slab(l, schema::membrane_series(schema::name::kVelocity), f, 3, nv));
       out += "      </Grid>\n";
     }
     out += "    </Grid>\n";
