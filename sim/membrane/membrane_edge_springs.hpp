@@ -50,7 +50,7 @@ class MembraneEdgeSprings final : public Effect {
     }
     incidence_.update(m.edges, m.size());
     force_.resize(ne);
-    const long long ng = static_cast<long long>(groups), nv = static_cast<long long>(m.size());
+    const long long ng = static_cast<long long>(groups);
 #pragma omp parallel
     {
 #pragma omp for schedule(static)
@@ -64,17 +64,13 @@ class MembraneEdgeSprings final : public Effect {
 #pragma omp single
       for (std::size_t e = groups * W; e < ne; ++e)
         force_[e] = edge_force(m, e, m.edges[2 * e], m.edges[2 * e + 1]);
-        // Vertex a of edge e gets +f_e, vertex b gets -f_e (entries 2e and 2e + 1).
-#pragma omp for schedule(static)
-      for (long long i = 0; i < nv; ++i) {
-        Vec3& f = m.force[static_cast<std::size_t>(i)];
-        for (const std::uint32_t* k = incidence_.begin(i); k != incidence_.end(i); ++k) {
-          if (*k & 1u)
-            f -= force_[*k >> 1];
-          else
-            f += force_[*k >> 1];
-        }
-      }
+      // Vertex a of edge e gets +f_e, vertex b gets -f_e (entries 2e and 2e + 1).
+      incidence_.add_to_vertices(m.force, [&](Vec3& f, std::uint32_t k) {
+        if (k & 1u)
+          f -= force_[k >> 1];
+        else
+          f += force_[k >> 1];
+      });
     }
   }
 

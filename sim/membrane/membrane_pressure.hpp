@@ -51,17 +51,12 @@ class MembranePressure final : public Effect {
     }
     incidence_.update(m.triangles, m.size());
     force_.resize(nt);
-    const long long ntl = static_cast<long long>(nt), nv = static_cast<long long>(m.size());
+    const long long ntl = static_cast<long long>(nt);
 #pragma omp parallel
     {
 #pragma omp for schedule(static)
       for (long long t = 0; t < ntl; ++t) force_[t] = triangle_force(static_cast<std::size_t>(t));
-#pragma omp for schedule(static)
-      for (long long i = 0; i < nv; ++i) {
-        Vec3& f = m.force[static_cast<std::size_t>(i)];
-        for (const std::uint32_t* k = incidence_.begin(i); k != incidence_.end(i); ++k)
-          f += force_[*k / 3];
-      }
+      incidence_.add_to_vertices(m.force, [&](Vec3& f, std::uint32_t k) { f += force_[k / 3]; });
     }
   }
 

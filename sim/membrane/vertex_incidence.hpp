@@ -9,6 +9,8 @@
 #include <cstdint>
 #include <vector>
 
+#include "sim/core/vec3.hpp"
+
 namespace granbeam {
 
 class VertexIncidence {
@@ -29,12 +31,22 @@ class VertexIncidence {
       entry_[fill[ids[k]]++] = static_cast<std::uint32_t>(k);
   }
 
-  // The entries of vertex v: element * S + slot (the slot says which vertex of the element v
-  // is), ascending.
-  const std::uint32_t* begin(std::size_t v) const { return entry_.data() + begin_[v]; }
-  const std::uint32_t* end(std::size_t v) const { return entry_.data() + begin_[v + 1]; }
+  // For every vertex v, add(out[v], k) for each of its entries k = element * S + slot (the slot
+  // says which vertex of the element v is), in ascending k: a worksharing loop over the vertices
+  // (`omp for`), to be reached by every thread of the enclosing parallel region.
+  template <class Add>
+  void add_to_vertices(std::vector<Vec3>& out, Add add) const {
+    const long long nv = static_cast<long long>(begin_.size()) - 1;
+#pragma omp for schedule(static)
+    for (long long v = 0; v < nv; ++v) {
+      Vec3& f = out[static_cast<std::size_t>(v)];
+      for (std::uint32_t k = begin_[v]; k < begin_[v + 1]; ++k) add(f, entry_[k]);
+    }
+  }
 
-  std::size_t allocated_bytes() const { return (begin_.capacity() + entry_.capacity()) * 4; }
+  std::size_t allocated_bytes() const {
+    return (begin_.capacity() + entry_.capacity()) * 4;
+  }
 
  private:
   std::vector<std::uint32_t> begin_, entry_;
