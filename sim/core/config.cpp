@@ -171,8 +171,8 @@ std::pair<std::size_t, std::size_t> ConfigTable::position(const std::string& key
 void ConfigTable::problem(const std::string& key, const std::string& what) const {
   if (!ledger_->problem_keys.insert(key_path(key)).second) return;
   const auto [line, column] = position(key);
-  ledger_->problems.push_back({line, column, ledger_->problems.size(),
-                               fmt::format("{}: key '{}': {}", source_, key_path(key), what)});
+  ledger_->problems.push_back(
+      {line, column, fmt::format("{}: key '{}': {}", source_, key_path(key), what)});
 }
 
 void ConfigTable::problem(const std::string& key, const std::string& what,
@@ -567,10 +567,9 @@ void Config::check() const {
   for (const Unknown& u : unknown_keys(table_, ledger_.used)) {
     const auto near =
         closest_word(last_of(u.path), asked_below(ledger_.asked, parent_of(u.path), nullptr));
-    all.push_back({u.line, u.column, all.size(), unknown_key_line(source_, u, near)});
+    all.push_back({u.line, u.column, unknown_key_line(source_, u, near)});
   }
-  for (const ConfigProblem& p : ledger_.problems)
-    all.push_back({p.line, p.column, all.size(), p.text});
+  for (const ConfigProblem& p : ledger_.problems) all.push_back(p);
   if (!all.empty())
     throw ConfigProblemsError(problem_list(in_file_order(all), source_, "problems"));
 }
@@ -582,15 +581,14 @@ void Config::rethrow_with_typos(const InputError& e) const {
     // Only near misses of keys the reader asked for and did not find.
     const auto near =
         closest_word(last_of(u.path), asked_below(ledger_.asked, parent_of(u.path), &ledger_.used));
-    if (near) all.push_back({u.line, u.column, all.size(), unknown_key_line(source_, u, near)});
+    if (near) all.push_back({u.line, u.column, unknown_key_line(source_, u, near)});
   }
-  for (const ConfigProblem& p : ledger_.problems)
-    all.push_back({p.line, p.column, all.size(), p.text});
+  for (const ConfigProblem& p : ledger_.problems) all.push_back(p);
   if (all.empty()) throw;
   // The check that stopped the reading: at its key's place, or last if it has none.
   const auto* k = dynamic_cast<const ConfigKeyError*>(&e);
-  all.push_back({k ? k->line : std::numeric_limits<std::size_t>::max(), k ? k->column : 0,
-                 all.size(), e.what()});
+  all.push_back(
+      {k ? k->line : std::numeric_limits<std::size_t>::max(), k ? k->column : 0, e.what()});
   throw InputError(problem_list(in_file_order(all), source_, "problems"));
 }
 

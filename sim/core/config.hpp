@@ -45,10 +45,10 @@ struct ConfigKeyError : InputError {
   std::size_t line, column;
 };
 
-// One problem of a config, where it is in the file (line 0 for keys without a position: they
-// come first) and in what order it was met (ties).
+// One problem of a config and where it is in the file (line 0 for keys without a position:
+// they come first; problems at one place keep the order they were met in).
 struct ConfigProblem {
-  std::size_t line = 0, column = 0, order = 0;
+  std::size_t line = 0, column = 0;
   std::string text;
 };
 
