@@ -202,11 +202,12 @@ check-dag:
 # The README shows the quick profile's gallery and the accuracy study from committed copies
 # (figures/out/ is generated): make publish-gallery, make PROFILE=accuracy publish-gallery.
 GALLERY_COPY := docs/gallery/$(PROFILE)
-# A partial sweep's gallery holds its own outputs only (not what a complete make left beside them).
+# The gallery holds the profile's own outputs only: not what a complete make left beside a
+# partial sweep's, nor a `make render` image in the same folder.
 publish-gallery: $(EXPECTED_OUTPUTS)
 	rm -rf $(GALLERY_COPY).tmp && mkdir -p $(GALLERY_COPY).tmp/tables
-	cp $(if $(ONLY_ON),$(filter $(FIGS)/%,$(EXPECTED_OUTPUTS)),$(FIGS)/*.png $(FIGS)/*.pdf $(GALLERY)) $(GALLERY_COPY).tmp/
-	cp $(if $(ONLY_ON),$(filter $(TABLES)/%,$(EXPECTED_OUTPUTS)),$(TABLES)/*.md $(TABLES)/*.tex) $(GALLERY_COPY).tmp/tables/
+	cp $(filter $(FIGS)/%,$(EXPECTED_OUTPUTS)) $(GALLERY_COPY).tmp/
+	cp $(filter $(TABLES)/%,$(EXPECTED_OUTPUTS)) $(GALLERY_COPY).tmp/tables/
 	$(if $(GALLERY),sed -i 's|\.\./\.\./\.\./tables/$(PROFILE)/|tables/|g' $(GALLERY_COPY).tmp/index.html)
 	rm -rf $(GALLERY_COPY) && mv $(GALLERY_COPY).tmp $(GALLERY_COPY)
 

@@ -43,7 +43,7 @@ std::vector<Vec3> centre_relative_displacement(const std::vector<Vec3>& before,
     throw std::invalid_argument("displacement: snapshots differ in particle count");
   std::vector<Vec3> d(after.size());
   for (std::size_t i = 0; i < after.size(); ++i) {
-    const Vec3 u = after[i] - before[i] - centre_motion, rel = after[i] - centre;
+    const Vec3 u = after[i] - before[i] - centre_motion, rel = after[i] - centre - centre_motion;
     const double len = norm(rel);
     const Vec3 e = len > 0.0 ? rel * (1.0 / len) : Vec3{};
     d[i] = {u.x * e.x, u.y * e.y, u.z * e.z};
@@ -61,6 +61,14 @@ Vec3 beam_motion_at(const std::vector<Vec3>& before, const std::vector<Vec3>& af
   if (!(f.density[0] > 0.0))
     throw std::invalid_argument("displacement: no grain within 3 kernel widths of the centre");
   return f.value[0];
+}
+
+Vec3 beam_midspan_centre(const std::vector<Vec3>& position, double length, double width) {
+  double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+  for (const Vec3& p : position)
+    if (std::abs(p.x - 0.5 * length) <= width) lo = std::min(lo, p.z), hi = std::max(hi, p.z);
+  if (!(lo <= hi)) throw std::invalid_argument("displacement: no grain within d_mean of x = L/2");
+  return {0.5 * length, 0.0, 0.5 * (lo + hi)};
 }
 
 NeutralPlane neutral_plane(const std::vector<double>& xi, const std::vector<double>& value,

@@ -21,10 +21,10 @@ CoarseField coarse_grain(const std::vector<Vec3>& position, const std::vector<Ve
                          double width);
 
 // The paper's displacement relative to the beam centre, made relative to the centre's own motion:
-// dr_i = (x_i(t) - x_i(t - dt) - centre_motion) (element-wise *) (x_i(t) - centre) /
-// |x_i(t) - centre|. `centre` is a fixed point (the undeformed beam's midspan, docs/physics.md),
-// `centre_motion` the beam's displacement there (beam_motion_at; zero: the paper's formula as
-// printed).
+// dr_i = (x_i(t) - x_i(t') - u_c) (element-wise *) (x_i(t) - x_c(t)) / |x_i(t) - x_c(t)|, with
+// x_c(t) = centre + u_c. `centre` is the beam's midspan point in the `before` frame
+// (beam_midspan_centre, docs/physics.md), `centre_motion` u_c the beam's displacement there
+// (beam_motion_at; zero: the paper's formula as printed, with a fixed centre).
 std::vector<Vec3> centre_relative_displacement(const std::vector<Vec3>& before,
                                                const std::vector<Vec3>& after, const Vec3& centre,
                                                const Vec3& centre_motion = {});
@@ -34,6 +34,12 @@ std::vector<Vec3> centre_relative_displacement(const std::vector<Vec3>& before,
 // std::invalid_argument when no grain lies within 3 w of the point.
 Vec3 beam_motion_at(const std::vector<Vec3>& before, const std::vector<Vec3>& after,
                     const Vec3& point, double width);
+
+// The beam's midspan point in a frame: x = length / 2, y = 0 (the paper's "(x, y) = (L/2, 0)")
+// and z midway between the lowest and highest grain centre within `width` of x = L/2 (the beam's
+// mid-plane there, wherever the deflection has taken it). Throws std::invalid_argument when no
+// grain lies within `width` of x = L/2.
+Vec3 beam_midspan_centre(const std::vector<Vec3>& position, double length, double width);
 
 // Neutral plane of a displacement field: the per-grain values v_i (the x component of the
 // relative displacement: < 0 towards the centre, compression) are averaged in `bins` bins of the

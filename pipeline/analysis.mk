@@ -48,7 +48,7 @@ FIGURE_NAMES := packing_coordination pair_correlation stress_strain_example heat
   heatmap_protocol_B stiffness_strength_vs_friction force_per_contact displacement_field \
   d2min_snapshots d2min_autocorrelation d2min_vs_local_volume_fraction d2min_vs_height_stress \
   d2min_vs_height_friction d2min_and_phi_vs_stress
-TABLE_NAMES := strength_fit_parameters beam_properties
+TABLE_NAMES := strength_fit_parameters table_I_comparison strength_per_run_vs_paper beam_properties
 GALLERY = $(FIGS)/index.html
 
 # The cases each figure and table holds: the captions of a partial sweep (make ONLY=<filter>,
@@ -68,6 +68,8 @@ HELD_d2min_vs_height_stress = $(ROLE_reference)
 HELD_d2min_vs_height_friction = $(FORCE_CASES)
 HELD_d2min_and_phi_vs_stress = $(foreach g,$(DPHI_GROUPS),$(foreach p,$(PROTOCOLS),$(SWEEP_$(p)_$(g))))
 HELD_strength_fit_parameters = $(HELD_stiffness_strength_vs_friction)
+HELD_table_I_comparison = $(HELD_stiffness_strength_vs_friction)
+HELD_strength_per_run_vs_paper = $(HELD_stiffness_strength_vs_friction)
 HELD_beam_properties = $(CASES)
 include pipeline/only.mk
 
@@ -197,6 +199,16 @@ $(TABLES)/strength_fit_parameters.md $(TABLES)/strength_fit_parameters.tex &: $(
 	$(ANALYZE) strength-table --in $(STRENGTH_FITS) --markdown $(TABLES)/strength_fit_parameters.md \
 	  --latex $(TABLES)/strength_fit_parameters.tex
 	$(call only_note_table,strength_fit_parameters)
+
+# Ours next to the paper's Table I: the fit parameters, and each run's Y_b against the paper's fit
+# at its mu_p (docs/analysis.md, "Comparison with the paper").
+PAPER_TABLE := experiments/paper_table_I.dat
+$(TABLES)/table_I_comparison.md $(TABLES)/table_I_comparison.tex $(TABLES)/strength_per_run_vs_paper.md $(TABLES)/strength_per_run_vs_paper.tex &: $(STRENGTH_FITS) $(PAPER_TABLE) $(ANALYSIS_DEPS) $(ONLY_DEP) | $(ANALYZE_BIN)
+	$(ANALYZE) paper-comparison --in $(STRENGTH_FITS) --paper $(PAPER_TABLE) \
+	  --markdown $(TABLES)/table_I_comparison.md --latex $(TABLES)/table_I_comparison.tex \
+	  --runs-markdown $(TABLES)/strength_per_run_vs_paper.md --runs-latex $(TABLES)/strength_per_run_vs_paper.tex
+	$(call only_note_table,table_I_comparison)
+	$(call only_note_table,strength_per_run_vs_paper)
 
 BEAM_FILES = $(foreach c,$(CASES),$(call run_file,$(c)))
 $(TABLES)/beam_properties.md $(TABLES)/beam_properties.tex &: $(BEAM_FILES) $(ANALYSIS_DEPS) $(ONLY_DEP) | $(ANALYZE_BIN)

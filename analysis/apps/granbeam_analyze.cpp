@@ -17,6 +17,7 @@
 #include "analysis/granbeam_file.hpp"
 #include "analysis/pair_correlation.hpp"
 #include "analysis/pairs.hpp"
+#include "analysis/paper_table.hpp"
 #include "analysis/strength_fit.hpp"
 #include "analysis/stress_strain.hpp"
 #include "analysis/table.hpp"
@@ -471,24 +472,28 @@ int displacement_cmd(const std::string& in, const std::string& out, long ref_fra
   const double d = mean_diameter(r);
   Vec3 lo, hi;
   bounding_box(x1, lo, hi);
-  // The fixed midspan point of the undeformed beam, (L/2, 0, 0) of the mold box
-  // (docs/physics.md); L from the beam config, docs/beam-format.md's default where it is unset.
+  // The beam's midspan point in the reference frame (docs/physics.md): x = L/2, y = 0 and the
+  // mid-height of the grains at x = L/2, wherever the deflection has taken them; L from the beam
+  // config, docs/beam-format.md's default where it is unset.
   double length = optional_number(f, "beam.length");
   const bool length_set = !std::isnan(length);
   if (!length_set) length = 0.40;
-  Vec3 centre{0.5 * length, 0.0, 0.0};
+  Vec3 centre, motion;
   std::string centre_source = length_set ? "" : " (beam.length unset: its default)";
-  Vec3 motion;
   try {
+    centre = beam_midspan_centre(x0, length, d);
     motion = beam_motion_at(x0, x1, centre, d);
   } catch (const std::invalid_argument&) {
-    if (length_set) throw InputError(in + ": no grain within 3 d_mean of (L/2, 0, 0)");
+    if (length_set)
+      throw InputError(
+          in + ": no grain within d_mean of x = L/2 = " + fmt::format("{:.6g}", 0.5 * length) +
+          " m in frame " + std::to_string(ref_frame));
     // Not a beam of the stages (no beam config): the reference frame's bounding-box centre.
     Vec3 rlo, rhi;
     bounding_box(x0, rlo, rhi);
     centre = 0.5 * (rlo + rhi), length = rhi.x - rlo.x;
     centre_source =
-        " (no beam config and no grain near (0.2, 0, 0): the centre of the reference "
+        " (no beam config and no grain near x = 0.2 m: the centre of the reference "
         "frame's bounding box)";
     try {
       motion = beam_motion_at(x0, x1, centre, d);
@@ -525,12 +530,15 @@ int displacement_cmd(const std::string& in, const std::string& out, long ref_fra
   t.note("frame", fmt::format("{} (t = {:.10g} s)", frame, f.frame_time(frame)));
   t.note("kernel", fmt::format("Gaussian, w = d_mean = {:.6g} m, cut at 3w; {} weighted", d,
                                mass_weighted ? "mass" : "number"));
-  t.note("centre", fmt::format("{:.10g} {:.10g} {:.10g} m (L/2, 0, 0), L = {:.6g} m{}", centre.x,
-                               centre.y, centre.z, length, centre_source));
+  t.note("centre",
+         fmt::format("{:.10g} {:.10g} {:.10g} m (the midspan point x_c in the reference frame: "
+                     "L/2, 0, the grains' mid-height at x = L/2), L = {:.6g} m{}",
+                     centre.x, centre.y, centre.z, length, centre_source));
   t.note("centre_motion",
-         fmt::format("{:.6g} {:.6g} {:.6g} m (the beam's coarse-grained displacement at the "
-                     "centre, subtracted from every grain's)",
-                     motion.x, motion.y, motion.z));
+         fmt::format(
+             "{:.6g} {:.6g} {:.6g} m (the beam's coarse-grained displacement at the "
+             "centre, subtracted from every grain's; the direction factor is taken from x_c + u_c)",
+             motion.x, motion.y, motion.z));
   t.note("neutral_plane_xi", np.xi,
          "1 (h / local half thickness where dr_x changes sign, - above; grains with d_mean <= "
          "|x - L/2| <= L/2 - 2 d_mean, 10 bins)");
@@ -1008,6 +1016,30 @@ int strength_table_cmd(const std::vector<std::string>& ins, const std::string& m
   return 0;
 }
 
+int paper_comparison_cmd(const std::vector<std::string>& ins, const std::string& paper_path,
+                         double factor, const std::string& md, const std::string& tex,
+                         const std::string& runs_md, const std::string& runs_tex) {
+  std::vector<DatTable> fits;
+  std::vector<PaperStrengthFit> paper;
+  try {
+    paper = read_paper_table(paper_path);
+    for (const std::string& in : ins) {
+      fits.push_back(read_dat_table(in));
+      if (fits.back().note_text("Y0").empty())
+        throw InputError(in + ": not a friction-fit table (no Y0 line)");
+    }
+  } catch (const std::runtime_error& e) {
+    throw InputError(e.what());
+  }
+  const TextTable f = fit_comparison_table(fits, paper, factor);
+  const TextTable r = run_comparison_table(fits, paper, factor);
+  if (!md.empty()) f.write_markdown(md);
+  if (!tex.empty()) f.write_latex(tex);
+  if (!runs_md.empty()) r.write_markdown(runs_md);
+  if (!runs_tex.empty()) r.write_latex(runs_tex);
+  return 0;
+}
+
 int provenance_cmd(const std::vector<std::string>& ins, const std::string& out) {
   Table t{"provenance",
           {},
@@ -1159,6 +1191,18 @@ int analyze(int argc, char** argv) {
   st->add_option("--in", ins, "friction-fit tables (.dat, with --label)")->required();
   st->add_option("--markdown", md, "table as Markdown");
   st->add_option("--latex", tex, "table as LaTeX");
+  std::string paper_path = "experiments/paper_table_I.dat", runs_md, runs_tex;
+  double factor = 1.5;
+  auto* cmp =
+      app.add_subcommand("paper-comparison", "our Y_b fits and runs next to the paper's Table I");
+  cmp->add_option("--in", ins, "friction-fit tables (.dat, with --label)")->required();
+  cmp->add_option("--paper", paper_path, "the paper's Table I (E_p[MPa] protocol Y0 Yinf a)");
+  cmp->add_option("--factor", factor, "agreement: ours / paper within [1/factor, factor]")
+      ->check(CLI::Range(1.0, 100.0));
+  cmp->add_option("--markdown", md, "fit parameters next to the paper's, as Markdown");
+  cmp->add_option("--latex", tex, "fit parameters next to the paper's, as LaTeX");
+  cmp->add_option("--runs-markdown", runs_md, "each run's Y_b next to the paper's fit, Markdown");
+  cmp->add_option("--runs-latex", runs_tex, "each run's Y_b next to the paper's fit, LaTeX");
   auto* pv = app.add_subcommand("provenance", "config hashes and cost of run files");
   pv->add_option("--in", ins, "HDF5 files")->required();
   pv->add_option("--out", out, "one row per file")->required();
@@ -1231,6 +1275,8 @@ int analyze(int argc, char** argv) {
   if (dw->parsed()) return d2min_windows_cmd(in, wo, sso);
   if (bp->parsed()) return beam_properties_cmd(ins, out, md, tex, sso);
   if (st->parsed()) return strength_table_cmd(ins, md, tex);
+  if (cmp->parsed())
+    return paper_comparison_cmd(ins, paper_path, factor, md, tex, runs_md, runs_tex);
   if (pv->parsed()) return provenance_cmd(ins, out);
   return displacement_cmd(in, out, ref_frame, frame, spacing, mass, at_sigma, increment);
 }

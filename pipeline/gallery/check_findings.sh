@@ -12,6 +12,7 @@
 #   SCATTER_Y (0.20: Y_b, 18% between two seeds of the smoke beam)
 #   SCATTER_Z (0.02: z, +1% on the quick beam, 2.8% on the smoke beam)
 #   NEUTRAL_TOL (0.1: half a height bin of the neutral-plane profile, in h / half thickness)
+#   PAPER_TABLE_FILE (experiments/paper_table_I.dat: the paper's Table I, read from the repository root)
 set -eu
 res=${1:?usage: check_findings.sh RESULTS_DIR}
 se=${SCATTER_E:-0.10}
@@ -107,14 +108,9 @@ finding() {
 }
 
 # The paper's Table I (tab:expFitParams): E_p [MPa], protocol, Y0 [kPa], Yinf [kPa], a.
-PAPER_TABLE="5 A 18.31 35.78 251.52
-5 B 36.01 37.64 2.53
-10 A 23.17 46.92 13.92
-10 B 40.63 49.31 5.31
-50 A 18.89 81.58 9.27
-50 B 29.14 95.63 3.98
-100 A 20.63 96.15 6.67
-100 B 35.65 119.41 2.85"
+paper_file=${PAPER_TABLE_FILE:-experiments/paper_table_I.dat}
+[ -f "$paper_file" ] || broken "missing $paper_file (the paper's Table I)"
+PAPER_TABLE=$(awk '!/^#/ && NF' "$paper_file")
 
 finding "1. Protocol A: E_b falls with mu_p for mu_p >= 0.3" "$res/beam_properties_A.dat" 3 6 0.3 $se fall 1e6 MPa E_b
 finding "2. Protocol B: E_b does not depend on mu_p (flat within the seed scatter)" "$res/beam_properties_B.dat" 3 6 -1 $se flat 1e6 MPa E_b

@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <random>
+#include <stdexcept>
 
 #include "analysis/coarse_grain.hpp"
 
@@ -112,4 +113,41 @@ TEST(AnalysisCoarseGrain, NeutralPlane_IsWhereTheProfileChangesSign) {
   const NeutralPlane r = neutral_plane(xi, v, std::vector<std::uint8_t>(xi.size(), 1), 10);
   EXPECT_TRUE(std::isnan(r.xi));
   EXPECT_EQ(r.crossings, 1);
+}
+
+TEST(AnalysisCoarseGrain, MidspanCentre_IsTheMidHeightOfTheGrainsAtHalfLength_WhereverTheBeamSank) {
+  // A beam 20 long and 4 high that has sunk by 5, more than its half height: the midspan point is
+  // (L/2, 0, -5), not the undeformed beam's (L/2, 0, 0), which lies outside it.
+  std::vector<Vec3> x;
+  for (int i = 0; i <= 40; ++i)
+    for (int j = -2; j <= 2; ++j)
+      for (int k = -4; k <= 4; ++k) x.push_back({0.5 * i, 0.5 * j, 0.5 * k - 5.0});
+  const Vec3 c = beam_midspan_centre(x, 20.0, 0.5);
+  EXPECT_EQ(c.x, 10.0);
+  EXPECT_EQ(c.y, 0.0);
+  EXPECT_NEAR(c.z, -5.0, 1e-15);
+  EXPECT_THROW(beam_motion_at(x, x, {10.0, 0.0, 0.0}, 0.5), std::invalid_argument);
+  EXPECT_THROW(beam_midspan_centre(x, 50.0, 0.5), std::invalid_argument);
+}
+
+TEST(AnalysisCoarseGrain, CompressionAboutAMovingCentre_IsMeasuredFromWhereTheCentreWent) {
+  // x -> c + s + 0.99 (x - c) for a beam that has sunk below z = 0: the centre is found in the
+  // reference frame, its motion is s, and every grain's relative displacement is
+  // -0.01 (x - c)_k (x' - c - s)_k / |x' - c - s|, the compression seen from the moved centre.
+  std::vector<Vec3> before, after;
+  for (int i = 0; i <= 40; ++i)
+    for (int j = -2; j <= 2; ++j)
+      for (int k = -4; k <= 4; ++k) before.push_back({0.5 * i, 0.5 * j, 0.5 * k - 3.0});
+  const Vec3 c = beam_midspan_centre(before, 20.0, 0.5), s{0.0, 0.0, -1.5};
+  for (const Vec3& p : before) after.push_back(c + s + (p - c) * 0.99);
+  const Vec3 motion = beam_motion_at(before, after, c, 0.5);
+  EXPECT_NEAR(norm(motion - s), 0.0, 1e-13);
+  const auto d = centre_relative_displacement(before, after, c, motion);
+  for (std::size_t i = 0; i < d.size(); ++i) {
+    const Vec3 rel = after[i] - c - s, u = (before[i] - c) * -0.01;
+    const double len = norm(rel);
+    if (len == 0.0) continue;
+    EXPECT_NEAR(d[i].x, u.x * rel.x / len, 1e-12);
+    EXPECT_NEAR(d[i].z, u.z * rel.z / len, 1e-12);
+  }
 }
