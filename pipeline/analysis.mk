@@ -234,6 +234,6 @@ gallery: $(GALLERY)
 # complete make left in $(RESULTS) are not looked at).
 check-findings: $(FINDINGS_INPUTS)
 	$(if $(ONLY_ON),@echo 'check-findings: $(ONLY_SUMMARY)'; d=$$(mktemp -d) && trap 'rm -rf "$$d"' EXIT && \
-	  ln -s $(abspath $^) "$$d"/ && sh pipeline/gallery/check_findings.sh "$$d",sh pipeline/gallery/check_findings.sh $(RESULTS))
+	  ln -s $(abspath $^) "$$d"/ && PARTIAL=1 sh pipeline/gallery/check_findings.sh "$$d",sh pipeline/gallery/check_findings.sh $(RESULTS))
 clean-figures:
 	rm -rf $(RESULTS) $(FIGS) $(TABLES)

@@ -12,6 +12,8 @@
 #   SCATTER_Y (0.20: Y_b, 18% between two seeds of the smoke beam)
 #   SCATTER_Z (0.02: z, +1% on the quick beam, 2.8% on the smoke beam)
 #   NEUTRAL_TOL (0.1: half a height bin of the neutral-plane profile, in h / half thickness)
+#   AGREE_FACTOR (1.5: a run's Y_b agrees with the paper's fit within this factor either way)
+#   PARTIAL (0; 1: a partial sweep, make ONLY=..., whose absent tables leave findings NOT RESOLVED)
 #   PAPER_TABLE_FILE (experiments/paper_table_I.dat: the paper's Table I, read from the repository root)
 set -eu
 res=${1:?usage: check_findings.sh RESULTS_DIR}
@@ -19,6 +21,7 @@ se=${SCATTER_E:-0.10}
 sy=${SCATTER_Y:-0.20}
 sz=${SCATTER_Z:-0.02}
 ntol=${NEUTRAL_TOL:-0.1}
+factor=${AGREE_FACTOR:-1.5}
 
 broken() { echo "check-findings: $*" >&2; exit 2; }
 
@@ -39,20 +42,32 @@ note() { # file key
   echo "$v"
 }
 
-for p in A B; do check_table "$res/beam_properties_$p.dat" 11; done
+# A partial sweep (PARTIAL=1: make ONLY=...) makes only some tables: a finding whose tables it does
+# not make is NOT RESOLVED and says so; in a complete sweep a missing table is a broken analysis.
+partial=${PARTIAL:-0}
+have() { # file: 0 when present, 1 when absent in a partial sweep, else broken
+  [ -f "$1" ] && return 0
+  [ "$partial" = 1 ] || broken "missing $1 (make it first)"
+  return 1
+}
+not_here() { echo "    => NOT RESOLVED (not in this partial sweep: $1)"; }
+for p in A B; do if have "$res/beam_properties_$p.dat"; then check_table "$res/beam_properties_$p.dat" 11; fi; done
 coord=$(ls "$res"/coordination_*.dat 2>/dev/null || true)
-[ -n "$coord" ] || broken "no $res/coordination_*.dat (make it first)"
+[ -n "$coord" ] || [ "$partial" = 1 ] || broken "no $res/coordination_*.dat (make it first)"
 for f in $coord; do check_table "$f" 9; done
 fits=$(ls "$res"/friction_fit_*.dat 2>/dev/null | grep -v '_curve\.dat$' || true)
-[ -n "$fits" ] || broken "no $res/friction_fit_<protocol>_<group>.dat (make it first)"
-for s in low high; do [ -f "$res/displacement_$s.dat" ] || broken "missing $res/displacement_$s.dat (make it first)"; done
+[ -n "$fits" ] || [ "$partial" = 1 ] || broken "no $res/friction_fit_<protocol>_<group>.dat (make it first)"
+disp=1
+for s in low high; do have "$res/displacement_$s.dat" || disp=0; done
 # Every header line read below, checked here (a failure inside a later pipeline would be lost).
 for f in $fits; do
   for k in E_p label Y0 Y0_stderr Yinf Yinf_stderr a a_stderr a_lower_bound; do note "$f" $k > /dev/null; done
 done
-for s in low high; do
-  for k in neutral_plane_xi neutral_plane_crossings sigma; do note "$res/displacement_$s.dat" $k > /dev/null; done
-done
+if [ $disp = 1 ]; then
+  for s in low high; do
+    for k in neutral_plane_xi neutral_plane_crossings sigma; do note "$res/displacement_$s.dat" $k > /dev/null; done
+  done
+fi
 
 # Trend of column y against column x per value of column g, rows with x >= xmin and finite values:
 # prints "g n xmin xmax mean change sigma line(xmin) spread", change = LS slope x (xmax - xmin),
@@ -112,10 +127,15 @@ paper_file=${PAPER_TABLE_FILE:-experiments/paper_table_I.dat}
 [ -f "$paper_file" ] || broken "missing $paper_file (the paper's Table I)"
 PAPER_TABLE=$(awk '!/^#/ && NF' "$paper_file")
 
-finding "1. Protocol A: E_b falls with mu_p for mu_p >= 0.3" "$res/beam_properties_A.dat" 3 6 0.3 $se fall 1e6 MPa E_b
-finding "2. Protocol B: E_b does not depend on mu_p (flat within the seed scatter)" "$res/beam_properties_B.dat" 3 6 -1 $se flat 1e6 MPa E_b
+t1="1. Protocol A: E_b falls with mu_p for mu_p >= 0.3"
+if [ -f "$res/beam_properties_A.dat" ]; then finding "$t1" "$res/beam_properties_A.dat" 3 6 0.3 $se fall 1e6 MPa E_b
+else echo "$t1"; not_here "no protocol A runs"; fi
+t2="2. Protocol B: E_b does not depend on mu_p (flat within the seed scatter)"
+if [ -f "$res/beam_properties_B.dat" ]; then finding "$t2" "$res/beam_properties_B.dat" 3 6 -1 $se flat 1e6 MPa E_b
+else echo "$t2"; not_here "no protocol B runs"; fi
 
 echo "3. Protocol B: Y_b rises with mu_p, against the paper's Table I (its fit over the same mu_p range)"
+if [ -f "$res/beam_properties_B.dat" ]; then
 lines=$(trend "$res/beam_properties_B.dat" 1 3 8 -1 $sy)
 echo "$lines" | while read -r g n lo hi m ch sg l0 sp sk; do
   [ -n "$g" ] || continue
@@ -133,9 +153,11 @@ echo "$lines" | while read -r g n lo hi m ch sg l0 sp sk; do
         (sg == "nan" || l0 == 0 ? "n/a" : sprintf("%.0f%%", 200 * sg / l0)), paper, cmp, vd }'
 done
 echo "$lines" | while read -r g n lo hi m ch sg l0 sp sk; do [ -n "$g" ] && verdict_of rise $ch $sg $n; done | overall | sed 's/^/    => /'
+else not_here "no protocol B runs"; fi
 
 # Coordination tables: column 1 the varied preparation key, 2 mu_init, 5 z.
 echo "4. z falls with mu_init (at each phi_init and dp), between the hard-sphere bounds 2D = 6 (mu = 0) and D + 1 = 4 (mu -> inf)"
+if [ -n "$coord" ]; then
 all=$(for f in $coord; do s=$(basename "$f" .dat); s=${s#coordination_}; s=${s%_*}
         awk -v s=$s '!/^#/ && NF { print s ":" $1, $2, $5 }' "$f"; done)
 zl=$(echo "$all" | awk -v s=$sz '{ k = $1; n[k]++; X[k, n[k]] = $2; Y[k, n[k]] = $3 }
@@ -157,8 +179,10 @@ done
 echo "$zl" | while read -r k n lo hi m ch sg zlo zhi; do [ -n "$k" ] && verdict_of fall $ch $sg $n; done | overall | sed 's/^/    => /'
 echo "$all" | awk '{ n++; if ($3 >= 4 && $3 <= 6) ok++; if (!m || $3 < lo) lo = $3; if (!m || $3 > hi) hi = $3; m = 1 }
   END { printf "    range: %d packings, z in [%.4g, %.4g]; %d of %d within [4, 6]\n", n, lo, hi, ok, n }'
+else not_here "no packing studies"; fi
 
 echo "5. The neutral plane (sign change of the x displacement relative to the centre) shifts towards the top"
+if [ $disp = 1 ]; then
 xl=$(note "$res/displacement_low.dat" neutral_plane_xi); xh=$(note "$res/displacement_high.dat" neutral_plane_xi)
 cl=$(note "$res/displacement_low.dat" neutral_plane_crossings); ch=$(note "$res/displacement_high.dat" neutral_plane_crossings)
 sl=$(note "$res/displacement_low.dat" sigma); sh=$(note "$res/displacement_high.dat" sigma)
@@ -170,8 +194,10 @@ awk -v xl=$xl -v xh=$xh -v cl=$cl -v ch=$ch -v sl=$sl -v sh=$sh -v t=$ntol 'BEGI
   else { d = xh - xl; v = (d > t) ? "HOLDS" : (d < -t) ? "FAILS (it moves towards the bottom)" : "NOT RESOLVED (shift within half a height bin)"
     printf "    shift %+.3f (tolerance %.2f)\n", d, t }
   print "    => " v }'
+else not_here "the reference case's displacement tables are not made"; fi
 
 echo "6. Table I: Y_b(mu_p) = (Y0 - Yinf) exp(-a mu_p) + Yinf, ours next to the paper's (ratio ours / paper; agree: the paper's value within 2 of our standard errors)"
+if [ -n "$fits" ]; then
 printf "    %-5s %-3s %-30s %-30s %-26s\n" "E_p" "pr" "Y0 kPa: ours | paper | ratio" "Yinf kPa: ours | paper | ratio" "a: ours | paper | ratio"
 rows=$(for f in $fits; do
   e=$(note "$f" E_p); l=$(note "$f" label); st=$(awk '/^# fit_status = / { sub(/^# fit_status = /, ""); print; exit }' "$f")
@@ -190,3 +216,18 @@ echo "$rows" | awk -v P="$PAPER_TABLE" 'BEGIN { n = split(P, L, "\n"); for (i = 
     printf "    %-5g %-3s %-30s %-30s %-26s%s\n", ep, $2, cell($3, $4, (k in y0 ? y0[k] : ""), 1e3), cell($5, $6, (k in yi ? yi[k] : ""), 1e3), a_cell, (st != "ok" ? "  (fit: " st ")" : "") }
   END { printf "    %d parameters agree, %d differ, %d not comparable (no fit, no error or no paper value)\n", cnt["agree"], cnt["differ"], cnt["na"]
     print "    => " (cnt["differ"] ? "FAILS (" cnt["differ"] " parameters differ by more than 2 standard errors)" : cnt["na"] ? "NOT RESOLVED (" cnt["na"] " parameters not comparable)" : "HOLDS") }'
+else not_here "no friction fits"; fi
+
+echo "7. Each run's Y_b against the paper's Table I fit at its E_p, protocol and mu_p (agree: within a factor $factor)"
+if [ -n "$fits" ]; then
+for f in $fits; do e=$(note "$f" E_p); l=$(note "$f" label); awk -v e=$e -v l=$l '!/^#/ && NF { print e, l, $1, $3 }' "$f"; done |
+  sort -g -k1,1 -k2,2 -k3,3 | awk -v P="$PAPER_TABLE" -v fa=$factor '
+  BEGIN { n = split(P, L, "\n"); for (i = 1; i <= n; i++) { split(L[i], w, " "); k = w[1] "_" w[2]; y0[k] = w[3]; yi[k] = w[4]; ra[k] = w[5] } }
+  { k = ($1 / 1e6) "_" $2
+    if ($4 == "NaN" || !(k in ra)) { na++; printf "    E_p = %g MPa, %s, mu_p %g: Y_b %s, paper n/a\n", $1 / 1e6, $2, $3, ($4 == "NaN" ? "n/a" : sprintf("%.1f kPa", $4 / 1e3)); next }
+    p = (y0[k] - yi[k]) * exp(-ra[k] * $3) + yi[k]; r = $4 / 1e3 / p
+    ok = (r <= fa && r >= 1 / fa); if (ok) in_++; else out++
+    printf "    E_p = %g MPa, %s, mu_p %g: Y_b %.1f kPa, paper'"'"'s fit %.1f kPa, ratio %.2f%s\n", $1 / 1e6, $2, $3, $4 / 1e3, p, r, (ok ? "" : " (outside)") }
+  END { printf "    %d of %d runs within %gx, %d outside, %d not comparable\n", in_, in_ + out + na, fa, out, na
+    print "    => " (out ? "FAILS (" out " runs outside " fa "x)" : in_ ? (na ? "HOLDS for " in_ " runs (" na " not comparable)" : "HOLDS") : "NOT RESOLVED (no comparable run)") }'
+else not_here "no friction fits"; fi

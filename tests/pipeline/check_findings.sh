@@ -40,12 +40,14 @@ write_tables() {
     printf '# granbeam-analyze displacement (synthetic)\n# neutral_plane_xi = %s 1\n# neutral_plane_crossings = 1 sign changes\n# sigma = %s Pa\n# columns: 1:x[m]\n0 0 0 0 0 0 1\n' \
       "$xi" "$sig" > "$res/displacement_$n.dat"
   done
-  # friction fits: the paper's Table I parameters with 5% standard errors.
+  # friction fits: the paper's Table I parameters with 5% standard errors; runs at mu_p 0.3 and
+  # 1.2 with Y_b on the paper's fit.
   for row in "10 A 23.17 46.92 13.92" "10 B 40.63 49.31 5.31" "100 A 20.63 96.15 6.67" "100 B 35.65 119.41 2.85"; do
     set -- $row
-    printf '# label = %s\n# E_p = %g Pa\n# fit_status = ok\n# Y0 = %g Pa\n# Y0_stderr = %g Pa\n# Yinf = %g Pa\n# Yinf_stderr = %g Pa\n# a = %g 1\n# a_stderr = %g 1\n# a_lower_bound = NaN 1\n0.3 1 2 3\n' \
-      $2 $(($1 * 1000000)) $(awk -v v=$3 'BEGIN { print v * 1e3, v * 50 }') $(awk -v v=$4 'BEGIN { print v * 1e3, v * 50 }') $5 $(awk -v v=$5 'BEGIN { print v * 0.05 }') \
-      > "$res/friction_fit_$2_E$1.dat"
+    { printf '# label = %s\n# E_p = %g Pa\n# fit_status = ok\n# Y0 = %g Pa\n# Y0_stderr = %g Pa\n# Yinf = %g Pa\n# Yinf_stderr = %g Pa\n# a = %g 1\n# a_stderr = %g 1\n# a_lower_bound = NaN 1\n' \
+      $2 $(($1 * 1000000)) $(awk -v v=$3 'BEGIN { print v * 1e3, v * 50 }') $(awk -v v=$4 'BEGIN { print v * 1e3, v * 50 }') $5 $(awk -v v=$5 'BEGIN { print v * 0.05 }')
+      awk -v y0=$3 -v yi=$4 -v a=$5 'BEGIN { for (m = 0.3; m < 1.3; m += 0.9) printf "%g 1e6 %.6g %.6g\n", m, ((y0 - yi) * exp(-a * m) + yi) * 1e3, ((y0 - yi) * exp(-a * m) + yi) * 1e3 }'
+    } > "$res/friction_fit_$2_E$1.dat"
     echo "0 1" > "$res/friction_fit_$2_E$1_curve.dat"
   done
 }
@@ -55,7 +57,7 @@ verdict() { # output, finding number: its "=>" line
 
 write_tables
 out=$(SCATTER_Y=0.01 sh $script "$res" 2>&1) || { fail "exit $? on complete tables:"; echo "$out"; }
-for k in 1 2 3 4 5 6; do
+for k in 1 2 3 4 5 6 7; do
   verdict "$out" $k | grep -q "=> HOLDS" || { fail "finding $k does not hold on tables built to it:"; echo "$out"; }
 done
 # Finding 3 against the paper: at E_p = 100 MPa the paper's fit rises by 39% from mu_p 0.3 to
@@ -88,6 +90,27 @@ sed -i 's/^# Yinf = .*/# Yinf = 59705 Pa/' "$res/friction_fit_B_E100.dat"
 out=$(sh $script "$res" 2>&1)
 verdict "$out" 6 | grep -q "=> FAILS" || { fail "Yinf at half the paper's passes:"; echo "$out"; }
 echo "$out" | grep -E '^ +100 +B ' | grep -q "59.7+-6 | 119.41 | 0.50" || { fail "Table I ratio 0.50 not printed:"; echo "$out"; }
+
+awk '!/^#/ && $1 == 1.2 { $3 = 1.6 * $3 } { print }' "$res/friction_fit_A_E100.dat" > "$tmp/f" && cp "$tmp/f" "$res/friction_fit_A_E100.dat"
+out=$(sh $script "$res" 2>&1)
+verdict "$out" 7 | grep -q "=> FAILS (1 runs outside 1.5x)" || { fail "a run at 1.6x the paper's fit passes:"; echo "$out"; }
+echo "$out" | grep -q "E_p = 100 MPa, A, mu_p 1.2: Y_b 153.8 kPa, paper's fit 96.1 kPa, ratio 1.60 (outside)" ||
+  { fail "the run at 1.6x is not printed with its ratio:"; echo "$out"; }
+
+# A partial sweep (PARTIAL=1) without protocol B and the packing studies: those findings are not
+# resolved, the others are judged, exit 0; the same tables in a complete sweep exit 2.
+write_tables
+rm "$res/beam_properties_B.dat" "$res"/coordination_*.dat "$res"/friction_fit_B_*
+rc=0; out=$(PARTIAL=1 SCATTER_Y=0.01 sh $script "$res" 2>&1) || rc=$?
+[ $rc -eq 0 ] || { fail "partial sweep: exit $rc"; echo "$out"; }
+for k in 2 3 4; do
+  verdict "$out" $k | grep -q "NOT RESOLVED (not in this partial sweep" || { fail "partial sweep: finding $k:"; echo "$out"; }
+done
+for k in 1 5 6 7; do
+  verdict "$out" $k | grep -q "=> HOLDS" || { fail "partial sweep: finding $k does not hold:"; echo "$out"; }
+done
+rc=0; sh $script "$res" > /dev/null 2>&1 || rc=$?
+[ $rc -eq 2 ] || fail "complete sweep without beam_properties_B.dat: exit $rc, expected 2"
 
 # Broken analyses exit 2: a missing table, a row with a column missing, a field that is no number.
 write_tables
