@@ -53,7 +53,7 @@ ANALYZE = $(LAUNCH) $(BIN)/granbeam-analyze
 
 .PHONY: all deps build test test-unit test-validation test-slurm bench bench-deps bench-effects \
   bench-beam clean format runs packings jams bends status cost deps-slurm check-dag accuracy \
-  publish-gallery deps-viz test-paraview test-browser check-gallery render
+  publish-gallery archive-cases deps-viz test-paraview test-browser check-gallery render
 # The default goal; its prerequisites (every run, figure, table and the gallery) follow the
 # included fragments below.
 all:
@@ -203,13 +203,25 @@ check-dag:
 # (figures/out/ is generated): make publish-gallery, make PROFILE=accuracy publish-gallery.
 GALLERY_COPY := docs/gallery/$(PROFILE)
 # The gallery holds the profile's own outputs only: not what a complete make left beside a
-# partial sweep's, nor a `make render` image in the same folder.
+# partial sweep's, nor a `make render` image in the same folder; the archived cases (make
+# archive-cases) stay.
 publish-gallery: $(EXPECTED_OUTPUTS)
 	rm -rf $(GALLERY_COPY).tmp && mkdir -p $(GALLERY_COPY).tmp/tables
 	cp $(filter $(FIGS)/%,$(EXPECTED_OUTPUTS)) $(GALLERY_COPY).tmp/
 	cp $(filter $(TABLES)/%,$(EXPECTED_OUTPUTS)) $(GALLERY_COPY).tmp/tables/
 	$(if $(GALLERY),sed -i 's|\.\./\.\./\.\./tables/$(PROFILE)/|tables/|g' $(GALLERY_COPY).tmp/index.html)
+	if [ -d $(GALLERY_COPY)/cases ]; then cp -a $(GALLERY_COPY)/cases $(GALLERY_COPY).tmp/cases; fi
 	rm -rf $(GALLERY_COPY) && mv $(GALLERY_COPY).tmp $(GALLERY_COPY)
+
+# The small results of every finished bend of the profile (pipeline/archive_case.sh) under
+# docs/gallery/<profile>/cases/<case>/, for committing as each case completes: a case whose
+# archive is absent or older than its bending.h5 is archived. Run files are looked at, never
+# made: no stage runs.
+ARCHIVE_DIR := docs/gallery/$(PROFILE)/cases
+archive-cases: | $(ANALYZE_BIN)
+	@for c in $(CASES_BEND); do f=$(RUNS)/$$c/bending.h5; [ -f $$f ] || continue; \
+	  [ $(ARCHIVE_DIR)/$$c/beam_properties.dat -nt $$f ] && continue; \
+	  pipeline/archive_case.sh "$(ANALYZE)" $(RUNS) $$c $(ARCHIVE_DIR) || exit $$?; done
 
 # make print-VAR: the value of a pipeline variable (e.g. print-CASES, print-ROLE_reference).
 print-%:
