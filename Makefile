@@ -156,6 +156,8 @@ NON_PIPELINE_GOALS := deps build test test-unit test-validation test-slurm deps-
   check-gallery render
 PIPELINE_GOALS := $(filter-out $(NON_PIPELINE_GOALS),$(or $(MAKECMDGOALS),all))
 CASES_MK := $(RUNS)/cases.mk
+# make status and make cost read the DAG and the run files only: no build for them.
+DAG_READ_ONLY ?= $(if $(filter-out status cost,$(PIPELINE_GOALS)),,1)
 SWEEP_CMD = $(BIN)/granbeam-sweep --profile $(PROFILE_DIR) --runs $(RUNS) --makefile $(CASES_MK)
 ifneq ($(PIPELINE_GOALS),)
 ifeq ($(wildcard $(PROFILE_DIR)/sweep.toml),)
@@ -173,7 +175,10 @@ include pipeline/analysis.mk
 endif
 endif
 
-$(CASES_MK): $(wildcard $(PROFILE_DIR)/*.toml) $(BIN)/granbeam-sweep
+# A make that only reads the DAG (make status, make cost and its inner make -pq: DAG_READ_ONLY=1)
+# leaves the build alone: make remakes an included makefile even under -q, and a source newer
+# than an existing sweep binary would otherwise start a build there.
+$(CASES_MK): $(wildcard $(PROFILE_DIR)/*.toml) $(if $(and $(DAG_READ_ONLY),$(wildcard $(BIN)/granbeam-sweep)),,$(BIN)/granbeam-sweep)
 	$(SWEEP_CMD)
 # A deleted stage config is written again (the sweep rewrites every missing one).
 $(RUNS)/configs/%.toml:
@@ -247,7 +252,7 @@ status:
 	  "$(LINKED_FILES)" "$(addprefix $(FIGS)/,$(addsuffix .pdf,$(FIGURE_NAMES)))" \
 	  "$(addprefix $(TABLES)/,$(addsuffix .md,$(TABLE_NAMES)))"$(if $(ONLY_ON), '$(ONLY_SUMMARY)')
 
-cost: | $(BIN)/granbeam-inspect
+cost: | $(if $(wildcard $(BIN)/granbeam-inspect),,$(BIN)/granbeam-inspect)
 	@pipeline/cost.sh "$(PROFILE)" $(BIN)/granbeam-inspect "$(MAKE)" \
 	  "$(OWNED_FILES_prepare) $(OWNED_FILES_jam) $(OWNED_FILES_bend)" \
 	  "$(addprefix $(FIGS)/,$(addsuffix .pdf,$(FIGURE_NAMES)))"$(if $(ONLY_ON), '$(ONLY_SUMMARY)')

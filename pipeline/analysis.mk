@@ -179,9 +179,12 @@ ONLY_FIG_VARS = PROTOCOLS='$(PROTOCOLS)'; CYCLIC='$(CYCLIC)'; $(foreach s,$(ONLY
   $(foreach p,A B,$(foreach g,$(DPHI_GROUPS),SWEEP_$(p)_$(g)='$(SWEEP_$(p)_$(g))';)) \
   $(if $(filter heatmap_protocol_%,$(1)),CELLS='$(FIG_INPUTS_$(1))';) ONLY_NOTE='$(ONLY_NOTE_$(1))';
 
+# Scripts a figure's script loads besides the style (a change to them redraws it).
+FIG_SCRIPTS_heatmap_protocol_A = figures/heatmap.gp
+FIG_SCRIPTS_heatmap_protocol_B = figures/heatmap.gp
 # gnuplot writes into a scratch OUTROOT; the png then the pdf are renamed into place.
 define figure_rule
-$(FIGS)/$(1).pdf $(FIGS)/$(1).png &: figures/$(1).gp $(FIGURE_STYLE) $(FIG_INPUTS_$(1)) $(ONLY_DEP)
+$(FIGS)/$(1).pdf $(FIGS)/$(1).png &: figures/$(1).gp $(FIG_SCRIPTS_$(1)) $(FIGURE_STYLE) $(FIG_INPUTS_$(1)) $(ONLY_DEP)
 	@rm -rf $(FIGS)/.tmp.$(1)
 	$(LAUNCH) $(GNUPLOT) -e "$(FIG_VARS) $(if $(ONLY_ON),$(call ONLY_FIG_VARS,$(1)) )OUTROOT='$(FIGS)/.tmp.$(1)'" figures/$(1).gp
 	mv -f $(FIGS)/.tmp.$(1)/$(PROFILE)/$(1).png $(FIGS)/$(1).png

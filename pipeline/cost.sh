@@ -27,7 +27,7 @@ echo
 printf '%-58s %10s %10s %8s\n' "figure" "wall [s]" "CPU [s]" "stages"
 # Make's database: "target: prerequisites" lines of the rules it read (no recipe is run: -q;
 # its exit status says whether something is out of date, which does not matter here).
-{ $make -pq --no-print-directory PROFILE="$profile" runs 2>/dev/null || true; } | awk -v figs="$figures" '
+{ $make -pq --no-print-directory PROFILE="$profile" DAG_READ_ONLY=1 runs 2>/dev/null || true; } | awk -v figs="$figures" '
   # Explicit rules ("# Files") and pattern rules ("# Implicit Rules"): target: prerequisites.
   /^# Implicit Rules/ { sect = "implicit" }
   /^# Files/ { sect = "files" }

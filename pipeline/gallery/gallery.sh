@@ -23,7 +23,7 @@ done
 caption() {
   case "$1" in
     packing_coordination) echo "Coordination number z of the jammed packings versus phi_init (a) and confining pressure dp (b), one curve per mu_init (paper: fig:packing:packingPressureContact)." ;;
-    pair_correlation) echo "Pair correlation g(r) of the reference case's jammed packing, boundary corrected by random-point pair counts (paper: fig:packing:pairCorrelation)." ;;
+    pair_correlation) echo "Pair correlation g(r) of jammed packings in the paper's definition: one curve per phi_init and per dp of one mu_init group, or, where the profile holds no packing studies, the reference case's jammed packing with the boundary-corrected centre-shell g(r) beside it (paper: fig:packing:pairCorrelation)." ;;
     stress_strain_example) echo "Stress-strain curve of the reference case with the E_b fit and Y_b; inset: the cyclic run's loading, unloading and reloading (paper: fig:stressStrainExample)." ;;
     heatmap_protocol_A) echo "Protocol A (mu_init = mu_p): E_b (a) and Y_b (b) over mu_p and E_p (paper: fig:heatmapElasticModulusProtA)." ;;
     heatmap_protocol_B) echo "Protocol B (mu_init = 0.3): E_b (a) and Y_b (b) over mu_p and E_p (paper: fig:heatmapElasticModulusProtB)." ;;
