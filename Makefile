@@ -59,16 +59,10 @@ ANALYZE = $(LAUNCH) $(BIN)/granbeam-analyze
 all:
 
 # --- Debian packages, configure, build ---------------------------------------------------------
-# Idempotent: asks apt only for packages dpkg does not already report as installed.
+# Idempotent: asks apt only for packages dpkg does not already report as installed
+# (pipeline/apt_install.sh, shared by deps-viz, deps-slurm and bench-deps).
 deps:
-	@missing=""; for p in $(DEB_PACKAGES); do \
-	  dpkg-query -W -f='$${Status}' $$p 2>/dev/null | grep -q 'install ok installed' || missing="$$missing $$p"; \
-	done; \
-	if [ -n "$$missing" ]; then \
-	  echo "make deps: installing$$missing"; \
-	  SUDO=""; [ "$$(id -u)" -ne 0 ] && SUDO=sudo; \
-	  $$SUDO apt-get update -qq && DEBIAN_FRONTEND=noninteractive $$SUDO apt-get install -y -qq --no-install-recommends $$missing; \
-	else echo "make deps: all Debian packages present"; fi
+	@sh pipeline/apt_install.sh deps $(DEB_PACKAGES)
 
 # Configuring needs the packages: a fresh machine gets them from here (make deps is idempotent).
 $(BUILD_DIR)/CMakeCache.txt: CMakeLists.txt
@@ -109,14 +103,7 @@ test-validation: build
 # explicitly since apt here skips recommended packages.
 VIZ_PACKAGES := paraview python3-paraview mpi-default-bin python3-h5py xvfb chromium
 deps-viz:
-	@missing=""; for p in $(VIZ_PACKAGES); do \
-	  dpkg-query -W -f='$${Status}' $$p 2>/dev/null | grep -q 'install ok installed' || missing="$$missing $$p"; \
-	done; \
-	if [ -n "$$missing" ]; then \
-	  echo "make deps-viz: installing$$missing"; \
-	  SUDO=""; [ "$$(id -u)" -ne 0 ] && SUDO=sudo; \
-	  $$SUDO apt-get update -qq && DEBIAN_FRONTEND=noninteractive $$SUDO apt-get install -y -qq --no-install-recommends $$missing; \
-	else echo "make deps-viz: all Debian packages present"; fi
+	@sh pipeline/apt_install.sh deps-viz $(VIZ_PACKAGES)
 
 # The sidecars in ParaView (ctest label paraview). Configures again so that CMake finds pvpython.
 test-paraview: deps-viz build
@@ -236,11 +223,7 @@ print-%:
 # A second case for test-slurm's one-job-per-recipe run (the first is ROLE_reference).
 SLURM_TEST_CASE ?= $(firstword $(SWEEP_A))
 deps-slurm:
-	@for p in slurm-wlm munge; do \
-	  dpkg-query -W -f='$${Status}' $$p 2>/dev/null | grep -q 'install ok installed' || missing="$$missing $$p"; \
-	done; \
-	if [ -n "$$missing" ]; then echo "make deps-slurm: installing$$missing"; SUDO=""; [ "$$(id -u)" -ne 0 ] && SUDO=sudo; \
-	  $$SUDO apt-get update -qq && DEBIAN_FRONTEND=noninteractive $$SUDO apt-get install -y -qq --no-install-recommends $$missing; fi
+	@sh pipeline/apt_install.sh deps-slurm slurm-wlm munge
 
 # Starts a single-node SLURM on localhost, runs smoke stages through srun (inside one allocation,
 # and one job per recipe with a pre-timeout signal and resume), compares with local runs, stops.
@@ -285,11 +268,7 @@ bench-beam: build
 	  $(if $(BASE),"$$base_bin")
 
 bench-deps:
-	@for p in lammps openmpi-bin time; do \
-	  dpkg-query -W -f='$${Status}' $$p 2>/dev/null | grep -q 'install ok installed' || missing="$$missing $$p"; \
-	done; \
-	if [ -n "$$missing" ]; then SUDO=""; [ "$$(id -u)" -ne 0 ] && SUDO=sudo; \
-	  $$SUDO apt-get update -qq && DEBIAN_FRONTEND=noninteractive $$SUDO apt-get install -y -qq $$missing; fi
+	@sh pipeline/apt_install.sh bench-deps --with-recommends lammps openmpi-bin time
 
 format:
 	clang-format -i $$(git ls-files '*.cpp' '*.hpp')
