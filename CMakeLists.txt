@@ -165,7 +165,10 @@ endif()
 add_library(granbeam_analysis STATIC ${GRANBEAM_ANALYSIS_SOURCES})
 target_link_libraries(granbeam_analysis PUBLIC granbeam_sim voro++)  # voro++ has no CMake config
 add_dependencies(granbeam_analysis granbeam_git_version)  # analysis/table.cpp
-add_executable(granbeam-analyze analysis/apps/granbeam_analyze.cpp)
+# granbeam-analyze: the orchestrator and its commands, one file each (analysis/apps/commands/
+# registry.cpp lists them).
+file(GLOB GRANBEAM_ANALYZE_COMMANDS CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/analysis/apps/commands/*.cpp)
+add_executable(granbeam-analyze analysis/apps/granbeam_analyze.cpp ${GRANBEAM_ANALYZE_COMMANDS})
 target_link_libraries(granbeam-analyze PRIVATE granbeam_analysis CLI11::CLI11)
 target_link_libraries(granbeam_unit_tests PRIVATE granbeam_analysis)  # tests/unit/test_analysis_*
 granbeam_test_suite(granbeam_analysis_tests analysis TIMEOUT 600

@@ -293,4 +293,32 @@ bool GranbeamFile::membrane_frame(long frame, std::vector<Vec3>& vertex,
   return true;
 }
 
+InputProvenance input_provenance(const GranbeamFile& f) {
+  return {f.path(), f.config_sha256(), f.git_describe(), f.status()};
+}
+
+std::string provenance_line(const InputProvenance& p) {
+  return fmt::format("{} config_sha256={} git_describe={}{}", p.path, p.config_sha256,
+                     p.git_describe,
+                     p.status.empty() || p.status == "complete"
+                         ? std::string()
+                         : fmt::format(" status={} (partial: the frames so far)", p.status));
+}
+
+double optional_config_number(const GranbeamFile& f, const std::string& key) {
+  try {
+    return f.config_number(key);
+  } catch (const InputError&) {
+    return std::numeric_limits<double>::quiet_NaN();
+  }
+}
+
+double value_at_time(const Series& s, double t) {
+  if (s.time.empty()) return std::numeric_limits<double>::quiet_NaN();
+  std::size_t best = 0;
+  for (std::size_t k = 1; k < s.time.size(); ++k)
+    if (std::abs(s.time[k] - t) < std::abs(s.time[best] - t)) best = k;
+  return s.value[best];
+}
+
 }  // namespace granbeam::analysis

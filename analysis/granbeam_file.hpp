@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "analysis/table.hpp"  // InputProvenance
 #include "sim/core/vec3.hpp"
 #include "sim/io/hdf5_util.hpp"
 
@@ -79,5 +80,21 @@ class GranbeamFile {
   std::string config_sha256_ = "unknown", git_describe_ = "unknown", status_;
   std::size_t frames_ = 0, particles_ = 0;
 };
+
+// --- what the analyses read of a run file besides its frames ---
+
+// The file's provenance, as a table's header lists it.
+InputProvenance input_provenance(const GranbeamFile& f);
+
+// A text table's provenance line: path, config hash, version and, for a partial input, its status.
+std::string provenance_line(const InputProvenance& p);
+
+// config_number, or NaN where the key is in neither the scene nor the beam config: for parameters
+// a table reports but does not need (figure legends, rows of cases without a bending stage).
+double optional_config_number(const GranbeamFile& f, const std::string& key);
+
+// The series' value at the sample nearest in time to t (the first of equally near samples); NaN
+// for an empty series. Observables are sampled on their own clock, frames on theirs.
+double value_at_time(const Series& s, double t);
 
 }  // namespace granbeam::analysis

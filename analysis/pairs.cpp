@@ -116,4 +116,12 @@ double mean_diameter(const std::vector<double>& radius) {
   return s / static_cast<double>(radius.size());
 }
 
+void bounding_box(const std::vector<Vec3>& points, Vec3& lo, Vec3& hi) {
+  lo = hi = points.at(0);
+  for (const Vec3& p : points) {
+    lo = {std::min(lo.x, p.x), std::min(lo.y, p.y), std::min(lo.z, p.z)};
+    hi = {std::max(hi.x, p.x), std::max(hi.y, p.y), std::max(hi.z, p.z)};
+  }
+}
+
 }  // namespace granbeam::analysis

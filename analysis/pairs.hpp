@@ -24,4 +24,7 @@ std::vector<PointPair> cross_pairs_within(const std::vector<Vec3>& a, const std:
 // Mean of 2 r over the radii (m).
 double mean_diameter(const std::vector<double>& radius);
 
+// Axis-aligned bounding box of the points (at least one: std::out_of_range otherwise).
+void bounding_box(const std::vector<Vec3>& points, Vec3& lo, Vec3& hi);
+
 }  // namespace granbeam::analysis

@@ -212,4 +212,8 @@ void TextTable::write_latex(const std::string& path) const {
   write_text_file(path, out);
 }
 
+std::string format_or_na(double v, const char* spec) {
+  return std::isfinite(v) ? fmt::format(fmt::runtime(spec), v) : std::string("n/a");
+}
+
 }  // namespace granbeam::analysis

@@ -50,6 +50,9 @@ struct DatTable {
 // Throws std::runtime_error naming the path when it cannot be read.
 DatTable read_dat_table(const std::string& path);
 
+// A number for a text table: `spec` (a fmt format) applied, "n/a" where not finite.
+std::string format_or_na(double v, const char* spec);
+
 // A text table written as Markdown and as LaTeX (booktabs), with the provenance lines as an HTML
 // comment and a footnote (Markdown) or as % comments and a footnote (LaTeX).
 struct TextTable {

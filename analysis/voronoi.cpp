@@ -1,5 +1,7 @@
 #include "analysis/voronoi.hpp"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cmath>
 #include <numbers>
@@ -7,6 +9,8 @@
 #include <string>
 #include <voro++/voro++.hh>
 
+#include "analysis/pairs.hpp"
+#include "sim/core/error.hpp"
 #include "sim/membrane/membrane_geometry.hpp"
 
 namespace granbeam::analysis {
@@ -250,6 +254,32 @@ VoronoiVolumes radical_voronoi_in_membrane(
   for (const auto& t : triangle) flat.insert(flat.end(), t.begin(), t.end());
   v.container_volume = enclosed_volume(vertex, flat);
   return v;
+}
+
+VoronoiVolumes frame_voronoi(const GranbeamFile& f, long frame, std::string& container) {
+  const auto x = f.positions(frame);
+  const auto r = f.radii(frame);
+  std::vector<Vec3> mv;
+  std::vector<std::array<std::uint32_t, 3>> mt;
+  try {
+    if (f.membrane_frame(frame, mv, mt)) {
+      const double reach = 1.5 * mean_diameter(r);
+      container = fmt::format(
+          "the membrane of the frame: each cell cut by the membrane's local supporting planes "
+          "(smoothed normal and outermost vertex within {:.6g} m = 1.5 d_mean) of the triangles "
+          "within that distance of its centre",
+          reach);
+      return radical_voronoi_in_membrane(x, r, mv, mt, reach, reach);
+    }
+    Vec3 lo, hi;
+    bounding_box(x, lo, hi);
+    const double rmax = *std::max_element(r.begin(), r.end());
+    lo -= Vec3{rmax, rmax, rmax}, hi += Vec3{rmax, rmax, rmax};
+    container = "no membrane frames: bounding box of the centres grown by the largest radius";
+    return radical_voronoi(x, r, lo, hi);
+  } catch (const std::invalid_argument& e) {
+    throw InputError(f.path() + ": " + e.what());
+  }
 }
 
 }  // namespace granbeam::analysis

@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "analysis/granbeam_file.hpp"
 #include "sim/core/vec3.hpp"
 
 namespace granbeam::analysis {
@@ -38,5 +39,11 @@ VoronoiVolumes radical_voronoi_in_membrane(
     const std::vector<Vec3>& position, const std::vector<double>& radius,
     const std::vector<Vec3>& vertex, const std::vector<std::array<std::uint32_t, 3>>& triangle,
     double reach, double window);
+
+// The radical Voronoi cells of one frame of a run file, bounded by that frame's membrane
+// (radical_voronoi_in_membrane, reach and window 1.5 d_mean); files without membrane frames: the
+// centres' bounding box grown by the largest radius. `container` says which. Throws InputError
+// naming the file.
+VoronoiVolumes frame_voronoi(const GranbeamFile& f, long frame, std::string& container);
 
 }  // namespace granbeam::analysis
