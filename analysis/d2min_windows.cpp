@@ -179,14 +179,18 @@ std::string add_local_phi_rows(Table& t, const PairD2min& p, long win, const Vor
       cnt[0] > 0 ? sum[0] / cnt[0] : kNaN, cnt[0]);
 }
 
-void fill_local_phi_table(Table& t, const GranbeamFile& f, const std::vector<PairD2min>& pairs,
-                          const std::vector<long>& windows, const WindowOptions& w,
-                          double epsilon_y) {
-  t.columns = {
+std::vector<Column> local_phi_columns() {
+  return {
       {"window", "1"},      {"sigma", "Pa"}, {"above_Y_b", "1 (epsilon > epsilon_Y; NaN: no Y_b)"},
       {"top", "1 (h > 0)"}, {"index", "1"},  {"Dmin", "d_mean"},
       {"phi_ref", "1"},     {"phi", "1"},    {"delta_phi", "1"},
       {"on_boundary", "1"}};
+}
+
+void fill_local_phi_table(Table& t, const GranbeamFile& f, const std::vector<PairD2min>& pairs,
+                          const std::vector<long>& windows, const WindowOptions& w,
+                          double epsilon_y) {
+  t.columns = local_phi_columns();
   std::string container;
   std::vector<std::string> means;
   for (long win : windows) {

@@ -77,6 +77,9 @@ void fill_autocorrelation_table(
     const WindowOptions& w, double d_mean,
     const std::function<std::vector<Vec3>(std::size_t frame)>& positions);
 
+// The columns of the local-phi table (add_local_phi_rows' rows).
+std::vector<Column> local_phi_columns();
+
 // The rows of one window's local-phi table: for the valid particles of pair p, D_min and the
 // Voronoi phi of its two frames (v0: reference, v1: later), delta phi = v1 - v0, flagged on the
 // boundary where either cell is; above_Y_b from the pair's epsilon against epsilon_y (NaN: no
