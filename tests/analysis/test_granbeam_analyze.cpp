@@ -9,6 +9,8 @@
 #include <random>
 #include <sstream>
 
+#include <sys/stat.h>
+
 #include "analysis/strength_fit.hpp"
 #include "sim/io/hdf5_util.hpp"
 #include "tests/cli.hpp"
@@ -180,4 +182,25 @@ TEST(GranbeamAnalyze, BadInput_FailsWithOneLineNamingTheFile) {
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.output.find(bare.string()), std::string::npos) << r.output;
   EXPECT_FALSE(fs::exists(dir / "x.dat"));
+}
+
+TEST(GranbeamAnalyze, PaperComparison_RefusesARunsTableThatWouldReplaceAnInputOrASpecialFile) {
+  // The checks run before any file is read, so any regular file stands in for a fit table; a FIFO
+  // in the scratch folder stands for a special file (never /dev/null: a binary without the check
+  // would rename its table over it).
+  const fs::path dir = scratch(), fit = dir / "fit.dat", fifo = dir / "fifo";
+  std::ofstream(fit) << "# a table\n";
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0644), 0);
+  for (const char* option : {"--runs-markdown", "--runs-latex"}) {
+    auto r = run_command(
+        cli(fmt::format("paper-comparison --in {} {} {}", fit.string(), option, fit.string())));
+    EXPECT_EQ(r.code, 2) << r.output;
+    EXPECT_NE(r.output.find("refusing to overwrite an input"), std::string::npos) << r.output;
+    r = run_command(
+        cli(fmt::format("paper-comparison --in {} {} {}", fit.string(), option, fifo.string())));
+    EXPECT_EQ(r.code, 2) << r.output;
+    EXPECT_NE(r.output.find("is a FIFO; refusing to replace it"), std::string::npos) << r.output;
+  }
+  EXPECT_EQ(fs::file_size(fit), 10u);  // "# a table\n" untouched
+  EXPECT_TRUE(fs::is_fifo(fifo));
 }

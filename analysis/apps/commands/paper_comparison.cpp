@@ -29,7 +29,7 @@ class PaperComparisonCommand final : public Command {
     return s;
   }
 
-  void check() const override { check_analysis_files(ins_, {md_, tex_}); }
+  void check() const override { check_analysis_files(ins_, {md_, tex_, runs_md_, runs_tex_}); }
 
   void run() const override {
     std::vector<PaperStrengthFit> paper;
