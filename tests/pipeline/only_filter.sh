@@ -79,7 +79,8 @@ case "$out" in *"a term holds only letters, digits"*) ;; *) fail "ONLY with a qu
 st=$(mk ONLY=B_E10 status 2>&1) || fail "make status ONLY=B_E10: $st"
 echo "$st" | grep -q '^profile smoke, ONLY=B_E10: 5 of 27 cases; the reference case A_E100_mu0.3 is kept for its figures' ||
   fail "status does not name the filter: $(echo "$st" | head -1)"
-for l in "prepare 0 2" "jam 0 2" "bend 0 5" "figures 0 13" "tables 0 2"; do
+# tables: strength_fit_parameters, table_I_comparison, strength_per_run_vs_paper, beam_properties.
+for l in "prepare 0 2" "jam 0 2" "bend 0 5" "figures 0 13" "tables 0 4"; do
   set -- $l
   echo "$st" | grep -Eq "^  $1 +$2 done +$3 pending" || fail "status under ONLY=B_E10: no '$1 $2 done $3 pending' in
 $st"
