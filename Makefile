@@ -43,6 +43,26 @@ RESULTS := results/$(PROFILE)
 FIGS := figures/out/$(PROFILE)
 TABLES := tables/$(PROFILE)
 LOGS := $(if $(filter runs,$(RUNS_ROOT)),logs,$(RUNS_ROOT)/logs)/$(PROFILE)
+# The small results of finished cases, committed as each completes (make archive-cases).
+ARCHIVE_DIR := docs/gallery/$(PROFILE)/cases
+# make FROM_ARCHIVE=1 archive-tables: what can be rebuilt from the archived cases alone (no run
+# file needed: docs/pipeline.md, "Archived cases"), into folders of its own; a partial sweep of
+# the archived cases (ONLY is set to them).
+ifeq ($(FROM_ARCHIVE),1)
+ifneq ($(strip $(ONLY)),)
+$(error FROM_ARCHIVE=1 takes the archived cases; ONLY=$(ONLY) is not for it)
+endif
+ARCHIVED := $(patsubst $(ARCHIVE_DIR)/%/beam_properties.dat,%,$(wildcard $(ARCHIVE_DIR)/*/beam_properties.dat))
+ifeq ($(ARCHIVED),)
+$(error FROM_ARCHIVE=1: no archived case in $(ARCHIVE_DIR) (make PROFILE=$(PROFILE) archive-cases))
+endif
+archive_comma := ,
+archive_space := $(subst ,, )
+ONLY := $(subst $(archive_space),$(archive_comma),$(strip $(ARCHIVED)))
+RESULTS := $(RESULTS)/from_archive
+FIGS := $(FIGS)/from_archive
+TABLES := $(TABLES)/from_archive
+endif
 # Prefix of every simulation and analysis command (empty: run here). On SLURM, inside one
 # allocation: LAUNCH="srun --exclusive -n1 -c1"; from a login node, one job per recipe:
 # LAUNCH="srun -n1 -c1 --time=... --signal=USR1@120" (docs/pipeline.md, pipeline/slurm/).
@@ -53,7 +73,7 @@ ANALYZE = $(LAUNCH) $(BIN)/granbeam-analyze
 
 .PHONY: all deps build test test-unit test-validation test-slurm bench bench-deps bench-effects \
   bench-beam clean format runs packings jams bends status cost deps-slurm check-dag accuracy \
-  publish-gallery archive-cases deps-viz test-paraview test-browser check-gallery render
+  publish-gallery archive-cases archive-tables deps-viz test-paraview test-browser check-gallery render
 # The default goal; its prerequisites (every run, figure, table and the gallery) follow the
 # included fragments below.
 all:
@@ -209,7 +229,6 @@ publish-gallery: $(EXPECTED_OUTPUTS)
 # docs/gallery/<profile>/cases/<case>/, for committing as each case completes: a case whose
 # archive is absent or older than its bending.h5 is archived. Run files are looked at, never
 # made: no stage runs.
-ARCHIVE_DIR := docs/gallery/$(PROFILE)/cases
 archive-cases: | $(ANALYZE_BIN)
 	@for c in $(CASES_BEND); do f=$(RUNS)/$$c/bending.h5; [ -f $$f ] || continue; \
 	  [ $(ARCHIVE_DIR)/$$c/beam_properties.dat -nt $$f ] && continue; \

@@ -3,13 +3,76 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <cmath>
 #include <limits>
+#include <map>
+#include <regex>
+#include <sstream>
 #include <stdexcept>
 
 namespace granbeam::analysis {
 
 namespace {
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+}
+
+namespace {
+
+// Column index (0-based) by name from the "columns: 1:E_p[Pa] 2:mu_init[1] ..." header line.
+std::map<std::string, std::size_t> column_indices(const DatTable& d) {
+  std::map<std::string, std::size_t> index;
+  for (const std::string& h : d.header) {
+    if (h.rfind("columns:", 0) != 0) continue;
+    static const std::regex column(R"((\d+):([A-Za-z_0-9]+)\[)");
+    for (auto it = std::sregex_iterator(h.begin(), h.end(), column); it != std::sregex_iterator();
+         ++it)
+      index[(*it)[2]] = std::stoul((*it)[1]) - 1;
+  }
+  return index;
+}
+
+// "path config_sha256=<sha> git_describe=<describe>[ status=<status> ...]" as Table::write
+// writes an input line.
+InputProvenance parse_input_line(const std::string& file, const std::string& line) {
+  std::istringstream s(line);
+  InputProvenance p;
+  std::string token;
+  s >> p.path;
+  while (s >> token) {
+    if (token.rfind("config_sha256=", 0) == 0) p.config_sha256 = token.substr(14);
+    if (token.rfind("git_describe=", 0) == 0) p.git_describe = token.substr(13);
+    if (token.rfind("status=", 0) == 0) p.status = token.substr(7);
+  }
+  if (p.path.empty() || p.config_sha256.empty())
+    throw std::runtime_error(file + ": input line '" + line + "' names no file and config hash");
+  return p;
+}
+
+}  // namespace
+
+RunsFromRows friction_runs_from_rows(const std::vector<DatTable>& tables) {
+  RunsFromRows r;
+  for (const DatTable& d : tables) {
+    const auto index = column_indices(d);
+    std::size_t col[4];
+    const char* names[4] = {"E_p", "mu_p", "E_b", "Y_b"};
+    for (int k = 0; k < 4; ++k) {
+      const auto it = index.find(names[k]);
+      if (it == index.end())
+        throw std::runtime_error(d.path + ": no column " + names[k] +
+                                 " (not a beam-properties table)");
+      col[k] = it->second;
+    }
+    for (const std::vector<double>& row : d.rows) {
+      if (row.size() <= *std::max_element(col, col + 4))
+        throw std::runtime_error(d.path + ": a row shorter than its columns line");
+      const double y_b = row[col[3]];
+      r.runs.push_back({row[col[1]], row[col[2]], y_b, std::isfinite(y_b)});
+      r.e_p.push_back(row[col[0]]);
+    }
+    for (const std::string& in : d.inputs()) r.inputs.push_back(parse_input_line(d.path, in));
+  }
+  return r;
 }
 
 FrictionFit fit_friction_runs(const std::vector<FrictionRun>& runs) {

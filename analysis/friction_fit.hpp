@@ -30,6 +30,18 @@ struct FrictionFit {
 // mu_p = 0, where it is measured.
 FrictionFit fit_friction_runs(const std::vector<FrictionRun>& runs);
 
+// The runs of beam-properties tables (.dat: the pipeline's beam_properties_<protocol>.dat or an
+// archived case's row, docs/pipeline.md "Archived cases"): each row's mu_p, E_b and Y_b (has_y_b
+// where it is finite) and E_p, found by their names in the "columns:" line, and each table's
+// inputs as the runs' provenance. Throws std::runtime_error naming the file when a column is
+// missing or an input line does not parse.
+struct RunsFromRows {
+  std::vector<FrictionRun> runs;
+  std::vector<double> e_p;
+  std::vector<InputProvenance> inputs;
+};
+RunsFromRows friction_runs_from_rows(const std::vector<DatTable>& tables);
+
 // The same value in every run, else NaN (mixed particle stiffness E_p in one fit).
 double common_value(const std::vector<double>& values);
 

@@ -81,10 +81,17 @@ ALL_RUN_FILES := $(foreach c,$(CASES),$(RUNS)/$(c)/packing.h5 $(RUNS)/$(c)/jamme
   $(foreach c,$(CASES_BEND),$(RUNS)/$(c)/bending.h5)
 
 # --- results tables -----------------------------------------------------------------------------
+ifeq ($(FROM_ARCHIVE),1)
+$(RESULTS)/stress_strain_example.dat $(RESULTS)/stress_strain_example_summary.dat &: \
+    $(ARCHIVE_DIR)/$(REF)/stress_strain.dat $(ARCHIVE_DIR)/$(REF)/stress_strain_summary.dat
+	mkdir -p $(RESULTS) && cp $(ARCHIVE_DIR)/$(REF)/stress_strain.dat $(RESULTS)/stress_strain_example.dat && \
+	  cp $(ARCHIVE_DIR)/$(REF)/stress_strain_summary.dat $(RESULTS)/stress_strain_example_summary.dat
+else
 $(RESULTS)/stress_strain_example.dat $(RESULTS)/stress_strain_example_summary.dat &: \
     $(RUNS)/$(REF)/bending.h5 $(ANALYSIS_DEPS) | $(ANALYZE_BIN)
 	$(ANALYZE) stress-strain --in $< --out $(RESULTS)/stress_strain_example.dat \
 	  --summary $(RESULTS)/stress_strain_example_summary.dat
+endif
 
 $(RESULTS)/stress_strain_cyclic.dat: $(RUNS)/$(CYCLIC)/bending.h5 $(ANALYSIS_DEPS) | $(ANALYZE_BIN)
 	$(ANALYZE) stress-strain --in $< --out $@
@@ -114,7 +121,21 @@ $(RESULTS)/d2min_mean_%.dat $(RESULTS)/d2min_height_%.dat $(RESULTS)/d2min_autoc
 	  --local-phi $(RESULTS)/d2min_local_phi_$*.dat
 
 # Per protocol sweep: E_b, Y_b, phi_bend, z of its cases (heatmaps, findings); per sweep group the
-# Y_b(mu_p) fit (label = protocol).
+# Y_b(mu_p) fit (label = protocol). From the archive (FROM_ARCHIVE=1): the same from the archived
+# cases' rows.
+ifeq ($(FROM_ARCHIVE),1)
+archived_rows = $(foreach c,$(1),$(ARCHIVE_DIR)/$(c)/beam_properties.dat)
+define protocol_rule
+$(RESULTS)/beam_properties_$(1).dat: $(call archived_rows,$(SWEEP_$(1))) pipeline/archive_table.sh $(ONLY_DEP)
+	sh pipeline/archive_table.sh $$@ $(call archived_rows,$(SWEEP_$(1)))
+endef
+define friction_rule
+$(RESULTS)/friction_fit_$(1)_$(2).dat $(RESULTS)/friction_fit_$(1)_$(2)_curve.dat &: \
+    $(call archived_rows,$(SWEEP_$(1)_$(2))) $(ONLY_DEP) | $(ANALYZE_BIN)
+	$$(ANALYZE) friction-fit --label $(1) --in $(call archived_rows,$(SWEEP_$(1)_$(2))) \
+	  --out $(RESULTS)/friction_fit_$(1)_$(2).dat --curve $(RESULTS)/friction_fit_$(1)_$(2)_curve.dat
+endef
+else
 define protocol_rule
 $(RESULTS)/beam_properties_$(1).dat: $(foreach c,$(SWEEP_$(1)),$(RUNS)/$(c)/bending.h5) $(ANALYSIS_DEPS) $(ONLY_DEP) | $(ANALYZE_BIN)
 	$$(ANALYZE) beam-properties --in $(foreach c,$(SWEEP_$(1)),$(RUNS)/$(c)/bending.h5) --out $$@
@@ -125,6 +146,7 @@ $(RESULTS)/friction_fit_$(1)_$(2).dat $(RESULTS)/friction_fit_$(1)_$(2)_curve.da
 	$$(ANALYZE) friction-fit --label $(1) --in $(foreach c,$(SWEEP_$(1)_$(2)),$(RUNS)/$(c)/bending.h5) \
 	  --out $(RESULTS)/friction_fit_$(1)_$(2).dat --curve $(RESULTS)/friction_fit_$(1)_$(2)_curve.dat
 endef
+endif
 $(foreach p,$(PROTOCOLS),$(eval $(call protocol_rule,$(p)))\
   $(foreach g,$(GROUPS_$(p)),$(eval $(call friction_rule,$(p),$(g)))))
 # A partial sweep's heatmap: every case of the protocol sweep, NaN where the filter left it out.
@@ -228,7 +250,19 @@ $(GALLERY): pipeline/gallery/gallery.sh $(FIGURE_FILES) $(TABLE_FILES) $(RESULTS
 	  --table-names '$(TABLE_NAMES)' $(if $(ONLY_ON),--held $(ONLY_STAMP) )--out $@
 
 FINDINGS_INPUTS = $(foreach p,$(PROTOCOLS),$(RESULTS)/beam_properties_$(p).dat) \
-  $(FIG_INPUTS_packing_coordination) $(STRENGTH_FITS) $(FIG_INPUTS_displacement_field)
+  $(if $(filter 1,$(FROM_ARCHIVE)),,$(FIG_INPUTS_packing_coordination)) $(STRENGTH_FITS) \
+  $(if $(filter 1,$(FROM_ARCHIVE)),,$(FIG_INPUTS_displacement_field))
+# What the archived cases alone rebuild (make FROM_ARCHIVE=1 archive-tables): the strength and
+# comparison tables, the heatmaps, stiffness and strength versus friction, the stress-strain
+# example (without the cyclic inset); of them, those that hold an archived case.
+ARCHIVE_FIGURES := heatmap_protocol_A heatmap_protocol_B stiffness_strength_vs_friction stress_strain_example
+ARCHIVE_TABLES := strength_fit_parameters table_I_comparison strength_per_run_vs_paper
+.PHONY: archive-tables
+archive-tables: $(if $(filter 1,$(FROM_ARCHIVE)),,archive-tables-needs-FROM_ARCHIVE) \
+  $(foreach f,$(filter $(ARCHIVE_FIGURES),$(FIGURE_NAMES)),$(FIGS)/$(f).pdf $(FIGS)/$(f).png) \
+  $(foreach t,$(filter $(ARCHIVE_TABLES),$(TABLE_NAMES)),$(TABLES)/$(t).md $(TABLES)/$(t).tex)
+archive-tables-needs-FROM_ARCHIVE:
+	@echo "make archive-tables: run it as make PROFILE=$(PROFILE) FROM_ARCHIVE=1 archive-tables" >&2; exit 2
 .PHONY: figures tables gallery check-findings clean-figures
 figures: $(FIGURE_FILES) $(GALLERY)
 tables: $(TABLE_FILES)

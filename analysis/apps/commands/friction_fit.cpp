@@ -7,6 +7,8 @@
 #include "analysis/argument_checks.hpp"
 #include "analysis/bending_curve.hpp"
 #include "analysis/friction_fit.hpp"
+#include "analysis/table.hpp"
+#include "sim/core/error.hpp"
 
 namespace granbeam::analysis::commands {
 namespace {
@@ -15,7 +17,10 @@ class FrictionFitCommand final : public Command {
  public:
   CLI::App* add_to(CLI::App& app) override {
     auto* s = app.add_subcommand("friction-fit", "Y_b(mu_p) exponential fit over several runs");
-    s->add_option("--in", ins_, "bending HDF5 files")->required();
+    s->add_option("--in", ins_,
+                  "bending HDF5 files, or beam-properties tables (.dat: the rows of archived "
+                  "cases, docs/pipeline.md)")
+        ->required();
     s->add_option("--out", out_, "one row per run, fit parameters in the header")->required();
     s->add_option("--curve", curve_out_, "the fitted curve sampled in mu_p");
     s->add_option("--mu-key", mu_key_, "config key of the friction coefficient");
@@ -27,10 +32,24 @@ class FrictionFitCommand final : public Command {
   void check() const override {
     check_analysis_files(ins_, {out_, curve_out_});
     check_curve_options(curve_);
-    check_complete_inputs(ins_);
+    if (!from_rows()) return check_complete_inputs(ins_);
+    for (const std::string& in : ins_)
+      if (!is_dat(in))
+        throw InputError(in +
+                         ": friction-fit reads bending files or beam-properties tables "
+                         "(.dat), not both at once");
+    if (mu_key_ != kMuKey)
+      throw InputError("--mu-key " + mu_key_ + ": beam-properties tables hold " + kMuKey +
+                       " (their mu_p column) only");
+    try {
+      (void)friction_runs_from_rows(read_rows());
+    } catch (const std::runtime_error& e) {
+      throw InputError(e.what());
+    }
   }
 
   void run() const override {
+    if (from_rows()) return run_from_rows();
     std::vector<FrictionRun> runs;
     std::vector<InputProvenance> inputs;
     std::vector<double> e_p;
@@ -50,8 +69,33 @@ class FrictionFitCommand final : public Command {
   }
 
  private:
+  static constexpr const char* kMuKey = "materials.grain.friction";
+  static bool is_dat(const std::string& path) {
+    return path.size() > 4 && path.compare(path.size() - 4, 4, ".dat") == 0;
+  }
+  bool from_rows() const { return !ins_.empty() && is_dat(ins_.front()); }
+  std::vector<DatTable> read_rows() const {
+    std::vector<DatTable> rows;
+    for (const std::string& in : ins_) rows.push_back(read_dat_table(in));
+    return rows;
+  }
+
+  // The same fit from the rows beam-properties wrote (E_b and Y_b as computed there, with the
+  // default curve options): the tables and heatmaps rebuilt from archived cases alone.
+  void run_from_rows() const {
+    const RunsFromRows r = friction_runs_from_rows(read_rows());
+    const FrictionFit fit = fit_friction_runs(r.runs);
+    const FrictionFitNotes notes{label_, mu_key_, common_value(r.e_p), curve_.filter_strain};
+    Table t = friction_fit_table(r.runs, fit, notes, r.inputs);
+    std::string from;
+    for (const std::string& in : ins_) from += (from.empty() ? "" : " ") + in;
+    t.note("runs_from", from + " (beam-properties rows)");
+    t.write(out_);
+    if (!curve_out_.empty()) friction_fit_curve(t, r.runs, fit).write(curve_out_);
+  }
+
   std::vector<std::string> ins_;
-  std::string out_, curve_out_, label_, mu_key_ = "materials.grain.friction";
+  std::string out_, curve_out_, label_, mu_key_ = kMuKey;
   CurveOptions curve_;
 };
 

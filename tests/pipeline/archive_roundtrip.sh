@@ -1,0 +1,49 @@
+#!/bin/sh
+# The archived cases rebuild what they should (docs/pipeline.md, "Archived cases"): on a profile
+# whose runs exist (CI: the smoke profile after its make), `make archive-cases` into a scratch
+# archive, then `make FROM_ARCHIVE=1 archive-tables` from that archive alone into scratch folders;
+# the protocol tables must equal the ones made from the run files byte for byte (but for the
+# version line), the friction
+# fits agree to 1e-6 (their inputs are the archived rows' 10 significant digits), and the
+# per-run comparison with the paper is the same table.
+# Usage: tests/pipeline/archive_roundtrip.sh <profile> [scratch folder] (from the repository root)
+set -eu
+profile=${1:?usage: archive_roundtrip.sh PROFILE [SCRATCH]}
+tmp=${2:-$(mktemp -d)}
+rm -rf "$tmp" && mkdir -p "$tmp"
+status=0
+fail() { echo "FAIL $*"; status=1; }
+res=results/$profile
+make -s PROFILE=$profile ARCHIVE_DIR="$tmp/cases" archive-cases > "$tmp/archive.log"
+n=$(ls "$tmp/cases" | wc -l)
+[ "$n" -gt 0 ] || fail "archive-cases archived nothing (are the $profile runs made?)"
+for f in beam_properties.dat stress_strain.dat stress_strain_summary.dat provenance.dat; do
+  for c in "$tmp"/cases/*/; do [ -s "$c$f" ] || fail "archive of $(basename "$c") lacks $f"; done
+done
+make -s PROFILE=$profile FROM_ARCHIVE=1 ARCHIVE_DIR="$tmp/cases" RESULTS="$tmp/results" \
+  FIGS="$tmp/figs" TABLES="$tmp/tables" archive-tables > "$tmp/tables.log" 2>&1 ||
+  { fail "make FROM_ARCHIVE=1 archive-tables:"; tail -20 "$tmp/tables.log"; }
+# A complete profile: every bend archived, so the rebuilt tables hold every case.
+for p in A B; do
+  # Line 1 names the binary's version (the run-file table may be older than the archive).
+  tail -n +2 "$tmp/results/beam_properties_$p.dat" > "$tmp/a"; tail -n +2 "$res/beam_properties_$p.dat" > "$tmp/b"
+  cmp -s "$tmp/a" "$tmp/b" || fail "beam_properties_$p.dat from the archive differs from the one of the run files"
+done
+for f in "$res"/friction_fit_*.dat; do
+  g=$(basename "$f")
+  # Without the version line, the input lines (the same files, in the rows' order) and the note
+  # naming the rows: the numbers, in order.
+  strip() { tail -n +2 "$1" | grep -v '^# input = \|^# runs_from = ' | tr ' ' '\n' | grep -v '^$'; }
+  strip "$f" > "$tmp/a"; strip "$tmp/results/$g" > "$tmp/b" 2>/dev/null || { fail "no $g from the archive"; continue; }
+  paste "$tmp/a" "$tmp/b" | awk -v g="$g" '
+    { if ($1 == $2) next
+      if ($1 + 0 == $1 && $2 + 0 == $2) { d = $1 - $2; s = ($1 < 0 ? -$1 : $1); if ((d < 0 ? -d : d) <= 1e-6 * s) next }
+      printf "%s: %s vs %s\n", g, $1, $2; bad = 1; exit }
+    END { exit bad }' || fail "$g from the archive differs beyond 1e-6"
+done
+body() { grep -v '^<!--\|^ *input \|^ *partial sweep\|^-->\|^Provenance\|^Partial sweep\|^$' "$1"; }
+body tables/$profile/strength_per_run_vs_paper.md > "$tmp/a"
+body "$tmp/tables/strength_per_run_vs_paper.md" > "$tmp/b"
+cmp -s "$tmp/a" "$tmp/b" || { fail "strength_per_run_vs_paper.md from the archive differs:"; diff "$tmp/a" "$tmp/b" | head; }
+[ $status -eq 0 ] && echo "ok   archive round trip ($n cases)"
+exit $status
