@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -97,4 +98,50 @@ TEST(AnalysisFrictionFit, Curve_Samples201PointsFromTheSmallestToTheLargestMu) {
   EXPECT_NEAR(c.rows.back()[0], 0.9, 1e-15);
   EXPECT_NEAR(c.rows[100][1], model(0.5), 1e-6 * model(0.5));
   EXPECT_EQ(c.notes, t.notes);
+}
+
+TEST(AnalysisFrictionFit, RunsFromRows_TakeTheColumnsByName_AndTheInputLinesAsProvenance) {
+  // Two beam-properties tables (an archived case's row each), columns in the table's order; the
+  // second case has no Y_b.
+  auto row_table = [](const std::string& path, const std::string& sha, std::vector<double> row) {
+    DatTable d;
+    d.path = path;
+    d.header = {"granbeam-analyze beam-properties (test)",
+                "input = runs/p/" + path + " config_sha256=" + sha + " git_describe=abc123",
+                "columns: 1:E_p[Pa] 2:mu_init[1] 3:mu_p[1 (NaN: no bending)] 4:phi_init[1] "
+                "5:dp[Pa] 6:E_b[Pa] 7:E_b_stderr[Pa] 8:Y_b[Pa] 9:phi_bend[1] 10:z[1] "
+                "11:z_without_rattlers[1]"};
+    d.rows = {std::move(row)};
+    return d;
+  };
+  const double nan = std::nan("");
+  const RunsFromRows r = friction_runs_from_rows(
+      {row_table("a.dat", "s1", {1e8, 0.3, 0.6, 0.5, 9e4, 7.2e6, 1e5, 1.18e5, 0.62, 5.5, 5.4}),
+       row_table("b.dat", "s2", {1e8, 0.3, 1.2, 0.5, 9e4, 7.1e6, 1e5, nan, 0.62, 5.4, 5.3})});
+  ASSERT_EQ(r.runs.size(), 2u);
+  EXPECT_EQ(r.runs[0].mu, 0.6);
+  EXPECT_EQ(r.runs[0].e_b, 7.2e6);
+  EXPECT_EQ(r.runs[0].y_b, 1.18e5);
+  EXPECT_TRUE(r.runs[0].has_y_b);
+  EXPECT_FALSE(r.runs[1].has_y_b);
+  EXPECT_EQ(common_value(r.e_p), 1e8);
+  ASSERT_EQ(r.inputs.size(), 2u);
+  EXPECT_EQ(r.inputs[1].path, "runs/p/b.dat");
+  EXPECT_EQ(r.inputs[1].config_sha256, "s2");
+  EXPECT_EQ(r.inputs[1].git_describe, "abc123");
+}
+
+TEST(AnalysisFrictionFit, RunsFromRows_WithoutAYbColumn_NameTheFile) {
+  DatTable d;
+  d.path = "not_beam_properties.dat";
+  d.header = {"columns: 1:E_p[Pa] 2:mu_p[1] 3:E_b[Pa]"};
+  d.rows = {{1e8, 0.3, 7e6}};
+  try {
+    (void)friction_runs_from_rows({d});
+    FAIL() << "no error";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("not_beam_properties.dat: no column Y_b"),
+              std::string::npos)
+        << e.what();
+  }
 }
