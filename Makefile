@@ -250,7 +250,7 @@ test-slurm: deps-slurm $(PIPELINE_BINARIES)
 	PROFILE=smoke MAKE="$(MAKE)" pipeline/slurm/test_slurm.sh
 
 status:
-	@pipeline/status.sh "$(PROFILE)" "$(OWNED_FILES_prepare)" "$(OWNED_FILES_jam)" "$(OWNED_FILES_bend)" \
+	@INSPECT=$(BIN)/granbeam-inspect LOGS=$(LOGS) pipeline/status.sh "$(PROFILE)" "$(OWNED_FILES_prepare)" "$(OWNED_FILES_jam)" "$(OWNED_FILES_bend)" \
 	  "$(LINKED_FILES)" "$(addprefix $(FIGS)/,$(addsuffix .pdf,$(FIGURE_NAMES)))" \
 	  "$(addprefix $(TABLES)/,$(addsuffix .md,$(TABLE_NAMES)))"$(if $(ONLY_ON), '$(ONLY_SUMMARY)')
 
