@@ -73,7 +73,7 @@ ANALYZE = $(LAUNCH) $(BIN)/granbeam-analyze
 
 .PHONY: all deps build test test-unit test-validation test-slurm bench bench-deps bench-effects \
   bench-beam clean format runs packings jams bends status cost deps-slurm check-dag accuracy \
-  publish-gallery archive-cases archive-tables deps-viz test-paraview test-browser check-gallery render
+  publish-gallery archive-cases archives archive-tables deps-viz test-paraview test-browser check-gallery render
 # The default goal; its prerequisites (every run, figure, table and the gallery) follow the
 # included fragments below.
 all:
@@ -233,6 +233,16 @@ archive-cases: | $(ANALYZE_BIN)
 	@for c in $(CASES_BEND); do f=$(RUNS)/$$c/bending.h5; [ -f $$f ] || continue; \
 	  [ $(ARCHIVE_DIR)/$$c/beam_properties.dat -nt $$f ] && continue; \
 	  pipeline/archive_case.sh "$(ANALYZE)" $(RUNS) $$c $(ARCHIVE_DIR) || exit $$?; done
+
+# The archives as targets of the DAG: make -j2 PROFILE=paper ONLY=E100 archives runs the row's
+# stages and archives each case the moment its bend completes (commit them as they appear). Not
+# under FROM_ARCHIVE=1, where an archive must never be remade from run files (that would run
+# the stages).
+ifneq ($(FROM_ARCHIVE),1)
+archives: $(foreach c,$(CASES_BEND),$(ARCHIVE_DIR)/$(c)/beam_properties.dat)
+$(ARCHIVE_DIR)/%/beam_properties.dat: $(RUNS)/%/bending.h5 | $(ANALYZE_BIN)
+	pipeline/archive_case.sh "$(ANALYZE)" $(RUNS) $* $(ARCHIVE_DIR)
+endif
 
 # make print-VAR: the value of a pipeline variable (e.g. print-CASES, print-ROLE_reference).
 print-%:

@@ -25,6 +25,14 @@ stage=$(basename "$exe"); stage=${stage#granbeam-}
 for f in "$exe" "$cfg"; do [ -e "$f" ] || { echo "run_stage: $f: no such file" >&2; exit 2; }; done
 if [ "$in" != - ] && [ ! -e "$in" ]; then echo "run_stage: input $in: no such file" >&2; exit 2; fi
 mkdir -p "$(dirname "$out")" "$(dirname "$log")"
+# One run per output at a time: a second make (or job) of the same output, started while the
+# first still runs, stops here instead of racing it for the checkpoint and the output. The lock
+# (<out>.lock, flock) is held by this wrapper and the stage it starts, and released when they end.
+exec 9> "$out.lock"
+if ! flock -n 9; then
+  echo "run_stage: $out is being computed by another run (its lock $out.lock is held): not started" >&2
+  exit 2
+fi
 
 # What the interrupted checkpoint must match: the config's content, the input's identity and the
 # executable (a checkpoint of another build may not resume bit-identically, or at all).

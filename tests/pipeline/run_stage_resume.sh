@@ -5,7 +5,8 @@
 # rebuilt executable keeps the checkpoint and refuses to start over (exit 2, saying how to resume
 # it) unless GRANBEAM_RESUME_ANY_BUILD=1, which resumes and logs the change of build; a changed config
 # discards the checkpoint even then; a stage killed outright (SIGKILL) after a periodic checkpoint
-# resumes from it, and GRANBEAM_CHECKPOINT_MINUTES sets the period the stage is given.
+# resumes from it, and GRANBEAM_CHECKPOINT_MINUTES sets the period the stage is given; a second
+# run of an output whose first run still holds its lock does not start.
 set -u
 tmp=$1
 rm -rf "$tmp" && mkdir -p "$tmp"
@@ -71,6 +72,18 @@ grep -q "periodic checkpoint out.interrupted.h5 kept" run.out || fail "5: no wor
 grep -q "^resume periodic of config cfg.toml every 5$" out.h5 || fail "5: the killed stage's checkpoint was not resumed with period 5: $(cat out.h5)"
 rm -f out.h5; run > /dev/null
 grep -q "every 30$" out.h5 || fail "6: the default checkpoint period is not 30 minutes: $(cat out.h5)"
+
+# 7. A second run of the same output while the first holds its lock stops (exit 2, saying so)
+# and leaves the first's files alone.
+rm -f out.h5
+flock out.h5.lock sleep 2 &
+holder=$!
+sleep 0.5
+[ "$(run)" = 2 ] || fail "7: a second run of a locked output did not stop with exit 2"
+grep -q "is being computed by another run" run.out || fail "7: no word of the other run: $(cat run.out)"
+[ ! -e out.h5 ] || fail "7: the second run wrote an output"
+wait $holder
+[ "$(run)" = 0 ] || fail "7: the run after the lock was released failed"
 
 [ $status = 0 ] && echo "run_stage resume rules: all claims hold"
 exit $status
