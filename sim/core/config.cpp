@@ -262,6 +262,10 @@ double ConfigTable::number(const std::string& key, double fallback, double lo, d
   return v;
 }
 
+double ConfigTable::number(const std::string& key, double fallback, const KeyRule& rule) const {
+  return number(key, fallback, rule.lo, rule.hi, rule.unit);
+}
+
 std::int64_t ConfigTable::integer(const std::string& key, std::int64_t fallback, std::int64_t lo,
                                   std::int64_t hi) const {
   record(key, "integer", static_cast<double>(lo), static_cast<double>(hi));

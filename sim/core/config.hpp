@@ -95,6 +95,13 @@ class ConfigKeyRecorder {
   ConfigKeyRecorder* previous_;
 };
 
+// The plausible range and unit of a value: one per quantity that several readers share
+// (sim/core/key_rules.hpp), so that they refuse a value alike.
+struct KeyRule {
+  double lo, hi;
+  const char* unit;
+};
+
 // One table of a Config. Accessors of values with a fallback (number, boolean, string, vec3,
 // number_or_auto) do not stop at a bad value: they note the problem (Config::check lists them
 // all, in file order) and return the fallback, so a reader goes on and finds the next one.
@@ -115,6 +122,7 @@ class ConfigTable {
   double number(const std::string& key, double fallback, double lo, double hi,
                 const char* unit) const;
   double number(const std::string& key, double lo, double hi, const char* unit) const;  // required
+  double number(const std::string& key, double fallback, const KeyRule& rule) const;
   std::int64_t integer(const std::string& key, std::int64_t fallback, std::int64_t lo,
                        std::int64_t hi) const;
   bool boolean(const std::string& key, bool fallback) const;

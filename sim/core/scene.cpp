@@ -12,6 +12,7 @@
 #include "sim/contact/particle_contacts.hpp"
 #include "sim/contact/tangential_laws.hpp"
 #include "sim/core/error.hpp"
+#include "sim/core/key_rules.hpp"
 #include "sim/core/placement.hpp"
 #include "sim/core/rng.hpp"
 #include "sim/effects/background_damping.hpp"
@@ -35,12 +36,13 @@ Material read_material(const ConfigTable& t, const std::string& name) {
   Material m;
   m.name = name;
   // Defaults are the paper's grain (docs/physics.md, "Particles"); see Material.
-  m.density = t.number("density", m.density, 1.0, 1.0e5, "kg/m^3");
-  m.youngs_modulus = t.number("youngs_modulus", m.youngs_modulus, 1.0e3, 1.0e13, "Pa");
-  m.poisson_ratio = t.number("poisson_ratio", m.poisson_ratio, -0.99, 0.4999, "-");
-  m.dissipation_A = t.number("dissipation_A", m.dissipation_A, 0.0, 1.0e-2, "s");
-  m.friction = t.number("friction", m.friction, 0.0, 10.0, "-");
-  m.tangential_damping = t.number("tangential_damping", m.tangential_damping, 0.0, 10.0, "-");
+  m.density = t.number("density", m.density, rules::kDensity);
+  m.youngs_modulus = t.number("youngs_modulus", m.youngs_modulus, rules::kYoungsModulus);
+  m.poisson_ratio = t.number("poisson_ratio", m.poisson_ratio, rules::kPoissonRatio);
+  m.dissipation_A = t.number("dissipation_A", m.dissipation_A, rules::kDissipationA);
+  m.friction = t.number("friction", m.friction, rules::kFriction);
+  m.tangential_damping =
+      t.number("tangential_damping", m.tangential_damping, rules::kTangentialDamping);
   return m;
 }
 
@@ -64,7 +66,7 @@ void read_particles(const ConfigTable& t, const MaterialTable& mats, ParticleArr
   // into the last [[particles]] element).
   if (t.has("position")) {
     const int m = material_index(mats, t, "material");
-    const double r = t.number("radius", 1.0e-7, 1.0, "m");
+    const double r = t.number("radius", rules::kGrainRadius.lo, rules::kGrainRadius.hi, "m");
     p.add(t.vec3("position"), t.vec3("velocity", {}), t.vec3("angular_velocity", {}), r,
           mats.material(m).density, m);
   }
@@ -75,8 +77,11 @@ void read_particles(const ConfigTable& t, const MaterialTable& mats, ParticleArr
     spec.box_min = g->vec3("box_min");
     spec.box_max = g->vec3("box_max");
     const auto r = g->numbers("radius", 2);
-    if (!(r[0] >= 1.0e-7 && r[1] >= r[0] && r[1] < 1.0))
-      g->fail("radius", "expected [r_min, r_max] in m with 1e-7 <= r_min <= r_max < 1");
+    constexpr KeyRule kR = rules::kGrainRadius;
+    if (!(r[0] >= kR.lo && r[1] >= r[0] && r[1] <= kR.hi))
+      g->fail("radius",
+              fmt::format("expected [r_min, r_max] in m with {:g} <= r_min <= r_max <= {:g}", kR.lo,
+                          kR.hi));
     // What the particles will hold (state, contact and neighbour buffers, output frames).
     check_memory_estimate(static_cast<double>(spec.count) * kBytesPerParticle,
                           fmt::format("{}: {}.count = {}", g->source(), g->path(), spec.count));
@@ -137,14 +142,14 @@ Scene read_scene(Config& config, const std::string& base_dir, const State* resto
   rs.duration = run->number("duration", 0.0, 0.0, 1.0e6, "s");
   rs.dt = run->number_or_auto("dt", 1.0e-12, 1.0, "s");
   rs.dt_override = run->boolean("dt_override", false);
-  rs.output_interval = run->number("output_interval", 0.0, 0.0, 1.0e6, "s");
+  rs.output_interval = run->number("output_interval", 0.0, rules::kOutputInterval);
   rs.seed = static_cast<std::uint64_t>(
       run->integer("seed", 1, 0, std::numeric_limits<std::int64_t>::max()));
   rs.output_forces = run->boolean("output_forces", false);
   rs.watchdog_interval = run->integer("watchdog_interval", 1000, 1, 1000000000);
   rs.max_speed = run->number("max_speed", 100.0, 1.0e-6, 1.0e6, "m/s");
   ContactTimeStepPolicy policy;
-  policy.auto_fraction = run->number("dt_factor", 0.02, 1.0e-6, 1.0, "-");
+  policy.auto_fraction = run->number("dt_factor", 0.02, rules::kDtFactor);
   policy.limit_fraction = run->number("dt_limit_factor", 0.1, 1.0e-6, 1.0, "-");
   if (policy.auto_fraction > policy.limit_fraction)
     run->problem("dt_factor",
@@ -168,8 +173,9 @@ Scene read_scene(Config& config, const std::string& base_dir, const State* resto
     throw InputError(fmt::format("{}: no [materials.NAME] defined", config.source()));
 
   auto contacts = root.table("effects") ? root.table("effects")->table("contacts") : std::nullopt;
-  const double kt_prefactor =
-      contacts ? contacts->number("tangential_stiffness_factor", 2.0, 0.0, 100.0, "-") : 2.0;
+  const double kt_prefactor = contacts ? contacts->number("tangential_stiffness_factor", 2.0,
+                                                          rules::kTangentialStiffnessFactor)
+                                       : 2.0;
   std::vector<InteractionOverride> overrides;
   {
     MaterialTable names(materials, kt_prefactor);
@@ -180,9 +186,9 @@ Scene read_scene(Config& config, const std::string& base_dir, const State* resto
       o.a = names.index_of(pair[0]);
       o.b = names.index_of(pair[1]);
       if (o.a < 0 || o.b < 0) it.fail("materials", "unknown material name");
-      o.friction = it.number("friction", -1.0, 0.0, 10.0, "-");
-      o.dissipation_A = it.number("dissipation_A", -1.0, 0.0, 1.0e-2, "s");
-      o.tangential_damping = it.number("tangential_damping", -1.0, 0.0, 10.0, "-");
+      o.friction = it.number("friction", -1.0, rules::kFriction);
+      o.dissipation_A = it.number("dissipation_A", -1.0, rules::kDissipationA);
+      o.tangential_damping = it.number("tangential_damping", -1.0, rules::kTangentialDamping);
       overrides.push_back(o);
     }
   }
@@ -247,7 +253,8 @@ Scene read_scene(Config& config, const std::string& base_dir, const State* resto
       CylinderSpec sp;
       sp.label = t.string("label", fmt::format("cylinder_{}", cylinders.size()));
       sp.material = material_index(mats, t, "material");
-      sp.radius = t.number("radius", 1.0e-6, 1.0e3, "m");
+      sp.radius = t.number("radius", rules::kCylinderRadius.lo, rules::kCylinderRadius.hi,
+                           rules::kCylinderRadius.unit);
       sp.acts_on = read_wall_targets(t);
       sp.length = t.number("length", 0.0, 0.0, 1.0e3, "m");
       const std::string side = t.string("side", "outside");
@@ -261,7 +268,7 @@ Scene read_scene(Config& config, const std::string& base_dir, const State* resto
       cs.point = t.vec3("point");
       cs.axis = unit_vector(t, "axis");
       cs.velocity = t.vec3("velocity", {});
-      sp.ramp_time = t.number("velocity_ramp_time", 0.0, 0.0, 1.0e3, "s");
+      sp.ramp_time = t.number("velocity_ramp_time", 0.0, rules::kRampTime);
       sp.ramp_start = t.number("velocity_ramp_start", 0.0, 0.0, 1.0e9, "s");
       if (t.has("velocity_ramp_start") && !(sp.ramp_time > 0.0))
         t.problem("velocity_ramp_start", "needs velocity_ramp_time > 0",
@@ -347,7 +354,8 @@ Scene read_scene(Config& config, const std::string& base_dir, const State* resto
     if (auto g = eff->table("gravity"))
       effects.push_back(std::make_unique<Gravity>(g->vec3("acceleration", {0.0, 0.0, -9.81})));
     if (auto d = eff->table("background_damping"))
-      effects.push_back(std::make_unique<BackgroundDamping>(d->number("rate", 0.0, 1.0e9, "1/s")));
+      effects.push_back(std::make_unique<BackgroundDamping>(d->number(
+          "rate", rules::kDampingRate.lo, rules::kDampingRate.hi, rules::kDampingRate.unit)));
     if (auto g = eff->table("radius_growth")) {
       std::vector<double> dens;
       for (const Material& m : mats.materials()) dens.push_back(m.density);

@@ -5,6 +5,7 @@
 #include <fmt/format.h>
 
 #include "sim/core/error.hpp"
+#include "sim/core/key_rules.hpp"
 #include "sim/io/file_checks.hpp"
 #include "sim/membrane/membrane_edge_springs.hpp"
 #include "sim/membrane/membrane_mesh.hpp"
@@ -34,22 +35,20 @@ std::optional<MembraneSettings> read_membrane(const ConfigTable& root, const Mat
   double r_mean = 0.0;
   for (double r : state.particles.radius) r_mean += r;
   r_mean /= std::max<double>(1.0, static_cast<double>(state.particles.size()));
-  const double edge = t->number("edge_length", r_mean, 1.0e-5, 1.0, "m");
-  const double thickness = t->number("thickness", 3.0e-4, 1.0e-6, 0.1, "m");
-  const double youngs = t->number("youngs_modulus", 1.0e7, 1.0e3, 1.0e12, "Pa");
-  const double density = t->number("density", 2000.0, 1.0, 1.0e5, "kg/m^3");
-  ms.damping = t->number("damping", 0.15, 0.0, 10.0, "-");
-  ms.vertex_radius = t->number("vertex_radius", 3.0e-4, 1.0e-7, 0.1, "m");
+  const double edge = t->number("edge_length", r_mean, rules::kMembraneEdgeLength);
+  const rules::MembraneDefaults d;
+  const double thickness = t->number("thickness", d.thickness, rules::kMembraneThickness);
+  const double youngs = t->number("youngs_modulus", d.youngs_modulus, rules::kYoungsModulus);
+  const double density = t->number("density", d.density, rules::kDensity);
+  ms.damping = t->number("damping", d.damping, rules::kMembraneDamping);
+  ms.vertex_radius = t->number("vertex_radius", d.vertex_radius, rules::kVertexRadius);
   {
     const std::string name = t->string("material", "membrane");
     ms.material = mats.index_of(name);
     if (ms.material < 0)
       t->fail("material", fmt::format("unknown material '{}' (define [materials.{}])", name, name));
   }
-  const double smallest = std::min({hi.x - lo.x, hi.y - lo.y, hi.z - lo.z});
-  if (edge > smallest)
-    t->fail("edge_length",
-            fmt::format("{} m exceeds the smallest side {} m of the membrane box", edge, smallest));
+  check_edge_length(*t, edge, hi - lo, {});
   {
     // Vertices of the mesh (about one per sqrt(3)/2 edge^2 of surface) times what each holds
     // (state, edges, triangles, contact buffers, frames): refused before the mesh is built.
@@ -85,6 +84,17 @@ std::optional<MembraneSettings> read_membrane(const ConfigTable& root, const Mat
                     m.triangle_count()));
   }
   return ms;
+}
+
+void check_edge_length(const ConfigTable& t, double edge, const Vec3& box,
+                       std::initializer_list<std::string> given) {
+  const double smallest = std::min({box.x, box.y, box.z});
+  if (edge > 0.5 * smallest)
+    t.problem("edge_length",
+              fmt::format("{} m exceeds half the membrane box's smallest side {} m (the mesh has "
+                          "at least two rows of triangles across it)",
+                          edge, smallest),
+              given);
 }
 
 WallTargets read_wall_targets(const ConfigTable& wall) {

@@ -1,7 +1,9 @@
 #pragma once
 // The scene's [membrane] table and the walls' acts_on key (docs/scene-format.md, "membrane").
+#include <initializer_list>
 #include <memory>
 #include <optional>
+#include <string>
 #include <vector>
 
 #include "sim/boundaries/wall_geometry.hpp"
@@ -26,6 +28,13 @@ struct MembraneSettings {
 // config describes.
 std::optional<MembraneSettings> read_membrane(const ConfigTable& root, const MaterialTable& mats,
                                               State& state);
+
+// The mesh has at least two rows of triangles across every side but the longest (cuboid_mesh):
+// an edge longer than half the box's smallest side would not be the mesh's. Notes the problem on
+// t's key edge_length (`given`: the keys the box came from, as in ConfigTable::problem). The scene
+// and the beam config (its box is the membrane's) share this check.
+void check_edge_length(const ConfigTable& t, double edge, const Vec3& box,
+                       std::initializer_list<std::string> given);
 
 // acts_on = "particles" (default) | "membrane" | "both" of one [[walls.plane]] /
 // [[walls.cylinder]].

@@ -9,6 +9,8 @@
 
 #include "sim/core/config.hpp"
 #include "sim/core/error.hpp"
+#include "sim/core/key_rules.hpp"
+#include "sim/membrane/membrane_scene.hpp"
 
 namespace granbeam {
 
@@ -36,45 +38,53 @@ BeamConfig read(Config& c) {
 
   const ConfigTable g = table("grains");
   b.count = g.integer("count", 0, 0, 100000000);
-  b.mean_radius = g.number("mean_radius", b.mean_radius, 1.0e-6, 1.0, "m");
-  b.radius_min = g.number("radius_min", b.radius_min, 1.0e-6, 1.0, "m");
-  b.radius_max = g.number("radius_max", b.radius_max, 1.0e-6, 1.0, "m");
+  b.mean_radius = g.number("mean_radius", b.mean_radius, rules::kGrainRadius);
+  b.radius_min = g.number("radius_min", b.radius_min, rules::kGrainRadius);
+  b.radius_max = g.number("radius_max", b.radius_max, rules::kGrainRadius);
   if (b.radius_max < b.radius_min)
     g.problem("radius_max",
               fmt::format("{} m is below grains.radius_min = {} m", b.radius_max, b.radius_min),
               {"grains.radius_min"});
   // Random close packing (~0.64) bounds what a frictionless growth can reach.
   b.phi_init = g.number("phi_init", b.phi_init, 0.01, 0.64, "-");
-  b.youngs_modulus = g.number("youngs_modulus", b.youngs_modulus, 1.0e3, 1.0e12, "Pa");
-  b.poisson_ratio = g.number("poisson_ratio", b.poisson_ratio, -0.99, 0.4999, "-");
-  b.dissipation_A = g.number("dissipation_A", b.dissipation_A, 0.0, 1.0e-2, "s");
-  b.density = g.number("density", b.density, 1.0, 1.0e5, "kg/m^3");
-  b.mu_init = g.number("mu_init", b.mu_init, 0.0, 10.0, "-");
-  b.mu_p = g.number("mu_p", b.mu_p, 0.0, 10.0, "-");
-  b.tangential_damping = g.number("tangential_damping", b.tangential_damping, 0.0, 10.0, "-");
+  b.youngs_modulus = g.number("youngs_modulus", b.youngs_modulus, rules::kYoungsModulus);
+  b.poisson_ratio = g.number("poisson_ratio", b.poisson_ratio, rules::kPoissonRatio);
+  b.dissipation_A = g.number("dissipation_A", b.dissipation_A, rules::kDissipationA);
+  b.density = g.number("density", b.density, rules::kDensity);
+  b.mu_init = g.number("mu_init", b.mu_init, rules::kFriction);
+  b.mu_p = g.number("mu_p", b.mu_p, rules::kFriction);
+  b.tangential_damping =
+      g.number("tangential_damping", b.tangential_damping, rules::kTangentialDamping);
   b.tangential_stiffness_factor =
-      g.number("tangential_stiffness_factor", b.tangential_stiffness_factor, 0.0, 100.0, "-");
+      g.number("tangential_stiffness_factor", b.tangential_stiffness_factor,
+               rules::kTangentialStiffnessFactor);
 
   const ConfigTable m = table("membrane");
   b.membrane_youngs_modulus =
-      m.number("youngs_modulus", b.membrane_youngs_modulus, 1.0e3, 1.0e12, "Pa");
-  b.membrane_thickness = m.number("thickness", b.membrane_thickness, 1.0e-6, 0.1, "m");
+      m.number("youngs_modulus", b.membrane_youngs_modulus, rules::kYoungsModulus);
+  b.membrane_thickness = m.number("thickness", b.membrane_thickness, rules::kMembraneThickness);
   b.membrane_poisson_ratio =
-      m.number("poisson_ratio", b.membrane_poisson_ratio, -0.99, 0.4999, "-");
-  b.membrane_density = m.number("density", b.membrane_density, 1.0, 1.0e5, "kg/m^3");
-  b.membrane_damping = m.number("damping", b.membrane_damping, 0.0, 10.0, "-");
-  b.membrane_friction = m.number("friction", b.membrane_friction, 0.0, 10.0, "-");
-  b.edge_length = m.number("edge_length", 0.0, 0.0, 1.0, "m");
-  b.vertex_radius = m.number("vertex_radius", b.vertex_radius, 1.0e-7, 0.1, "m");
+      m.number("poisson_ratio", b.membrane_poisson_ratio, rules::kPoissonRatio);
+  b.membrane_density = m.number("density", b.membrane_density, rules::kDensity);
+  b.membrane_damping = m.number("damping", b.membrane_damping, rules::kMembraneDamping);
+  b.membrane_friction = m.number("friction", b.membrane_friction, rules::kFriction);
+  // 0 (the default) asks for the final mean grain radius; any other value is the scene's
+  // membrane.edge_length itself and gets the scene's rule (and its message).
+  constexpr double kAny = std::numeric_limits<double>::max();
+  b.edge_length = m.number("edge_length", 0.0, -kAny, kAny, "m");
+  if (b.edge_length != 0.0)
+    b.edge_length = m.number("edge_length", 0.0, rules::kMembraneEdgeLength);
+  b.vertex_radius = m.number("vertex_radius", b.vertex_radius, rules::kVertexRadius);
 
   if (auto t = root.table("tools")) {
-    b.tool_youngs_modulus = t->number("youngs_modulus", b.tool_youngs_modulus, 1.0e3, 1.0e13, "Pa");
-    b.tool_poisson_ratio = t->number("poisson_ratio", b.tool_poisson_ratio, -0.99, 0.4999, "-");
+    b.tool_youngs_modulus =
+        t->number("youngs_modulus", b.tool_youngs_modulus, rules::kYoungsModulus);
+    b.tool_poisson_ratio = t->number("poisson_ratio", b.tool_poisson_ratio, rules::kPoissonRatio);
   }
 
   if (auto p = root.table("prepare")) {
     b.growth_factor = p->number("growth_factor", b.growth_factor, 1.0e-7, 1.0e-2, "-");
-    b.prepare_damping_rate = p->number("damping_rate", 0.0, 0.0, 1.0e7, "1/s");
+    b.prepare_damping_rate = p->number("damping_rate", 0.0, rules::kDampingRate);
     b.prepare_speed = p->number("quasi_static_speed", b.prepare_speed, 1.0e-9, 10.0, "m/s");
     b.prepare_max_relax_time =
         p->number("max_relax_time", b.prepare_max_relax_time, 0.0, 1.0e3, "s");
@@ -82,19 +92,19 @@ BeamConfig read(Config& c) {
   }
   if (auto j = root.table("jam")) {
     b.dp_target = j->number("dp_target", b.dp_target, 1.0, 1.0e8, "Pa");
-    b.ramp_time = j->number("ramp_time", b.ramp_time, 0.0, 1.0e3, "s");
+    b.ramp_time = j->number("ramp_time", b.ramp_time, rules::kRampTime);
     b.mold_contact_pressure = j->number("mold_contact_pressure", 0.0, 0.0, 1.0e8, "Pa");
     b.mold_servo_time = j->number("mold_servo_time", 0.0, 0.0, 1.0e3, "s");
-    b.jam_damping_rate = j->number("damping_rate", 0.0, 0.0, 1.0e7, "1/s");
+    b.jam_damping_rate = j->number("damping_rate", 0.0, rules::kDampingRate);
     b.jam_speed = j->number("quasi_static_speed", b.jam_speed, 1.0e-9, 10.0, "m/s");
     b.jam_force_balance = j->number("force_balance", b.jam_force_balance, 1.0e-9, 1.0, "-");
     b.jam_max_hold_time = j->number("max_hold_time", b.jam_max_hold_time, 0.0, 1.0e3, "s");
   }
   if (auto bt = root.table("bend")) {
-    b.rod_radius = bt->number("rod_radius", b.rod_radius, 1.0e-5, 1.0, "m");
+    b.rod_radius = bt->number("rod_radius", b.rod_radius, rules::kCylinderRadius);
     b.rod_speed = bt->number("rod_speed", b.rod_speed, 1.0e-9, 10.0, "m/s");
     b.speed_up = bt->number("speed_up", b.speed_up, 1.0, 1.0e6, "-");
-    b.loading_ramp_time = bt->number("loading_ramp_time", b.loading_ramp_time, 0.0, 1.0e3, "s");
+    b.loading_ramp_time = bt->number("loading_ramp_time", b.loading_ramp_time, rules::kRampTime);
     const auto pos = bt->has("rod_positions")
                          ? bt->numbers("rod_positions", 2)
                          : std::vector<double>{b.rod_position_1, b.rod_position_2};
@@ -116,7 +126,7 @@ BeamConfig read(Config& c) {
     if (bt->has("reversal_time"))
       b.reversal_time = bt->number("reversal_time", 0.0, 0.0, 1.0e3, "s");
     b.cyclic_reload_force = bt->number("cyclic_reload_force", b.cyclic_reload_force, 0.0, 0.9, "-");
-    b.bend_damping_rate = bt->number("damping_rate", 0.0, 0.0, 1.0e7, "1/s");
+    b.bend_damping_rate = bt->number("damping_rate", 0.0, rules::kDampingRate);
     b.inertial_number_warning =
         bt->number("inertial_number_warning", b.inertial_number_warning, 1.0e-9, 1.0, "-");
     b.bend_relax_speed = bt->number("relax_speed", 0.0, 0.0, 10.0, "m/s");
@@ -151,10 +161,10 @@ BeamConfig read(Config& c) {
                  fmt::format("{} m is larger than L/6", b.rod_radius), {"beam.length"});
   }
   if (auto r = root.table("run")) {
-    b.dt_factor = r->number("dt_factor", b.dt_factor, 1.0e-6, 0.1, "-");
+    b.dt_factor = r->number("dt_factor", b.dt_factor, rules::kDtFactor);
     b.seed = static_cast<std::uint64_t>(
         r->integer("seed", 1, 0, std::numeric_limits<std::int64_t>::max()));
-    b.output_interval_time = r->number("output_interval", 0.0, 0.0, 1.0e3, "s");
+    b.output_interval_time = r->number("output_interval", 0.0, rules::kOutputInterval);
   }
 
   // Cross-checks of the grains and the membrane against the beam's size.
@@ -168,11 +178,7 @@ BeamConfig read(Config& c) {
                           "beam's smallest side {} m",
                           b.particle_count(), b.final_mean_radius(), smallest),
               sizes);
-  if (b.membrane_edge() > 0.5 * smallest)
-    m.problem(
-        "edge_length",
-        fmt::format("{} m exceeds half the beam's smallest side {} m", b.membrane_edge(), smallest),
-        sizes);
+  check_edge_length(m, b.membrane_edge(), {b.length, b.depth, b.height}, sizes);
   c.check();
   return b;
 }

@@ -5,6 +5,8 @@
 #include <cstdint>
 #include <string>
 
+#include "sim/core/key_rules.hpp"
+
 namespace granbeam {
 
 struct BeamConfig {
@@ -25,11 +27,13 @@ struct BeamConfig {
   double tangential_stiffness_factor = 2.0;
 
   // [membrane] (docs/physics.md, "Membrane")
-  double membrane_youngs_modulus = 1.0e7, membrane_thickness = 3.0e-4;  // Pa, m
-  double membrane_poisson_ratio = 1.0 / 3.0, membrane_density = 2000.0;
-  double membrane_damping = 0.15, membrane_friction = 1.2;
-  double edge_length = 0.0;       // m; 0: the final mean grain radius
-  double vertex_radius = 3.0e-4;  // m
+  double membrane_youngs_modulus = rules::MembraneDefaults{}.youngs_modulus;  // Pa
+  double membrane_thickness = rules::MembraneDefaults{}.thickness;            // m
+  double membrane_poisson_ratio = 1.0 / 3.0;
+  double membrane_density = rules::MembraneDefaults{}.density;  // kg/m^3
+  double membrane_damping = rules::MembraneDefaults{}.damping, membrane_friction = 1.2;
+  double edge_length = 0.0;  // m; 0: the final mean grain radius
+  double vertex_radius = rules::MembraneDefaults{}.vertex_radius;  // m
 
   // [tools]: mold planes and rods (rigid, frictionless)
   double tool_youngs_modulus = 2.0e11, tool_poisson_ratio = 0.3;
