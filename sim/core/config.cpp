@@ -456,6 +456,13 @@ Config Config::from_string(const std::string& text, const std::string& source) {
   return c;
 }
 
+Config Config::from_table(toml::table table, const std::string& source) {
+  Config c;
+  c.source_ = source;
+  c.table_ = std::move(table);
+  return c;
+}
+
 void Config::set(const std::string& assignment) {
   const auto eq = assignment.find('=');
   if (eq == std::string::npos || eq == 0)

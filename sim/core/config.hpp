@@ -174,6 +174,8 @@ class Config {
   // Parses a file (errors name the file and line).
   static Config from_file(const std::string& path);
   static Config from_string(const std::string& text, const std::string& source);
+  // A table built in code (the stage scenes): its keys have no position in a file.
+  static Config from_table(toml::table table, const std::string& source);
 
   // Applies `KEY=VALUE` (dotted key, TOML value; bare words become strings).
   void set(const std::string& assignment);

@@ -418,6 +418,12 @@ Scene load_scene_text(const std::string& text, const std::string& source,
   return build_scene(c, base_dir, restored);
 }
 
+Scene load_scene_table(toml::table table, const std::string& source, const std::string& base_dir,
+                       const State* restored) {
+  Config c = Config::from_table(std::move(table), source);
+  return build_scene(c, base_dir, restored);
+}
+
 Scene load_scene_file(const std::string& path, const std::vector<std::string>& overrides) {
   Config c = Config::from_file(path);
   for (const std::string& o : overrides) c.set(o);

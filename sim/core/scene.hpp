@@ -46,6 +46,10 @@ Scene load_scene_file(const std::string& path, const std::vector<std::string>& o
 Scene load_scene_text(const std::string& text, const std::string& source,
                       const std::vector<std::string>& overrides = {},
                       const std::string& base_dir = ".", const State* restored = nullptr);
+// A scene built in code (the stage executables' scenes, docs/stages.md): read by the same readers,
+// its resolved_toml is the table serialized (what --resume parses back).
+Scene load_scene_table(toml::table table, const std::string& source,
+                       const std::string& base_dir = ".", const State* restored = nullptr);
 Scene build_scene(Config& config, const std::string& base_dir, const State* restored = nullptr);
 
 }  // namespace granbeam

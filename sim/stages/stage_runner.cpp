@@ -441,10 +441,10 @@ int run(StageKind kind, int argc, char** argv) {
     spdlog::info("{}", resumed_note);
   } else {
     b = read_beam_config_file(a.config);
-    std::string text;
+    toml::table table;
     State input;
     if (kind == StageKind::Prepare) {
-      text = prepare_grow_scene(b);
+      table = prepare_grow_scene(b);
       spdlog::info("prepare: {} grains, radii [{}, {}] m, growth rate g = {:.4g} 1/s (g t_c = {})",
                    b.particle_count(), b.radius_min, b.radius_max, prepare_growth_rate(b),
                    b.growth_factor);
@@ -452,10 +452,11 @@ int run(StageKind kind, int argc, char** argv) {
       LoadedCheckpoint cp = read_checkpoint(a.in);
       check_compatible(cp, a.in, kind == StageKind::Jam ? "prepare" : "jam", b, kind);
       input = std::move(cp.state);
-      text = kind == StageKind::Jam ? jam_scene(b, input) : bend_relax_scene(b, input);
+      table = kind == StageKind::Jam ? jam_scene(b, input) : bend_relax_scene(b, input);
     }
-    info = read_stage_info(text, b.source);
-    scene = load_scene_text(text, b.source, {}, ".", kind == StageKind::Prepare ? nullptr : &input);
+    info = read_stage_info(table, b.source);
+    scene = load_scene_table(std::move(table), b.source, ".",
+                             kind == StageKind::Prepare ? nullptr : &input);
     find_monitor(*scene.simulation)->attach(scene.simulation->effects());
     throw_if_interrupted("the set-up of the stage");
     scene.simulation->initialize(std::nullopt, false);
@@ -485,9 +486,9 @@ int run(StageKind kind, int argc, char** argv) {
     spdlog::info("prepare: phi = {:.6f} reached at t = {:.4g} s",
                  volume_fraction(scene.simulation->state()), scene.simulation->state().time);
     State grown = scene.simulation->state();
-    const std::string text = prepare_relax_scene(b, grown, grown.step);
-    info = read_stage_info(text, b.source);
-    scene = load_scene_text(text, b.source, {}, ".", &grown);
+    toml::table relax = prepare_relax_scene(b, grown, grown.step);
+    info = read_stage_info(relax, b.source);
+    scene = load_scene_table(std::move(relax), b.source, ".", &grown);
     find_monitor(*scene.simulation)->attach(scene.simulation->effects());
     scene.simulation->initialize(std::nullopt, false);
     remove_output(grow_out);
@@ -518,9 +519,9 @@ int run(StageKind kind, int argc, char** argv) {
         "balance {:.3g}){}",
         st.time, m.rms_speed, m.force_balance, g.done ? "" : ", at the time limit");
     State relaxed = st;
-    const std::string text = bend_scene(b, relaxed);
-    info = read_stage_info(text, b.source);
-    scene = load_scene_text(text, b.source, {}, ".", &relaxed);
+    toml::table loading = bend_scene(b, relaxed);
+    info = read_stage_info(loading, b.source);
+    scene = load_scene_table(std::move(loading), b.source, ".", &relaxed);
     find_monitor(*scene.simulation)->attach(scene.simulation->effects());
     // The first bending frame is a contact snapshot: record the initial force evaluation.
     find_pair_contacts(*scene.simulation)->set_recording(true);

@@ -104,16 +104,21 @@ void collect_scene_keys(const fs::path& d, SceneKeys& out) {
   const BeamConfig b = read_beam_config_file(kTinyBeam);
   LoadedCheckpoint packing = read_checkpoint((fixtures() / "packing.h5").string());
   State jammed = read_checkpoint((fixtures() / "jammed.h5").string()).state;
-  const std::string grow = prepare_grow_scene(b);
-  const std::string grains = grow.substr(grow.find("[particles.random]"));
-  std::vector<std::pair<std::string, std::string>> texts = {{"grow.toml", grow}};
+  const toml::table grow = prepare_grow_scene(b);
+  auto text_of = [&](toml::table t) {
+    t.insert_or_assign("particles", *grow["particles"].as_table());
+    std::ostringstream os;
+    os << t;
+    return os.str();
+  };
+  std::vector<std::pair<std::string, std::string>> texts = {{"grow.toml", text_of(grow)}};
   {
     State s = packing.state;
-    texts.emplace_back("relax.toml", prepare_relax_scene(b, s, packing.state.step) + grains);
+    texts.emplace_back("relax.toml", text_of(prepare_relax_scene(b, s, packing.state.step)));
   }
-  texts.emplace_back("jam.toml", jam_scene(b, packing.state) + grains);
-  texts.emplace_back("bend_relax.toml", bend_relax_scene(b, jammed) + grains);
-  texts.emplace_back("bend.toml", bend_scene(b, jammed) + grains);
+  texts.emplace_back("jam.toml", text_of(jam_scene(b, packing.state)));
+  texts.emplace_back("bend_relax.toml", text_of(bend_relax_scene(b, jammed)));
+  texts.emplace_back("bend.toml", text_of(bend_scene(b, jammed)));
   // The inputs no stage scene has.
   write_bytes(d / "ok.data",
               "LAMMPS data\n\n1 atoms\n1 atom types\n0 1 xlo xhi\n0 1 ylo yhi\n0 1 zlo zhi\n\n"
