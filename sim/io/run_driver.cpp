@@ -8,6 +8,7 @@
 #include <csignal>
 #include <cstdio>
 #include <filesystem>
+#include <limits>
 #include <stdexcept>
 #include <utility>
 
@@ -44,6 +45,12 @@ long long checked_step_count(double duration, double dt, const std::string& what
     throw InputError(fmt::format("{}: {:.6g} s at dt = {:.6g} s is {:.3g} steps, more than {:.0e}",
                                  what, duration, dt, steps, kMaxSteps));
   return static_cast<long long>(std::max(0.0, steps));
+}
+
+double progress_eta(double f0, double f, double elapsed) {
+  if (!(f0 >= 0.0 && f > f0 && f <= 1.0 && elapsed > 0.0))
+    return std::numeric_limits<double>::quiet_NaN();
+  return elapsed * (1.0 - f) / (f - f0);
 }
 
 long long until_step(double until, long long step, double time, double dt, long long end_step) {
@@ -117,6 +124,7 @@ DriveResult drive(Simulation& sim, const DriveOptions& o) {
   DriveResult r;
   r.written_to = o.out_path;
   auto last_log = t0;
+  double progress_start = std::numeric_limits<double>::quiet_NaN(), progress_t0 = 0.0;
   auto timed_start = t0;
   const bool tty = isatty(fileno(stderr));
   const double n = static_cast<double>(sim.state().particles.size());
@@ -179,9 +187,20 @@ DriveResult drive(Simulation& sim, const DriveOptions& o) {
     if (now - last_log > std::chrono::seconds(tty ? 1 : 10)) {
       const double el = std::chrono::duration<double>(now - t0).count();
       const double rate = static_cast<double>(s - first_step) / el;
-      const std::string line = fmt::format(
-          "{}: t = {:.4g} s, step {}/{}, {:.3g} steps/s, ETA {:.0f} s", meta.stage,
-          sim.state().time, s, o.stop_step, rate, static_cast<double>(o.stop_step - s) / rate);
+      // A stage that ends on its criterion: the time left from its progress (from the first
+      // time it was known) where there is one, else from the planned bound.
+      const double f = o.progress ? o.progress() : std::numeric_limits<double>::quiet_NaN();
+      if (std::isfinite(f) && !std::isfinite(progress_start)) progress_start = f, progress_t0 = el;
+      const double eta_f = o.stop_step == o.end_step
+                               ? progress_eta(progress_start, f, el - progress_t0)
+                               : std::numeric_limits<double>::quiet_NaN();
+      const std::string line =
+          std::isfinite(eta_f)
+              ? fmt::format("{}: t = {:.4g} s, step {}, {:.3g} steps/s, {} {:.4f}, ETA {:.0f} s",
+                            meta.stage, sim.state().time, s, rate, o.progress_what, f, eta_f)
+              : fmt::format("{}: t = {:.4g} s, step {}/{}, {:.3g} steps/s, ETA {:.0f} s",
+                            meta.stage, sim.state().time, s, o.stop_step, rate,
+                            static_cast<double>(o.stop_step - s) / rate);
       if (tty)
         std::fprintf(stderr, "\r%s   ", line.c_str());
       else

@@ -57,7 +57,16 @@ struct DriveOptions {
   // or the last one) a complete copy of the output so far goes to interrupted_path, so that a
   // SIGKILL, OOM kill or node failure loses at most that much work. 0: never.
   double checkpoint_minutes = 0.0;
+  // Optional: how far a stage that ends on a criterion has come (bending: epsilon / epsilon_max),
+  // in [0, 1], NaN while not known. The progress line then estimates the time left from it
+  // (end_step is only the bound such a stage plans for) and names it `progress_what`.
+  std::function<double()> progress;
+  std::string progress_what;
 };
+
+// Seconds left of a run whose progress went from f0 to f over `elapsed` seconds, at that pace;
+// NaN unless 0 <= f0 < f <= 1 and elapsed > 0.
+double progress_eta(double f0, double f, double elapsed);
 
 struct DriveResult {
   int exit_code = kExitOk;

@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <functional>
+#include <limits>
 #include <numbers>
 #include <utility>
 
@@ -84,10 +85,12 @@ double ramp_end(const std::string& scene_text) {
          t["membrane"]["pressure"]["ramp_time"].value_or(0.0);
 }
 
-// The stage's end criterion, checked every check_interval steps; sets `done`. It reads the state
-// through the const accessor where it changes nothing (Simulation::state).
+// The stage's end criterion, checked every check_interval steps; sets `done`, and `progress`
+// (epsilon / epsilon_max) for a bend that loads straight to epsilon_max (logging only). It reads
+// the state through the const accessor where it changes nothing (Simulation::state).
 std::function<bool(Simulation&)> criterion(const std::string& stage, const BeamConfig& b,
-                                           const std::string& scene_text, bool& done) {
+                                           const std::string& scene_text, bool& done,
+                                           double& progress) {
   if (stage == "prepare.grow")
     return [&b, &done](Simulation& sim) {
       return done = volume_fraction(std::as_const(sim).state()) >= b.phi_init;
@@ -124,9 +127,10 @@ std::function<bool(Simulation&)> criterion(const std::string& stage, const BeamC
       return done = m.rms_speed < b.relax_speed() && m.force_balance < b.relax_force_balance();
     };
   const StageInfo info = read_stage_info(scene_text, b.source);
-  return [&b, &done, info, warned = false](Simulation& sim) mutable {
+  return [&b, &done, &progress, info, warned = false](Simulation& sim) mutable {
     const BeamMeasures m =
         measure_beam(std::as_const(sim).state(), find_monitor(sim)->settings(), false);
+    if (!b.cyclic) progress = std::clamp(m.epsilon / b.epsilon_max, 0.0, 1.0);
     if (!warned && m.inertial_number > b.inertial_number_warning) {
       spdlog::warn(
           "inertial number I = {:.3g} exceeds {:.3g}: the quasi-static assumption is at "
@@ -188,6 +192,7 @@ std::function<bool(Simulation&)> criterion(const std::string& stage, const BeamC
 struct StageRun {
   int exit_code = kExitOk;
   bool done = false;
+  double progress = std::numeric_limits<double>::quiet_NaN();
   std::string written_to;
   double wall_time = 0.0;
 };
@@ -232,7 +237,9 @@ StageRun run_scene(Scene& scene, const StageInfo& info, const BeamConfig& b, con
   o.output.config_source = scene.source;
   o.output.effects = scene.effect_names;
   for (const auto& n : scene.effect_names) o.output.radius_changes |= n == "radius_growth";
-  o.finished = criterion(info.name, b, scene.resolved_toml, r.done);
+  o.finished = criterion(info.name, b, scene.resolved_toml, r.done, r.progress);
+  o.progress = [&r] { return r.progress; };
+  o.progress_what = "epsilon / epsilon_max";
   o.check_interval = info.name == "prepare.grow" ? 10 : 100;
   o.signal_in_setup_stops = !a.earlier_phase_written;
   o.frame_origin = info.start_step;
