@@ -69,9 +69,19 @@ std::string ratio_cell(const Ratio& r) {
   return fmt::format("{:.2f}{}", r.value, r.within ? "" : " (!)");
 }
 
-std::string within_note(double factor) {
-  return fmt::format("(!): ours / paper outside [1/{0:g}, {0:g}].", factor);
-}
+// How many ratios lie within the factor, outside it, or are not comparable; both tables end with
+// the (!) legend and that count.
+struct RatioTally {
+  int within = 0, outside = 0, absent = 0;
+  void add(const Ratio& r) { (!std::isfinite(r.value) ? absent : r.within ? within : outside)++; }
+  void footnotes(TextTable& t, double factor, const std::string& what, const std::string& of,
+                 const std::string& absent_why) const {
+    t.footnotes.push_back(fmt::format("(!): ours / paper outside [1/{0:g}, {0:g}].", factor));
+    t.footnotes.push_back(
+        fmt::format("{} of {} {} within {:g}x of {}, {} outside, {} not comparable ({}).", within,
+                    within + outside + absent, what, factor, of, outside, absent, absent_why));
+  }
+};
 
 }  // namespace
 
@@ -95,7 +105,7 @@ TextTable fit_comparison_table(const std::vector<DatTable>& fits,
                      "paper",
                      "ratio",
                      "runs"};
-  int within = 0, outside = 0, absent = 0;
+  RatioTally tally;
   for (const DatTable* d : sorted_fits(fits)) {
     const double e_p = d->note("E_p");
     const std::string label = d->note_text("label");
@@ -109,7 +119,7 @@ TextTable fit_comparison_table(const std::vector<DatTable>& fits,
       row.push_back(p ? fmt::format("{:.2f}", paper_value / scale) : "n/a");
       const Ratio r = ratio_to_paper(v, p ? paper_value : std::nan(""), factor);
       row.push_back(ratio_cell(r));
-      (!std::isfinite(r.value) ? absent : r.within ? within : outside)++;
+      tally.add(r);
     };
     add("Y0", 1e3, p ? p->y0 : 0.0);
     add("Yinf", 1e3, p ? p->y_inf : 0.0);
@@ -121,11 +131,7 @@ TextTable fit_comparison_table(const std::vector<DatTable>& fits,
                                         label, d->note_text("fit_status")));
     for (const std::string& in : d->inputs()) t.provenance.push_back(in);
   }
-  t.footnotes.push_back(within_note(factor));
-  t.footnotes.push_back(fmt::format(
-      "{} of {} parameters within {:g}x of the paper's, {} outside, {} not comparable (no fit "
-      "of ours or no paper value).",
-      within, within + outside + absent, factor, outside, absent));
+  tally.footnotes(t, factor, "parameters", "the paper's", "no fit of ours or no paper value");
   return t;
 }
 
@@ -144,7 +150,7 @@ TextTable run_comparison_table(const std::vector<DatTable>& fits,
                      "$Y_\\text{b}$ (kPa)",
                      "paper's fit (kPa)",
                      "ratio"};
-  int within = 0, outside = 0, absent = 0;
+  RatioTally tally;
   for (const DatTable* d : sorted_fits(fits)) {
     const double e_p = d->note("E_p");
     const std::string label = d->note_text("label");
@@ -155,20 +161,14 @@ TextTable run_comparison_table(const std::vector<DatTable>& fits,
       const double mu = r[0], y = r[2];
       const double fit = p ? exponential_model(p->y0, p->y_inf, p->rate, mu) : std::nan("");
       const Ratio q = ratio_to_paper(y, fit, factor);
-      (!std::isfinite(q.value) ? absent : q.within ? within : outside)++;
+      tally.add(q);
       t.rows.push_back({number(e_p / 1e6, "{:g}"), label.empty() ? "?" : label, number(mu, "{:g}"),
                         number(r[1] / 1e6, "{:.3g}"), number(y / 1e3, "{:.1f}"),
                         number(fit / 1e3, "{:.1f}"), ratio_cell(q)});
     }
     for (const std::string& in : d->inputs()) t.provenance.push_back(in);
   }
-  if (!t.group_starts.empty() && t.group_starts.front() == 0)
-    t.group_starts.erase(t.group_starts.begin());
-  t.footnotes.push_back(within_note(factor));
-  t.footnotes.push_back(fmt::format(
-      "{} of {} runs within {:g}x of the paper's fit, {} outside, {} not comparable (no Y_b or "
-      "no paper row).",
-      within, within + outside + absent, factor, outside, absent));
+  tally.footnotes(t, factor, "runs", "the paper's fit", "no Y_b or no paper row");
   return t;
 }
 
