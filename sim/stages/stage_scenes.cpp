@@ -93,24 +93,23 @@ toml::table stage_table(const BeamConfig& b, const std::string& name, std::int64
 // friction in this stage (from beam key mu_key), mu_m the grain-membrane friction.
 void add_materials(toml::table& s, const BeamConfig& b, const char* mu_key, double mu, double mu_m,
                    Sources& src) {
-  const toml::table grain{{"density", b.density},
-                          {"youngs_modulus", b.youngs_modulus},
-                          {"poisson_ratio", b.poisson_ratio},
-                          {"dissipation_A", b.dissipation_A},
-                          {"friction", mu},
-                          {"tangential_damping", b.tangential_damping}};
-  const toml::table membrane{{"density", b.membrane_density},
-                             {"youngs_modulus", b.membrane_youngs_modulus},
-                             {"poisson_ratio", b.membrane_poisson_ratio},
-                             {"dissipation_A", b.dissipation_A},
-                             {"friction", mu_m},
-                             {"tangential_damping", b.tangential_damping}};
-  const toml::table tool{{"density", 7800.0},
-                         {"youngs_modulus", b.tool_youngs_modulus},
-                         {"poisson_ratio", b.tool_poisson_ratio},
-                         {"dissipation_A", 0.0},
-                         {"friction", 0.0},
-                         {"tangential_damping", 0.0}};
+  // One material table of the scene's [materials] (docs/scene-format.md), keys in its order.
+  auto material = [](double density, double youngs_modulus, double poisson_ratio,
+                     double dissipation_a, double friction, double tangential_damping) {
+    return toml::table{{"density", density},
+                       {"youngs_modulus", youngs_modulus},
+                       {"poisson_ratio", poisson_ratio},
+                       {"dissipation_A", dissipation_a},
+                       {"friction", friction},
+                       {"tangential_damping", tangential_damping}};
+  };
+  const toml::table grain = material(b.density, b.youngs_modulus, b.poisson_ratio, b.dissipation_A,
+                                     mu, b.tangential_damping);
+  const toml::table membrane =
+      material(b.membrane_density, b.membrane_youngs_modulus, b.membrane_poisson_ratio,
+               b.dissipation_A, mu_m, b.tangential_damping);
+  const toml::table tool =
+      material(7800.0, b.tool_youngs_modulus, b.tool_poisson_ratio, 0.0, 0.0, 0.0);
   s.insert("materials", toml::table{{"grain", grain}, {"membrane", membrane}, {"tool", tool}});
   s.insert("interactions", toml::array{toml::table{{"materials", toml::array{"grain", "membrane"}},
                                                    {"friction", mu_m},
