@@ -15,7 +15,7 @@ add_compile_options(-Wall -Wextra)
 # kernel gives the bits of the scalar reference path and results do not depend on the compiler's
 # choice of contractions.
 add_compile_options(-ffp-contract=off)
-# The explicitly vectorised kernels (sim/contact/simd.hpp) use 8 lanes with AVX-512 and 4 with
+# The explicitly vectorised kernels (sim/core/simd.hpp) use 8 lanes with AVX-512 and 4 with
 # AVX2. GRANBEAM_ARCH=auto (the default) builds for x86-64-v4 (AVX-512) when the build machine
 # runs it and for the portable AVX2 baseline x86-64-v3 otherwise; a binary meant for other
 # machines: -DGRANBEAM_ARCH=x86-64-v3. GRANBEAM_NATIVE tunes for the build machine;
@@ -76,7 +76,8 @@ file(GLOB_RECURSE GRANBEAM_SIM_SOURCES CONFIGURE_DEPENDS
      ${CMAKE_SOURCE_DIR}/sim/core/*.cpp ${CMAKE_SOURCE_DIR}/sim/contact/*.cpp
      ${CMAKE_SOURCE_DIR}/sim/neighbors/*.cpp ${CMAKE_SOURCE_DIR}/sim/boundaries/*.cpp
      ${CMAKE_SOURCE_DIR}/sim/integrate/*.cpp ${CMAKE_SOURCE_DIR}/sim/effects/*.cpp
-     ${CMAKE_SOURCE_DIR}/sim/membrane/*.cpp ${CMAKE_SOURCE_DIR}/sim/io/*.cpp)
+     ${CMAKE_SOURCE_DIR}/sim/membrane/*.cpp ${CMAKE_SOURCE_DIR}/sim/io/*.cpp
+     ${CMAKE_SOURCE_DIR}/sim/engine/*.cpp ${CMAKE_SOURCE_DIR}/sim/scene/*.cpp)
 add_library(granbeam_sim STATIC ${GRANBEAM_SIM_SOURCES})
 target_include_directories(granbeam_sim PUBLIC ${CMAKE_SOURCE_DIR} ${HDF5_INCLUDE_DIRS}
                                                 ${GRANBEAM_GENERATED_DIR})
@@ -220,6 +221,19 @@ add_test(NAME PipelineCheckFindings
                  ${CMAKE_BINARY_DIR}/pipeline-findings-check
          WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
 set_tests_properties(PipelineCheckFindings PROPERTIES LABELS "unit;analysis" TIMEOUT 60)
+# The layer order of docs/architecture.md: no source includes a header of a higher layer; and the
+# check itself fails on an order that the tree breaks (effects placed below membrane).
+find_package(Python3 REQUIRED COMPONENTS Interpreter)
+add_test(NAME Architecture.NoIncludeRunsFromALowerLayerToAHigherOne
+         COMMAND ${Python3_EXECUTABLE} ${CMAKE_SOURCE_DIR}/tests/architecture/check_layers.py
+                 ${CMAKE_SOURCE_DIR})
+add_test(NAME Architecture.LayerCheck_FailsOnAnOrderTheIncludesBreak
+         COMMAND ${Python3_EXECUTABLE} ${CMAKE_SOURCE_DIR}/tests/architecture/check_layers.py
+                 --order "core < neighbors < integrate < engine < contact < boundaries < effects < membrane < io < scene < stages < analysis < apps"
+                 ${CMAKE_SOURCE_DIR})
+set_tests_properties(Architecture.NoIncludeRunsFromALowerLayerToAHigherOne
+                     Architecture.LayerCheck_FailsOnAnOrderTheIncludesBreak PROPERTIES LABELS unit TIMEOUT 60)
+set_tests_properties(Architecture.LayerCheck_FailsOnAnOrderTheIncludesBreak PROPERTIES WILL_FAIL TRUE)
 # The XDMF sidecars in ParaView (label "paraview", docs/checkpoint-format.md): small outputs of
 # every kind opened with ParaView's default reader for .xdmf and the legacy one, checked against
 # the HDF5. Needs pvpython (make deps-viz); without it the test reports itself skipped.

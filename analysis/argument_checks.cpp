@@ -8,7 +8,7 @@
 
 #include "analysis/table.hpp"
 #include "sim/core/error.hpp"
-#include "sim/io/file_checks.hpp"
+#include "sim/core/file_checks.hpp"
 #include "sim/io/hdf5_util.hpp"
 #include "sim/io/schema.hpp"
 

@@ -1,12 +1,12 @@
 #pragma once
 // granbeam-analyze's checks before any work: inputs regular files, outputs that replace neither
 // an input nor a special file, numeric options finite and in range, and the memory an analysis
-// would allocate within the limit (sim/io/file_checks.hpp).
+// would allocate within the limit (sim/core/file_checks.hpp).
 #include <cstddef>
 #include <string>
 #include <vector>
 
-#include "sim/io/file_checks.hpp"  // check_memory_estimate
+#include "sim/core/file_checks.hpp"  // check_memory_estimate
 
 namespace granbeam::analysis {
 

@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "sim/core/scene.hpp"
+#include "sim/scene/scene.hpp"
 
 namespace granbeam::test_support {
 

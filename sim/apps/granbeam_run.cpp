@@ -16,13 +16,13 @@
 
 #include "sim/core/config.hpp"
 #include "sim/core/error.hpp"
+#include "sim/core/file_checks.hpp"
 #include "sim/core/interrupt.hpp"
-#include "sim/core/scene.hpp"
 #include "sim/core/watchdog.hpp"
 #include "sim/io/checkpoint.hpp"
-#include "sim/io/file_checks.hpp"
 #include "sim/io/hdf5_util.hpp"
 #include "sim/io/run_driver.hpp"
+#include "sim/scene/scene.hpp"
 
 using namespace granbeam;
 

@@ -34,10 +34,10 @@
 #include "sim/contact/fused.hpp"
 #include "sim/contact/hertz_brilliantov_normal.hpp"
 #include "sim/contact/materials.hpp"
-#include "sim/contact/simd.hpp"
 #include "sim/contact/time_scales.hpp"
 #include "sim/core/aligned.hpp"
-#include "sim/core/effect.hpp"
+#include "sim/core/simd.hpp"
+#include "sim/engine/effect.hpp"
 
 namespace granbeam {
 

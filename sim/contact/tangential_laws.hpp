@@ -5,7 +5,7 @@
 
 #include "sim/contact/fused.hpp"
 #include "sim/contact/materials.hpp"
-#include "sim/contact/simd.hpp"
+#include "sim/core/simd.hpp"
 #include "sim/core/vec3.hpp"
 
 namespace granbeam {

@@ -12,7 +12,7 @@
 #include <fmt/ranges.h>
 
 #include "sim/core/error.hpp"
-#include "sim/io/file_checks.hpp"
+#include "sim/core/file_checks.hpp"
 
 namespace granbeam {
 

@@ -2,7 +2,7 @@
 // Global viscous damping for relaxation: F = -c m v, T = -c I w, with c a rate in 1/s.
 #include <fmt/format.h>
 
-#include "sim/core/effect.hpp"
+#include "sim/engine/effect.hpp"
 
 namespace granbeam {
 

@@ -7,7 +7,7 @@
 #include <vector>
 
 #include "sim/contact/contact_report.hpp"
-#include "sim/core/effect.hpp"
+#include "sim/engine/effect.hpp"
 
 namespace granbeam {
 

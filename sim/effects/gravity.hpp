@@ -1,6 +1,6 @@
 #pragma once
 // Uniform gravity: F = m g on every particle.
-#include "sim/core/effect.hpp"
+#include "sim/engine/effect.hpp"
 
 namespace granbeam {
 

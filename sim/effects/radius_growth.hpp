@@ -5,7 +5,7 @@
 #include <fmt/format.h>
 
 #include "sim/contact/materials.hpp"
-#include "sim/core/effect.hpp"
+#include "sim/engine/effect.hpp"
 
 namespace granbeam {
 

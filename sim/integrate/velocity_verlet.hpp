@@ -7,8 +7,8 @@
 #include <limits>
 #include <vector>
 
-#include "sim/contact/simd.hpp"
 #include "sim/core/particles.hpp"
+#include "sim/core/simd.hpp"
 #include "sim/core/state.hpp"
 
 namespace granbeam {

@@ -6,7 +6,7 @@
 #include <fmt/format.h>
 
 #include "sim/core/error.hpp"
-#include "sim/io/file_checks.hpp"
+#include "sim/core/file_checks.hpp"
 #include "sim/io/hdf5_util.hpp"
 #include "sim/io/schema.hpp"
 #include "sim/io/sha256.hpp"

@@ -9,7 +9,7 @@
 #include <fmt/format.h>
 
 #include "sim/core/error.hpp"
-#include "sim/io/file_checks.hpp"
+#include "sim/core/file_checks.hpp"
 
 namespace granbeam {
 

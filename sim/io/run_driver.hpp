@@ -4,7 +4,7 @@
 #include <functional>
 #include <string>
 
-#include "sim/core/simulation.hpp"
+#include "sim/engine/simulation.hpp"
 #include "sim/io/provenance.hpp"
 #include "sim/io/trajectory_writer.hpp"
 

@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-#include "sim/core/simulation.hpp"
+#include "sim/engine/simulation.hpp"
 #include "sim/io/checkpoint.hpp"
 #include "sim/io/hdf5_util.hpp"
 #include "sim/io/provenance.hpp"

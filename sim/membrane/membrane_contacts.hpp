@@ -32,7 +32,7 @@
 #include "sim/contact/materials.hpp"
 #include "sim/contact/particle_contacts.hpp"
 #include "sim/contact/time_scales.hpp"
-#include "sim/core/effect.hpp"
+#include "sim/engine/effect.hpp"
 #include "sim/membrane/membrane_geometry.hpp"
 #include "sim/neighbors/neighbor_list.hpp"
 

@@ -8,8 +8,8 @@
 #include <fmt/format.h>
 #include <omp.h>
 
-#include "sim/contact/simd.hpp"
-#include "sim/core/effect.hpp"
+#include "sim/core/simd.hpp"
+#include "sim/engine/effect.hpp"
 #include "sim/membrane/membrane_geometry.hpp"
 #include "sim/membrane/vertex_incidence.hpp"
 

@@ -6,7 +6,7 @@
 #include <numbers>
 #include <vector>
 
-#include "sim/contact/simd.hpp"
+#include "sim/core/simd.hpp"
 #include "sim/core/vec3.hpp"
 
 namespace granbeam {

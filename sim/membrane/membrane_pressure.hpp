@@ -6,7 +6,7 @@
 
 #include <omp.h>
 
-#include "sim/core/effect.hpp"
+#include "sim/engine/effect.hpp"
 #include "sim/membrane/membrane_geometry.hpp"
 #include "sim/membrane/vertex_incidence.hpp"
 

@@ -5,8 +5,8 @@
 #include <fmt/format.h>
 
 #include "sim/core/error.hpp"
+#include "sim/core/file_checks.hpp"
 #include "sim/core/key_rules.hpp"
-#include "sim/io/file_checks.hpp"
 #include "sim/membrane/membrane_edge_springs.hpp"
 #include "sim/membrane/membrane_mesh.hpp"
 
@@ -95,16 +95,6 @@ void check_edge_length(const ConfigTable& t, double edge, const Vec3& box,
                           "at least two rows of triangles across it)",
                           edge, smallest),
               given);
-}
-
-WallTargets read_wall_targets(const ConfigTable& wall) {
-  WallTargets w;
-  const std::string on = wall.string("acts_on", "particles");
-  if (on != "particles" && on != "membrane" && on != "both")
-    wall.fail("acts_on", "expected \"particles\", \"membrane\" or \"both\"");
-  w.particles = on != "membrane";
-  w.membrane = on != "particles";
-  return w;
 }
 
 void finish_wall_targets(std::vector<PlaneSpec>& planes, std::vector<CylinderSpec>& cylinders,

@@ -1,5 +1,6 @@
 #pragma once
-// The scene's [membrane] table and the walls' acts_on key (docs/scene-format.md, "membrane").
+// The scene's [membrane] table (docs/scene-format.md, "membrane") and what it adds: its effects,
+// its contacts with the grains, and the vertex radius of the walls that act on it.
 #include <initializer_list>
 #include <memory>
 #include <optional>
@@ -10,7 +11,7 @@
 #include "sim/contact/materials.hpp"
 #include "sim/contact/particle_contacts.hpp"
 #include "sim/core/config.hpp"
-#include "sim/core/effect.hpp"
+#include "sim/engine/effect.hpp"
 #include "sim/membrane/membrane_contacts.hpp"
 #include "sim/membrane/membrane_pressure.hpp"
 
@@ -35,10 +36,6 @@ std::optional<MembraneSettings> read_membrane(const ConfigTable& root, const Mat
 // and the beam config (its box is the membrane's) share this check.
 void check_edge_length(const ConfigTable& t, double edge, const Vec3& box,
                        std::initializer_list<std::string> given);
-
-// acts_on = "particles" (default) | "membrane" | "both" of one [[walls.plane]] /
-// [[walls.cylinder]].
-WallTargets read_wall_targets(const ConfigTable& wall);
 
 // Gives walls that act on the membrane its vertex radius and material; refuses them without one.
 void finish_wall_targets(std::vector<PlaneSpec>& planes, std::vector<CylinderSpec>& cylinders,

@@ -18,14 +18,14 @@
 #include <CLI/CLI.hpp>
 
 #include "sim/core/error.hpp"
+#include "sim/core/file_checks.hpp"
 #include "sim/core/interrupt.hpp"
-#include "sim/core/scene.hpp"
 #include "sim/effects/beam_monitor.hpp"
 #include "sim/io/checkpoint.hpp"
-#include "sim/io/file_checks.hpp"
 #include "sim/io/hdf5_util.hpp"
 #include "sim/io/run_driver.hpp"
 #include "sim/membrane/membrane_geometry.hpp"
+#include "sim/scene/scene.hpp"
 #include "sim/stages/beam_config.hpp"
 #include "sim/stages/stage_output.hpp"
 #include "sim/stages/stage_scenes.hpp"

@@ -15,7 +15,7 @@
 #include <toml++/toml.h>
 
 #include "sim/core/config.hpp"
-#include "sim/core/scene.hpp"
+#include "sim/scene/scene.hpp"
 #include "sim/stages/beam_config.hpp"
 #include "sim/stages/stage_scenes.hpp"
 #include "tests/fuzz/fixtures.hpp"

@@ -11,11 +11,11 @@
 #include <string>
 #include <vector>
 
-#include "sim/core/scene.hpp"
 #include "sim/core/watchdog.hpp"
 #include "sim/io/checkpoint.hpp"
 #include "sim/io/hdf5_util.hpp"
 #include "sim/membrane/membrane_geometry.hpp"
+#include "sim/scene/scene.hpp"
 
 namespace granbeam::test_support {
 

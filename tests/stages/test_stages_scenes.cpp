@@ -13,8 +13,8 @@
 #include <toml++/toml.h>
 
 #include "sim/core/config.hpp"
-#include "sim/core/scene.hpp"
 #include "sim/io/checkpoint.hpp"
+#include "sim/scene/scene.hpp"
 #include "sim/stages/beam_config.hpp"
 #include "sim/stages/stage_scenes.hpp"
 #include "tests/cli.hpp"

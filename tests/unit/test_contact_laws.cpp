@@ -4,11 +4,13 @@
 #include <limits>
 #include <random>
 
+#include "sim/contact/contact_laws.hpp"
 #include "sim/contact/fused.hpp"
 #include "sim/contact/hertz_brilliantov_normal.hpp"
 #include "sim/contact/materials.hpp"
 #include "sim/contact/tangential_laws.hpp"
 #include "sim/contact/time_scales.hpp"
+#include "sim/scene/scene.hpp"
 
 using namespace granbeam;
 
@@ -135,4 +137,48 @@ TEST(TimeScales, RayleighAndHertzTimes_MatchPhysicsMdValues) {
   const double g = 1e8 / (2 * 1.245);
   EXPECT_NEAR(rayleigh_time(2.5e-3, grain()),
               M_PI * 2.5e-3 * std::sqrt(2000 / g) / (0.1631 * 0.245 + 0.8766), 1e-15);
+}
+
+// The registry of laws by name (sim/contact/contact_laws.hpp).
+TEST(ContactLaws, Registry_FindsEachLawByItsNameAndNoOther) {
+  std::string found;
+  EXPECT_TRUE(with_law<TangentialLaws>("kruggel_emden", [&]<class T>(std::type_identity<T>) {
+    found = T::kName;
+    EXPECT_TRUE(T::kHasHistory);
+  }));
+  EXPECT_EQ(found, "kruggel_emden");
+  EXPECT_TRUE(with_law<TangentialLaws>(
+      "none", [&]<class T>(std::type_identity<T>) { EXPECT_FALSE(T::kHasHistory); }));
+  EXPECT_TRUE(has_law<NormalLaws>("hertz_brilliantov"));
+  int calls = 0;
+  EXPECT_FALSE(with_law<TangentialLaws>("Kruggel_Emden", [&](auto) { ++calls; }));
+  EXPECT_FALSE(with_law<TangentialLaws>("", [&](auto) { ++calls; }));
+  EXPECT_FALSE(has_law<NormalLaws>("none"));  // a tangential name is not a normal law
+  EXPECT_EQ(calls, 0);
+  EXPECT_EQ(law_names<TangentialLaws>(), "kruggel_emden, none");
+  EXPECT_EQ(law_names<NormalLaws>(), "hertz_brilliantov");
+}
+
+TEST(ContactLaws, UnknownLawInAScene_IsRefusedListingTheRegisteredOnes) {
+  const std::string scene = R"(
+[run]
+duration = 1.0e-3
+[materials.grain]
+[[particles]]
+material = "grain"
+position = [0.0, 0.0, 0.0]
+radius = 1.0e-3
+[effects.contacts]
+tangential = "linear_spring"
+)";
+  try {
+    load_scene_text(scene, "laws.toml");
+    FAIL() << "an unknown tangential law was accepted";
+  } catch (const std::exception& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("effects.contacts.tangential"), std::string::npos) << what;
+    EXPECT_NE(what.find("'linear_spring'"), std::string::npos) << what;
+    EXPECT_NE(what.find("(available: " + law_names<TangentialLaws>() + ")"), std::string::npos)
+        << what;
+  }
 }

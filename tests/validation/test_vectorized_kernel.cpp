@@ -7,6 +7,7 @@
 #include <random>
 #include <utility>
 
+#include "sim/contact/contact_laws.hpp"
 #include "sim/contact/particle_contacts.hpp"
 #include "sim/contact/tangential_laws.hpp"
 #include "sim/integrate/velocity_verlet.hpp"
@@ -237,4 +238,39 @@ TEST(VectorizedKernel, DriftPass_VectorLoopMatchesScalarLoopBitForBit) {
     ASSERT_GT(ta.motion, 0.0);
     ASSERT_NE(a.position, p0.position);
   }
+}
+
+// Every pair of registered laws (sim/contact/contact_laws.hpp), pairs and planes alike, on the
+// frictional gas at speed: a law added to the registry is run through both paths here.
+TEST(ContactLaws, EveryRegisteredLawPair_GivesTheScalarPathsBitsInTheVectorPath) {
+  auto split = [](const std::string& list) {
+    std::vector<std::string> out;
+    for (std::size_t at = 0; at <= list.size();) {
+      const std::size_t end = std::min(list.find(", ", at), list.size());
+      out.push_back(list.substr(at, end - at));
+      at = end + 2;
+    }
+    return out;
+  };
+  const auto normals = split(law_names<NormalLaws>());
+  const auto tangentials = split(law_names<TangentialLaws>());
+  ASSERT_EQ(normals.size(), std::tuple_size_v<NormalLaws>);
+  ASSERT_EQ(tangentials.size(), std::tuple_size_v<TangentialLaws>);
+  for (const std::string& normal : normals)
+    for (const std::string& tangential : tangentials) {
+      SCOPED_TRACE(normal + " + " + tangential);
+      const std::vector<std::string> sets = {"materials.grain.friction=0.5",
+                                             "materials.grain.tangential_damping=0.3",
+                                             "materials.grain.dissipation_A=2.0e-6",
+                                             "effects.contacts.normal=\"" + normal + "\"",
+                                             "effects.contacts.tangential=\"" + tangential + "\"",
+                                             "particles.random.random_speed=5.0"};
+      const State a =
+          run_kernel(validation_scene("elastic_gas_in_box.toml"), "vectorized", 1500, sets);
+      const State b = run_kernel(validation_scene("elastic_gas_in_box.toml"), "scalar", 1500, sets);
+      EXPECT_EQ(state_difference(a, b), "");
+      double wall_force = 0.0;
+      for (const PlaneState& w : a.planes) wall_force += norm(w.force);
+      EXPECT_GT(wall_force, 0.0);  // the walls' contact path ran too
+    }
 }

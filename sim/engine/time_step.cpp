@@ -1,4 +1,4 @@
-#include "sim/integrate/time_step.hpp"
+#include "sim/engine/time_step.hpp"
 
 #include <fmt/format.h>
 

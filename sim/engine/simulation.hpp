@@ -3,8 +3,8 @@
 // neighbour rebuilds. Owns the state, the effects and the derived workspace.
 #include <optional>
 
-#include "sim/core/effect.hpp"
-#include "sim/integrate/time_step.hpp"
+#include "sim/engine/effect.hpp"
+#include "sim/engine/time_step.hpp"
 
 namespace granbeam {
 

@@ -1,4 +1,4 @@
-#include "sim/core/simulation.hpp"
+#include "sim/engine/simulation.hpp"
 
 #include <algorithm>
 

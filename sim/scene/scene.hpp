@@ -1,6 +1,7 @@
 #pragma once
 // A scene file (docs/scene-format.md) turned into a ready-to-run Simulation: materials,
-// particles, walls and exactly the effects the scene lists.
+// particles, walls and exactly the effects the scene lists. The top layer of the engine
+// (docs/architecture.md): it calls each module's reader in turn, and nothing below includes it.
 #include <memory>
 #include <optional>
 #include <string>
@@ -8,23 +9,10 @@
 
 #include "sim/contact/materials.hpp"
 #include "sim/core/config.hpp"
-#include "sim/core/simulation.hpp"
+#include "sim/engine/simulation.hpp"
+#include "sim/scene/run_settings.hpp"
 
 namespace granbeam {
-
-struct RunSettings {
-  double duration = 0.0;     // s
-  std::optional<double> dt;  // s; nullopt = automatic
-  bool dt_override = false;
-  double output_interval = 0.0;  // s; 0 = first and last frame only
-  std::uint64_t seed = 1;
-  bool output_forces = false;  // also write force and torque frames
-  bool bench = false;          // [bench]: warm-up then timed steps instead of duration
-  std::int64_t bench_warmup_steps = 0;
-  std::int64_t bench_timed_steps = 0;
-  std::int64_t watchdog_interval = 1000;  // steps between stability checks
-  double max_speed = 100.0;               // m/s, the watchdog's limit on any grain's speed
-};
 
 struct Scene {
   std::string source;            // file the scene came from

@@ -4,7 +4,7 @@
 #include <string>
 #include <vector>
 
-#include "sim/core/effect.hpp"
+#include "sim/engine/effect.hpp"
 
 namespace granbeam {
 

@@ -1,4 +1,4 @@
-#include "sim/io/file_checks.hpp"
+#include "sim/core/file_checks.hpp"
 
 #include <fcntl.h>
 #include <sys/stat.h>
