@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <initializer_list>
+#include <iterator>
 #include <numbers>
 #include <utility>
 
@@ -261,6 +262,19 @@ StageInfo read_stage_info(const toml::table& scene, const std::string& source) {
   info.duration = (*st)["duration"].value_or(0.0);
   if (info.name.empty() || info.beam_config.empty() || !(info.duration > 0.0))
     throw InputError(fmt::format("{}: incomplete [stage] table in its scene", source));
+  constexpr std::pair<StagePhase, const char*> kPhases[] = {
+      {StagePhase::PrepareGrow, "prepare.grow"},
+      {StagePhase::Prepare, "prepare"},
+      {StagePhase::Jam, "jam"},
+      {StagePhase::BendRelax, "bend.relax"},
+      {StagePhase::Bend, "bend"}};
+  const auto* known = std::find_if(std::begin(kPhases), std::end(kPhases),
+                                   [&](const auto& p) { return info.name == p.second; });
+  if (known == std::end(kPhases))
+    throw InputError(fmt::format(
+        "{}: [stage] name '{}' is no stage phase (prepare.grow, prepare, jam, bend.relax, bend)",
+        source, info.name));
+  info.phase = known->first;
   return info;
 }
 

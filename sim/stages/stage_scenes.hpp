@@ -16,8 +16,14 @@
 namespace granbeam {
 
 // What a stage records in the scene's [stage] table for its own resume logic.
+// The phases of the three stages: prepare grows the grains, then relaxes them (its output is
+// "prepare"); bend relaxes the jammed beam on its supports, then loads it.
+enum class StagePhase { PrepareGrow, Prepare, Jam, BendRelax, Bend };
+
 struct StageInfo {
-  std::string name;         // prepare.grow | prepare | jam | bend.relax | bend
+  std::string name;  // the phase's name in the scene's [stage]: prepare.grow | prepare | jam |
+                     // bend.relax | bend
+  StagePhase phase = StagePhase::Prepare;
   std::string beam_config;  // the beam TOML text
   std::string beam_source;  // its file name
   std::int64_t start_step = 0;
