@@ -19,12 +19,14 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <initializer_list>
 #include <iostream>
 #include <map>
 #include <set>
 #include <sstream>
 #include <stdexcept>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "sim/core/config.hpp"
@@ -183,6 +185,125 @@ struct Profile {
   std::map<std::string, std::string> roles;
 };
 
+// A TOML file, or a SweepError naming the file and line.
+toml::table parse_toml_file(const fs::path& file) {
+  try {
+    return toml::parse(read_file(file), file.string());
+  } catch (const toml::parse_error& e) {
+    throw SweepError(file.string() + ":" + std::to_string(e.source().begin.line) + ": " +
+                     std::string(e.description()));
+  }
+}
+
+// Refuses a key of `t` outside `known` (listed in the message as `list`).
+void check_keys(const toml::table& t, std::initializer_list<std::string_view> known,
+                const std::string& where, const std::string& what, const std::string& list) {
+  for (auto&& [k, v] : t) {
+    (void)v;
+    if (std::find(known.begin(), known.end(), k.str()) == known.end())
+      throw SweepError(where + ": unknown " + what + " '" + std::string(k.str()) + "' (" + list +
+                       ")");
+  }
+}
+
+// The [[sweep.axis]] tables of one sweep.
+std::vector<Axis> read_axes(const toml::table& st, const std::string& sw) {
+  std::vector<Axis> axes;
+  if (const toml::array* aa = st["axis"].as_array()) {
+    for (auto&& an : *aa) {
+      const toml::table* at = an.as_table();
+      if (!at) throw SweepError(sw + ": [[sweep.axis]] is not a table");
+      Axis a;
+      check_keys(*at, {"key", "label", "scale", "values"}, sw, "axis key",
+                 "key, label, scale, values");
+      a.key = (*at)["key"].value_or(std::string());
+      split_key(a.key, sw);
+      a.label = (*at)["label"].value_or(std::string());
+      if (a.label.empty()) throw SweepError(sw + ": axis '" + a.key + "' needs a label");
+      make_name(a.label);
+      a.scale = (*at)["scale"].value_or(1.0);
+      a.array = (*at)["values"].as_array();
+      if (!a.array || a.array->empty())
+        throw SweepError(sw + ": axis '" + a.key + "' needs a non-empty 'values' array");
+      axes.push_back(a);
+    }
+  }
+  return axes;
+}
+
+// One case of a sweep: the base config with the sweep's set, the axes' values at idx, and its
+// ties.
+Case make_case(const std::string& name, int last_stage, const toml::table& base,
+               const toml::table& st, const std::vector<Axis>& axes,
+               const std::vector<std::size_t>& idx, const std::string& sw,
+               const fs::path& base_file) {
+  Case c;
+  c.sweep = name;
+  c.last_stage = last_stage;
+  c.config = base;
+  c.name = name;
+  if (const toml::table* set = st["set"].as_table())
+    for (auto&& [k, v] : *set) set_key(c.config, std::string(k.str()), v, sw + " set");
+  for (std::size_t a = 0; a < axes.size(); ++a) {
+    const toml::node& v = (*axes[a].array)[idx[a]];
+    set_key(c.config, axes[a].key, v, sw);
+    const std::string part = axes[a].label + format_value(v, axes[a].scale);
+    c.name += "_" + part;
+    if (a == 0) c.group = part;
+  }
+  if (const toml::table* tie = st["tie"].as_table())
+    for (auto&& [k, v] : *tie) {
+      const auto from = v.value<std::string>();
+      if (!from) throw SweepError(sw + " tie: '" + std::string(k.str()) + "' needs a key name");
+      const toml::node* src = get_key(c.config, *from, sw + " tie");
+      if (!src)
+        throw SweepError(sw + " tie: '" + *from + "' is set neither by the sweep nor by " +
+                         base_file.string());
+      set_key(c.config, std::string(k.str()), *src, sw + " tie");
+    }
+  make_name(c.name);
+  return c;
+}
+
+// The cases of one [[sweep]] (the Cartesian product of its axes, first axis outermost), added to
+// the profile; `names` holds every case name so far.
+void expand_sweep(Profile& p, const toml::table& st, const toml::table& base,
+                  const fs::path& base_file, const std::string& sw, std::set<std::string>& names) {
+  check_keys(st, {"name", "last_stage", "set", "tie", "axis"}, sw, "key",
+             "name, last_stage, set, tie, axis");
+  const auto name = st["name"].value<std::string>();
+  if (!name || name->empty()) throw SweepError(sw + ": missing key 'name'");
+  make_name(*name);
+  if (std::find(p.sweeps.begin(), p.sweeps.end(), *name) != p.sweeps.end())
+    throw SweepError(sw + ": sweep name '" + *name + "' used twice");
+  const std::string last = st["last_stage"].value_or(std::string("bend"));
+  const int last_stage = stage_index(last);
+  if (last_stage < 0) throw SweepError(sw + ": last_stage = '" + last + "' (prepare, jam or bend)");
+  const std::vector<Axis> axes = read_axes(st, sw);
+  p.sweeps.push_back(*name);
+  std::vector<std::size_t> idx(axes.size(), 0);
+  while (true) {
+    Case c = make_case(*name, last_stage, base, st, axes, idx, sw, base_file);
+    if (!names.insert(c.name).second) throw SweepError(sw + ": case '" + c.name + "' twice");
+    p.sweep_cases[*name].push_back(c.name);
+    auto& groups = p.sweep_groups[*name];
+    if (!c.group.empty() && std::find(groups.begin(), groups.end(), c.group) == groups.end())
+      groups.push_back(c.group);
+    p.cases.push_back(std::move(c));
+    std::size_t a = axes.size();
+    while (a > 0) {
+      --a;
+      if (++idx[a] < axes[a].array->size()) break;
+      idx[a] = 0;
+      if (a == 0) {
+        a = axes.size() + 1;
+        break;
+      }
+    }
+    if (axes.empty() || a == axes.size() + 1) break;
+  }
+}
+
 Profile expand(const fs::path& dir) {
   Profile p;
   p.dir = dir;
@@ -190,29 +311,12 @@ Profile expand(const fs::path& dir) {
   const fs::path sweep_file = dir / "sweep.toml";
   const std::string where = sweep_file.string();
   if (!fs::exists(sweep_file)) throw SweepError(where + ": no such file (a profile needs one)");
-  toml::table sweep;
-  try {
-    sweep = toml::parse(read_file(sweep_file), where);
-  } catch (const toml::parse_error& e) {
-    throw SweepError(where + ":" + std::to_string(e.source().begin.line) + ": " +
-                     std::string(e.description()));
-  }
-  for (auto&& [k, v] : sweep) {
-    const std::string key(k.str());
-    if (key != "base" && key != "sweep" && key != "roles")
-      throw SweepError(where + ": unknown key '" + key + "' (base, sweep, roles)");
-    (void)v;
-  }
+  const toml::table sweep = parse_toml_file(sweep_file);
+  check_keys(sweep, {"base", "sweep", "roles"}, where, "key", "base, sweep, roles");
   const auto base_name = sweep["base"].value<std::string>();
   if (!base_name) throw SweepError(where + ": missing key 'base' (the base beam config file)");
   const fs::path base_file = dir / *base_name;
-  toml::table base;
-  try {
-    base = toml::parse(read_file(base_file), base_file.string());
-  } catch (const toml::parse_error& e) {
-    throw SweepError(base_file.string() + ":" + std::to_string(e.source().begin.line) + ": " +
-                     std::string(e.description()));
-  }
+  const toml::table base = parse_toml_file(base_file);
   const toml::array* sweeps = sweep["sweep"].as_array();
   if (!sweeps || sweeps->empty()) throw SweepError(where + ": no [[sweep]] tables");
   std::set<std::string> names;
@@ -220,94 +324,7 @@ Profile expand(const fs::path& dir) {
     const toml::table* st = (*sweeps)[si].as_table();
     const std::string sw = where + ": [[sweep]] #" + std::to_string(si + 1);
     if (!st) throw SweepError(sw + " is not a table");
-    for (auto&& [k, v] : *st) {
-      const std::string key(k.str());
-      if (key != "name" && key != "last_stage" && key != "set" && key != "tie" && key != "axis")
-        throw SweepError(sw + ": unknown key '" + key + "' (name, last_stage, set, tie, axis)");
-      (void)v;
-    }
-    const auto name = (*st)["name"].value<std::string>();
-    if (!name || name->empty()) throw SweepError(sw + ": missing key 'name'");
-    make_name(*name);
-    if (std::find(p.sweeps.begin(), p.sweeps.end(), *name) != p.sweeps.end())
-      throw SweepError(sw + ": sweep name '" + *name + "' used twice");
-    const std::string last = (*st)["last_stage"].value_or(std::string("bend"));
-    const int last_stage = stage_index(last);
-    if (last_stage < 0)
-      throw SweepError(sw + ": last_stage = '" + last + "' (prepare, jam or bend)");
-    std::vector<Axis> axes;
-    if (const toml::array* aa = (*st)["axis"].as_array()) {
-      for (auto&& an : *aa) {
-        const toml::table* at = an.as_table();
-        if (!at) throw SweepError(sw + ": [[sweep.axis]] is not a table");
-        Axis a;
-        for (auto&& [k, v] : *at) {
-          const std::string key(k.str());
-          if (key != "key" && key != "label" && key != "scale" && key != "values")
-            throw SweepError(sw + ": unknown axis key '" + key + "' (key, label, scale, values)");
-          (void)v;
-        }
-        a.key = (*at)["key"].value_or(std::string());
-        split_key(a.key, sw);
-        a.label = (*at)["label"].value_or(std::string());
-        if (a.label.empty()) throw SweepError(sw + ": axis '" + a.key + "' needs a label");
-        make_name(a.label);
-        a.scale = (*at)["scale"].value_or(1.0);
-        a.array = (*at)["values"].as_array();
-        if (!a.array || a.array->empty())
-          throw SweepError(sw + ": axis '" + a.key + "' needs a non-empty 'values' array");
-        axes.push_back(a);
-      }
-    }
-    const toml::table* set = (*st)["set"].as_table();
-    const toml::table* tie = (*st)["tie"].as_table();
-    p.sweeps.push_back(*name);
-    // Cartesian product, first axis outermost.
-    std::vector<std::size_t> idx(axes.size(), 0);
-    while (true) {
-      Case c;
-      c.sweep = *name;
-      c.last_stage = last_stage;
-      c.config = base;
-      c.name = *name;
-      if (set)
-        for (auto&& [k, v] : *set) set_key(c.config, std::string(k.str()), v, sw + " set");
-      for (std::size_t a = 0; a < axes.size(); ++a) {
-        const toml::node& v = (*axes[a].array)[idx[a]];
-        set_key(c.config, axes[a].key, v, sw);
-        const std::string part = axes[a].label + format_value(v, axes[a].scale);
-        c.name += "_" + part;
-        if (a == 0) c.group = part;
-      }
-      if (tie)
-        for (auto&& [k, v] : *tie) {
-          const auto from = v.value<std::string>();
-          if (!from) throw SweepError(sw + " tie: '" + std::string(k.str()) + "' needs a key name");
-          const toml::node* src = get_key(c.config, *from, sw + " tie");
-          if (!src)
-            throw SweepError(sw + " tie: '" + *from + "' is set neither by the sweep nor by " +
-                             base_file.string());
-          set_key(c.config, std::string(k.str()), *src, sw + " tie");
-        }
-      make_name(c.name);
-      if (!names.insert(c.name).second) throw SweepError(sw + ": case '" + c.name + "' twice");
-      p.sweep_cases[*name].push_back(c.name);
-      auto& groups = p.sweep_groups[*name];
-      if (!c.group.empty() && std::find(groups.begin(), groups.end(), c.group) == groups.end())
-        groups.push_back(c.group);
-      p.cases.push_back(std::move(c));
-      std::size_t a = axes.size();
-      while (a > 0) {
-        --a;
-        if (++idx[a] < axes[a].array->size()) break;
-        idx[a] = 0;
-        if (a == 0) {
-          a = axes.size() + 1;
-          break;
-        }
-      }
-      if (axes.empty() || a == axes.size() + 1) break;
-    }
+    expand_sweep(p, *st, base, base_file, sw, names);
   }
   if (const toml::table* roles = sweep["roles"].as_table())
     for (auto&& [k, v] : *roles) {

@@ -22,21 +22,8 @@ double mean_cube(double a, double b) {
   return (b * b * b * b - a * a * a * a) / (4.0 * (b - a));
 }
 
-BeamConfig read(Config& c) {
-  BeamConfig b;
-  b.source = c.source();
-  ConfigTable root = c.root();
-  auto table = [&](const char* name) {
-    auto t = root.table(name);
-    if (!t) throw InputError(fmt::format("{}: missing table [{}]", c.source(), name));
-    return *t;
-  };
-  const ConfigTable beam = table("beam");
-  b.length = beam.number("length", b.length, 1.0e-3, 10.0, "m");
-  b.height = beam.number("height", b.height, 1.0e-3, 10.0, "m");
-  b.depth = beam.number("depth", b.depth, 1.0e-3, 10.0, "m");
-
-  const ConfigTable g = table("grains");
+// [grains]: count or mean radius, the size distribution, phi_init, the material and friction.
+void read_grains(const ConfigTable& g, BeamConfig& b) {
   b.count = g.integer("count", 0, 0, 100000000);
   b.mean_radius = g.number("mean_radius", b.mean_radius, rules::kGrainRadius);
   b.radius_min = g.number("radius_min", b.radius_min, rules::kGrainRadius);
@@ -58,8 +45,10 @@ BeamConfig read(Config& c) {
   b.tangential_stiffness_factor =
       g.number("tangential_stiffness_factor", b.tangential_stiffness_factor,
                rules::kTangentialStiffnessFactor);
+}
 
-  const ConfigTable m = table("membrane");
+// [membrane]: its material, damping, friction and mesh.
+void read_membrane_keys(const ConfigTable& m, BeamConfig& b) {
   b.membrane_youngs_modulus =
       m.number("youngs_modulus", b.membrane_youngs_modulus, rules::kYoungsModulus);
   b.membrane_thickness = m.number("thickness", b.membrane_thickness, rules::kMembraneThickness);
@@ -75,7 +64,10 @@ BeamConfig read(Config& c) {
   if (b.edge_length != 0.0)
     b.edge_length = m.number("edge_length", 0.0, rules::kMembraneEdgeLength);
   b.vertex_radius = m.number("vertex_radius", b.vertex_radius, rules::kVertexRadius);
+}
 
+// [tools], [prepare] and [jam], each optional.
+void read_tools_prepare_jam(const ConfigTable& root, BeamConfig& b) {
   if (auto t = root.table("tools")) {
     b.tool_youngs_modulus =
         t->number("youngs_modulus", b.tool_youngs_modulus, rules::kYoungsModulus);
@@ -100,6 +92,11 @@ BeamConfig read(Config& c) {
     b.jam_force_balance = j->number("force_balance", b.jam_force_balance, 1.0e-9, 1.0, "-");
     b.jam_max_hold_time = j->number("max_hold_time", b.jam_max_hold_time, 0.0, 1.0e3, "s");
   }
+}
+
+// [bend] (optional): the rods, the loading, outputs, the cyclic protocol, the relaxation on the
+// supports; and the checks that the rods and bands fit the beam.
+void read_bend(const ConfigTable& root, BeamConfig& b) {
   if (auto bt = root.table("bend")) {
     b.rod_radius = bt->number("rod_radius", b.rod_radius, rules::kCylinderRadius);
     b.rod_speed = bt->number("rod_speed", b.rod_speed, 1.0e-9, 10.0, "m/s");
@@ -160,14 +157,20 @@ BeamConfig read(Config& c) {
         .problem(bt ? "rod_radius" : "bend.rod_radius",
                  fmt::format("{} m is larger than L/6", b.rod_radius), {"beam.length"});
   }
+}
+
+// [run] (optional): dt_factor, seed, output interval.
+void read_run_keys(const ConfigTable& root, BeamConfig& b) {
   if (auto r = root.table("run")) {
     b.dt_factor = r->number("dt_factor", b.dt_factor, rules::kDtFactor);
     b.seed = static_cast<std::uint64_t>(
         r->integer("seed", 1, 0, std::numeric_limits<std::int64_t>::max()));
     b.output_interval_time = r->number("output_interval", 0.0, rules::kOutputInterval);
   }
+}
 
-  // Cross-checks of the grains and the membrane against the beam's size.
+// Cross-checks of the grains and the membrane against the beam's size.
+void check_against_beam_size(const ConfigTable& g, const ConfigTable& m, const BeamConfig& b) {
   const double smallest = std::min({b.length, b.height, b.depth});
   const std::initializer_list<std::string> sizes{
       "beam.length",        "beam.height",       "beam.depth",        "grains.count",
@@ -179,6 +182,29 @@ BeamConfig read(Config& c) {
                           b.particle_count(), b.final_mean_radius(), smallest),
               sizes);
   check_edge_length(m, b.membrane_edge(), {b.length, b.depth, b.height}, sizes);
+}
+
+BeamConfig read(Config& c) {
+  BeamConfig b;
+  b.source = c.source();
+  ConfigTable root = c.root();
+  auto table = [&](const char* name) {
+    auto t = root.table(name);
+    if (!t) throw InputError(fmt::format("{}: missing table [{}]", c.source(), name));
+    return *t;
+  };
+  const ConfigTable beam = table("beam");
+  b.length = beam.number("length", b.length, 1.0e-3, 10.0, "m");
+  b.height = beam.number("height", b.height, 1.0e-3, 10.0, "m");
+  b.depth = beam.number("depth", b.depth, 1.0e-3, 10.0, "m");
+  const ConfigTable g = table("grains");
+  read_grains(g, b);
+  const ConfigTable m = table("membrane");
+  read_membrane_keys(m, b);
+  read_tools_prepare_jam(root, b);
+  read_bend(root, b);
+  read_run_keys(root, b);
+  check_against_beam_size(g, m, b);
   c.check();
   return b;
 }
