@@ -16,6 +16,7 @@
 #include "sim/boundaries/wall_geometry.hpp"
 #include "sim/contact/contact_history.hpp"
 #include "sim/contact/contact_report.hpp"
+#include "sim/contact/law_traits.hpp"
 #include "sim/contact/materials.hpp"
 #include "sim/contact/particle_contacts.hpp"
 #include "sim/contact/time_scales.hpp"
@@ -26,9 +27,8 @@ namespace granbeam {
 
 template <class Spec, class Normal, class Tangential>
 class WallContacts final : public Effect, public ContactReport {
-  // Planes with the Hertz-Brilliantov law have an explicitly vectorised kernel (plane_vector).
-  static constexpr bool kVectorPlane =
-      std::is_same_v<Spec, PlaneSpec> && std::is_same_v<Normal, HertzBrilliantovNormal>;
+  // Planes have an explicitly vectorised kernel (plane_vector) for a normal law with a lane form.
+  static constexpr bool kVectorPlane = std::is_same_v<Spec, PlaneSpec> && kHasLanes<Normal>;
   struct Contribution {
     Vec3 f, torque;
   };
@@ -322,8 +322,8 @@ class WallContacts final : public Effect, public ContactReport {
 
  private:
   // The candidates of one plane, kW at a time (an orphaned `omp for nowait`): the same IEEE
-  // operations, in the same order, as the scalar loop of add_forces with HertzBrilliantovNormal
-  // (and KruggelEmdenTangential), so every lane has its bits
+  // operations, in the same order, as the scalar loop of add_forces (the laws' force_lanes
+  // mirror their force), so every lane has its bits
   // (tests/validation/test_vectorized_kernel.cpp). The last group repeats its last candidate in the
   // unused lanes, which store the same results twice.
   template <class S = Spec>
@@ -371,9 +371,7 @@ class WallContacts final : public Effect, public ContactReport {
       const V vrx = vx - V(wall.velocity.x), vry = vy - V(wall.velocity.y),
               vrz = vz - V(wall.velocity.z);
       const V xi_dot = -(vrx * nx + vry * ny + vrz * nz);
-      const V fn_raw = V(cp.hertz_factor) * sqrt_reff * sqrt_xi *
-                       simd::mul_add(V(1.5 * cp.dissipation_A), xi_dot, xi);
-      const V f_n = simd::select(fn_raw > zero, fn_raw, zero);
+      const V f_n = Normal::force_lanes(cp, sqrt_reff, xi, sqrt_xi, xi_dot);
       V fx = nx * f_n, fy = ny * f_n, fz = nz * f_n;
       if constexpr (Tangential::kHasHistory) {
         const V l = r - V(0.5) * xi;

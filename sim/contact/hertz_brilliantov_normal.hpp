@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "sim/contact/materials.hpp"
+#include "sim/core/simd.hpp"
 
 namespace granbeam {
 
@@ -17,6 +18,17 @@ struct HertzBrilliantovNormal {
     const double f =
         p.hertz_factor * sqrt_reff * sqrt_xi * std::fma(1.5 * p.dissipation_A, xi_dot, xi);
     return f > 0.0 ? f : 0.0;
+  }
+  // force() for V::kWidth contacts at once (the particle and wall vector kernels): the same IEEE
+  // operations lane by lane, so every lane has the scalar bits. A lane out of contact passes
+  // xi = 0 and gets an exact zero.
+  template <class V>
+  [[gnu::always_inline]] static inline V force_lanes(const ContactParameters& p, V sqrt_reff, V xi,
+                                                     V sqrt_xi, V xi_dot) {
+    const V f = V(p.hertz_factor) * sqrt_reff * sqrt_xi *
+                simd::mul_add(V(1.5 * p.dissipation_A), xi_dot, xi);
+    const V zero(0.0);
+    return simd::select(f > zero, f, zero);
   }
   // Elastic potential of the Hertz spring, (2/5) rho_H xi^{5/2}.
   static double elastic_energy(const ContactParameters& p, double sqrt_reff, double xi) {

@@ -33,6 +33,7 @@
 #include "sim/contact/contact_report.hpp"
 #include "sim/contact/fused.hpp"
 #include "sim/contact/hertz_brilliantov_normal.hpp"
+#include "sim/contact/law_traits.hpp"
 #include "sim/contact/materials.hpp"
 #include "sim/contact/time_scales.hpp"
 #include "sim/core/aligned.hpp"
@@ -55,10 +56,10 @@ struct ContactTimeStepPolicy {
 };
 
 template <class Normal, class Tangential>
-class ParticleContacts final : public Effect, public ContactReport {
+class ParticleContacts final : public Effect, public ContactReport, public StepFusion {
   static constexpr bool kT = Tangential::kHasHistory;
-  // The explicitly vectorised kernel implements exactly the Hertz-Brilliantov normal law.
-  static constexpr bool kHasVectorKernel = std::is_same_v<Normal, HertzBrilliantovNormal>;
+  // The explicitly vectorised kernel runs for a normal law with a lane form (force_lanes).
+  static constexpr bool kHasVectorKernel = kHasLanes<Normal>;
   using V = simd::Vd;  // 8 lanes with AVX-512, else 4
   static constexpr int kW = V::kWidth;
   // Doubles per accumulator row: [f 0 torque 0], or [f 0] without torques.
@@ -672,12 +673,12 @@ class ParticleContacts final : public Effect, public ContactReport {
   }
 
   // kW near pairs at once (at: their place in near order, own/par: particles, tgt: row of the
-  // reaction): for the
-  // touching ones the same IEEE operations, in the same order, as pair_scalar with
-  // HertzBrilliantovNormal and KruggelEmdenTangential, so every lane has the reference path's
-  // bits (tested); the others get exact zeros (force, torques and spring). Lanes l < valid add
-  // their results to the rows in lane order, and the touching ones f . d to lw, the q_lw-th
-  // touching pair of the block to sum q_lw % 8; returns q_lw plus the touching lanes.
+  // reaction): for the touching ones the same IEEE operations, in the same order, as pair_scalar
+  // (the laws' force_lanes mirror their force), so every lane has the reference path's bits
+  // (tested for every registered law: ContactLaws.EveryRegisteredLawPair_*); the others get exact
+  // zeros (force, torques and spring). Lanes l < valid add their results to the rows in lane order,
+  // and the touching ones f . d to lw, the q_lw-th touching pair of the block to sum q_lw % 8;
+  // returns q_lw plus the touching lanes.
   template <bool kCached>
   [[gnu::always_inline]] inline unsigned contacts(
       State& s, [[maybe_unused]] std::size_t at, const std::uint32_t* own, const std::uint32_t* par,
@@ -709,10 +710,7 @@ class ParticleContacts final : public Effect, public ContactReport {
     const V sqrt_reff = kCached ? V::load(sqrt_reff_c) : simd::sqrt(ri * rj / rsum);
     const V vx = vxi - vxj, vy = vyi - vyj, vz = vzi - vzj;
     const V xi_dot = -simd::mul_add(vx, nx, simd::mul_add(vy, ny, vz * nz));
-    // Normal: HertzBrilliantovNormal::force, lane by lane.
-    const V fn_raw = V(cp.hertz_factor) * sqrt_reff * sqrt_xi *
-                     simd::mul_add(V(1.5 * cp.dissipation_A), xi_dot, xi);
-    const V f_n = simd::select(fn_raw > zero, fn_raw, zero);
+    const V f_n = Normal::force_lanes(cp, sqrt_reff, xi, sqrt_xi, xi_dot);
     V fx, fy, fz;
     double* acc = acc_.data();
     if constexpr (kT) {

@@ -2,11 +2,14 @@
 // An effect is one physical contribution a scene asks for (contacts, gravity, walls, ...).
 // The engine builds exactly the effects a scene lists and calls nothing else: an absent effect
 // costs no branch, no memory and no output. Calls are per step, never per particle or contact.
+// An effect that joins the simulation's own particle passes also has StepFusion
+// (sim/engine/step_fusion.hpp).
 #include <memory>
 #include <string>
 #include <vector>
 
 #include "sim/core/state.hpp"
+#include "sim/engine/step_fusion.hpp"
 #include "sim/neighbors/neighbor_list.hpp"
 
 namespace granbeam {
@@ -24,15 +27,9 @@ struct Workspace {
   NeighborList neighbors;
   bool has_neighbors = false;
   int threads = 1;
-  // The particles' max_motion_since the positions and radii of Effect::motion_reference, as the
+  // The particles' max_motion_since the positions and radii of StepFusion::motion_reference, as the
   // drift of this step measured it; < 0 when it was not measured (the effect must assume any).
   double motion_since_reference = -1.0;
-};
-
-// Positions and radii an effect measures its own lists against (see Effect::motion_reference).
-struct MotionReference {
-  const std::vector<Vec3>* position = nullptr;
-  const std::vector<double>* radius = nullptr;
 };
 
 // A named time series column an effect adds to every output frame.
@@ -60,25 +57,8 @@ class Effect {
   // the effect keeps elsewhere between steps (e.g. contact history in its own order); when the
   // caller may change the state (`may_change`), drop such copies too.
   virtual void sync_state(State&, bool /*may_change*/) {}
-  // Whether add_forces can instead set every particle's force and torque to 0.0 + its own
-  // contribution (the bits of zeroing them first and adding), which spares the simulation a
-  // pass over the particles when this effect is the first. assign_particle_forces(true) asks it
-  // to; it is only called for the first effect.
-  virtual bool can_assign_particle_forces() const { return false; }
-  virtual void assign_particle_forces(bool) {}
   // Whether advance() changes particle radii (radius growth).
   virtual bool changes_radii() const { return false; }
-  // Rows [x y z R] of n particles (4 doubles each) that add_forces reads, or nullptr. When no
-  // effect changes radii, the simulation's drift writes the new positions and the radii there,
-  // in the same pass as the positions themselves, for the first effect that returns rows; that
-  // effect then uses them in its next add_forces instead of packing them (a call means "these
-  // rows will be filled before your next add_forces").
-  virtual double* position_rows(std::size_t /*n*/) { return nullptr; }
-  // Reference positions and radii (one per particle) an effect's own lists were built at, or
-  // none. When no effect changes radii, the drift measures max_motion_since them in its pass,
-  // for the first effect that has one, and leaves it in Workspace::motion_since_reference for
-  // that effect's add_forces.
-  virtual MotionReference motion_reference() const { return {}; }
   virtual std::vector<StabilityLimit> stability_limits(const State&) const { return {}; }
   // Potential energy stored by this effect (for conservation checks); 0 if dissipative only.
   virtual double potential_energy(const State&, const Workspace&) const { return 0.0; }

@@ -11,8 +11,11 @@ Simulation::Simulation(State state, EffectList effects, double skin)
   ws_.neighbors = NeighborList(skin);
   ws_.has_neighbors = std::any_of(effects_.begin(), effects_.end(),
                                   [](const auto& e) { return e->needs_pair_list(); });
-  first_assigns_ = !effects_.empty() && effects_.front()->can_assign_particle_forces();
-  if (first_assigns_) effects_.front()->assign_particle_forces(true);
+  for (const auto& e : effects_)
+    if (auto* f = dynamic_cast<StepFusion*>(e.get())) fused_.push_back(f);
+  auto* first = effects_.empty() ? nullptr : dynamic_cast<StepFusion*>(effects_.front().get());
+  first_assigns_ = first && first->can_assign_particle_forces();
+  if (first_assigns_) first->assign_particle_forces(true);
   radii_change_ = std::any_of(effects_.begin(), effects_.end(),
                               [](const auto& e) { return e->changes_radii(); });
 }
@@ -63,7 +66,7 @@ void Simulation::rebuild_if_needed(bool force, double motion) {
 void Simulation::compute_forces() {
   ParticleArrays& p = state_.particles;
   const long long n = static_cast<long long>(p.size());
-  // The first effect may set the particles' forces itself (Effect::can_assign_particle_forces).
+  // The first effect may set the particles' forces itself (StepFusion::can_assign_particle_forces).
   if (!first_assigns_) {
 #pragma omp parallel for schedule(static)
     for (long long i = 0; i < n; ++i) p.force[i] = Vec3{}, p.torque[i] = Vec3{};
@@ -100,10 +103,10 @@ void Simulation::step() {
     DriftTracking t;
     t.position_ref = &ws_.neighbors.position_at_build();
     t.radius_ref = &ws_.neighbors.radius_at_build();
-    for (const auto& e : effects_)
-      if ((t.rows = e->position_rows(p.size()))) break;
-    for (const auto& e : effects_) {
-      const MotionReference r = e->motion_reference();
+    for (StepFusion* f : fused_)
+      if ((t.rows = f->position_rows(p.size()))) break;
+    for (const StepFusion* f : fused_) {
+      const MotionReference r = f->motion_reference();
       if (r.position && r.radius) {
         t.position_ref2 = r.position, t.radius_ref2 = r.radius;
         break;

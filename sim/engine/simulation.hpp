@@ -63,10 +63,11 @@ class Simulation {
   EffectList effects_;
   Workspace ws_;
   TimeStepChoice dt_choice_;
-  bool first_assigns_ = false;  // the first effect sets the particle forces (no zeroing pass)
-  bool radii_change_ = false;   // some effect changes radii in advance(): no fused drift
-  bool defer_kicks_ = false;    // set_deferred_kicks
-  bool kick_pending_ = false;   // the particles' second half kick of the last step is not done
+  std::vector<StepFusion*> fused_;  // the effects with StepFusion, in effect order
+  bool first_assigns_ = false;      // the first effect sets the particle forces (no zeroing pass)
+  bool radii_change_ = false;       // some effect changes radii in advance(): no fused drift
+  bool defer_kicks_ = false;        // set_deferred_kicks
+  bool kick_pending_ = false;       // the particles' second half kick of the last step is not done
 };
 
 }  // namespace granbeam

@@ -10,6 +10,7 @@
 #include <fmt/format.h>
 
 #include "sim/effects/effects_scene.hpp"
+#include "sim/engine/step_fusion.hpp"
 #include "sim/scene/scene.hpp"
 
 using namespace granbeam;
@@ -75,4 +76,35 @@ acceleration = [0.0, 0.0, {}]
   EXPECT_NEAR(p.velocity[0].z, w0 - g * t, 4.0 * n * eps * (w0 + g * t));
   EXPECT_NEAR(p.position[0].x, u0 * t, 4.0 * n * eps * u0 * t);
   EXPECT_EQ(p.velocity[0].x, u0);  // no force along x: the velocity is never rounded
+}
+
+// The drift's fused work (position rows, motion reference, assigned forces) is a capability of
+// the grain-pair contact effect only; every other effect is a plain Effect.
+TEST(StepFusion, OnlyTheGrainPairContactEffect_HasTheCapability) {
+  Scene s = load_scene_file(
+      std::string(GRANBEAM_SOURCE_DIR) + "/experiments/validation/elastic_gas_in_box.toml",
+      {"materials.grain.friction=0.3"});
+  Scene more = load_scene_text(R"(
+[run]
+duration = 1.0
+[materials.grain]
+[[particles]]
+material = "grain"
+position = [0.0, 0.0, 0.0]
+radius = 1.0e-3
+[effects.gravity]
+[effects.background_damping]
+rate = 1.0
+)",
+                               "plain.toml");
+  std::size_t fused = 0, effects = 0;
+  for (const Scene* sc : {&s, &more})
+    for (const auto& e : sc->simulation->effects()) {
+      ++effects;
+      const bool has = dynamic_cast<const StepFusion*>(e.get()) != nullptr;
+      EXPECT_EQ(has, e->name() == "contacts") << e->name();
+      fused += has;
+    }
+  EXPECT_EQ(fused, 1u);
+  EXPECT_GE(effects, 4u);  // contacts, the box's walls, gravity, damping
 }
