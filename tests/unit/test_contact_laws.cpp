@@ -3,52 +3,19 @@
 #include <cmath>
 #include <limits>
 #include <random>
+#include <string>
+#include <type_traits>
 
 #include "sim/contact/contact_laws.hpp"
 #include "sim/contact/fused.hpp"
 #include "sim/contact/hertz_brilliantov_normal.hpp"
 #include "sim/contact/materials.hpp"
 #include "sim/contact/tangential_laws.hpp"
-#include "sim/contact/time_scales.hpp"
 #include "sim/scene/scene.hpp"
+#include "tests/unit/material_fixtures.hpp"
 
 using namespace granbeam;
-
-namespace {
-Material grain() {
-  Material m;
-  m.name = "grain";
-  return m;  // defaults: rho 2000, E 1e8, nu 0.245, A 7e-6, mu 0.3, gamma 0.3
-}
-}  // namespace
-
-TEST(Materials, EqualMaterials_ReduceToThePapersHertzAndTangentialStiffness) {
-  const MaterialTable t({grain()}, 2.0);
-  const ContactParameters& p = t.pair(0, 0);
-  const double E = 1e8, nu = 0.245, R = 1.25e-3, xi = 1e-5;
-  // rho_H = 2 E sqrt(R_eff) / (3 (1 - nu^2)) for equal materials (docs/physics.md).
-  EXPECT_NEAR(p.hertz_factor * std::sqrt(R), 2 * E * std::sqrt(R) / (3 * (1 - nu * nu)), 1e-6);
-  // k_t = 8 E / (2 (1+nu)(2-nu)) sqrt(R_eff xi), the paper's value.
-  EXPECT_NEAR(p.tangential_factor * std::sqrt(R * xi),
-              8 * E / (2 * (1 + nu) * (2 - nu)) * std::sqrt(R * xi), 1e-9);
-}
-
-TEST(Materials, UnlikeMaterials_MixEffectiveModulusAndOverridesApply) {
-  Material steel = grain();
-  steel.name = "steel";
-  steel.youngs_modulus = 2e11;
-  steel.poisson_ratio = 0.3;
-  steel.friction = 0.5;
-  InteractionOverride o;
-  o.a = 0, o.b = 1, o.friction = 1.2;
-  const MaterialTable t({grain(), steel}, 2.0, {o});
-  const double e_star = 1.0 / ((1 - 0.245 * 0.245) / 1e8 + (1 - 0.09) / 2e11);
-  EXPECT_NEAR(t.pair(0, 1).effective_modulus, e_star, 1e-6 * e_star);
-  EXPECT_DOUBLE_EQ(t.pair(0, 1).hertz_factor, t.pair(1, 0).hertz_factor);
-  EXPECT_DOUBLE_EQ(t.pair(0, 1).friction, 1.2);
-  EXPECT_DOUBLE_EQ(t.pair(1, 0).friction, 1.2);
-  EXPECT_DOUBLE_EQ(t.pair(1, 1).friction, 0.5);
-}
+using granbeam::test_support::grain;
 
 TEST(HertzBrilliantov, Force_IsHertzPlusDampingAndNeverAttractive) {
   const MaterialTable t({grain()}, 2.0);
@@ -127,16 +94,6 @@ TEST(KruggelEmden, SpringRotationSeries_IsExactToRoundingUpToItsBound) {
     EXPECT_NEAR(dot(spring, n), 0.0, 4 * ulp * s_before) << "u = " << u;
   }
   EXPECT_GT(series, 1000);  // most draws lie below the bound (the others take the square root)
-}
-
-TEST(TimeScales, RayleighAndHertzTimes_MatchPhysicsMdValues) {
-  // t_c = 1.64e-4 s for two R = 2.5 mm spheres at 2 m/s (docs/physics.md).
-  const double m = 2000 * 4.0 / 3.0 * M_PI * std::pow(2.5e-3, 3);
-  const double e_star = 1e8 / (2 * (1 - 0.245 * 0.245));
-  EXPECT_NEAR(hertz_contact_time(m / 2, 1.25e-3, e_star, 2.0), 1.64e-4, 0.005e-4);
-  const double g = 1e8 / (2 * 1.245);
-  EXPECT_NEAR(rayleigh_time(2.5e-3, grain()),
-              M_PI * 2.5e-3 * std::sqrt(2000 / g) / (0.1631 * 0.245 + 0.8766), 1e-15);
 }
 
 // The registry of laws by name (sim/contact/contact_laws.hpp).
