@@ -1,8 +1,7 @@
 // Effects cost nothing when absent (docs/scene-format.md, "Effects"), measured with each effect's
-// allocated_bytes(). Complements tests/validation/test_neighbors_and_effects.cpp, which covers
-// tangential = "none" and the effect list of a wall-less scene: here mu = 0 in every material
-// (the engine must drop the tangential law itself), no membrane, no walls, and what granbeam-run
-// reports.
+// allocated_bytes(): mu = 0 in every material (the engine must drop the tangential law itself),
+// no membrane, no walls, and what granbeam-run reports; and, at the end, tangential = "none" and
+// the effect list of a wall-less scene.
 #include <gtest/gtest.h>
 #include <omp.h>
 
@@ -153,4 +152,25 @@ TEST(EffectsCostNothing, MembraneSpringsAndPressure_HoldNothingOnOneThread_Their
   EXPECT_EQ(bytes[0].at("membrane_pressure"), 0u);
   EXPECT_EQ(bytes[1].at("membrane_springs"), 4 * (nv + 1) + 4 * 2 * ne + sizeof(Vec3) * ne);
   EXPECT_EQ(bytes[1].at("membrane_pressure"), 4 * (nv + 1) + 4 * 3 * nt + sizeof(Vec3) * nt);
+}
+
+TEST(EffectsCostNothing, FrictionlessScene_AllocatesNoTangentialHistory) {
+  Scene frictionless = test_support::load_validation("settling_column.toml",
+                                                     {"effects.contacts.tangential=\"none\""});
+  Simulation& a = test_support::start(frictionless);
+  for (int k = 0; k < 200; ++k) a.step();
+  EXPECT_EQ(a.tangential_history_bytes(), 0u);
+  EXPECT_TRUE(a.state().plane_history.empty());
+  EXPECT_TRUE(a.state().cylinder_history.empty());
+  // The same scene with friction does allocate it, so the check above can fail.
+  Scene frictional = test_support::load_validation("settling_column.toml");
+  Simulation& b = test_support::start(frictional);
+  for (int k = 0; k < 200; ++k) b.step();
+  EXPECT_GT(b.tangential_history_bytes(), 0u);
+}
+
+TEST(EffectsCostNothing, SceneWithoutGravityOrWalls_BuildsOnlyTheContactEffect) {
+  Scene s = test_support::load_validation("free_granular_gas.toml");
+  ASSERT_EQ(s.effect_names.size(), 1u);
+  EXPECT_EQ(s.effect_names[0], "contacts");
 }

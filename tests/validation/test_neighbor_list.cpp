@@ -1,7 +1,9 @@
-// Neighbour search correctness and "absent effects cost nothing".
+// Neighbour search correctness (sim/neighbors/neighbor_list.*).
 #include <gtest/gtest.h>
 
+#include <cstdint>
 #include <set>
+#include <utility>
 
 #include "sim/core/rng.hpp"
 #include "sim/neighbors/neighbor_list.hpp"
@@ -77,25 +79,4 @@ TEST(NeighborList, AcrossRebuilds_EveryTouchingPairIsListed) {
   }
   EXPECT_GT(sim.neighbor_builds(), 3u);
   EXPECT_GT(checked_contacts, 100u);
-}
-
-TEST(EffectsCostNothing, FrictionlessScene_AllocatesNoTangentialHistory) {
-  Scene frictionless = test_support::load_validation("settling_column.toml",
-                                                     {"effects.contacts.tangential=\"none\""});
-  Simulation& a = test_support::start(frictionless);
-  for (int k = 0; k < 200; ++k) a.step();
-  EXPECT_EQ(a.tangential_history_bytes(), 0u);
-  EXPECT_TRUE(a.state().plane_history.empty());
-  EXPECT_TRUE(a.state().cylinder_history.empty());
-  // The same scene with friction does allocate it, so the check above can fail.
-  Scene frictional = test_support::load_validation("settling_column.toml");
-  Simulation& b = test_support::start(frictional);
-  for (int k = 0; k < 200; ++k) b.step();
-  EXPECT_GT(b.tangential_history_bytes(), 0u);
-}
-
-TEST(EffectsCostNothing, SceneWithoutGravityOrWalls_BuildsOnlyTheContactEffect) {
-  Scene s = test_support::load_validation("free_granular_gas.toml");
-  ASSERT_EQ(s.effect_names.size(), 1u);
-  EXPECT_EQ(s.effect_names[0], "contacts");
 }
