@@ -3,24 +3,19 @@
 // force and the tangential spring continuous.
 #include <gtest/gtest.h>
 
-#include <array>
-#include <bit>
-#include <cstdint>
-#include <map>
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <memory>
 #include <random>
-#include <string>
-#include <vector>
 
-#include "sim/boundaries/wall_contacts.hpp"
 #include "tests/membrane/membrane_fixtures.hpp"
+#include "tests/membrane/patch_fixtures.hpp"
 
 using namespace granbeam;
 using namespace granbeam::membrane_test;
 
 namespace {
-
-constexpr double kL = 2.0e-3, kR = 2.35e-3;
-constexpr int kNu = 16, kNv = 16;
 
 // A rigid (all vertices fixed) flat patch in z = 0 and one grain; mu is the grain-membrane
 // friction.
@@ -68,12 +63,6 @@ struct PatchSetup {
                      ->active_contacts();
   }
 };
-
-// The bit patterns of a vector, for exact comparisons with readable failure output.
-std::array<std::uint64_t, 3> bits(const Vec3& v) {
-  return {std::bit_cast<std::uint64_t>(v.x), std::bit_cast<std::uint64_t>(v.y),
-          std::bit_cast<std::uint64_t>(v.z)};
-}
 
 double hertz(const MaterialTable& mats, double xi) {
   return mats.pair(0, 1).hertz_factor * std::sqrt(kR) * std::pow(xi, 1.5);
@@ -193,53 +182,6 @@ TEST(MembraneContacts, SlidingAcrossTriangles_KeepsForceAndSpringHistoryContinuo
   slide(6.5 * row, "through odd-row vertices");
 }
 
-// The vectorised closest point (V::kWidth triangles at once, what the contact loop uses) has the
-// scalar reference's bits, weights and point, in each of the seven regions (three vertices,
-// three edges, the face), on random triangles from equilateral to slivers.
-TEST(MembraneGeometry, VectorClosestPoints_HaveTheScalarBits_InAllSevenRegions) {
-  using V = simd::Vd;
-  constexpr int W = V::kWidth;
-  std::mt19937_64 rng(20261213);
-  std::uniform_real_distribution<double> u(-1.0, 1.0), st(-1.0, 2.0);
-  auto bits = [](double d) { return std::bit_cast<std::uint64_t>(d); };
-  std::map<std::string, int> regions;
-  for (int group = 0; group < 4000; ++group) {
-    std::vector<Vec3> x(3 * W);
-    alignas(64) std::uint32_t ia[W], ib[W], ic[W];
-    const Vec3 p{u(rng) * 1e-3, u(rng) * 1e-3, u(rng) * 1e-3};
-    for (int l = 0; l < W; ++l) {
-      const double sliver = group % 5 == 0 ? 1e-3 : 1.0;  // every fifth group: thin triangles
-      const Vec3 a{u(rng) * 1e-3, u(rng) * 1e-3, u(rng) * 1e-3};
-      const Vec3 ab{u(rng) * 2e-3, u(rng) * 2e-3, u(rng) * 2e-3};
-      const Vec3 ac = ab * st(rng) + Vec3{u(rng), u(rng), u(rng)} * (2e-3 * sliver);
-      // Place p over the triangle's plane at (s, t) in units of its edges, out of plane by h.
-      const Vec3 n = normalized(cross(ab, ac));
-      const Vec3 q = a + ab * st(rng) + ac * st(rng) + n * (u(rng) * 1e-3);
-      const Vec3 shift = p - q;  // move the triangle so that p sits at q
-      x[3 * l] = a + shift, x[3 * l + 1] = a + ab + shift, x[3 * l + 2] = a + ac + shift;
-      ia[l] = 3 * l, ib[l] = 3 * l + 1, ic[l] = 3 * l + 2;
-    }
-    const TrianglePoints<V> r =
-        closest_points_on_triangles(V(p.x), V(p.y), V(p.z), &x.data()->x, ia, ib, ic);
-    for (int l = 0; l < W; ++l) {
-      const TrianglePoint s = closest_point_on_triangle(p, x[3 * l], x[3 * l + 1], x[3 * l + 2]);
-      ASSERT_EQ(bits(r.w0.lane(l)), bits(s.w[0])) << "group " << group << " lane " << l;
-      ASSERT_EQ(bits(r.w1.lane(l)), bits(s.w[1])) << "group " << group << " lane " << l;
-      ASSERT_EQ(bits(r.w2.lane(l)), bits(s.w[2])) << "group " << group << " lane " << l;
-      ASSERT_EQ(bits(r.x.lane(l)), bits(s.point.x)) << "group " << group << " lane " << l;
-      ASSERT_EQ(bits(r.y.lane(l)), bits(s.point.y)) << "group " << group << " lane " << l;
-      ASSERT_EQ(bits(r.z.lane(l)), bits(s.point.z)) << "group " << group << " lane " << l;
-      const int zeros = (s.w[0] == 0.0) + (s.w[1] == 0.0) + (s.w[2] == 0.0);
-      std::string key = zeros == 0 ? "face" : (zeros == 1 ? "edge" : "vertex");
-      for (int j = 0; j < 3; ++j)
-        if (s.w[j] != 0.0 && zeros > 0) key += static_cast<char>('a' + j);
-      ++regions[key];
-    }
-  }
-  for (const char* key : {"face", "edgeab", "edgeac", "edgebc", "vertexa", "vertexb", "vertexc"})
-    EXPECT_GT(regions[key], 100) << key;
-}
-
 // The effect rebuilds its candidate triangles itself (skin s_m = a quarter of the neighbour
 // skin) when grain plus vertex motion reaches s_m. A grain that approaches the patch from beyond
 // R + s_m and slides across many triangles, evaluated without any global rebuild, gets the same
@@ -275,63 +217,4 @@ TEST(MembraneContacts, OwnCandidateRebuilds_GiveTheBitsOfRebuildingEveryStep) {
   // Motion per evaluation 2.7e-5 m against s_m = 1.2e-4 m: one own rebuild per ~4-5 steps.
   EXPECT_GT(rebuilds, static_cast<std::size_t>(n / 10));
   EXPECT_LT(rebuilds, static_cast<std::size_t>(n / 2));
-}
-
-// The walls' own membrane vertex candidates (rods in the bend, mold planes in the jam): a rod
-// that slides along a slowly rippling patch while pressing into it gets, at every evaluation,
-// the bits of testing every vertex (a rebuild at every evaluation), although its candidates
-// are rebuilt only every several evaluations. The rod's motion dominates (2.7e-5 m per
-// evaluation against the ripple's < 4e-7 m): a criterion that forgot it would miss vertices.
-TEST(WallVertexCandidates, OwnRebuilds_GiveTheBitsOfTestingEveryVertexAtEveryStep) {
-  using Rods = WallContacts<CylinderSpec, HertzBrilliantovNormal, KruggelEmdenTangential>;
-  const double skin = 0.2 * kR, r_c = 5.0e-3;
-  CylinderSpec rod;
-  rod.label = "rod";
-  rod.radius = r_c;
-  rod.acts_on.particles = false;
-  rod.acts_on.membrane = true;
-  rod.acts_on.membrane_material = 1;
-  const double reach = r_c + rod.acts_on.vertex_radius;
-  struct Setup {
-    State state;
-    std::unique_ptr<Rods> rods;
-    Workspace ws;
-  };
-  Setup own, every;
-  const double row = std::sqrt(3.0) / 2.0 * kL, amplitude = 0.25 * skin;
-  const Vec3 start{3 * kL, 8 * row, reach + 2 * skin}, end{11 * kL, 8 * row, reach - 1e-4};
-  const int n = 600;
-  for (Setup* s : {&own, &every}) {
-    s->state.membrane = membrane_from_mesh(flat_patch(kNu, kNv, kL), kEm, kThickness, kRhoM);
-    s->state.cylinders.resize(1);
-    s->state.cylinders[0].axis = {0.0, 1.0, 0.0};
-    s->state.cylinders[0].point = start;
-    s->state.cylinder_history.resize(1);
-    s->state.dt = 1.0e-6;
-    s->rods = std::make_unique<Rods>(std::vector<CylinderSpec>{rod}, materials(0.5), skin,
-                                     ContactTimeStepPolicy{});
-  }
-  const std::vector<Vec3> flat = own.state.membrane.position;
-  int touching = 0;
-  for (int k = 0; k <= n; ++k) {
-    const double f = static_cast<double>(k) / n;
-    for (Setup* s : {&own, &every}) {
-      MembraneState& m = s->state.membrane;
-      s->state.cylinders[0].point = start + (end - start) * f;
-      for (std::size_t v = 0; v < m.size(); ++v)  // a ripple travelling along x
-        m.position[v].z = amplitude * std::sin(flat[v].x / (4 * kL) - 2.0 * f);
-      std::fill(m.force.begin(), m.force.end(), Vec3{});
-      if (s == &every || k == 0) s->rods->on_rebuild(s->state, s->ws);
-      s->rods->add_forces(s->state, s->ws);
-    }
-    ASSERT_EQ(bits(own.state.cylinders[0].force), bits(every.state.cylinders[0].force)) << k;
-    for (std::size_t v = 0; v < own.state.membrane.size(); ++v)
-      ASSERT_EQ(bits(own.state.membrane.force[v]), bits(every.state.membrane.force[v])) << k;
-    touching += norm(own.state.cylinders[0].force) > 0.0;
-  }
-  EXPECT_GT(touching, n / 10);  // pressed into the patch over the last part of the path
-  // Motion per evaluation ~2.7e-5 m against half the skin, 2.35e-4 m: a rebuild per ~9.
-  const std::size_t rebuilds = own.rods->vertex_rebuild_count();
-  EXPECT_GT(rebuilds, static_cast<std::size_t>(n / 30));
-  EXPECT_LT(rebuilds, static_cast<std::size_t>(n / 4));
 }
