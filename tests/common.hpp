@@ -37,6 +37,20 @@ inline void remove_other_build_caches(const std::filesystem::path& kept,
   }
 }
 
+// A scene of one grain at rest and nothing else (run.duration 1 s, the default material): the
+// base that tests of the scene readers add their own tables to.
+inline std::string one_grain_scene() {
+  return R"(
+[run]
+duration = 1.0
+[materials.grain]
+[[particles]]
+material = "grain"
+position = [0.0, 0.0, 0.0]
+radius = 1.0e-3
+)";
+}
+
 inline Scene scene_from(const std::string& toml, const std::vector<std::string>& sets = {}) {
   return load_scene_text(toml, "test.toml", sets, GRANBEAM_SOURCE_DIR);
 }

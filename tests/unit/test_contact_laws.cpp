@@ -12,6 +12,7 @@
 #include "sim/contact/materials.hpp"
 #include "sim/contact/tangential_laws.hpp"
 #include "sim/scene/scene.hpp"
+#include "tests/common.hpp"
 #include "tests/unit/material_fixtures.hpp"
 
 using namespace granbeam;
@@ -117,17 +118,8 @@ TEST(ContactLaws, Registry_FindsEachLawByItsNameAndNoOther) {
 }
 
 TEST(ContactLaws, UnknownLawInAScene_IsRefusedListingTheRegisteredOnes) {
-  const std::string scene = R"(
-[run]
-duration = 1.0e-3
-[materials.grain]
-[[particles]]
-material = "grain"
-position = [0.0, 0.0, 0.0]
-radius = 1.0e-3
-[effects.contacts]
-tangential = "linear_spring"
-)";
+  const std::string scene =
+      test_support::one_grain_scene() + "[effects.contacts]\ntangential = \"linear_spring\"\n";
   try {
     load_scene_text(scene, "laws.toml");
     FAIL() << "an unknown tangential law was accepted";

@@ -12,6 +12,7 @@
 #include "sim/effects/effects_scene.hpp"
 #include "sim/engine/step_fusion.hpp"
 #include "sim/scene/scene.hpp"
+#include "tests/common.hpp"
 
 using namespace granbeam;
 
@@ -26,15 +27,7 @@ TEST(EffectReaders, EveryRegisteredTable_HasASectionInTheSceneFormat) {
 }
 
 TEST(EffectReaders, ASceneListing_GravityAndDamping_GetsThemInRegistryOrderAndNothingElse) {
-  const std::string base = R"(
-[run]
-duration = 1.0
-[materials.grain]
-[[particles]]
-material = "grain"
-position = [0.0, 0.0, 0.0]
-radius = 1.0e-3
-)";
+  const std::string base = test_support::one_grain_scene();
   // Listed in the file in the other order: the registry's order is the summation order.
   Scene both = load_scene_text(
       base + "[effects.background_damping]\nrate = 1.0\n[effects.gravity]\n", "both.toml");
@@ -84,18 +77,8 @@ TEST(StepFusion, OnlyTheGrainPairContactEffect_HasTheCapability) {
   Scene s = load_scene_file(
       std::string(GRANBEAM_SOURCE_DIR) + "/experiments/validation/elastic_gas_in_box.toml",
       {"materials.grain.friction=0.3"});
-  Scene more = load_scene_text(R"(
-[run]
-duration = 1.0
-[materials.grain]
-[[particles]]
-material = "grain"
-position = [0.0, 0.0, 0.0]
-radius = 1.0e-3
-[effects.gravity]
-[effects.background_damping]
-rate = 1.0
-)",
+  Scene more = load_scene_text(test_support::one_grain_scene() +
+                                   "[effects.gravity]\n[effects.background_damping]\nrate = 1.0\n",
                                "plain.toml");
   std::size_t fused = 0, effects = 0;
   for (const Scene* sc : {&s, &more})
