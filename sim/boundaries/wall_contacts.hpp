@@ -15,6 +15,7 @@
 
 #include "sim/boundaries/wall_geometry.hpp"
 #include "sim/contact/contact_history.hpp"
+#include "sim/contact/contact_point.hpp"
 #include "sim/contact/contact_report.hpp"
 #include "sim/contact/law_traits.hpp"
 #include "sim/contact/materials.hpp"
@@ -169,20 +170,21 @@ class WallContacts final : public Effect, public ContactReport {
           }
           const ContactParameters& cp = table_.pair(p.material[i], sp.material);
           // A rigid wall has infinite radius and mass: R_eff = R_i, m_eff = m_i.
-          const double sqrt_xi = std::sqrt(xi), sqrt_reff = std::sqrt(p.radius[i]);
-          const Vec3 v_rel = p.velocity[i] - wall.velocity;
-          const double f_n = Normal::force(cp, sqrt_reff, xi, sqrt_xi, -dot(v_rel, n));
+          ContactPoint cpt;
+          cpt.n = n;
+          cpt.xi = xi;
+          cpt.sqrt_xi = std::sqrt(xi), cpt.sqrt_reff = std::sqrt(p.radius[i]);
+          cpt.v_rel = p.velocity[i] - wall.velocity;
+          // The lever arm to the middle of the overlap.
+          [[maybe_unused]] const double l = p.radius[i] - 0.5 * xi;
+          Vec3 no_spring;
+          if constexpr (Tangential::kHasHistory)
+            cpt.spin = p.angular_velocity[i] * l, cpt.m_eff = p.mass[i];
+          const ContactForce cf = contact_force<Normal, Tangential, PlainArithmetic>(
+              cp, cpt, dt, Tangential::kHasHistory ? spring[k] : no_spring);
           Contribution b;
-          b.f = n * f_n;
-          if constexpr (Tangential::kHasHistory) {
-            const double l = p.radius[i] - 0.5 * xi;  // lever arm to the middle of the overlap
-            const Vec3 v_c = v_rel - cross(p.angular_velocity[i] * l, n);
-            const Vec3 v_t = v_c - n * dot(n, v_c);
-            const Vec3 f_t =
-                Tangential::force(cp, sqrt_reff, sqrt_xi, p.mass[i], f_n, n, v_t, dt, spring[k]);
-            b.f += f_t;
-            b.torque = cross(n, f_t) * (-l);
-          }
+          b.f = cf.f;
+          if constexpr (Tangential::kHasHistory) b.torque = cf.n_x_ft * (-l);
           buf[k] = b;
         }
       }
@@ -365,35 +367,31 @@ class WallContacts final : public Effect, public ContactReport {
         }
         continue;
       }
-      const V sqrt_xi = simd::sqrt(xi), sqrt_reff = simd::sqrt(r);
+      ContactLanes<V> pt;
+      pt.n = {nx, ny, nz};
+      pt.xi = xi;
+      pt.sqrt_xi = simd::sqrt(xi), pt.sqrt_reff = simd::sqrt(r);
       V vx, vy, vz;
       simd::load_vec3s(&p.velocity.data()->x, is, vx, vy, vz);
-      const V vrx = vx - V(wall.velocity.x), vry = vy - V(wall.velocity.y),
-              vrz = vz - V(wall.velocity.z);
-      const V xi_dot = -(vrx * nx + vry * ny + vrz * nz);
-      const V f_n = Normal::force_lanes(cp, sqrt_reff, xi, sqrt_xi, xi_dot);
-      V fx = nx * f_n, fy = ny * f_n, fz = nz * f_n;
+      pt.v_rel = {vx - V(wall.velocity.x), vy - V(wall.velocity.y), vz - V(wall.velocity.z)};
+      Lanes3<V> spr;
+      [[maybe_unused]] V l;
       if constexpr (Tangential::kHasHistory) {
-        const V l = r - V(0.5) * xi;
+        l = r - V(0.5) * xi;
         V wx, wy, wz;
         simd::load_vec3s(&p.angular_velocity.data()->x, is, wx, wy, wz);
-        const V ax = wx * l, ay = wy * l, az = wz * l;
-        const V vcx = vrx - (ay * nz - az * ny), vcy = vry - (az * nx - ax * nz),
-                vcz = vrz - (ax * ny - ay * nx);
-        const V dn = nx * vcx + ny * vcy + nz * vcz;
-        const V vtx = vcx - nx * dn, vty = vcy - ny * dn, vtz = vcz - nz * dn;
-        const V m = V::gather(p.mass.data(), is);
-        // KruggelEmdenTangential::force, lane by lane.
-        V sx, sy, sz, ftx, fty, ftz;
-        simd::load_vec3s(&spring->x, ks, sx, sy, sz);
-        Tangential::force_lanes(cp, sqrt_reff, sqrt_xi, m, f_n, nx, ny, nz, vtx, vty, vtz, V(dt),
-                                sx, sy, sz, ftx, fty, ftz);
-        simd::store_vec3s(&spring->x, ks, simd::select(touch, sx, zero),
-                          simd::select(touch, sy, zero), simd::select(touch, sz, zero));
-        fx = fx + ftx, fy = fy + fty, fz = fz + ftz;
+        pt.spin = {wx * l, wy * l, wz * l};
+        pt.m_eff = V::gather(p.mass.data(), is);
+        simd::load_vec3s(&spring->x, ks, spr.x, spr.y, spr.z);
+      }
+      const ContactForceLanes<V> cf =
+          contact_force_lanes<Normal, Tangential, PlainArithmetic>(cp, pt, V(dt), spr);
+      const V fx = cf.f.x, fy = cf.f.y, fz = cf.f.z;
+      if constexpr (Tangential::kHasHistory) {
+        simd::store_vec3s(&spring->x, ks, simd::select(touch, spr.x, zero),
+                          simd::select(touch, spr.y, zero), simd::select(touch, spr.z, zero));
         const V ml = -l;
-        const V tx = (ny * ftz - nz * fty) * ml, ty = (nz * ftx - nx * ftz) * ml,
-                tz = (nx * fty - ny * ftx) * ml;
+        const V tx = cf.n_x_ft.x * ml, ty = cf.n_x_ft.y * ml, tz = cf.n_x_ft.z * ml;
         simd::store_vec3s(out, kt, simd::select(touch, tx, zero), simd::select(touch, ty, zero),
                           simd::select(touch, tz, zero));
       }

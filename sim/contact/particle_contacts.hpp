@@ -30,6 +30,7 @@
 #include <omp.h>
 
 #include "sim/contact/contact_history.hpp"
+#include "sim/contact/contact_point.hpp"
 #include "sim/contact/contact_report.hpp"
 #include "sim/contact/fused.hpp"
 #include "sim/contact/hertz_brilliantov_normal.hpp"
@@ -375,33 +376,30 @@ class ParticleContacts final : public Effect, public ContactReport, public StepF
       return false;
     }
     const double r = std::sqrt(r2);
-    const Vec3 n = d * (1.0 / r);  // from j to i
-    const double xi = rsum - r;
-    const double sqrt_xi = std::sqrt(xi);
-    const double sqrt_reff = std::sqrt(p.radius[i] * p.radius[j] / rsum);
-    const Vec3 v_ij = p.velocity[i] - p.velocity[j];
-    const double xi_dot = -fused_dot(v_ij, n);
-    const ContactParameters& cp = table_.pair(p.material[i], p.material[j]);
-    const double f_n = Normal::force(cp, sqrt_reff, xi, sqrt_xi, xi_dot);
-    if (recording_) record_cap_[k] = f_n;
-    Vec3 f, ti, tj;
+    ContactPoint c;
+    c.n = d * (1.0 / r);  // from j to i
+    c.xi = rsum - r;
+    c.sqrt_xi = std::sqrt(c.xi);
+    c.sqrt_reff = std::sqrt(p.radius[i] * p.radius[j] / rsum);
+    c.v_rel = p.velocity[i] - p.velocity[j];
+    // Lever arms to the contact point, b_ij = -(R_i - xi/2) n, b_ji = (R_j - xi/2) n.
+    [[maybe_unused]] const double l_i = std::fma(-0.5, c.xi, p.radius[i]),
+                                  l_j = std::fma(-0.5, c.xi, p.radius[j]);
     if constexpr (kT) {
-      // Lever arms to the contact point, b_ij = -(R_i - xi/2) n, b_ji = (R_j - xi/2) n.
-      const double l_i = std::fma(-0.5, xi, p.radius[i]), l_j = std::fma(-0.5, xi, p.radius[j]);
-      const Vec3 v_c =
-          v_ij -
-          fused_cross(fused_scale_add(p.angular_velocity[i], l_i, p.angular_velocity[j] * l_j), n);
-      const Vec3 v_t = fused_scale_add(n, -fused_dot(n, v_c), v_c);
-      const double m_eff = p.mass[i] * p.mass[j] / (p.mass[i] + p.mass[j]);
-      const Vec3 f_t = Tangential::force(cp, sqrt_reff, sqrt_xi, m_eff, f_n, n, v_t, s.dt,
-                                         s.pair_history.spring[k]);
-      if (recording_) record_ft_[k] = norm(f_t);
-      f = fused_scale_add(n, f_n, f_t);
-      const Vec3 n_x_ft = fused_cross(n, f_t);
-      ti = n_x_ft * (-l_i);
-      tj = n_x_ft * (-l_j);
-    } else {
-      f = n * f_n;
+      c.spin = fused_scale_add(p.angular_velocity[i], l_i, p.angular_velocity[j] * l_j);
+      c.m_eff = p.mass[i] * p.mass[j] / (p.mass[i] + p.mass[j]);
+    }
+    const ContactParameters& cp = table_.pair(p.material[i], p.material[j]);
+    Vec3 no_spring;
+    const ContactForce cf = contact_force<Normal, Tangential, FusedArithmetic>(
+        cp, c, s.dt, kT ? s.pair_history.spring[k] : no_spring);
+    if (recording_) record_cap_[k] = cf.f_n;
+    const Vec3 f = cf.f;
+    Vec3 ti, tj;
+    if constexpr (kT) {
+      if (recording_) record_ft_[k] = norm(cf.f_t);
+      ti = cf.n_x_ft * (-l_i);
+      tj = cf.n_x_ft * (-l_j);
     }
     if (recording_) record_f_[k] = f;
     out = {f, ti, tj, d};
@@ -702,60 +700,52 @@ class ParticleContacts final : public Effect, public ContactReport, public StepF
     simd::load_vec3s_behind(&p.velocity.data()->x, par, vxj, vyj, vzj);
     const V r = simd::sqrt(r2);
     const V inv_r = V(1.0) / r;
-    const V nx = dx * inv_r, ny = dy * inv_r, nz = dz * inv_r;
+    ContactLanes<V> c;
+    c.n = {dx * inv_r, dy * inv_r, dz * inv_r};
     // A lane out of contact takes xi = 0: its normal force, k_t and damping are then exact zeros,
     // and so is its tangential force (its spring is zeroed below).
-    const V xi = simd::select(touch, rsum - r, zero);
-    const V sqrt_xi = simd::sqrt(xi);
-    const V sqrt_reff = kCached ? V::load(sqrt_reff_c) : simd::sqrt(ri * rj / rsum);
-    const V vx = vxi - vxj, vy = vyi - vyj, vz = vzi - vzj;
-    const V xi_dot = -simd::mul_add(vx, nx, simd::mul_add(vy, ny, vz * nz));
-    const V f_n = Normal::force_lanes(cp, sqrt_reff, xi, sqrt_xi, xi_dot);
-    V fx, fy, fz;
+    c.xi = simd::select(touch, rsum - r, zero);
+    c.sqrt_xi = simd::sqrt(c.xi);
+    c.sqrt_reff = kCached ? V::load(sqrt_reff_c) : simd::sqrt(ri * rj / rsum);
+    c.v_rel = {vxi - vxj, vyi - vyj, vzi - vzj};
     double* acc = acc_.data();
+    Lanes3<V> sp;
+    [[maybe_unused]] V l_i, l_j;
     if constexpr (kT) {
       V wxi, wyi, wzi, wxj, wyj, wzj;
       simd::load_vec3s_ahead(&p.angular_velocity.data()->x, own, wxi, wyi, wzi);
       simd::load_vec3s_behind(&p.angular_velocity.data()->x, par, wxj, wyj, wzj);
       const V half(0.5);
-      const V l_i = simd::neg_mul_add(half, xi, ri), l_j = simd::neg_mul_add(half, xi, rj);
-      const V ax = simd::mul_add(wxi, l_i, wxj * l_j), ay = simd::mul_add(wyi, l_i, wyj * l_j),
-              az = simd::mul_add(wzi, l_i, wzj * l_j);
-      const V vcx = vx - simd::mul_sub(ay, nz, az * ny), vcy = vy - simd::mul_sub(az, nx, ax * nz),
-              vcz = vz - simd::mul_sub(ax, ny, ay * nx);
-      const V dn = simd::mul_add(nx, vcx, simd::mul_add(ny, vcy, nz * vcz));
-      const V vtx = simd::neg_mul_add(nx, dn, vcx), vty = simd::neg_mul_add(ny, dn, vcy),
-              vtz = simd::neg_mul_add(nz, dn, vcz);
-      V m_eff;
+      l_i = simd::neg_mul_add(half, c.xi, ri), l_j = simd::neg_mul_add(half, c.xi, rj);
+      c.spin = {simd::mul_add(wxi, l_i, wxj * l_j), simd::mul_add(wyi, l_i, wyj * l_j),
+                simd::mul_add(wzi, l_i, wzj * l_j)};
       if constexpr (kCached) {
-        m_eff = V::load(m_eff_c);
+        c.m_eff = V::load(m_eff_c);
       } else {
         const V mi = V::gather(p.mass.data(), own), mj = V::gather(p.mass.data(), par);
-        m_eff = mi * mj / (mi + mj);
+        c.m_eff = mi * mj / (mi + mj);
       }
-      // Tangential: KruggelEmdenTangential::force, lane by lane.
-      V sx, sy, sz, ftx, fty, ftz;
-      sx = V::load(near_sx_.data() + at), sy = V::load(near_sy_.data() + at),
-      sz = V::load(near_sz_.data() + at);
-      Tangential::force_lanes(cp, sqrt_reff, sqrt_xi, m_eff, f_n, nx, ny, nz, vtx, vty, vtz,
-                              V(s.dt), sx, sy, sz, ftx, fty, ftz);
-      simd::select(touch, sx, zero).store(near_sx_.data() + at);
-      simd::select(touch, sy, zero).store(near_sy_.data() + at);
-      simd::select(touch, sz, zero).store(near_sz_.data() + at);
-      fx = simd::mul_add(nx, f_n, ftx), fy = simd::mul_add(ny, f_n, fty),
-      fz = simd::mul_add(nz, f_n, ftz);
-      const V cx = simd::mul_sub(ny, ftz, nz * fty), cy = simd::mul_sub(nz, ftx, nx * ftz),
-              cz = simd::mul_sub(nx, fty, ny * ftx);
-      // Torques -l_i c on i and -l_j c on j; j's row subtracts l_j c (the same bits).
+      sp = {V::load(near_sx_.data() + at), V::load(near_sy_.data() + at),
+            V::load(near_sz_.data() + at)};
+    }
+    const ContactForceLanes<V> cf =
+        contact_force_lanes<Normal, Tangential, FusedArithmetic>(cp, c, V(s.dt), sp);
+    const Lanes3<V>& f = cf.f;
+    if constexpr (kT) {
+      simd::select(touch, sp.x, zero).store(near_sx_.data() + at);
+      simd::select(touch, sp.y, zero).store(near_sy_.data() + at);
+      simd::select(touch, sp.z, zero).store(near_sz_.data() + at);
+      const Lanes3<V>& cr = cf.n_x_ft;
+      // Torques -l_i n x F_t on i and -l_j n x F_t on j; j's row subtracts l_j n x F_t (the same
+      // bits).
       const V mli = -l_i;
-      simd::add_pair_rows8(acc, own, tgt, valid, fx, fy, fz, cx * mli, cy * mli, cz * mli, cx * l_j,
-                           cy * l_j, cz * l_j);
+      simd::add_pair_rows8(acc, own, tgt, valid, f.x, f.y, f.z, cr.x * mli, cr.y * mli, cr.z * mli,
+                           cr.x * l_j, cr.y * l_j, cr.z * l_j);
     } else {
-      fx = nx * f_n, fy = ny * f_n, fz = nz * f_n;
-      simd::add_pair_rows4(acc, own, tgt, valid, fx, fy, fz);
+      simd::add_pair_rows4(acc, own, tgt, valid, f.x, f.y, f.z);
     }
     return simd::add_selected_rotating(lw, q_lw, touch && simd::lanes_below(zero, valid),
-                                       simd::mul_add(fx, dx, simd::mul_add(fy, dy, fz * dz)));
+                                       simd::mul_add(f.x, dx, simd::mul_add(f.y, dy, f.z * dz)));
   }
 
   MaterialTable table_;

@@ -28,6 +28,7 @@
 
 #include <fmt/format.h>
 
+#include "sim/contact/contact_point.hpp"
 #include "sim/contact/contact_report.hpp"
 #include "sim/contact/materials.hpp"
 #include "sim/contact/particle_contacts.hpp"
@@ -400,19 +401,20 @@ class MembraneContacts final : public Effect, public ContactReport {
       } else {  // centre on the surface: push inwards
         nrm = normalized(area_vector(m.position[v[0]], m.position[v[1]], m.position[v[2]])) * -1.0;
       }
-      const double xi = r - c.distance;
-      const double sqrt_xi = std::sqrt(xi);
+      ContactPoint pt;
+      pt.n = nrm;
+      pt.xi = r - c.distance;
+      pt.sqrt_xi = std::sqrt(pt.xi), pt.sqrt_reff = sqrt_reff;
       Vec3 v_q;
       double inv_mc = 0.0;
       for (int j = 0; j < 3; ++j) {
         v_q += m.velocity[v[j]] * c.w[j];
         inv_mc += c.w[j] * c.w[j] * m.inv_mass[v[j]];
       }
-      const Vec3 v_rel = p.velocity[i] - v_q;
+      pt.v_rel = p.velocity[i] - v_q;
       const ContactParameters& cp = table_.pair(p.material[i], material_);
-      const double f_n = Normal::force(cp, sqrt_reff, xi, sqrt_xi, -dot(v_rel, nrm));
-      c.f = nrm * f_n;
-      c.energy = Normal::elastic_energy(cp, sqrt_reff, xi);
+      // The lever arm to the middle of the overlap.
+      [[maybe_unused]] const double l = r - 0.5 * pt.xi;
       if constexpr (Tangential::kHasHistory) {
         // The previous spring of this grain nearest to the contact point, if close enough.
         const MembraneState& ms = m;
@@ -428,15 +430,14 @@ class MembraneContacts final : public Effect, public ContactReport {
           c.spring = ms.contact_spring[pick];
           used |= std::uint64_t{1} << (pick - h0);
         }
-        const double l = r - 0.5 * xi;
-        const Vec3 v_c = v_rel - cross(p.angular_velocity[i] * l, nrm);
-        const Vec3 v_t = v_c - nrm * dot(nrm, v_c);
-        const double m_eff = 1.0 / (p.inv_mass[i] + inv_mc);
-        const Vec3 f_t =
-            Tangential::force(cp, sqrt_reff, sqrt_xi, m_eff, f_n, nrm, v_t, dt, c.spring);
-        c.f += f_t;
-        c.torque = cross(nrm, f_t) * (-l);
+        pt.spin = p.angular_velocity[i] * l;
+        pt.m_eff = 1.0 / (p.inv_mass[i] + inv_mc);
       }
+      const ContactForce cf =
+          contact_force<Normal, Tangential, PlainArithmetic>(cp, pt, dt, c.spring);
+      c.f = cf.f;
+      c.energy = Normal::elastic_energy(cp, sqrt_reff, pt.xi);
+      if constexpr (Tangential::kHasHistory) c.torque = cf.n_x_ft * (-l);
     }
     // 4. The forces on the grain, in candidate order (only this grain's thread writes them).
     for (std::uint32_t a = 0; a < nh; ++a) {
