@@ -220,12 +220,13 @@ class WallContacts final : public Effect, public ContactReport {
         if (!std::isfinite(r_min[a]) || !sp.acts_on.particles) continue;
         const double m =
             table_.material(a).density * 4.0 / 3.0 * std::numbers::pi * std::pow(r_min[a], 3);
-        const double t_c = hertz_contact_time(
+        const double t_c = Normal::contact_time(
             m, r_min[a], table_.pair(a, sp.material).effective_modulus, policy_.reference_speed);
-        out.push_back({name(),
-                       fmt::format("Hertz contact time t_c = {:.4g} s of '{}' on {} at {:.3g} m/s",
-                                   t_c, table_.material(a).name, sp.label, policy_.reference_speed),
-                       policy_.limit_fraction * t_c, policy_.auto_fraction * t_c});
+        out.push_back(
+            {name(),
+             fmt::format("{} t_c = {:.4g} s of '{}' on {} at {:.3g} m/s", Normal::kContactTimeName,
+                         t_c, table_.material(a).name, sp.label, policy_.reference_speed),
+             policy_.limit_fraction * t_c, policy_.auto_fraction * t_c});
       }
       if (sp.acts_on.membrane) {
         const MembraneState& m = s.membrane;
@@ -234,14 +235,15 @@ class WallContacts final : public Effect, public ContactReport {
           if (!m.fixed[v]) m_v = std::min(m_v, m.mass[v]);
         if (!std::isfinite(m_v)) continue;
         const double r_v = sp.acts_on.vertex_radius;
-        const double t_c = hertz_contact_time(
+        const double t_c = Normal::contact_time(
             m_v, r_v, table_.pair(sp.acts_on.membrane_material, sp.material).effective_modulus,
             policy_.reference_speed);
-        out.push_back({name(),
-                       fmt::format("Hertz contact time t_c = {:.4g} s of membrane vertices on {} "
-                                   "at {:.3g} m/s",
-                                   t_c, sp.label, policy_.reference_speed),
-                       policy_.limit_fraction * t_c, policy_.auto_fraction * t_c});
+        out.push_back(
+            {name(),
+             fmt::format("{} t_c = {:.4g} s of membrane vertices on {} "
+                         "at {:.3g} m/s",
+                         Normal::kContactTimeName, t_c, sp.label, policy_.reference_speed),
+             policy_.limit_fraction * t_c, policy_.auto_fraction * t_c});
       }
     }
     return out;

@@ -11,6 +11,7 @@
 #include <utility>
 
 #include "sim/contact/hertz_brilliantov_normal.hpp"
+#include "sim/contact/no_tangential.hpp"
 #include "sim/contact/tangential_laws.hpp"
 
 namespace granbeam {

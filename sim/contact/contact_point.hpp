@@ -147,6 +147,7 @@ template <class Normal, class Tangential, class Arith, class V>
   } else {
     (void)dt, (void)s;
     out.f = {c.n.x * out.f_n, c.n.y * out.f_n, c.n.z * out.f_n};
+    out.n_x_ft = {V(0.0), V(0.0), V(0.0)};  // no tangential force (contact_force's Vec3{})
   }
   return out;
 }

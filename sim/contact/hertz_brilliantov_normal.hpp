@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "sim/contact/materials.hpp"
+#include "sim/contact/time_scales.hpp"
 #include "sim/core/simd.hpp"
 
 namespace granbeam {
@@ -29,6 +30,12 @@ struct HertzBrilliantovNormal {
                 simd::mul_add(V(1.5 * p.dissipation_A), xi_dot, xi);
     const V zero(0.0);
     return simd::select(f > zero, f, zero);
+  }
+  // The duration of an elastic contact at impact speed `speed` (the time scale the automatic
+  // step resolves, docs/physics.md "Time step"), and its name in the step's reason.
+  static constexpr const char* kContactTimeName = "Hertz contact time";
+  static double contact_time(double m_eff, double r_eff, double e_star, double speed) {
+    return hertz_contact_time(m_eff, r_eff, e_star, speed);
   }
   // Elastic potential of the Hertz spring, (2/5) rho_H xi^{5/2}.
   static double elastic_energy(const ContactParameters& p, double sqrt_reff, double xi) {

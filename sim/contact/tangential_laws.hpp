@@ -1,6 +1,7 @@
 #pragma once
-// Tangential laws. Each declares through kHasHistory whether it keeps a spring per contact;
-// the pair loops are templates over the law, so a frictionless scene never touches history.
+// The tangential law with a spring: Kruggel-Emden. Each tangential law declares through
+// kHasHistory whether it keeps a spring per contact; the contact loops are templates over the law,
+// so a frictionless scene (NoTangential, sim/contact/no_tangential.hpp) never touches history.
 #include <cmath>
 
 #include "sim/contact/fused.hpp"
@@ -9,12 +10,6 @@
 #include "sim/core/vec3.hpp"
 
 namespace granbeam {
-
-// Frictionless: no tangential force, no history, no work.
-struct NoTangential {
-  static constexpr const char* kName = "none";
-  static constexpr bool kHasHistory = false;
-};
 
 // Kruggel-Emden spring with Coulomb cap (docs/physics.md, "Tangential force"):
 //   k_t = f_t sqrt(R_eff xi); F_t = -(2/3) k_t xi_t - gamma sqrt(m_eff k_t) v_t;

@@ -234,13 +234,13 @@ class MembraneContacts final : public Effect, public ContactReport {
       const double mg =
           table_.material(a).density * 4.0 / 3.0 * std::numbers::pi * std::pow(r_min[a], 3);
       const double m_eff = std::isfinite(m_vertex) ? mg * m_vertex / (mg + m_vertex) : mg;
-      const double t_c = hertz_contact_time(
+      const double t_c = Normal::contact_time(
           m_eff, r_min[a], table_.pair(a, material_).effective_modulus, policy_.reference_speed);
-      out.push_back(
-          {name(),
-           fmt::format("Hertz contact time t_c = {:.4g} s of '{}' on the membrane at {:.3g} m/s",
-                       t_c, table_.material(a).name, policy_.reference_speed),
-           policy_.limit_fraction * t_c, policy_.auto_fraction * t_c});
+      out.push_back({name(),
+                     fmt::format("{} t_c = {:.4g} s of '{}' on the membrane at {:.3g} m/s",
+                                 Normal::kContactTimeName, t_c, table_.material(a).name,
+                                 policy_.reference_speed),
+                     policy_.limit_fraction * t_c, policy_.auto_fraction * t_c});
     }
     return out;
   }

@@ -7,6 +7,7 @@
 
 #include "sim/contact/hertz_brilliantov_normal.hpp"
 #include "sim/contact/materials.hpp"
+#include "sim/contact/no_tangential.hpp"
 #include "sim/contact/tangential_laws.hpp"
 #include "sim/membrane/membrane_contacts.hpp"
 #include "sim/membrane/membrane_edge_springs.hpp"

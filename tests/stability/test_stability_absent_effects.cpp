@@ -11,6 +11,7 @@
 
 #include "sim/boundaries/wall_contacts.hpp"
 #include "sim/contact/hertz_brilliantov_normal.hpp"
+#include "sim/contact/no_tangential.hpp"
 #include "sim/contact/tangential_laws.hpp"
 #include "sim/io/hdf5_util.hpp"
 #include "tests/cli.hpp"
