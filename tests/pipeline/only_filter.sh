@@ -13,7 +13,8 @@
 #   5. a heatmap table built under ONLY has a row for every case of the sweep, NaN (empty) in
 #      the measured columns of the cases left out, the E_p and mu_p of their configs;
 #   6. outputs holding no kept case are dropped, the others depend on the filter's stamp;
-#   7. without ONLY the plan names no stamp and no partial-sweep step.
+#   7. without ONLY the plan names no stamp and no partial-sweep step;
+#   8. status keeps the filter when the sweep binary is newer than the plan (a rebuild since).
 set -u
 build=$1 tmp=$2
 rm -rf "$tmp" && mkdir -p "$tmp"
@@ -130,5 +131,14 @@ mk -n all > "$tmp/plan_full" 2>&1 || fail "make -n all: $(tail -3 "$tmp/plan_ful
 grep -q 'only_cases\|only.sh\|ONLY_NOTE\|heatmap_cells' "$tmp/plan_full" && fail "the complete plan has a partial-sweep step: $(grep 'only' "$tmp/plan_full" | head -2)"
 [ "$(grep -c 'run_stage.sh' "$tmp/plan_full")" -eq 33 ] || fail "the complete plan has $(grep -c 'run_stage.sh' "$tmp/plan_full") stage runs, expected 33"
 
-[ $status -eq 0 ] && echo "ok   make ONLY=: exact partial plans, whole-component filter, one-line errors, status/cost, empty heatmap cells, no trace without ONLY"
+# 8. A sweep binary newer than cases.mk (a rebuild since the plan was written) leaves the filter on
+#    for status, which never remakes cases.mk for a binary: a copy of the profile older than
+#    cases.mk, and cases.mk older than the binary.
+cp -r "$(pwd)/experiments/smoke" "$tmp/profile" && touch -d 2000-01-01 "$tmp/profile"/*.toml &&
+  touch -d 2000-01-02 "$r/cases.mk"
+st=$(mk PROFILE_DIR="$tmp/profile" ONLY=B_E10 status 2>&1) || fail "make status after a rebuild: $st"
+echo "$st" | grep -q '^profile smoke, ONLY=B_E10: 5 of 27 cases' ||
+  fail "status with a sweep binary newer than cases.mk ignores ONLY: $(echo "$st" | head -1)"
+
+[ $status -eq 0 ] && echo "ok   make ONLY=: exact partial plans, whole-component filter, one-line errors, status/cost (also after a rebuild), empty heatmap cells, no trace without ONLY"
 exit $status
