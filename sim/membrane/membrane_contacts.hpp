@@ -165,8 +165,13 @@ class MembraneContacts final : public Effect, public ContactReport {
       return std::clamp(static_cast<int>(std::floor((v - lo[a]) / cell)), 0, n[a] - 1);
     };
     const std::size_t ncell = static_cast<std::size_t>(n[0]) * n[1] * n[2];
-    std::vector<std::uint32_t> start(ncell + 1, 0), members;
-    std::vector<std::pair<std::uint32_t, std::uint32_t>> cell_tri;  // (cell, triangle)
+    // The grid lives in members reused from rebuild to rebuild: no allocation (and no page
+    // faults of freshly mapped memory) once they have grown to the mesh's size.
+    std::vector<std::uint32_t>& start = grid_start_;
+    std::vector<std::uint32_t>& members = grid_members_;
+    std::vector<std::pair<std::uint32_t, std::uint32_t>>& cell_tri = grid_cell_tri_;
+    start.assign(ncell + 1, 0);
+    cell_tri.clear();
     for (std::uint32_t t = 0; t < m.triangle_count(); ++t) {
       Vec3 a = m.position[m.triangles[3 * t]], b = a;
       for (int k = 1; k < 3; ++k) {
@@ -185,10 +190,8 @@ class MembraneContacts final : public Effect, public ContactReport {
     for (const auto& ct : cell_tri) ++start[ct.first + 1];
     for (std::size_t c = 0; c < ncell; ++c) start[c + 1] += start[c];
     members.resize(cell_tri.size());
-    {
-      std::vector<std::uint32_t> fill(start.begin(), start.end() - 1);
-      for (const auto& ct : cell_tri) members[fill[ct.first]++] = ct.second;  // ascending t
-    }
+    grid_fill_.assign(start.begin(), start.end() - 1);
+    for (const auto& ct : cell_tri) members[grid_fill_[ct.first]++] = ct.second;  // ascending t
     offset_.assign(p.size() + 1, 0);
     triangle_.clear();
     grains_.clear();
@@ -264,7 +267,9 @@ class MembraneContacts final : public Effect, public ContactReport {
            (next_particle_.capacity() + next_triangle_.capacity()) * 4 +
            (next_point_.capacity() + next_spring_.capacity()) * sizeof(Vec3) +
            m.contact_particle.capacity() * 4 + m.contact_triangle.capacity() * 4 +
-           (m.contact_point.capacity() + m.contact_spring.capacity()) * sizeof(Vec3);
+           (m.contact_point.capacity() + m.contact_spring.capacity()) * sizeof(Vec3) +
+           (grid_start_.capacity() + grid_members_.capacity() + grid_fill_.capacity()) * 4 +
+           grid_cell_tri_.capacity() * 8;
   }
 
   // Candidates of grain i (triangle indices) and whether each is a live contact; for tests.
@@ -458,6 +463,9 @@ class MembraneContacts final : public Effect, public ContactReport {
   std::vector<double> radius_reference_;
   std::vector<std::uint32_t> offset_, triangle_;  // candidates per grain (CSR, ascending t)
   std::vector<std::uint32_t> grains_;             // grains with candidates, ascending
+  // rebuild's grid of triangles (cell CSR, members, (cell, triangle) pairs, fill cursors).
+  std::vector<std::uint32_t> grid_start_, grid_members_, grid_fill_;
+  std::vector<std::pair<std::uint32_t, std::uint32_t>> grid_cell_tri_;
   std::vector<std::uint32_t> tv_;       // per candidate: its triangle's 3 vertices (fixed mesh)
   std::vector<Slot> slot_;              // per candidate, valid while it is a hit
   std::vector<std::uint8_t> flags_;     // per candidate, valid while it is a hit: kActive or 0
