@@ -165,6 +165,9 @@ PIPELINE_GOALS := $(filter-out $(NON_PIPELINE_GOALS),$(or $(MAKECMDGOALS),all))
 CASES_MK := $(RUNS)/cases.mk
 # make status and make cost read the DAG and the run files only: no build for them.
 DAG_READ_ONLY ?= $(if $(filter-out status cost,$(PIPELINE_GOALS)),,1)
+# What cases.mk is remade from: the profile, and the sweep binary unless a read-only make has one
+# (see the rule below; pipeline/only.mk judges a partial sweep's staleness by the same list).
+CASES_MK_SOURCES = $(wildcard $(PROFILE_DIR)/*.toml) $(if $(and $(DAG_READ_ONLY),$(wildcard $(BIN)/granbeam-sweep)),,$(BIN)/granbeam-sweep)
 SWEEP_CMD = $(BIN)/granbeam-sweep --profile $(PROFILE_DIR) --runs $(RUNS) --makefile $(CASES_MK)
 ifneq ($(PIPELINE_GOALS),)
 ifeq ($(wildcard $(PROFILE_DIR)/sweep.toml),)
@@ -185,7 +188,7 @@ endif
 # A make that only reads the DAG (make status, make cost and its inner make -pq: DAG_READ_ONLY=1)
 # leaves the build alone: make remakes an included makefile even under -q, and a source newer
 # than an existing sweep binary would otherwise start a build there.
-$(CASES_MK): $(wildcard $(PROFILE_DIR)/*.toml) $(if $(and $(DAG_READ_ONLY),$(wildcard $(BIN)/granbeam-sweep)),,$(BIN)/granbeam-sweep)
+$(CASES_MK): $(CASES_MK_SOURCES)
 	$(SWEEP_CMD)
 # A deleted stage config is written again (the sweep rewrites every missing one).
 $(RUNS)/configs/%.toml:

@@ -24,9 +24,9 @@ ONLY_ON :=
 ifneq ($(ONLY_FILTER),)
 # Skipped in a pass that read no cases.mk yet or one older than its sources: make remakes it and
 # reads it again before it runs anything.
-# A make that only reads the DAG (status, cost) does not remake cases.mk for a newer sweep binary
-# (the Makefile's rule for it), so its staleness is judged by the profile alone there.
-ONLY_STALE := $(if $(CASES),$(shell find $(wildcard $(PROFILE_DIR)/*.toml $(if $(and $(DAG_READ_ONLY),$(wildcard $(BIN)/granbeam-sweep)),,$(BIN)/granbeam-sweep)) -newer $(CASES_MK) 2>/dev/null | head -n 1),no cases.mk)
+# Stale by the files the Makefile remakes cases.mk from (CASES_MK_SOURCES: a make that only reads
+# the DAG, status or cost, does not remake it for a newer sweep binary).
+ONLY_STALE := $(if $(CASES),$(shell find $(CASES_MK_SOURCES) -newer $(CASES_MK) 2>/dev/null | head -n 1),no cases.mk)
 ifeq ($(ONLY_STALE),)
 ONLY_ON := 1
 $(eval $(subst @@,$(ONLY_NL),$(shell pipeline/only.sh select $(CASES_MK) $(PROFILE) '$(subst ',?,$(ONLY_FILTER))' $(ROLE_reference))))
