@@ -24,6 +24,7 @@
 #include <cstdint>
 #include <limits>
 #include <numbers>
+#include <span>
 #include <string>
 
 #include <fmt/format.h>
@@ -140,6 +141,12 @@ class MembraneContacts final : public Effect, public ContactReport {
     grain_reference_ = p.position;
     radius_reference_ = p.radius;
     // Candidates: triangles within R_i + skin of grain i, found through a grid of triangles.
+    // Each triangle is listed in the cells its bounding box covers; the cells are at least the
+    // reach (largest R_i + skin) wide, so a triangle within reach of a grain's centre has a point,
+    // and its box a cell, among the 3 x 3 x 3 cells around the grain's own. (Listing each
+    // triangle in every cell its box grown by the reach covers, and searching the grain's cell
+    // alone, finds the same candidates but lists each triangle in ~20 cells instead of ~2: on the
+    // paper beam 2.07 million entries, 6.7 ms of a 10.7 ms rebuild.)
     double r_max = 0.0;
     for (double r : p.radius) r_max = std::max(r_max, r);
     const double reach = r_max + skin_;
@@ -165,6 +172,7 @@ class MembraneContacts final : public Effect, public ContactReport {
       return std::clamp(static_cast<int>(std::floor((v - lo[a]) / cell)), 0, n[a] - 1);
     };
     const std::size_t ncell = static_cast<std::size_t>(n[0]) * n[1] * n[2];
+    const std::size_t ntri = m.triangle_count();
     // The grid lives in members reused from rebuild to rebuild: no allocation (and no page
     // faults of freshly mapped memory) once they have grown to the mesh's size.
     std::vector<std::uint32_t>& start = grid_start_;
@@ -172,16 +180,25 @@ class MembraneContacts final : public Effect, public ContactReport {
     std::vector<std::pair<std::uint32_t, std::uint32_t>>& cell_tri = grid_cell_tri_;
     start.assign(ncell + 1, 0);
     cell_tri.clear();
-    for (std::uint32_t t = 0; t < m.triangle_count(); ++t) {
-      Vec3 a = m.position[m.triangles[3 * t]], b = a;
+    // Per triangle, a sphere around it (centre: the centroid; radius: the farthest vertex): a
+    // grain farther than cut + radius from the centre is farther than cut from the triangle.
+    box_centre_.resize(ntri);
+    box_radius_.resize(ntri);
+    for (std::uint32_t t = 0; t < ntri; ++t) {
+      const Vec3* v[3] = {&m.position[m.triangles[3 * t]], &m.position[m.triangles[3 * t + 1]],
+                          &m.position[m.triangles[3 * t + 2]]};
+      Vec3 a = *v[0], b = a;
       for (int k = 1; k < 3; ++k) {
-        const Vec3& x = m.position[m.triangles[3 * t + k]];
+        const Vec3& x = *v[k];
         a = {std::min(a.x, x.x), std::min(a.y, x.y), std::min(a.z, x.z)};
         b = {std::max(b.x, x.x), std::max(b.y, x.y), std::max(b.z, x.z)};
       }
+      const Vec3 centre = (*v[0] + *v[1] + *v[2]) * (1.0 / 3.0);
+      box_centre_[t] = centre;
+      box_radius_[t] = std::sqrt(
+          std::max({norm2(*v[0] - centre), norm2(*v[1] - centre), norm2(*v[2] - centre)}));
       int c0[3], c1[3];
-      for (int d = 0; d < 3; ++d)
-        c0[d] = axis_cell(a[d] - reach, d), c1[d] = axis_cell(b[d] + reach, d);
+      for (int d = 0; d < 3; ++d) c0[d] = axis_cell(a[d], d), c1[d] = axis_cell(b[d], d);
       for (int z = c0[2]; z <= c1[2]; ++z)
         for (int y = c0[1]; y <= c1[1]; ++y)
           for (int x = c0[0]; x <= c1[0]; ++x)
@@ -191,23 +208,58 @@ class MembraneContacts final : public Effect, public ContactReport {
     for (std::size_t c = 0; c < ncell; ++c) start[c + 1] += start[c];
     members.resize(cell_tri.size());
     grid_fill_.assign(start.begin(), start.end() - 1);
-    for (const auto& ct : cell_tri) members[grid_fill_[ct.first]++] = ct.second;  // ascending t
+    for (const auto& ct : cell_tri) members[grid_fill_[ct.first]++] = ct.second;
+    // Which grain last tested each triangle (a triangle in several of a grain's cells is tested
+    // once).
+    tested_by_.assign(ntri, std::numeric_limits<std::uint32_t>::max());
     offset_.assign(p.size() + 1, 0);
     triangle_.clear();
     grains_.clear();
+    using V = simd::Vd;
+    constexpr int W = V::kWidth;
+    const double* xv = &m.position.data()->x;
+    std::vector<std::uint32_t>& near = near_triangles_;
     for (std::size_t i = 0; i < p.size(); ++i) {
       const Vec3& x = p.position[i];
-      const std::size_t c =
-          (static_cast<std::size_t>(axis_cell(x.z, 2)) * n[1] + axis_cell(x.y, 1)) * n[0] +
-          axis_cell(x.x, 0);
+      const int cx = axis_cell(x.x, 0), cy = axis_cell(x.y, 1), cz = axis_cell(x.z, 2);
       const double cut = p.radius[i] + skin_;
-      for (std::uint32_t k = start[c]; k < start[c + 1]; ++k) {
-        const std::uint32_t t = members[k];
-        const TrianglePoint q = closest_point_on_triangle(x, m.position[m.triangles[3 * t]],
-                                                          m.position[m.triangles[3 * t + 1]],
-                                                          m.position[m.triangles[3 * t + 2]]);
-        if (norm2(x - q.point) < cut * cut) triangle_.push_back(t);
+      // The triangles of the 3 x 3 x 3 cells that pass the sphere test, each once. The sphere
+      // test has a relative margin far above its round-off: it only skips triangles the exact
+      // test below would reject.
+      near.clear();
+      const int x0 = std::max(cx - 1, 0), x1 = std::min(cx + 1, n[0] - 1);
+      for (int z = std::max(cz - 1, 0); z <= std::min(cz + 1, n[2] - 1); ++z)
+        for (int y = std::max(cy - 1, 0); y <= std::min(cy + 1, n[1] - 1); ++y) {
+          // The row's 3 cells are contiguous in the grid.
+          const std::size_t row = (static_cast<std::size_t>(z) * n[1] + y) * n[0];
+          for (std::uint32_t k = start[row + x0]; k < start[row + x1 + 1]; ++k) {
+            const std::uint32_t t = members[k];
+            if (tested_by_[t] == i) continue;
+            tested_by_[t] = static_cast<std::uint32_t>(i);
+            const double lim = (cut + box_radius_[t]) * (1.0 + 1e-9);
+            if (norm2(x - box_centre_[t]) <= lim * lim) near.push_back(t);
+          }
+        }
+      // The exact test, V::kWidth triangles at a time (closest_points_on_triangles: the bits of
+      // closest_point_on_triangle); the last group repeats its last triangle in unused lanes.
+      const std::size_t first = triangle_.size();
+      const V px(x.x), py(x.y), pz(x.z), cut2(cut * cut);
+      const std::size_t nn = near.size();
+      for (std::size_t k = 0; k < nn; k += W) {
+        const int valid = static_cast<int>(std::min<std::size_t>(W, nn - k));
+        alignas(64) std::uint32_t ia[W], ib[W], ic[W];
+        for (int l = 0; l < W; ++l) {
+          const std::size_t c = 3 * static_cast<std::size_t>(near[k + std::min(l, valid - 1)]);
+          ia[l] = m.triangles[c], ib[l] = m.triangles[c + 1], ic[l] = m.triangles[c + 2];
+        }
+        const TrianglePoints<V> q = closest_points_on_triangles(px, py, pz, xv, ia, ib, ic);
+        const V dx = px - q.x, dy = py - q.y, dz = pz - q.z;
+        for (unsigned in = simd::bits(dx * dx + dy * dy + dz * dz < cut2) & ((1u << valid) - 1u);
+             in != 0; in &= in - 1)
+          triangle_.push_back(near[k + static_cast<std::size_t>(__builtin_ctz(in))]);
       }
+      // Candidates in ascending triangle order, whatever the cells' order.
+      std::sort(triangle_.begin() + static_cast<std::ptrdiff_t>(first), triangle_.end());
       offset_[i + 1] = static_cast<std::uint32_t>(triangle_.size());
       if (offset_[i + 1] > offset_[i]) grains_.push_back(static_cast<std::uint32_t>(i));
     }
@@ -269,12 +321,19 @@ class MembraneContacts final : public Effect, public ContactReport {
            m.contact_particle.capacity() * 4 + m.contact_triangle.capacity() * 4 +
            (m.contact_point.capacity() + m.contact_spring.capacity()) * sizeof(Vec3) +
            (grid_start_.capacity() + grid_members_.capacity() + grid_fill_.capacity()) * 4 +
-           grid_cell_tri_.capacity() * 8;
+           grid_cell_tri_.capacity() * 8 + box_centre_.capacity() * sizeof(Vec3) +
+           box_radius_.capacity() * sizeof(double) +
+           (tested_by_.capacity() + near_triangles_.capacity()) * 4;
   }
 
-  // Candidates of grain i (triangle indices) and whether each is a live contact; for tests.
+  // The live contacts of the last force evaluation; for tests.
   std::size_t active_contacts() const {
     return count_;
+  }
+
+  // The candidate triangles of grain i since the last rebuild, ascending; for tests.
+  std::span<const std::uint32_t> candidates(std::size_t i) const {
+    return {triangle_.data() + offset_[i], triangle_.data() + offset_[i + 1]};
   }
 
   // Live contacts of the last force evaluation, in grain order: f . (contact point - centre).
@@ -466,6 +525,10 @@ class MembraneContacts final : public Effect, public ContactReport {
   // rebuild's grid of triangles (cell CSR, members, (cell, triangle) pairs, fill cursors).
   std::vector<std::uint32_t> grid_start_, grid_members_, grid_fill_;
   std::vector<std::pair<std::uint32_t, std::uint32_t>> grid_cell_tri_;
+  std::vector<Vec3> box_centre_;               // per triangle: its bounding box's centre and the
+  std::vector<double> box_radius_;             // radius of the sphere around the box
+  std::vector<std::uint32_t> tested_by_;       // per triangle: the grain that tested it last
+  std::vector<std::uint32_t> near_triangles_;  // rebuild: one grain's triangles near enough
   std::vector<std::uint32_t> tv_;       // per candidate: its triangle's 3 vertices (fixed mesh)
   std::vector<Slot> slot_;              // per candidate, valid while it is a hit
   std::vector<std::uint8_t> flags_;     // per candidate, valid while it is a hit: kActive or 0

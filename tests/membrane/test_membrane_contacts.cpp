@@ -218,3 +218,48 @@ TEST(MembraneContacts, OwnCandidateRebuilds_GiveTheBitsOfRebuildingEveryStep) {
   EXPECT_GT(rebuilds, static_cast<std::size_t>(n / 10));
   EXPECT_LT(rebuilds, static_cast<std::size_t>(n / 2));
 }
+
+// The candidate rebuild (a grid of triangles, each in the cells its bounding box covers, searched
+// in the 3 x 3 x 3 cells around each grain, with a bounding-sphere pre-test) lists exactly the
+// triangles whose closest point lies within R_i + s_m of grain i, ascending: the set a test of
+// every triangle against every grain gives. A jittered closed cuboid (triangles of every
+// orientation and size) and 400 grains of mixed radii scattered inside, outside and across it.
+TEST(MembraneContacts, CandidateRebuild_ListsExactlyTheTrianglesWithinReach_AsTestingEveryPair) {
+  using Contacts = MembraneContacts<HertzBrilliantovNormal, KruggelEmdenTangential>;
+  std::mt19937_64 rng(20261224);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  TriangleMesh mesh = cuboid_mesh({0, 0, 0}, {0.03, 0.016, 0.012}, kL);
+  for (Vec3& v : mesh.vertices) v += Vec3{u(rng), u(rng), u(rng)} * (0.3 * kL);
+  State state;
+  state.membrane = membrane_from_mesh(mesh, kEm, kThickness, kRhoM);
+  for (int i = 0; i < 400; ++i) {
+    const Vec3 x{0.015 + 0.018 * u(rng), 0.008 + 0.011 * u(rng), 0.006 + 0.009 * u(rng)};
+    state.particles.add(x, {}, {}, kR * (1.0 + 0.4 * u(rng)), 2000.0, 0);
+  }
+  state.dt = 1.0e-6;
+  const double neighbor_skin = 0.2 * kR;
+  Contacts contacts(materials(0.5), 1, neighbor_skin, ContactTimeStepPolicy{});
+  Workspace ws;
+  contacts.on_rebuild(state, ws);
+  const MembraneState& m = state.membrane;
+  const double s_m = Contacts::kSkinFraction * neighbor_skin;
+  std::size_t listed = 0, grains_with = 0;
+  for (std::size_t i = 0; i < state.particles.size(); ++i) {
+    const Vec3& x = state.particles.position[i];
+    const double cut = state.particles.radius[i] + s_m;
+    std::vector<std::uint32_t> expected;
+    for (std::uint32_t t = 0; t < m.triangle_count(); ++t) {
+      const TrianglePoint q = closest_point_on_triangle(x, m.position[m.triangles[3 * t]],
+                                                        m.position[m.triangles[3 * t + 1]],
+                                                        m.position[m.triangles[3 * t + 2]]);
+      if (norm2(x - q.point) < cut * cut) expected.push_back(t);
+    }
+    const std::span<const std::uint32_t> got = contacts.candidates(i);
+    ASSERT_EQ(std::vector<std::uint32_t>(got.begin(), got.end()), expected) << "grain " << i;
+    listed += expected.size();
+    grains_with += !expected.empty();
+  }
+  // The scene tests what it claims: many grains near the skin, several candidates each.
+  EXPECT_GT(grains_with, 100u);
+  EXPECT_GT(listed, 4 * grains_with);
+}
