@@ -20,8 +20,10 @@ struct KruggelEmdenTangential {
 
   // spring: the contact's tangential displacement, updated in place. n: unit normal (j -> i).
   // v_t: tangential relative velocity of i's contact point. Returns the force on i.
-  static Vec3 force(const ContactParameters& p, double sqrt_reff, double sqrt_xi, double m_eff,
-                    double f_n, const Vec3& n, const Vec3& v_t, double dt, Vec3& spring) {
+  [[gnu::always_inline]] static inline Vec3 force(const ContactParameters& p, double sqrt_reff,
+                                                  double sqrt_xi, double m_eff, double f_n,
+                                                  const Vec3& n, const Vec3& v_t, double dt,
+                                                  Vec3& spring) {
     using simd::mul_add, simd::mul_sub, simd::neg_mul_add;
     // Rotate the spring back into the current tangent plane, keeping its length.
     const double s2 = fused_norm2(spring);

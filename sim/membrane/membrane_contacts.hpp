@@ -79,10 +79,19 @@ class MembraneContacts final : public Effect, public ContactReport {
       for (std::uint32_t i : m.contact_particle) ++hb[i + 1];
       for (std::size_t i = 0; i < p.size(); ++i) hb[i + 1] += hb[i];
     }
-    // Each grain's contacts and the forces on the grain itself, in candidate order.
+    // The closest point of every candidate, V::kWidth (grain, triangle) pairs at a time across
+    // grains (a grain has ~2-10 candidates: one group per grain would leave lanes empty); then
+    // each grain's contacts and the forces on the grain itself, in candidate order.
+    const long long groups = static_cast<long long>((triangle_.size() + kLanes - 1) / kLanes);
     const long long n = static_cast<long long>(grains_.size());
-#pragma omp parallel for schedule(dynamic, 32)
-    for (long long g = 0; g < n; ++g) grain_contacts(static_cast<std::uint32_t>(g), p, m, dt);
+#pragma omp parallel
+    {
+#pragma omp for schedule(static)
+      for (long long b = 0; b < groups; ++b)
+        closest_points(static_cast<std::size_t>(b) * kLanes, p, m);
+#pragma omp for schedule(dynamic, 32)
+      for (long long g = 0; g < n; ++g) grain_contacts(static_cast<std::uint32_t>(g), p, m, dt);
+    }
 
     // Serial, ordered: the reactions on the vertices and the compaction of the spring history,
     // over the live contacts only. The new history goes to buffers that are swapped with the
@@ -93,7 +102,6 @@ class MembraneContacts final : public Effect, public ContactReport {
     std::vector<Vec3>& h_spring = next_spring_;
     h_particle.clear(), h_triangle.clear(), h_point.clear(), h_spring.clear();
     Vec3 total;
-    double energy = 0.0;
     std::size_t count = 0;
     for (std::size_t g = 0; g < grains_.size(); ++g) {
       const std::uint32_t i = grains_[g];
@@ -104,7 +112,6 @@ class MembraneContacts final : public Effect, public ContactReport {
         const std::uint32_t t = triangle_[k];
         for (int j = 0; j < 3; ++j) m.force[tv_[3 * std::size_t{k} + j]] -= c.f * c.w[j];
         total -= c.f;
-        energy += c.energy;
         ++count;
         if constexpr (Tangential::kHasHistory) {
           h_particle.push_back(p.id[i]);
@@ -121,7 +128,7 @@ class MembraneContacts final : public Effect, public ContactReport {
       m.contact_spring.swap(h_spring);
     }
     total_force_ = total;
-    energy_ = energy;
+    evaluated_ = true;
     count_ = count;
   }
 
@@ -137,6 +144,7 @@ class MembraneContacts final : public Effect, public ContactReport {
     const MembraneState& m = s.membrane;
     const ParticleArrays& p = s.particles;
     ++rebuilds_;
+    if (evaluated_) energy_ = contact_energy(p), evaluated_ = false;
     reference_ = m.position;
     grain_reference_ = p.position;
     radius_reference_ = p.radius;
@@ -263,6 +271,10 @@ class MembraneContacts final : public Effect, public ContactReport {
       offset_[i + 1] = static_cast<std::uint32_t>(triangle_.size());
       if (offset_[i + 1] > offset_[i]) grains_.push_back(static_cast<std::uint32_t>(i));
     }
+    candidate_grain_.resize(triangle_.size());
+    for (std::size_t i = 0; i < p.size(); ++i)
+      std::fill(candidate_grain_.begin() + offset_[i], candidate_grain_.begin() + offset_[i + 1],
+                static_cast<std::uint32_t>(i));
     tv_.resize(3 * triangle_.size());
     for (std::size_t k = 0; k < triangle_.size(); ++k)
       for (int j = 0; j < 3; ++j) tv_[3 * k + j] = m.triangles[3 * triangle_[k] + j];
@@ -300,8 +312,10 @@ class MembraneContacts final : public Effect, public ContactReport {
     return out;
   }
 
-  double potential_energy(const State&, const Workspace&) const override {
-    return energy_;
+  // The Hertz energy of the live contacts of the last force evaluation, summed in grain order
+  // when asked for (output frames), not in every step.
+  double potential_energy(const State& s, const Workspace&) const override {
+    return evaluated_ ? contact_energy(s.particles) : energy_;
   }
 
   std::vector<Observable> observables(const State&) const override {
@@ -312,7 +326,8 @@ class MembraneContacts final : public Effect, public ContactReport {
   std::size_t allocated_bytes(const State& s) const override {
     const MembraneState& m = s.membrane;
     return offset_.capacity() * 4 + triangle_.capacity() * 4 + slot_.capacity() * sizeof(Slot) +
-           flags_.capacity() + grains_.capacity() * 4 + tv_.capacity() * 4 +
+           flags_.capacity() + grains_.capacity() * 4 +
+           (tv_.capacity() + candidate_grain_.capacity()) * 4 +
            (hit_.capacity() + hit_end_.capacity()) * 4 +
            (reference_.capacity() + grain_reference_.capacity()) * sizeof(Vec3) +
            radius_reference_.capacity() * sizeof(double) + history_begin_.capacity() * 4 +
@@ -329,6 +344,19 @@ class MembraneContacts final : public Effect, public ContactReport {
   // The live contacts of the last force evaluation; for tests.
   std::size_t active_contacts() const {
     return count_;
+  }
+
+  // Sum of the elastic energies of the live contacts in the slots, in grain and hit order.
+  double contact_energy(const ParticleArrays& p) const {
+    double e = 0.0;
+    for (std::size_t g = 0; g < grains_.size(); ++g) {
+      const std::uint32_t i = grains_[g];
+      for (std::uint32_t a = offset_[i]; a < hit_end_[g]; ++a)
+        if (const std::uint32_t k = hit_[a]; flags_[k] & kActive)
+          e += Normal::elastic_energy(table_.pair(p.material[i], material_), slot_[k].sqrt_reff,
+                                      slot_[k].xi);
+    }
+    return e;
   }
 
   // The candidate triangles of grain i since the last rebuild, ascending; for tests.
@@ -355,14 +383,60 @@ class MembraneContacts final : public Effect, public ContactReport {
   struct Slot {
     Vec3 f, torque, point, spring;
     double w[3] = {0.0, 0.0, 0.0};
-    double distance = 0.0, energy = 0.0;
+    double distance = 0.0, xi = 0.0, sqrt_reff = 0.0;
   };
-  static constexpr std::uint8_t kActive = 2;
+  static constexpr std::uint8_t kHit = 1, kActive = 2;
 
   // Whether candidate l's triangle has vertex v.
   bool has_vertex(std::uint32_t l, std::uint32_t v) const {
     const std::uint32_t* t = &tv_[3 * static_cast<std::size_t>(l)];
     return t[0] == v || t[1] == v || t[2] == v;
+  }
+
+  using V = simd::Vd;
+  static constexpr int kLanes = V::kWidth;
+
+  // Candidates k .. k + kLanes - 1 (any grains; the last group repeats its last candidate in
+  // the unused lanes): the closest point of each to its grain's centre; a hit (closer than the
+  // grain's radius) gets kHit and its point, weights and distance in its slot, any other
+  // candidate flag 0.
+  void closest_points(std::size_t k, const ParticleArrays& p, const MembraneState& m) {
+    constexpr int W = kLanes;
+    const int valid = static_cast<int>(std::min<std::size_t>(W, triangle_.size() - k));
+    alignas(64) std::uint32_t ia[W], ib[W], ic[W], ig[W];
+    for (int l = 0; l < W; ++l) {
+      const std::size_t kl = k + static_cast<std::size_t>(std::min(l, valid - 1));
+      ia[l] = tv_[3 * kl], ib[l] = tv_[3 * kl + 1], ic[l] = tv_[3 * kl + 2];
+      ig[l] = candidate_grain_[kl];
+    }
+    V px, py, pz;
+    simd::load_vec3s(&p.position.data()->x, ig, px, py, pz);
+    const V r = V::gather(p.radius.data(), ig);
+    const TrianglePoints<V> q =
+        closest_points_on_triangles(px, py, pz, &m.position.data()->x, ia, ib, ic);
+    const V dx = px - q.x, dy = py - q.y, dz = pz - q.z;
+    const V dd = dx * dx + dy * dy + dz * dz;
+    std::uint8_t* const flags = flags_.data() + k;
+    for (int l = 0; l < valid; ++l) flags[l] = 0;
+    // sqrt(d2) < r is impossible when d2 exceeds r^2 by more than the rounding of either side:
+    // the square root is taken for the near lanes only. Lanes that may be hits: not
+    // d2 > r2_far (a NaN goes on to the test below, which drops it).
+    unsigned near = ~simd::bits(dd > r * r * V(1.0 + 1e-12)) & ((1u << valid) - 1u);
+    if (near == 0) return;
+    alignas(64) double d2[W], w0[W], w1[W], w2[W], qx[W], qy[W], qz[W], rr[W];
+    dd.store(d2), r.store(rr);
+    q.w0.store(w0), q.w1.store(w1), q.w2.store(w2);
+    q.x.store(qx), q.y.store(qy), q.z.store(qz);
+    for (; near != 0; near &= near - 1) {
+      const int l = __builtin_ctz(near);
+      const double distance = std::sqrt(d2[l]);
+      if (!(distance < rr[l])) continue;
+      flags[l] = kHit;
+      Slot& c = slot_[k + static_cast<std::size_t>(l)];
+      c.point = {qx[l], qy[l], qz[l]};
+      c.w[0] = w0[l], c.w[1] = w1[l], c.w[2] = w2[l];
+      c.distance = distance;
+    }
   }
 
   // Grain grains_[g]: its hits (candidates closer than its radius) go to hit_[offset_[i]..) in
@@ -376,46 +450,9 @@ class MembraneContacts final : public Effect, public ContactReport {
     std::uint8_t* const flags = flags_.data();
     std::uint32_t* const hits = hit_.data() + k0;
     std::uint32_t nh = 0;
-    // 1. Closest point on every candidate triangle, V::kWidth at a time (the last group repeats
-    // its last candidate in the unused lanes).
-    using V = simd::Vd;
-    constexpr int W = V::kWidth;
-    const V px(x.x), py(x.y), pz(x.z);
-    const double* xv = &m.position.data()->x;
-    // sqrt(d2) < r is impossible when d2 exceeds r^2 by more than the rounding of either side:
-    // the square root is taken for the near candidates only.
-    const double r2_far = r * r * (1.0 + 1e-12);
-    const V far(r2_far);
-    for (std::uint32_t k = k0; k < k1; k += W) {
-      const int valid = static_cast<int>(std::min<std::uint32_t>(W, k1 - k));
-      alignas(64) std::uint32_t ia[W], ib[W], ic[W];
-      for (int l = 0; l < W; ++l) {
-        const std::size_t c = 3 * static_cast<std::size_t>(k + std::min(l, valid - 1));
-        ia[l] = tv_[c], ib[l] = tv_[c + 1], ic[l] = tv_[c + 2];
-      }
-      const TrianglePoints<V> q = closest_points_on_triangles(px, py, pz, xv, ia, ib, ic);
-      const V dx = px - q.x, dy = py - q.y, dz = pz - q.z;
-      const V dd = dx * dx + dy * dy + dz * dz;
-      // Lanes that may be hits: not d2 > r2_far (a NaN goes on to the test below, which drops it).
-      unsigned near = ~simd::bits(dd > far) & ((1u << valid) - 1u);
-      if (near == 0) continue;
-      alignas(64) double d2[W], w0[W], w1[W], w2[W], qx[W], qy[W], qz[W];
-      dd.store(d2);
-      q.w0.store(w0), q.w1.store(w1), q.w2.store(w2);
-      q.x.store(qx), q.y.store(qy), q.z.store(qz);
-      for (; near != 0; near &= near - 1) {
-        const int l = __builtin_ctz(near);
-        const double distance = std::sqrt(d2[l]);
-        if (!(distance < r)) continue;
-        const std::uint32_t kl = k + static_cast<std::uint32_t>(l);
-        hits[nh++] = kl;
-        flags[kl] = 0;
-        Slot& c = slot[kl];
-        c.point = {qx[l], qy[l], qz[l]};
-        c.w[0] = w0[l], c.w[1] = w1[l], c.w[2] = w2[l];
-        c.distance = distance;
-      }
-    }
+    // 1. The hits (candidates closer than the radius, closest_points), in candidate order.
+    for (std::uint32_t k = k0; k < k1; ++k)
+      if (flags[k] & kHit) hits[nh++] = k;
     hit_end_[g] = k0 + nh;
     // 2. Local minima only, each once. Coincidence tolerance: far above round-off of the closest
     // point, far below any distance between two distinct contacts of one grain.
@@ -500,7 +537,7 @@ class MembraneContacts final : public Effect, public ContactReport {
       const ContactForce cf =
           contact_force<Normal, Tangential, PlainArithmetic>(cp, pt, dt, c.spring);
       c.f = cf.f;
-      c.energy = Normal::elastic_energy(cp, sqrt_reff, pt.xi);
+      c.xi = pt.xi, c.sqrt_reff = sqrt_reff;
       if constexpr (Tangential::kHasHistory) c.torque = cf.n_x_ft * (-l);
     }
     // 4. The forces on the grain, in candidate order (only this grain's thread writes them).
@@ -529,8 +566,9 @@ class MembraneContacts final : public Effect, public ContactReport {
   std::vector<double> box_radius_;             // radius of the sphere around the box
   std::vector<std::uint32_t> tested_by_;       // per triangle: the grain that tested it last
   std::vector<std::uint32_t> near_triangles_;  // rebuild: one grain's triangles near enough
-  std::vector<std::uint32_t> tv_;       // per candidate: its triangle's 3 vertices (fixed mesh)
-  std::vector<Slot> slot_;              // per candidate, valid while it is a hit
+  std::vector<std::uint32_t> tv_;  // per candidate: its triangle's 3 vertices (fixed mesh)
+  std::vector<std::uint32_t> candidate_grain_;  // per candidate: its grain
+  std::vector<Slot> slot_;                      // per candidate, valid while it is a hit
   std::vector<std::uint8_t> flags_;     // per candidate, valid while it is a hit: kActive or 0
   std::vector<std::uint32_t> hit_;      // per grain (CSR like the candidates): its hits, in order
   std::vector<std::uint32_t> hit_end_;  // per entry of grains_: where its hits end in hit_
@@ -540,7 +578,8 @@ class MembraneContacts final : public Effect, public ContactReport {
   std::vector<std::uint32_t> next_particle_, next_triangle_;
   std::vector<Vec3> next_point_, next_spring_;
   Vec3 total_force_;
-  double energy_ = 0.0;
+  double energy_ = 0.0;     // contact_energy of the evaluation before the last rebuild
+  bool evaluated_ = false;  // slots hold a force evaluation since the last rebuild
   std::size_t count_ = 0;
 };
 
