@@ -22,12 +22,14 @@ class MembraneEdgeSprings final : public Effect {
 
   // Edge forces W at a time with the vector type of the contact kernels (the same IEEE
   // operations as edge_force, lane by lane: same bits), added to the vertices in edge order. On
-  // one thread each group's forces go straight to its vertices (no memory held); on several, the
+  // one thread each group's forces go straight to its vertices (nothing held but the edges'
+  // damping roots); on several, the
   // forces are stored per edge and each vertex adds its edges' in edge order (VertexIncidence):
   // the same summation order, so the same bits, for any thread count and vector width.
   void add_forces(State& s, Workspace&) override {
     MembraneState& m = s.membrane;
     const std::size_t ne = m.edge_count();
+    update_damping_roots(m);
     const std::size_t groups = ne / W;
     if (omp_get_max_threads() == 1) {
       for (std::size_t e = 0; e < groups * W; e += W) {
@@ -75,7 +77,8 @@ class MembraneEdgeSprings final : public Effect {
   }
 
   std::size_t allocated_bytes(const State&) const override {
-    return incidence_.allocated_bytes() + force_.capacity() * sizeof(Vec3);
+    return incidence_.allocated_bytes() + force_.capacity() * sizeof(Vec3) +
+           root_.capacity() * sizeof(double);
   }
 
   // The force on vertex a of edge e = (a, b): the spring pulls a towards b when stretched;
@@ -85,10 +88,9 @@ class MembraneEdgeSprings final : public Effect {
     const double l = norm(d);
     const Vec3 e_hat = d * (1.0 / l);
     const double k = m.stiffness[e];
-    const double m_red = m.mass[a] * m.mass[b] / (m.mass[a] + m.mass[b]);
     const double stretch_rate = dot(m.velocity[b] - m.velocity[a], e_hat);
     const double f =
-        k * (l - m.rest_length[e]) + 2.0 * damping_ * std::sqrt(m_red * k) * stretch_rate;
+        k * (l - m.rest_length[e]) + 2.0 * damping_ * damping_root(m, e, a, b) * stretch_rate;
     return e_hat * f;
   }
 
@@ -142,6 +144,25 @@ class MembraneEdgeSprings final : public Effect {
   using V = simd::Vd;
   static constexpr int W = V::kWidth;
 
+  // sqrt(m_red k_e) of edge e = (a, b), m_red = m_a m_b / (m_a + m_b).
+  static double damping_root(const MembraneState& m, std::size_t e, std::uint32_t a,
+                             std::uint32_t b) {
+    const double m_red = m.mass[a] * m.mass[b] / (m.mass[a] + m.mass[b]);
+    return std::sqrt(m_red * m.stiffness[e]);
+  }
+  // The edges' sqrt(m_red k_e), computed once per mesh (masses and stiffnesses are fixed when
+  // the mesh is made): a division and a square root per edge and step saved, a quarter of the
+  // springs' arithmetic.
+  void update_damping_roots(const MembraneState& m) {
+    const std::size_t ne = m.edge_count();
+    if (root_.size() == ne && root_mass_ == m.mass.data() && root_stiffness_ == m.stiffness.data())
+      return;
+    root_.resize(ne);
+    for (std::size_t e = 0; e < ne; ++e)
+      root_[e] = damping_root(m, e, m.edges[2 * e], m.edges[2 * e + 1]);
+    root_mass_ = m.mass.data(), root_stiffness_ = m.stiffness.data();
+  }
+
   // The forces on vertex a of edges e .. e + W - 1 (their vertices go to ia, ib).
   void group_forces(const MembraneState& m, std::size_t e, std::uint32_t* ia, std::uint32_t* ib,
                     double* fx, double* fy, double* fz) const {
@@ -156,13 +177,11 @@ class MembraneEdgeSprings final : public Effect {
     const V inv_l = V(1.0) / l;
     const V ex = dx * inv_l, ey = dy * inv_l, ez = dz * inv_l;
     const V k = V::load(m.stiffness.data() + e);
-    const V ma = V::gather(m.mass.data(), ia), mb = V::gather(m.mass.data(), ib);
-    const V m_red = ma * mb / (ma + mb);
     simd::load_vec3s(v, ia, ax, ay, az);
     simd::load_vec3s(v, ib, bx, by, bz);
     const V rate = (bx - ax) * ex + (by - ay) * ey + (bz - az) * ez;
     const V f = k * (l - V::load(m.rest_length.data() + e)) +
-                V(2.0 * damping_) * simd::sqrt(m_red * k) * rate;
+                V(2.0 * damping_) * V::load(root_.data() + e) * rate;
     (ex * f).store(fx), (ey * f).store(fy), (ez * f).store(fz);
   }
 
@@ -171,6 +190,10 @@ class MembraneEdgeSprings final : public Effect {
   // each vertex's edges, and the edge forces of the current step.
   VertexIncidence incidence_;
   std::vector<Vec3> force_;
+  // Per edge sqrt(m_red k_e), and the mass and stiffness arrays it was computed from.
+  std::vector<double> root_;
+  const double* root_mass_ = nullptr;
+  const double* root_stiffness_ = nullptr;
 };
 
 }  // namespace granbeam

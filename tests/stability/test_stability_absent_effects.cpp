@@ -134,11 +134,13 @@ TEST(EffectsCostNothing, FrictionlessMoldOnTheMembraneOnly_PlanesHoldOnlyTheirVe
   for (const auto& h : s.simulation->state().plane_history) EXPECT_EQ(h.bytes(), 0u);
 }
 
-TEST(EffectsCostNothing, MembraneSpringsAndPressure_HoldNothingOnOneThread_TheirVertexListsOnTwo) {
-  // On one thread the springs and the pressure add their forces straight to the vertices; on
-  // several they hold what adding them in parallel in a fixed order needs (VertexIncidence): each
-  // vertex's edges or triangles (one entry per element vertex, plus the vertex offsets) and one
-  // force per element, nothing per grain or per plane.
+TEST(EffectsCostNothing,
+     MembraneSpringsAndPressure_HoldOneDampingRootPerEdgeOnOneThread_TheirVertexListsOnTwo) {
+  // On one thread the springs and the pressure add their forces straight to the vertices, the
+  // springs holding only each edge's sqrt(m_red k_e) (one double per edge); on several they also
+  // hold what adding them in parallel in a fixed order needs (VertexIncidence): each vertex's
+  // edges or triangles (one entry per element vertex, plus the vertex offsets) and one force per
+  // element, nothing per grain or per plane.
   std::map<std::string, std::size_t> bytes[2];
   std::size_t nv = 0, ne = 0, nt = 0;
   for (int threads : {1, 2}) {
@@ -149,9 +151,10 @@ TEST(EffectsCostNothing, MembraneSpringsAndPressure_HoldNothingOnOneThread_Their
     nv = m.size(), ne = m.edge_count(), nt = m.triangle_count();
   }
   omp_set_num_threads(1);
-  EXPECT_EQ(bytes[0].at("membrane_springs"), 0u);
+  EXPECT_EQ(bytes[0].at("membrane_springs"), sizeof(double) * ne);
   EXPECT_EQ(bytes[0].at("membrane_pressure"), 0u);
-  EXPECT_EQ(bytes[1].at("membrane_springs"), 4 * (nv + 1) + 4 * 2 * ne + sizeof(Vec3) * ne);
+  EXPECT_EQ(bytes[1].at("membrane_springs"),
+            4 * (nv + 1) + 4 * 2 * ne + sizeof(Vec3) * ne + sizeof(double) * ne);
   EXPECT_EQ(bytes[1].at("membrane_pressure"), 4 * (nv + 1) + 4 * 3 * nt + sizeof(Vec3) * nt);
 }
 
