@@ -28,6 +28,7 @@
 #include <string>
 
 #include <fmt/format.h>
+#include <omp.h>
 
 #include "sim/contact/contact_point.hpp"
 #include "sim/contact/contact_report.hpp"
@@ -81,21 +82,14 @@ class MembraneContacts final : public Effect, public ContactReport {
     }
     // The closest point of every candidate, V::kWidth (grain, triangle) pairs at a time across
     // grains (a grain has ~2-10 candidates: one group per grain would leave lanes empty); then
-    // each grain's contacts and the forces on the grain itself, in candidate order.
+    // each grain's contacts and the forces on the grain itself, in candidate order; then, in
+    // grain order, the reactions on the vertices and the compaction of the spring history over
+    // the live contacts. The new history goes to buffers that are swapped with the state's (no
+    // allocation once their capacity suffices). On one thread each grain's reactions follow its
+    // contacts at once (its slots still in cache); on several they follow in a serial pass in
+    // the same order: the same bits.
     const long long groups = static_cast<long long>((triangle_.size() + kLanes - 1) / kLanes);
     const long long n = static_cast<long long>(grains_.size());
-#pragma omp parallel
-    {
-#pragma omp for schedule(static)
-      for (long long b = 0; b < groups; ++b)
-        closest_points(static_cast<std::size_t>(b) * kLanes, p, m);
-#pragma omp for schedule(dynamic, 32)
-      for (long long g = 0; g < n; ++g) grain_contacts(static_cast<std::uint32_t>(g), p, m, dt);
-    }
-
-    // Serial, ordered: the reactions on the vertices and the compaction of the spring history,
-    // over the live contacts only. The new history goes to buffers that are swapped with the
-    // state's (no allocation once their capacity suffices).
     std::vector<std::uint32_t>& h_particle = next_particle_;
     std::vector<std::uint32_t>& h_triangle = next_triangle_;
     std::vector<Vec3>& h_point = next_point_;
@@ -103,23 +97,38 @@ class MembraneContacts final : public Effect, public ContactReport {
     h_particle.clear(), h_triangle.clear(), h_point.clear(), h_spring.clear();
     Vec3 total;
     std::size_t count = 0;
-    for (std::size_t g = 0; g < grains_.size(); ++g) {
-      const std::uint32_t i = grains_[g];
-      for (std::uint32_t a = offset_[i]; a < hit_end_[g]; ++a) {
-        const std::uint32_t k = hit_[a];
-        if (!(flags_[k] & kActive)) continue;
-        const Slot& c = slot_[k];
-        const std::uint32_t t = triangle_[k];
-        for (int j = 0; j < 3; ++j) m.force[tv_[3 * std::size_t{k} + j]] -= c.f * c.w[j];
-        total -= c.f;
-        ++count;
-        if constexpr (Tangential::kHasHistory) {
-          h_particle.push_back(p.id[i]);
-          h_triangle.push_back(t);
-          h_point.push_back(c.point);
-          h_spring.push_back(c.spring);
+    if (omp_get_max_threads() == 1) {
+      for (long long b = 0; b < groups; ++b)
+        closest_points(static_cast<std::size_t>(b) * kLanes, triangle_.size(), p, m);
+      for (long long g = 0; g < n; ++g) {
+        grain_contacts(static_cast<std::uint32_t>(g), p, m, dt);
+        reactions(static_cast<std::size_t>(g), p, m, total, count);
+      }
+    } else {
+      // Each thread takes a contiguous run of grains with about its share of the candidates,
+      // and computes their closest points and contacts itself: a grain's slots never move
+      // between cores (on the AMD VM a cache line takes ~210 ns to).
+#pragma omp parallel
+      {
+        const std::size_t nt = static_cast<std::size_t>(omp_get_num_threads());
+        const std::size_t t = static_cast<std::size_t>(omp_get_thread_num());
+        const std::size_t kc = triangle_.size();
+        auto first_grain =
+            [&](std::size_t k) {  // the first grain whose candidates start at k or later
+              return static_cast<std::size_t>(
+                  std::partition_point(grains_.begin(), grains_.end(),
+                                       [&](std::uint32_t i) { return offset_[i] < k; }) -
+                  grains_.begin());
+            };
+        const std::size_t g0 = first_grain(kc * t / nt), g1 = first_grain(kc * (t + 1) / nt);
+        if (g0 < g1) {
+          const std::size_t k0 = offset_[grains_[g0]], k1 = offset_[grains_[g1 - 1] + 1];
+          for (std::size_t k = k0; k < k1; k += kLanes) closest_points(k, k1, p, m);
+          for (std::size_t g = g0; g < g1; ++g)
+            grain_contacts(static_cast<std::uint32_t>(g), p, m, dt);
         }
       }
+      for (std::size_t g = 0; g < grains_.size(); ++g) reactions(g, p, m, total, count);
     }
     if constexpr (Tangential::kHasHistory) {
       m.contact_particle.swap(h_particle);
@@ -396,13 +405,36 @@ class MembraneContacts final : public Effect, public ContactReport {
   using V = simd::Vd;
   static constexpr int kLanes = V::kWidth;
 
-  // Candidates k .. k + kLanes - 1 (any grains; the last group repeats its last candidate in
-  // the unused lanes): the closest point of each to its grain's centre; a hit (closer than the
-  // grain's radius) gets kHit and its point, weights and distance in its slot, any other
+  // The live contacts of grain grains_[g]: their reactions on the triangles' vertices (minus
+  // the force times each barycentric weight), their sum and count, and their springs appended to
+  // the new history.
+  void reactions(std::size_t g, const ParticleArrays& p, MembraneState& m, Vec3& total,
+                 std::size_t& count) {
+    const std::uint32_t i = grains_[g];
+    for (std::uint32_t a = offset_[i]; a < hit_end_[g]; ++a) {
+      const std::uint32_t k = hit_[a];
+      if (!(flags_[k] & kActive)) continue;
+      const Slot& c = slot_[k];
+      for (int j = 0; j < 3; ++j) m.force[tv_[3 * std::size_t{k} + j]] -= c.f * c.w[j];
+      total -= c.f;
+      ++count;
+      if constexpr (Tangential::kHasHistory) {
+        next_particle_.push_back(p.id[i]);
+        next_triangle_.push_back(triangle_[k]);
+        next_point_.push_back(c.point);
+        next_spring_.push_back(c.spring);
+      }
+    }
+  }
+
+  // Candidates k .. min(k + kLanes, end) - 1 (any grains; a short group repeats its last
+  // candidate in the unused lanes): the closest point of each to its grain's centre; a hit (closer
+  // than the grain's radius) gets kHit and its point, weights and distance in its slot, any other
   // candidate flag 0.
-  void closest_points(std::size_t k, const ParticleArrays& p, const MembraneState& m) {
+  void closest_points(std::size_t k, std::size_t end, const ParticleArrays& p,
+                      const MembraneState& m) {
     constexpr int W = kLanes;
-    const int valid = static_cast<int>(std::min<std::size_t>(W, triangle_.size() - k));
+    const int valid = static_cast<int>(std::min<std::size_t>(W, end - k));
     alignas(64) std::uint32_t ia[W], ib[W], ic[W], ig[W];
     for (int l = 0; l < W; ++l) {
       const std::size_t kl = k + static_cast<std::size_t>(std::min(l, valid - 1));
