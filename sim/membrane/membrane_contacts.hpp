@@ -88,8 +88,6 @@ class MembraneContacts final : public Effect, public ContactReport {
     // allocation once their capacity suffices). On one thread each grain's reactions follow its
     // contacts at once (its slots still in cache); on several they follow in a serial pass in
     // the same order: the same bits.
-    const long long groups = static_cast<long long>((triangle_.size() + kLanes - 1) / kLanes);
-    const long long n = static_cast<long long>(grains_.size());
     std::vector<std::uint32_t>& h_particle = next_particle_;
     std::vector<std::uint32_t>& h_triangle = next_triangle_;
     std::vector<Vec3>& h_point = next_point_;
@@ -98,12 +96,7 @@ class MembraneContacts final : public Effect, public ContactReport {
     Vec3 total;
     std::size_t count = 0;
     if (omp_get_max_threads() == 1) {
-      for (long long b = 0; b < groups; ++b)
-        closest_points(static_cast<std::size_t>(b) * kLanes, triangle_.size(), p, m);
-      for (long long g = 0; g < n; ++g) {
-        grain_contacts(static_cast<std::uint32_t>(g), p, m, dt);
-        reactions(static_cast<std::size_t>(g), p, m, total, count);
-      }
+      contacts_of(0, grains_.size(), p, m, dt, &total, &count);
     } else {
       // Each thread takes a contiguous run of grains with about its share of the candidates,
       // and computes their closest points and contacts itself: a grain's slots never move
@@ -122,10 +115,7 @@ class MembraneContacts final : public Effect, public ContactReport {
             };
         const std::size_t g0 = first_grain(kc * t / nt), g1 = first_grain(kc * (t + 1) / nt);
         if (g0 < g1) {
-          const std::size_t k0 = offset_[grains_[g0]], k1 = offset_[grains_[g1 - 1] + 1];
-          for (std::size_t k = k0; k < k1; k += kLanes) closest_points(k, k1, p, m);
-          for (std::size_t g = g0; g < g1; ++g)
-            grain_contacts(static_cast<std::uint32_t>(g), p, m, dt);
+          contacts_of(g0, g1, p, m, dt, nullptr, nullptr);
         }
       }
       for (std::size_t g = 0; g < grains_.size(); ++g) reactions(g, p, m, total, count);
@@ -404,6 +394,23 @@ class MembraneContacts final : public Effect, public ContactReport {
 
   using V = simd::Vd;
   static constexpr int kLanes = V::kWidth;
+
+  // Grains grains_[g0 .. g1): closest points, contacts and the forces on the grains, a chunk of
+  // kChunk grains at a time (the closest points of a chunk's candidates, then its grains: their
+  // slots are still in cache); with total and count, each grain's reactions follow its contacts.
+  static constexpr std::size_t kChunk = 32;
+  void contacts_of(std::size_t g0, std::size_t g1, ParticleArrays& p, MembraneState& m, double dt,
+                   Vec3* total, std::size_t* count) {
+    for (std::size_t c0 = g0; c0 < g1; c0 += kChunk) {
+      const std::size_t c1 = std::min(g1, c0 + kChunk);
+      const std::size_t k0 = offset_[grains_[c0]], k1 = offset_[grains_[c1 - 1] + 1];
+      for (std::size_t k = k0; k < k1; k += kLanes) closest_points(k, k1, p, m);
+      for (std::size_t g = c0; g < c1; ++g) {
+        grain_contacts(static_cast<std::uint32_t>(g), p, m, dt);
+        if (total) reactions(g, p, m, *total, *count);
+      }
+    }
+  }
 
   // The live contacts of grain grains_[g]: their reactions on the triangles' vertices (minus
   // the force times each barycentric weight), their sum and count, and their springs appended to
