@@ -9,6 +9,7 @@
 #include <string>
 
 #include "analysis/apps/commands/registry.hpp"
+#include "sim/core/command_line.hpp"
 #include "sim/core/error.hpp"
 
 using namespace granbeam;
@@ -35,14 +36,8 @@ int analyze(int argc, char** argv) {
       "subcommand's options and defaults");
   app.require_subcommand(1);
   const analysis::commands::Registry registry(app);
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    // --help prints and exits 0; a command-line error is one line, like any bad input.
-    if (e.get_exit_code() == 0) return app.exit(e);
-    std::fprintf(stderr, "%s: error: %s\n", "granbeam-analyze", e.what());
-    return 2;
-  }
+  if (const std::optional<int> stop = parse_command_line(app, argc, argv, "granbeam-analyze"))
+    return *stop;
   refuse_empty_values(app);
   const analysis::commands::Command* command = registry.selected();
   if (!command) throw std::logic_error("no subcommand selected");  // require_subcommand(1)

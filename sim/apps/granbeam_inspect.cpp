@@ -14,6 +14,7 @@
 #include <toml++/toml.h>
 #include <CLI/CLI.hpp>
 
+#include "sim/core/command_line.hpp"
 #include "sim/core/error.hpp"
 #include "sim/io/checkpoint.hpp"
 #include "sim/io/hdf5_util.hpp"
@@ -328,14 +329,8 @@ int inspect(int argc, char** argv) {
   app.add_flag("--write-xdmf", write_xdmf,
                "(re)write the file's ParaView sidecar <file>.xdmf from its frames, in the "
                "current layout (for files written by earlier builds)");
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    // --help prints and exits 0; a command-line error is one line, like any bad input.
-    if (e.get_exit_code() == 0) return app.exit(e);
-    std::fprintf(stderr, "%s: error: %s\n", "granbeam-inspect", e.what());
-    return 2;
-  }
+  if (const std::optional<int> stop = parse_command_line(app, argc, argv, "granbeam-inspect"))
+    return *stop;
   const LoadedCheckpoint cp = read_checkpoint(path);
   if (write_xdmf) return rewrite_sidecar(path);
   Summary summary;

@@ -17,6 +17,7 @@
 #include <spdlog/spdlog.h>
 #include <CLI/CLI.hpp>
 
+#include "sim/core/command_line.hpp"
 #include "sim/core/config.hpp"
 #include "sim/core/error.hpp"
 #include "sim/core/file_checks.hpp"
@@ -66,16 +67,11 @@ std::optional<int> parse_arguments(int argc, char** argv, RunArgs& a) {
   app.add_option("--set", a.sets, "override a scene key: --set run.duration=0.01 (repeatable)");
   app.add_option("--log-level", a.log_level, "trace, debug, info, warn, error")
       ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error"}));
-  try {
-    app.parse(argc, argv);
-    if (a.config_path.empty() && a.resume_path.empty())
-      throw CLI::RequiredError("--config or --resume");
-  } catch (const CLI::ParseError& e) {
-    // --help prints and exits 0; a command-line error is one line, like any bad input.
-    if (e.get_exit_code() == 0) return app.exit(e);
-    std::fprintf(stderr, "%s: error: %s\n", "granbeam-run", e.what());
-    return kExitBadInput;
-  }
+  if (const std::optional<int> stop = parse_command_line(app, argc, argv, "granbeam-run", [&] {
+        if (a.config_path.empty() && a.resume_path.empty())
+          throw CLI::RequiredError("--config or --resume");
+      }))
+    return stop;
   a.until_given = app.count("--until") > 0;
   a.command_line = join_args(argc, argv);
   return std::nullopt;

@@ -7,6 +7,10 @@
 
 namespace granbeam {
 
+// Exit codes of every executable (docs/checkpoint-format.md, "Exit codes").
+inline constexpr int kExitOk = 0, kExitError = 1, kExitBadInput = 2, kExitInterrupted = 3,
+                     kExitUnstable = 4;
+
 struct InputError : std::runtime_error {
   using std::runtime_error::runtime_error;
 };

@@ -4,15 +4,12 @@
 #include <functional>
 #include <string>
 
+#include "sim/core/error.hpp"
 #include "sim/engine/simulation.hpp"
 #include "sim/io/provenance.hpp"
 #include "sim/io/trajectory_writer.hpp"
 
 namespace granbeam {
-
-// Exit codes of every executable (docs/checkpoint-format.md, "Exit codes").
-inline constexpr int kExitOk = 0, kExitError = 1, kExitBadInput = 2, kExitInterrupted = 3,
-                     kExitUnstable = 4;
 
 // --checkpoint-minutes of every executable: the default period of DriveOptions::checkpoint_minutes.
 inline constexpr double kDefaultCheckpointMinutes = 30.0;

@@ -18,6 +18,7 @@
 #include <toml++/toml.h>
 #include <CLI/CLI.hpp>
 
+#include "sim/core/command_line.hpp"
 #include "sim/core/error.hpp"
 #include "sim/core/file_checks.hpp"
 #include "sim/core/interrupt.hpp"
@@ -401,17 +402,12 @@ std::optional<int> parse_arguments(StageKind kind, int argc, char** argv, Args& 
       ->check(CLI::NonNegativeNumber);
   app.add_option("--log-level", a.log_level, "trace, debug, info, warn, error")
       ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error"}));
-  try {
-    app.parse(argc, argv);
-    if (a.resume.empty() && a.config.empty()) throw CLI::RequiredError("--config or --resume");
-    if (a.resume.empty() && kind != StageKind::Prepare && a.in.empty())
-      throw CLI::RequiredError("--in");
-  } catch (const CLI::ParseError& e) {
-    // --help prints and exits 0; a command-line error is one line, like any bad input.
-    if (e.get_exit_code() == 0) return app.exit(e);
-    std::fprintf(stderr, "%s: error: %s\n", name.c_str(), e.what());
-    return kExitBadInput;
-  }
+  if (const std::optional<int> stop = parse_command_line(app, argc, argv, name.c_str(), [&] {
+        if (a.resume.empty() && a.config.empty()) throw CLI::RequiredError("--config or --resume");
+        if (a.resume.empty() && kind != StageKind::Prepare && a.in.empty())
+          throw CLI::RequiredError("--in");
+      }))
+    return stop;
   a.until_given = app.count("--until") > 0;
   return std::nullopt;
 }

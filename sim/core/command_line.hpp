@@ -1,0 +1,37 @@
+#pragma once
+// The command-line contract of every granbeam executable: --help prints and exits 0; a bad
+// command line is one line "<exe>: error: <what>" on stderr and exit status kExitBadInput, like
+// any bad input (docs/checkpoint-format.md, "Exit codes").
+#include <cstdio>
+#include <optional>
+
+#include <CLI/CLI.hpp>
+
+#include "sim/core/error.hpp"
+
+namespace granbeam {
+
+// Parses argv into app, then runs checks(), which throws a CLI::ParseError (e.g.
+// CLI::RequiredError) for a rule CLI11 cannot state. Returns the exit status when the
+// program must stop now (0 after --help, kExitBadInput after a bad command line), and nothing
+// when it goes on.
+template <class Checks>
+std::optional<int> parse_command_line(CLI::App& app, int argc, char** argv, const char* exe,
+                                      Checks&& checks) {
+  try {
+    app.parse(argc, argv);
+    checks();
+  } catch (const CLI::ParseError& e) {
+    if (e.get_exit_code() == 0) return app.exit(e);
+    std::fprintf(stderr, "%s: error: %s\n", exe, e.what());
+    return kExitBadInput;
+  }
+  return std::nullopt;
+}
+
+inline std::optional<int> parse_command_line(CLI::App& app, int argc, char** argv,
+                                             const char* exe) {
+  return parse_command_line(app, argc, argv, exe, [] {});
+}
+
+}  // namespace granbeam
