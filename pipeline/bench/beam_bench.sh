@@ -20,6 +20,7 @@ steps=${BENCH_BEAM_STEPS:-2000}
 root=$(cd "$(dirname "$0")/../.." && pwd)
 out="$root/results/bench"; mkdir -p "$out"
 work=$(mktemp -d); trap 'rm -rf "$work"' EXIT
+. "$root/pipeline/bench/round_trip.sh"
 cd "$root"
 ref=$(make -s --no-print-directory print-ROLE_reference PROFILE="$profile" | tail -1)
 [ -n "$ref" ] || { echo "beam_bench: profile $profile has no reference case" >&2; exit 2; }
@@ -80,6 +81,7 @@ for rep in $(seq "$repeats"); do
   run_bend "$bin" 1 "$work/log_b" c & pb=$!
   wait $pa; wait $pb
   for l in log_a log_b; do phases "$work/$l" | sed "s/^/pair 1 $rep /" >> "$work/rates"; done
+  round_trip "$work" >> "$work/round_trips"
   awk -v r="$rep" '$3 == r {printf "repeat %s: %-4s %s thread(s) %-10s %6d steps %7.2f s  %.3f ms/step\n",
        r, $1, $2, $4, $7, $8, 1000 * $8 / $7}' "$work/rates"
 done
@@ -128,6 +130,8 @@ capacity=$(awk -v p="$pair" -v s="${ms[this,bend,1]:-}" 'BEGIN {if (p == "" || s
   echo
   echo "The machine's parallel capacity (bend loading: two concurrent 1-thread runs of this build,"
   echo "their combined steps per second over one run alone; 2.00 for two real cores): **$capacity**."
+  echo "Core-to-core round trip (a cache line bounced between CPU 0 and CPU 1, after each repeat's"
+  echo "capacity runs; median (range) over the repeats, ns): $(range "$work/round_trips")."
   echo
   echo "| phase | 2 threads / 1 thread | this / base, 1 thread | this / base, 2 threads | this 2 threads / base 1 thread |"
   echo "|---|---|---|---|---|"
@@ -156,6 +160,6 @@ if command -v perf > /dev/null && perf record -q -o "$work/perf.data" -F 499 -- 
   } >> "$md"
 fi
 rm -f "$work"/p.h5 "$work"/p.interrupted.h5
-echo "$json], \"parallel_capacity\": \"$capacity\"}" > "$out/beam_$profile.json"
+echo "$json], \"parallel_capacity\": \"$capacity\", \"core_round_trip_ns\": \"$(range "$work/round_trips")\"}" > "$out/beam_$profile.json"
 mv "$md" "$out/beam_$profile.md"
 cat "$out/beam_$profile.md"

@@ -9,6 +9,7 @@ bin=${1:?bin dir}; steps=${2:-20000}; repeats=${3:-3}
 root=$(cd "$(dirname "$0")/../.." && pwd)
 out="$root/results/bench"; mkdir -p "$out"
 work=$(mktemp -d); trap 'rm -rf "$work"' EXIT
+. "$root/pipeline/bench/round_trip.sh"
 scene="$root/experiments/bench/dense_packing_10k.toml"
 data="$root/experiments/bench/dense_packing_10k.data"
 lmp_in="$root/experiments/bench/lammps_bench.in"
@@ -48,6 +49,8 @@ for rep in $(seq "$repeats"); do
   pair=$(awk '{s += $1} END {printf "%.6g", s}' "$work/pa" "$work/pb")
   echo "pair 1 $pair 0" >> "$work/rates"
   echo "repeat $rep: two concurrent granbeam 1-thread runs: $pair particle-steps/s together"
+  round_trip "$work" >> "$work/round_trips"
+  echo "repeat $rep: core-to-core round trip (CPU 0 <-> CPU 1): $(tail -1 "$work/round_trips") ns"
 done
 med() { awk -v e="$1" -v t="$2" '$1==e && $2==t {print $'"$3"'}' "$work/rates" | median; }
 g1=$(med granbeam 1 3); g2=$(med granbeam 2 3); gp=$(med pair 1 3); gm1=$(med granbeam 1 4); gm2=$(med granbeam 2 4)
@@ -69,7 +72,8 @@ cat > "$out/peer.json.tmp" <<JSON
  "peak_rss_kB": {"granbeam_1": $gm1, "granbeam_2": $gm2, "lammps_1": $lm1, "lammps_2": $lm2},
  "ratio_vs_lammps_1thread": $(ratio "$g1" "$l1"), "ratio_vs_lammps_2": $(ratio "$g2" "$l2"),
  "scaling_2_vs_1_thread": $(ratio "$g2" "$g1"),
- "two_concurrent_1thread_runs_vs_one": $(ratio "$gp" "$g1")}
+ "two_concurrent_1thread_runs_vs_one": $(ratio "$gp" "$g1"),
+ "core_round_trip_ns": "$(range "$work/round_trips")"}
 JSON
 mv "$out/peer.json.tmp" "$out/peer.json"
 cat > "$out/peer.md.tmp" <<MD
@@ -82,7 +86,8 @@ cat > "$out/peer.md.tmp" <<MD
 Particle-steps per second, medians of $repeats alternating repeats of $steps timed steps on
 $cpu ($(nproc) cores), $date. granbeam 2 threads / 1 thread: $(ratio "$g2" "$g1"); the
 machine's parallel capacity, two concurrent 1-thread runs together / one run: $(ratio "$gp" "$g1")
-(2 for two real cores).
+(2 for two real cores); core-to-core round trip (a cache line bounced between CPU 0 and CPU 1,
+median (range) over the repeats): $(range "$work/round_trips") ns.
 MD
 mv "$out/peer.md.tmp" "$out/peer.md"
 cat "$out/peer.md"
