@@ -80,14 +80,14 @@ class MembraneContacts final : public Effect, public ContactReport {
       for (std::uint32_t i : m.contact_particle) ++hb[i + 1];
       for (std::size_t i = 0; i < p.size(); ++i) hb[i + 1] += hb[i];
     }
-    // The closest point of every candidate, V::kWidth (grain, triangle) pairs at a time across
-    // grains (a grain has ~2-10 candidates: one group per grain would leave lanes empty); then
-    // each grain's contacts and the forces on the grain itself, in candidate order; then, in
-    // grain order, the reactions on the vertices and the compaction of the spring history over
-    // the live contacts. The new history goes to buffers that are swapped with the state's (no
-    // allocation once their capacity suffices). On one thread each grain's reactions follow its
-    // contacts at once (its slots still in cache); on several they follow in a serial pass in
-    // the same order: the same bits.
+    // A chunk of grains at a time (contacts_of): the closest point of each of their candidates,
+    // V::kWidth (grain, triangle) pairs at a time across grains (a grain has ~2-10 candidates:
+    // one group per grain would leave lanes empty), then each grain's contacts and the forces on
+    // the grain itself, in candidate order; and, in grain order, the reactions on the vertices
+    // and the compaction of the spring history over the live contacts. The new history goes to
+    // buffers that are swapped with the state's (no allocation once their capacity suffices). On
+    // one thread each grain's reactions follow its contacts at once (its slots still in cache); on
+    // several they follow in a serial pass in the same order: the same bits.
     std::vector<std::uint32_t>& h_particle = next_particle_;
     std::vector<std::uint32_t>& h_triangle = next_triangle_;
     std::vector<Vec3>& h_point = next_point_;
@@ -100,23 +100,21 @@ class MembraneContacts final : public Effect, public ContactReport {
     } else {
       // Each thread takes a contiguous run of grains with about its share of the candidates,
       // and computes their closest points and contacts itself: a grain's slots never move
-      // between cores (on the AMD VM a cache line takes ~210 ns to).
+      // between cores (on the AMD VM a cache line took up to ~210 ns to move).
 #pragma omp parallel
       {
         const std::size_t nt = static_cast<std::size_t>(omp_get_num_threads());
         const std::size_t t = static_cast<std::size_t>(omp_get_thread_num());
         const std::size_t kc = triangle_.size();
-        auto first_grain =
-            [&](std::size_t k) {  // the first grain whose candidates start at k or later
-              return static_cast<std::size_t>(
-                  std::partition_point(grains_.begin(), grains_.end(),
-                                       [&](std::uint32_t i) { return offset_[i] < k; }) -
-                  grains_.begin());
-            };
+        // The first grain whose candidates start at k or later.
+        auto first_grain = [&](std::size_t k) {
+          return static_cast<std::size_t>(
+              std::partition_point(grains_.begin(), grains_.end(),
+                                   [&](std::uint32_t i) { return offset_[i] < k; }) -
+              grains_.begin());
+        };
         const std::size_t g0 = first_grain(kc * t / nt), g1 = first_grain(kc * (t + 1) / nt);
-        if (g0 < g1) {
-          contacts_of(g0, g1, p, m, dt, nullptr, nullptr);
-        }
+        if (g0 < g1) contacts_of(g0, g1, p, m, dt, nullptr, nullptr);
       }
       for (std::size_t g = 0; g < grains_.size(); ++g) reactions(g, p, m, total, count);
     }
