@@ -187,8 +187,8 @@ class MembraneContacts final : public Effect, public ContactReport {
     cell_tri.clear();
     // Per triangle, a sphere around it (centre: the centroid; radius: the farthest vertex): a
     // grain farther than cut + radius from the centre is farther than cut from the triangle.
-    box_centre_.resize(ntri);
-    box_radius_.resize(ntri);
+    sphere_centre_.resize(ntri);
+    sphere_radius_.resize(ntri);
     for (std::uint32_t t = 0; t < ntri; ++t) {
       const Vec3* v[3] = {&m.position[m.triangles[3 * t]], &m.position[m.triangles[3 * t + 1]],
                           &m.position[m.triangles[3 * t + 2]]};
@@ -199,8 +199,8 @@ class MembraneContacts final : public Effect, public ContactReport {
         b = {std::max(b.x, x.x), std::max(b.y, x.y), std::max(b.z, x.z)};
       }
       const Vec3 centre = (*v[0] + *v[1] + *v[2]) * (1.0 / 3.0);
-      box_centre_[t] = centre;
-      box_radius_[t] = std::sqrt(
+      sphere_centre_[t] = centre;
+      sphere_radius_[t] = std::sqrt(
           std::max({norm2(*v[0] - centre), norm2(*v[1] - centre), norm2(*v[2] - centre)}));
       int c0[3], c1[3];
       for (int d = 0; d < 3; ++d) c0[d] = axis_cell(a[d], d), c1[d] = axis_cell(b[d], d);
@@ -220,10 +220,10 @@ class MembraneContacts final : public Effect, public ContactReport {
     offset_.assign(p.size() + 1, 0);
     triangle_.clear();
     grains_.clear();
-    using V = simd::Vd;
-    constexpr int W = V::kWidth;
+    constexpr int W = kLanes;
     const double* xv = &m.position.data()->x;
     std::vector<std::uint32_t>& near = near_triangles_;
+    candidate_grain_.clear();
     for (std::size_t i = 0; i < p.size(); ++i) {
       const Vec3& x = p.position[i];
       const int cx = axis_cell(x.x, 0), cy = axis_cell(x.y, 1), cz = axis_cell(x.z, 2);
@@ -241,8 +241,8 @@ class MembraneContacts final : public Effect, public ContactReport {
             const std::uint32_t t = members[k];
             if (tested_by_[t] == i) continue;
             tested_by_[t] = static_cast<std::uint32_t>(i);
-            const double lim = (cut + box_radius_[t]) * (1.0 + 1e-9);
-            if (norm2(x - box_centre_[t]) <= lim * lim) near.push_back(t);
+            const double lim = (cut + sphere_radius_[t]) * (1.0 + 1e-9);
+            if (norm2(x - sphere_centre_[t]) <= lim * lim) near.push_back(t);
           }
         }
       // The exact test, V::kWidth triangles at a time (closest_points_on_triangles: the bits of
@@ -265,13 +265,10 @@ class MembraneContacts final : public Effect, public ContactReport {
       }
       // Candidates in ascending triangle order, whatever the cells' order.
       std::sort(triangle_.begin() + static_cast<std::ptrdiff_t>(first), triangle_.end());
+      candidate_grain_.resize(triangle_.size(), static_cast<std::uint32_t>(i));
       offset_[i + 1] = static_cast<std::uint32_t>(triangle_.size());
       if (offset_[i + 1] > offset_[i]) grains_.push_back(static_cast<std::uint32_t>(i));
     }
-    candidate_grain_.resize(triangle_.size());
-    for (std::size_t i = 0; i < p.size(); ++i)
-      std::fill(candidate_grain_.begin() + offset_[i], candidate_grain_.begin() + offset_[i + 1],
-                static_cast<std::uint32_t>(i));
     tv_.resize(3 * triangle_.size());
     for (std::size_t k = 0; k < triangle_.size(); ++k)
       for (int j = 0; j < 3; ++j) tv_[3 * k + j] = m.triangles[3 * triangle_[k] + j];
@@ -333,8 +330,8 @@ class MembraneContacts final : public Effect, public ContactReport {
            m.contact_particle.capacity() * 4 + m.contact_triangle.capacity() * 4 +
            (m.contact_point.capacity() + m.contact_spring.capacity()) * sizeof(Vec3) +
            (grid_start_.capacity() + grid_members_.capacity() + grid_fill_.capacity()) * 4 +
-           grid_cell_tri_.capacity() * 8 + box_centre_.capacity() * sizeof(Vec3) +
-           box_radius_.capacity() * sizeof(double) +
+           grid_cell_tri_.capacity() * 8 + sphere_centre_.capacity() * sizeof(Vec3) +
+           sphere_radius_.capacity() * sizeof(double) +
            (tested_by_.capacity() + near_triangles_.capacity()) * 4;
   }
 
@@ -457,7 +454,7 @@ class MembraneContacts final : public Effect, public ContactReport {
     for (int l = 0; l < valid; ++l) flags[l] = 0;
     // sqrt(d2) < r is impossible when d2 exceeds r^2 by more than the rounding of either side:
     // the square root is taken for the near lanes only. Lanes that may be hits: not
-    // d2 > r2_far (a NaN goes on to the test below, which drops it).
+    // d2 > r^2 (1 + 1e-12) (a NaN goes on to the test below, which drops it).
     unsigned near = ~simd::bits(dd > r * r * V(1.0 + 1e-12)) & ((1u << valid) - 1u);
     if (near == 0) return;
     alignas(64) double d2[W], w0[W], w1[W], w2[W], qx[W], qy[W], qz[W], rr[W];
@@ -599,14 +596,14 @@ class MembraneContacts final : public Effect, public ContactReport {
   // rebuild's grid of triangles (cell CSR, members, (cell, triangle) pairs, fill cursors).
   std::vector<std::uint32_t> grid_start_, grid_members_, grid_fill_;
   std::vector<std::pair<std::uint32_t, std::uint32_t>> grid_cell_tri_;
-  std::vector<Vec3> box_centre_;               // per triangle: its bounding box's centre and the
-  std::vector<double> box_radius_;             // radius of the sphere around the box
+  std::vector<Vec3> sphere_centre_;            // per triangle: its centroid and the distance to its
+  std::vector<double> sphere_radius_;          // farthest vertex (rebuild's sphere test)
   std::vector<std::uint32_t> tested_by_;       // per triangle: the grain that tested it last
   std::vector<std::uint32_t> near_triangles_;  // rebuild: one grain's triangles near enough
   std::vector<std::uint32_t> tv_;  // per candidate: its triangle's 3 vertices (fixed mesh)
   std::vector<std::uint32_t> candidate_grain_;  // per candidate: its grain
   std::vector<Slot> slot_;                      // per candidate, valid while it is a hit
-  std::vector<std::uint8_t> flags_;     // per candidate, valid while it is a hit: kActive or 0
+  std::vector<std::uint8_t> flags_;     // per candidate, each evaluation: 0, kHit or kActive
   std::vector<std::uint32_t> hit_;      // per grain (CSR like the candidates): its hits, in order
   std::vector<std::uint32_t> hit_end_;  // per entry of grains_: where its hits end in hit_
   std::size_t rebuilds_ = 0;
