@@ -39,21 +39,55 @@ SignalledRun sigterm_after(const fs::path& d, const std::string& cmd, int delay_
   fs::remove(d / "log.txt");
   return r;
 }
+
+// Seconds from the start of a shell command to the first appearance of `marker` in its log
+// (d / "log.txt"); the command is then killed. This measures how long a
+// set-up phase lasts on the machine at hand, so that a signal can be timed to fall inside it
+// whatever the machine's speed.
+double seconds_until_logged(const fs::path& d, const std::string& cmd, const std::string& marker) {
+  const auto t0 = std::chrono::steady_clock::now();
+  const pid_t pid = ::fork();
+  if (pid < 0) throw std::runtime_error("fork failed");
+  if (pid == 0) {
+    ::execl("/bin/sh", "sh", "-c", cmd.c_str(), nullptr);
+    ::_exit(127);
+  }
+  double seen = -1.0;
+  int status = 0;
+  while (seen < 0.0) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(2));
+    if (read_bytes(d / "log.txt").find(marker) != std::string::npos)
+      seen = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    else if (::waitpid(pid, &status, WNOHANG) == pid)
+      throw std::runtime_error("the calibration run ended without logging '" + marker +
+                               "': " + read_bytes(d / "log.txt"));
+  }
+  ::kill(pid, SIGKILL);
+  ::waitpid(pid, &status, 0);
+  return seen;
+}
 }  // namespace
 
+// 400,000 grains in a large box: placement alone takes about two seconds, nearly all the time to
+// the log line that ends the scene's construction. The signal falls at a third of that time, as a
+// first run of the same command measures it on this machine.
 TEST(FuzzSignals, SigtermDuringRandomPlacement_ExitsThreeAtOnceWithNothingWritten) {
   const fs::path d = case_dir("setup_signal");
-  write_bytes(d / "o.h5", "previous output\n");
-  const auto before = snapshot(d);
-  // 400,000 grains in a large box: placement alone takes seconds.
-  const std::string cmd =
-      "cd " + d.string() + " && exec " + exe("granbeam-run") + " --config " + kScene +
+  const std::string cmd_tail =
+      " && exec " + exe("granbeam-run") + " --config " + kScene +
       " --set particles.0.random.count=400000"
       " --set particles.0.random.box_min=[-1,-1,-1]"
       " --set particles.0.random.box_max=[1,1,1] --set membrane.lo=[-1.1,-1.1,-1.1]"
       " --set membrane.hi=[1.1,1.1,1.1] --set membrane.edge_length=0.2 --out o.h5"
       " > log.txt 2>&1";
-  const SignalledRun r = sigterm_after(d, cmd, 700);
+  const fs::path calib = case_dir("setup_signal_timing");
+  const double built =
+      seconds_until_logged(calib, "cd " + calib.string() + cmd_tail, "particles, effects:");
+  fs::remove_all(calib);
+  write_bytes(d / "o.h5", "previous output\n");
+  const auto before = snapshot(d);
+  const SignalledRun r =
+      sigterm_after(d, "cd " + d.string() + cmd_tail, static_cast<int>(1000.0 * built / 3.0));
   const int status = r.status;
   const double waited = r.waited;
   const std::string& log = r.log;
@@ -65,19 +99,26 @@ TEST(FuzzSignals, SigtermDuringRandomPlacement_ExitsThreeAtOnceWithNothingWritte
   fs::remove_all(d);
 }
 
-// A membrane of ~6e5 vertices: its mesh, its springs (mesh_edges sorts ~2e6 edges) and the first
-// neighbour lists and forces take about a second. A signal in any of them stops with exit 3 and
-// nothing written; before, one after the mesh loop went unnoticed until the first step, which
-// wrote <out>.interrupted.h5.
+// A membrane of ~6e5 vertices: its mesh and its springs (mesh_edges sorts ~2e6 edges) take about
+// half a second, the first neighbour lists and forces a little more. A signal in any of them stops
+// with exit 3 and nothing written; before, one after the mesh loop went unnoticed until the first
+// step, which wrote <out>.interrupted.h5. The signal falls halfway to the log line that ends the
+// scene's construction, timed by a first run of the same command on this machine: a fixed delay
+// fell after the set-up on a faster machine.
 TEST(FuzzSignals, SigtermDuringMembraneSetUp_ExitsThreeWithNothingWritten) {
   const fs::path d = case_dir("setup_signal_membrane");
+  const std::string cmd_tail = " && GRANBEAM_MEMORY_LIMIT=8G exec " + exe("granbeam-run") +
+                               " --config " + kScene +
+                               " --set membrane.edge_length=8e-5 --set run.duration=1e-9"
+                               " --out o.h5 > log.txt 2>&1";
+  const fs::path calib = case_dir("setup_signal_membrane_timing");
+  const double built =
+      seconds_until_logged(calib, "cd " + calib.string() + cmd_tail, "particles, effects:");
+  fs::remove_all(calib);
   write_bytes(d / "o.h5", "previous output\n");
   const auto before = snapshot(d);
-  const std::string cmd = "cd " + d.string() + " && GRANBEAM_MEMORY_LIMIT=8G exec " +
-                          exe("granbeam-run") + " --config " + kScene +
-                          " --set membrane.edge_length=8e-5 --set run.duration=1e-9"
-                          " --out o.h5 > log.txt 2>&1";
-  const SignalledRun r = sigterm_after(d, cmd, 600);
+  const SignalledRun r =
+      sigterm_after(d, "cd " + d.string() + cmd_tail, static_cast<int>(500.0 * built));
   const int status = r.status;
   const double waited = r.waited;
   const std::string& log = r.log;
