@@ -6,7 +6,7 @@
 #include <filesystem>
 #include <limits>
 
-#include "analysis/coordination.hpp"
+#include "analysis/frame_coordination.hpp"
 
 namespace granbeam::analysis {
 
@@ -41,10 +41,7 @@ BeamPropertiesRow beam_properties_row(const GranbeamFile& f, const CurveOptions&
     const Series s = f.observable("volume_fraction");
     if (!s.value.empty()) row.phi = bending ? s.value.front() : s.value.back();
   }
-  const long frame = bending ? 0 : -1;
-  const auto x = f.positions(frame);
-  const auto r = f.radii(frame);
-  const Coordination c = coordination(x.size(), find_contacts(x, r), {});
+  const Coordination c = frame_coordination(f, bending ? 0 : -1);
   row.z = c.z, row.z_without_rattlers = c.z_without_rattlers;
   row.provenance = input_provenance(f);
   return row;

@@ -33,6 +33,9 @@ struct Synthetic {
   std::vector<double> epsilon, sigma;     // observables (may be empty)
   std::vector<std::vector<Vec3>> frames;  // positions per frame (may be empty)
   std::vector<double> radius;
+  // Membrane vertices per frame (none, or one per grain frame) and its triangles.
+  std::vector<std::vector<Vec3>> membrane_frames;
+  std::vector<std::array<std::uint32_t, 3>> triangles;
   std::string config_effective = "materials.grain.friction = 0.3\n";
   std::string sha = "0123abcd";
   // Further scalar observables (same samples as epsilon), e.g. loading_direction.
@@ -133,6 +136,15 @@ inline void write_file(const fs::path& path, const Synthetic& s) {
     h5::TimeSeries pos(g, "position", {n, 3}, "m");
     for (std::size_t k = 0; k < s.frames.size(); ++k)
       pos.append(static_cast<long long>(k), s.frame_dt * k, &s.frames[k][0].x);
+    if (!s.membrane_frames.empty()) {
+      h5::Id m = h5::create_group(p, "membrane");
+      const auto nv = static_cast<hsize_t>(s.membrane_frames[0].size());
+      h5::TimeSeries mpos(m, "position", {nv, 3}, "m");
+      for (std::size_t k = 0; k < s.membrane_frames.size(); ++k)
+        mpos.append(static_cast<long long>(k), s.frame_dt * k, &s.membrane_frames[k][0].x);
+      h5::write_uint32s(m, "triangles", {static_cast<hsize_t>(s.triangles.size()), 3},
+                        &s.triangles[0][0]);
+    }
   }
 }
 

@@ -104,6 +104,65 @@ TEST(GranbeamAnalyze, Coordination_OfCubicLattice_CountsBondsAndErodesAllRattler
   EXPECT_EQ(d.rows[0][6], 0.0);  // no walls in the file
 }
 
+namespace {
+// A closed box of 12 triangles with faces at lo and hi on every axis.
+std::pair<std::vector<Vec3>, std::vector<std::array<std::uint32_t, 3>>> box_membrane(double lo,
+                                                                                     double hi) {
+  std::vector<Vec3> v;
+  for (int c = 0; c < 8; ++c) v.push_back({c & 1 ? hi : lo, c & 2 ? hi : lo, c & 4 ? hi : lo});
+  // Each face: its four corners (bit `axis` of the corner index fixed to `side`, the other two
+  // bits in cyclic order) as two triangles.
+  std::vector<std::array<std::uint32_t, 3>> t;
+  const std::array<std::array<std::uint32_t, 2>, 4> cycle = {{{0, 0}, {1, 0}, {1, 1}, {0, 1}}};
+  for (std::uint32_t axis = 0; axis < 3; ++axis)
+    for (std::uint32_t side = 0; side < 2; ++side) {
+      std::array<std::uint32_t, 4> q{};
+      for (int k = 0; k < 4; ++k)
+        q[k] =
+            (side << axis) | (cycle[k][0] << ((axis + 1) % 3)) | (cycle[k][1] << ((axis + 2) % 3));
+      t.push_back({q[0], q[1], q[2]});
+      t.push_back({q[0], q[2], q[3]});
+    }
+  return {v, t};
+}
+}  // namespace
+
+TEST(GranbeamAnalyze,
+     Coordination_OfCubicLatticeInAMembraneBox_CountsThatFramesMembraneAndKeepsEveryGrain) {
+  // The 5 x 5 x 5 lattice of the test above, in frame 0 pressed 1 um into a box membrane: a face
+  // grain has 5 grain contacts and 1 with the membrane, an edge grain 4 + 2, a corner 3 + 3, so
+  // no grain is a rattler; in frame 1 the box has moved off and the lattice erodes completely.
+  const fs::path dir = scratch(), in = dir / "box.h5", out = dir / "z.dat", bp = dir / "bp.dat";
+  const double a = 1e-3, overlap = 1e-6;
+  Synthetic s = tanh_run(1.0);
+  s.frames = {cubic(5, a), cubic(5, a)};
+  s.radius.assign(125, 0.5e-3 * (1 + 1e-9));
+  const auto pressed = box_membrane(-0.5 * a + overlap, 4.5 * a - overlap);
+  const auto off = box_membrane(-a, 5 * a);
+  s.membrane_frames = {pressed.first, off.first};
+  s.triangles = pressed.second;
+  write_file(in, s);
+  for (const int frame : {0, 1}) {
+    const auto r = run_command(cli(
+        fmt::format("coordination --in {} --out {} --frame {}", in.string(), out.string(), frame)));
+    ASSERT_EQ(r.code, 0) << r.output;
+    const Dat d = read_dat(out);
+    ASSERT_EQ(d.rows.size(), 1u);
+    EXPECT_EQ(d.rows[0][1], 300.0) << frame;                          // grain-grain bonds
+    EXPECT_EQ(d.rows[0][3], frame == 0 ? 0.0 : 125.0) << frame;       // rattlers
+    EXPECT_DOUBLE_EQ(d.rows[0][4], frame == 0 ? 4.8 : 0.0) << frame;  // z_without_rattlers
+    EXPECT_EQ(d.rows[0][5], frame == 0 ? 6.0 * 25.0 : 0.0) << frame;  // wall contacts
+  }
+  // beam-properties takes z of a bending file's first frame, with that frame's membrane.
+  const auto r =
+      run_command(cli(fmt::format("beam-properties --in {} --out {}", in.string(), bp.string())));
+  ASSERT_EQ(r.code, 0) << r.output;
+  const Dat d = read_dat(bp);
+  ASSERT_EQ(d.rows.size(), 1u);
+  EXPECT_DOUBLE_EQ(d.rows[0][9], 4.8);   // z
+  EXPECT_DOUBLE_EQ(d.rows[0][10], 4.8);  // z_without_rattlers
+}
+
 TEST(GranbeamAnalyze, D2min_OfDisplacedParticle_IsItsDisplacementSquared) {
   const fs::path dir = scratch(), in = dir / "d2.h5", out = dir / "d2.dat", ac = dir / "ac.dat";
   Synthetic s;

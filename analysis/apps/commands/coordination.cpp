@@ -8,27 +8,12 @@
 #include "analysis/apps/commands/command.hpp"
 #include "analysis/argument_checks.hpp"
 #include "analysis/coordination.hpp"
+#include "analysis/frame_coordination.hpp"
 #include "analysis/granbeam_file.hpp"
 #include "analysis/table.hpp"
 
 namespace granbeam::analysis::commands {
 namespace {
-
-// Wall contacts per grain: the final state's planes and membrane, which the file holds for its
-// last frame only (none for an earlier frame).
-std::vector<int> wall_contacts(const GranbeamFile& f, long frame, const std::vector<Vec3>& x,
-                               const std::vector<double>& r) {
-  std::vector<Vec3> pp, pn, mv;
-  std::vector<std::array<std::uint32_t, 3>> mt;
-  if (f.frame_index(frame) + 1 == f.frame_count()) {
-    f.final_planes(pp, pn);
-    f.final_membrane(mv, mt);
-  }
-  std::vector<int> walls = plane_contact_counts(x, r, pp, pn);
-  const std::vector<int> membrane = membrane_contact_counts(x, r, mv, mt);
-  for (std::size_t k = 0; k < walls.size(); ++k) walls[k] += membrane[k];
-  return walls;
-}
 
 class CoordinationCommand final : public Command {
  public:
@@ -52,14 +37,12 @@ class CoordinationCommand final : public Command {
     t.columns.insert(t.columns.end(), cols.begin(), cols.end());
     t.note("frame", std::to_string(frame_));
     t.note("wall_contacts",
-           "grain-membrane (local minima of the distance, as the engine) and grain-plane contacts "
-           "of the final state (frame -1 only); 0 otherwise");
+           "grain-membrane contacts of the frame (local minima of the distance, as the engine; "
+           "the final state's membrane where the file has no membrane frames) and grain-plane "
+           "contacts of the final state (last frame only); rods and supports not counted");
     for (const std::string& in : ins_) {
       const GranbeamFile f(in);
-      const auto x = f.positions(frame_);
-      const auto r = f.radii(frame_);
-      const std::vector<int> walls = wall_contacts(f, frame_, x, r);
-      const Coordination c = coordination(x.size(), find_contacts(x, r), walls);
+      const Coordination c = frame_coordination(f, frame_);
       std::vector<double> row;
       for (const std::string& k : keys_) row.push_back(f.config_number(k));
       const std::vector<double> vals = {
