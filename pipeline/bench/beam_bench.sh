@@ -1,9 +1,12 @@
 #!/usr/bin/env bash
-# Beam-stage benchmark: the bend stage of a profile's reference case (its jammed state, made once
-# by the pipeline itself: `make PROFILE=<profile> runs/<profile>/<reference>/jammed.h5`, cached
-# there with its own provenance), shortened to STEPS steps of each phase: bend.relax (the jammed
-# beam held by dp on its supports, no rods: the hold) and bend (loading, rods at full speed from
-# the first step, no loading ramp: rates, not physics). Each run is cut by --until after 2 STEPS
+# Beam-stage benchmark: the jam hold and the bend stage of a profile's reference case (its jammed
+# state, made once by the pipeline itself: `make PROFILE=<profile> runs/<profile>/<reference>/jammed.h5`,
+# cached there with its own provenance), STEPS steps of each phase: jam (the hold: the mold and
+# the membrane at dp after the pressure ramp; resumed from a jam checkpoint stopped by --until at
+# 1.05 ramp times after the packing, made once from the case's packing and jam config with one
+# output frame, cached as runs/<profile>/bench/<reference>_jam_hold.h5 with its own provenance),
+# bend.relax (the jammed beam held by dp on its supports, no rods) and bend (loading, rods at full
+# speed from the first step, no loading ramp: rates, not physics). Each run is cut by --until after 2 STEPS
 # time steps; bend.max_relax_time = STEPS time steps; run.output_interval = the relaxation's
 # duration (one frame in it; the loading writes its frames by strain as configured). Times every phase at 1 and 2 threads,
 # REPEATS times; with BASE_BIN_DIR, the other build too, alternately with this one in every
@@ -32,6 +35,31 @@ fi
 # The case's own bend config, as the pipeline runs it (cases.mk: its first prerequisite), shortened.
 cfg=$(awk -v t="runs/$profile/$ref/bending.h5:" '$1 == t {print $2; exit}' "runs/$profile/cases.mk")
 [ -f "$cfg" ] || make --no-print-directory PROFILE="$profile" "$cfg"
+# The jam hold's start, made once (see above).
+jam_cfg=$(awk -v t="$jammed:" '$1 == t {print $2; exit}' "runs/$profile/cases.mk")
+packing=$(awk -v t="$jammed:" '$1 == t {print $3; exit}' "runs/$profile/cases.mk")
+hold="runs/$profile/bench/${ref}_jam_hold.h5"
+if [ ! -f "$hold" ]; then
+  ramp=$(h5dump -d /parameters/config_effective "$jammed" |
+    grep -o 'membrane\.pressure\.ramp_time = [0-9.eE+-]*' | head -1 | awk '{print $3}')
+  [ -n "$ramp" ] || { echo "beam_bench: $jammed: no membrane.pressure.ramp_time in its config" >&2; exit 2; }
+  tp=$("$bin/granbeam-inspect" --json "$packing" | grep -o '"time":[^,]*' | head -1 | cut -d: -f2)
+  th=$(awk -v t="$tp" -v r="$ramp" 'BEGIN {printf "%.17g", t + 1.05 * r}')
+  sed '/^output_interval *=/d' "$jam_cfg" > "$work/jam.toml"
+  grep -q '^\[run\]' "$work/jam.toml" || printf '\n[run]\n' >> "$work/jam.toml"
+  sed -i "/^\[run\]/a output_interval = 1.0" "$work/jam.toml"
+  echo "beam_bench: making the jam hold's start $hold (once: the jam to t = $th s, 1.05 ramp times)"
+  mkdir -p "runs/$profile/bench"
+  rc=0
+  "$bin/granbeam-jam" --config "$work/jam.toml" --in "$packing" --out "$work/hold.h5" --until "$th" \
+    --checkpoint-minutes 0 --log-level warn || rc=$?
+  [ $rc = 0 ] || [ $rc = 3 ] || { echo "beam_bench: the jam to the hold failed (exit $rc)" >&2; exit 1; }
+  mv "$work/hold.h5" "$hold.tmp.$$" && mv "$hold.tmp.$$" "$hold"
+fi
+hold_info=$("$bin/granbeam-inspect" --json "$hold")
+hold_t=$(printf '%s' "$hold_info" | grep -o '"time":[^,]*' | head -1 | cut -d: -f2)
+hold_dt=$(printf '%s' "$hold_info" | grep -o '"dt":[^,]*' | head -1 | cut -d: -f2)
+hold_until=$(awk -v t="$hold_t" -v n="$steps" -v dt="$hold_dt" 'BEGIN {printf "%.17g", t + (n - 0.5) * dt}')
 info=$("$bin/granbeam-inspect" --json "$jammed")
 t0=$(printf '%s' "$info" | grep -o '"time":[^,]*' | head -1 | cut -d: -f2)
 dt=$(printf '%s' "$info" | grep -o '"dt":[^,]*' | head -1 | cut -d: -f2)
@@ -65,6 +93,14 @@ run_bend() {  # bin dir, threads, log[, output stem]
   [ $rc = 0 ] || [ $rc = 3 ] || { echo "beam_bench: $1/granbeam-bend failed:" >&2; tail -5 "$3" >&2; exit 1; }
 }
 
+run_jam() {  # bin dir, threads, log: STEPS steps of the jam hold (any build may resume it)
+  local rc=0
+  GRANBEAM_RESUME_ANY_BUILD=1 "$1/granbeam-jam" --resume "$root/$hold" --out "$work/j.h5" \
+    --threads "$2" --until "$hold_until" --checkpoint-minutes 0 --log-level info > "$3" 2>&1 || rc=$?
+  rm -f "$work"/j.h5 "$work"/j.interrupted.h5 "$work"/j.*.xdmf "$work"/j.h5.*
+  [ $rc = 0 ] || [ $rc = 3 ] || { echo "beam_bench: $1/granbeam-jam failed:" >&2; tail -5 "$3" >&2; exit 1; }
+}
+
 builds="this"; [ -n "$base" ] && builds="this base"
 : > "$work/rates"
 echo "beam_bench: $profile reference case $ref, $steps steps per phase (dt = $dt s), $repeats repeats"
@@ -72,6 +108,8 @@ for rep in $(seq "$repeats"); do
   for th in 1 2; do
     for b in $builds; do
       d=$bin; [ $b = base ] && d=$base
+      run_jam "$d" "$th" "$work/log"
+      phases "$work/log" | sed "s/^/$b $th $rep /" >> "$work/rates"
       run_bend "$d" "$th" "$work/log"
       phases "$work/log" | sed "s/^/$b $th $rep /" >> "$work/rates"
     done
@@ -102,7 +140,7 @@ json="$json \"machine\": \"$cpu, $(nproc) cores\", \"date\": \"$date\", \"this\"
 sep=""
 declare -A ms
 for b in $builds; do
-  for ph in bend.relax bend; do
+  for ph in jam bend.relax bend; do
     for th in 1 2; do
       awk -v b="$b" -v p="$ph" -v t="$th" '$1 == b && $4 == p && $2 == t' "$work/rates" > "$work/rows"
       [ -s "$work/rows" ] || continue
@@ -137,12 +175,13 @@ capacity=$(awk -v p="$pair" -v s="${ms[this,bend,1]:-}" 'BEGIN {if (p == "" || s
   echo "|---|---|---|---|---|"
 } >> "$md"
 ratio() { awk -v a="${1:-}" -v b="${2:-}" 'BEGIN {if (a == "" || b == "") print "-"; else printf "%.2f", b / a}'; }
-for ph in bend.relax bend; do
+for ph in jam bend.relax bend; do
   echo "| $ph | $(ratio "${ms[this,$ph,2]:-}" "${ms[this,$ph,1]:-}") | $(ratio "${ms[this,$ph,1]:-}" "${ms[base,$ph,1]:-}") | $(ratio "${ms[this,$ph,2]:-}" "${ms[base,$ph,2]:-}") | $(ratio "${ms[this,$ph,2]:-}" "${ms[base,$ph,1]:-}") |" >> "$md"
 done
 {
   echo
-  echo "$profile profile, case $ref (\`$jammed\`), $steps steps per phase, medians of $repeats alternating"
+  echo "$profile profile, case $ref (\`$jammed\`; jam: the hold resumed from \`$hold\` at t = $hold_t s),"
+  echo "$steps steps per phase, medians of $repeats alternating"
   echo "repeats, on $cpu ($(nproc) cores), $date. Builds: this = $this_desc${base:+, base = $base_desc}."
 } >> "$md"
 if command -v perf > /dev/null && perf record -q -o "$work/perf.data" -F 499 -- \
