@@ -4,7 +4,8 @@
 # cached there with its own provenance), STEPS steps of each phase: jam (the hold: the mold and
 # the membrane at dp after the pressure ramp; resumed from a jam checkpoint stopped by --until at
 # 1.05 ramp times after the packing, made once from the case's packing and jam config with one
-# output frame, cached as runs/<profile>/bench/<reference>_jam_hold.h5 with its own provenance),
+# output frame, cached as runs/<profile>/bench/<reference>_<jam config>_hold.h5 with its own
+# provenance),
 # bend.relax (the jammed beam held by dp on its supports, no rods) and bend (loading, rods at full
 # speed from the first step, no loading ramp: rates, not physics). Each run is cut by --until after 2 STEPS
 # time steps; bend.max_relax_time = STEPS time steps; run.output_interval = the relaxation's
@@ -35,26 +36,37 @@ fi
 # The case's own bend config, as the pipeline runs it (cases.mk: its first prerequisite), shortened.
 cfg=$(awk -v t="runs/$profile/$ref/bending.h5:" '$1 == t {print $2; exit}' "runs/$profile/cases.mk")
 [ -f "$cfg" ] || make --no-print-directory PROFILE="$profile" "$cfg"
-# The jam hold's start, made once (see above).
+# The jam hold's start, made once (see above) and again when the case's jam config or packing
+# is newer; its name carries the jam config's name (the config's hash).
 jam_cfg=$(awk -v t="$jammed:" '$1 == t {print $2; exit}' "runs/$profile/cases.mk")
 packing=$(awk -v t="$jammed:" '$1 == t {print $3; exit}' "runs/$profile/cases.mk")
-hold="runs/$profile/bench/${ref}_jam_hold.h5"
-if [ ! -f "$hold" ]; then
+[ -n "$jam_cfg" ] && [ -n "$packing" ] ||
+  { echo "beam_bench: runs/$profile/cases.mk has no rule for $jammed" >&2; exit 2; }
+[ -f "$jam_cfg" ] || make --no-print-directory PROFILE="$profile" "$jam_cfg"
+[ -f "$packing" ] || make --no-print-directory PROFILE="$profile" "$packing"
+hold="runs/$profile/bench/${ref}_$(basename "$jam_cfg" .toml)_hold.h5"
+if [ ! -f "$hold" ] || [ "$jam_cfg" -nt "$hold" ] || [ "$packing" -nt "$hold" ]; then
   ramp=$(h5dump -d /parameters/config_effective "$jammed" |
-    grep -o 'membrane\.pressure\.ramp_time = [0-9.eE+-]*' | head -1 | awk '{print $3}')
+    { grep -o 'membrane\.pressure\.ramp_time = [0-9.eE+-]*' || true; } | head -1 | awk '{print $3}')
   [ -n "$ramp" ] || { echo "beam_bench: $jammed: no membrane.pressure.ramp_time in its config" >&2; exit 2; }
-  tp=$("$bin/granbeam-inspect" --json "$packing" | grep -o '"time":[^,]*' | head -1 | cut -d: -f2)
-  th=$(awk -v t="$tp" -v r="$ramp" 'BEGIN {printf "%.17g", t + 1.05 * r}')
+  tp=$("$bin/granbeam-inspect" --json "$packing" | { grep -o '"time":[^,]*' || true; } | head -1 | cut -d: -f2)
+  [ -n "$tp" ] || { echo "beam_bench: $packing: no time in its summary" >&2; exit 2; }
+  t_hold=$(awk -v t="$tp" -v r="$ramp" 'BEGIN {printf "%.17g", t + 1.05 * r}')
   sed '/^output_interval *=/d' "$jam_cfg" > "$work/jam.toml"
   grep -q '^\[run\]' "$work/jam.toml" || printf '\n[run]\n' >> "$work/jam.toml"
   sed -i "/^\[run\]/a output_interval = 1.0" "$work/jam.toml"
-  echo "beam_bench: making the jam hold's start $hold (once: the jam to t = $th s, 1.05 ramp times)"
+  echo "beam_bench: making the jam hold's start $hold (the jam to t = $t_hold s, 1.05 ramp times)"
   mkdir -p "runs/$profile/bench"
   rc=0
-  "$bin/granbeam-jam" --config "$work/jam.toml" --in "$packing" --out "$work/hold.h5" --until "$th" \
-    --checkpoint-minutes 0 --log-level warn || rc=$?
-  [ $rc = 0 ] || [ $rc = 3 ] || { echo "beam_bench: the jam to the hold failed (exit $rc)" >&2; exit 1; }
-  mv "$work/hold.h5" "$hold.tmp.$$" && mv "$hold.tmp.$$" "$hold"
+  "$bin/granbeam-jam" --config "$work/jam.toml" --in "$packing" --out "$work/hold.h5" \
+    --until "$t_hold" --checkpoint-minutes 0 --log-level warn || rc=$?
+  [ $rc = 0 ] || { echo "beam_bench: the jam to t = $t_hold s failed (exit $rc)" >&2; exit 1; }
+  # A --until stop exits 0 with status "interrupted"; a jam that met its end criterion before the
+  # hold's start is "complete" and cannot be resumed.
+  "$bin/granbeam-inspect" --json "$work/hold.h5" | grep -q '"status":"interrupted"' ||
+    { echo "beam_bench: the jam ended before t = $t_hold s: no hold to time" >&2; exit 1; }
+  mv "$work/hold.h5" "$hold.tmp.$$"
+  mv "$hold.tmp.$$" "$hold"
 fi
 hold_info=$("$bin/granbeam-inspect" --json "$hold")
 hold_t=$(printf '%s' "$hold_info" | grep -o '"time":[^,]*' | head -1 | cut -d: -f2)
@@ -189,7 +201,7 @@ if command -v perf > /dev/null && perf record -q -o "$work/perf.data" -F 499 -- 
     --threads 1 --until "$until" --checkpoint-minutes 0 --log-level warn > /dev/null 2>&1; then
   {
     echo
-    echo "Where the time goes (perf, one 1-thread run of this build, both phases, self time):"
+    echo "Where the time goes (perf, one 1-thread run of this build, bend.relax and bend, self time):"
     echo
     echo "| share | function |"
     echo "|---|---|"
