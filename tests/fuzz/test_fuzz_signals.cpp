@@ -52,18 +52,25 @@ double seconds_until_logged(const fs::path& d, const std::string& cmd, const std
     ::execl("/bin/sh", "sh", "-c", cmd.c_str(), nullptr);
     ::_exit(127);
   }
-  double seen = -1.0;
+  const auto logged = [&] { return read_bytes(d / "log.txt").find(marker) != std::string::npos; };
   int status = 0;
-  while (seen < 0.0) {
+  bool ended = false;
+  while (!logged()) {
+    const double waited =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    // An ended run is reaped once: its log is read again, then it is an error.
+    if (ended || waited > 120.0) {
+      if (!ended) ::kill(pid, SIGKILL), ::waitpid(pid, &status, 0);
+      if (logged()) break;
+      throw std::runtime_error("the timing run " + std::string(ended ? "ended" : "ran 120 s") +
+                               " without logging '" + marker + "': " + read_bytes(d / "log.txt"));
+    }
     std::this_thread::sleep_for(std::chrono::milliseconds(2));
-    if (read_bytes(d / "log.txt").find(marker) != std::string::npos)
-      seen = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    else if (::waitpid(pid, &status, WNOHANG) == pid)
-      throw std::runtime_error("the calibration run ended without logging '" + marker +
-                               "': " + read_bytes(d / "log.txt"));
+    const pid_t w = ::waitpid(pid, &status, WNOHANG);
+    ended = w == pid || w < 0;
   }
-  ::kill(pid, SIGKILL);
-  ::waitpid(pid, &status, 0);
+  const double seen = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  if (!ended) ::kill(pid, SIGKILL), ::waitpid(pid, &status, 0);
   return seen;
 }
 }  // namespace
@@ -102,9 +109,9 @@ TEST(FuzzSignals, SigtermDuringRandomPlacement_ExitsThreeAtOnceWithNothingWritte
 // A membrane of ~6e5 vertices: its mesh and its springs (mesh_edges sorts ~2e6 edges) take about
 // half a second, the first neighbour lists and forces a little more. A signal in any of them stops
 // with exit 3 and nothing written; before, one after the mesh loop went unnoticed until the first
-// step, which wrote <out>.interrupted.h5. The signal falls halfway to the log line that ends the
-// scene's construction, timed by a first run of the same command on this machine: a fixed delay
-// fell after the set-up on a faster machine.
+// step, which wrote <out>.interrupted.h5. The signal falls a quarter of the way to the log line
+// that ends the scene's construction (any phase of the set-up will do), timed by a first run of the
+// same command on this machine: a fixed delay fell after the set-up on a faster machine.
 TEST(FuzzSignals, SigtermDuringMembraneSetUp_ExitsThreeWithNothingWritten) {
   const fs::path d = case_dir("setup_signal_membrane");
   const std::string cmd_tail = " && GRANBEAM_MEMORY_LIMIT=8G exec " + exe("granbeam-run") +
@@ -118,7 +125,7 @@ TEST(FuzzSignals, SigtermDuringMembraneSetUp_ExitsThreeWithNothingWritten) {
   write_bytes(d / "o.h5", "previous output\n");
   const auto before = snapshot(d);
   const SignalledRun r =
-      sigterm_after(d, "cd " + d.string() + cmd_tail, static_cast<int>(500.0 * built));
+      sigterm_after(d, "cd " + d.string() + cmd_tail, static_cast<int>(250.0 * built));
   const int status = r.status;
   const double waited = r.waited;
   const std::string& log = r.log;
