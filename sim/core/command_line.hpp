@@ -4,6 +4,8 @@
 // any bad input (docs/checkpoint-format.md, "Exit codes").
 #include <cstdio>
 #include <optional>
+#include <string>
+#include <vector>
 
 #include <CLI/CLI.hpp>
 
@@ -23,6 +25,17 @@ std::optional<int> parse_command_line(CLI::App& app, int argc, char** argv, cons
     checks();
   } catch (const CLI::ParseError& e) {
     if (e.get_exit_code() == 0) return app.exit(e);
+    // CLI11 checks the required options before it looks at arguments it does not know, so
+    // "--ot x" would be reported as "--out is required": an unknown argument, the likelier
+    // mistake, is named first.
+    std::vector<std::string> unknown = app.remaining(true);
+    if (dynamic_cast<const CLI::RequiredError*>(&e) && !unknown.empty()) {
+      std::string list;
+      for (const std::string& u : unknown) list += (list.empty() ? "" : " ") + u;
+      std::fprintf(stderr, "%s: error: The following arguments were not expected: %s\n", exe,
+                   list.c_str());
+      return kExitBadInput;
+    }
     std::fprintf(stderr, "%s: error: %s\n", exe, e.what());
     return kExitBadInput;
   }

@@ -67,6 +67,18 @@ TEST(FuzzCli, Outputs_SpecialFilesFoldersAndEmptyNames_AreRefusedBeforeAnyWork) 
   fs::remove_all(d);
 }
 
+// CLI11 checks required options before unknown ones; a mistyped option is named, not the
+// option it was meant to be.
+TEST(FuzzCli, UnknownOption_IsNamedBeforeAMissingRequiredOne) {
+  const fs::path d = cli_dir("unknown_option");
+  for (const std::string& cmd :
+       {exe("granbeam-run") + " --config s.toml --ot o.h5", exe("granbeam-jam") + " --ot o.h5",
+        exe("granbeam-bend") + " --config s.toml --ot o.h5", exe("granbeam-inspect") + " --ot",
+        exe("granbeam-analyze") + " coordination --in prev.h5 --ot z.dat"})
+    expect_clean_failure(d, cmd, 2, {"not expected", "--ot"}, cmd);
+  fs::remove_all(d);
+}
+
 TEST(FuzzCli, Inputs_FifoLoopFolderAndMissingFile_FailAtOnceNamingTheFile) {
   const fs::path d = cli_dir("inputs");
   const auto t0 = std::chrono::steady_clock::now();
