@@ -52,7 +52,8 @@ Table beam_properties_table(const std::vector<BeamPropertiesRow>& rows, const Cu
   t.note("rows",
          "one per input, in input order; bending files give E_b, Y_b (first loading "
          "branch), phi_bend and z of their first frame; jammed files phi and z of their "
-         "last frame; z_without_rattlers counts that frame's membrane contacts as walls");
+         "last frame; z_without_rattlers counts that frame's membrane contacts (and a last "
+         "frame's plane contacts) as walls");
   t.note("filter_strain", o.filter_strain, "1");
   t.columns = {{"E_p", "Pa"},
                {"mu_init", "1"},

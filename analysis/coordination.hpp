@@ -24,7 +24,7 @@ struct Coordination {
   double z = 0.0;                     // 2 contacts / particles
   std::size_t rattlers = 0;           // removed by the iteration
   double z_without_rattlers = 0.0;    // 2 contacts among non-rattlers / non-rattlers
-  std::size_t wall_contacts = 0;      // grain-wall (planes, membrane, rods)
+  std::size_t wall_contacts = 0;      // grain-wall (the wall counts passed in)
   double z_wall = 0.0;                // wall contacts / particles
   std::vector<int> contact_count;     // per particle, particle-particle only
   std::vector<std::uint8_t> rattler;  // per particle, 1 = rattler
