@@ -73,69 +73,59 @@ double seconds_until_logged(const fs::path& d, const std::string& cmd, const std
   if (!ended) ::kill(pid, SIGKILL), ::waitpid(pid, &status, 0);
   return seen;
 }
-}  // namespace
 
-// 400,000 grains in a large box: placement alone takes about two seconds, nearly all the time to
-// the log line that ends the scene's construction. The signal falls at a third of that time, as a
-// first run of the same command measures it on this machine.
-TEST(FuzzSignals, SigtermDuringRandomPlacement_ExitsThreeAtOnceWithNothingWritten) {
-  const fs::path d = case_dir("setup_signal");
-  const std::string cmd_tail =
-      " && exec " + exe("granbeam-run") + " --config " + kScene +
-      " --set particles.0.random.count=400000"
-      " --set particles.0.random.box_min=[-1,-1,-1]"
-      " --set particles.0.random.box_max=[1,1,1] --set membrane.lo=[-1.1,-1.1,-1.1]"
-      " --set membrane.hi=[1.1,1.1,1.1] --set membrane.edge_length=0.2 --out o.h5"
-      " > log.txt 2>&1";
-  const fs::path calib = case_dir("setup_signal_timing");
+// `command` (run in a fresh folder `name`, its output o.h5 over a previous one, its log to
+// log.txt) sent SIGTERM at `fraction` of the time a first run of it on this machine takes to log
+// the line that ends the scene's construction: it exits 3 within `max_wait` seconds of the
+// signal, its one-line message names `phase`, and the folder is as it was (a fixed delay fell
+// after the set-up on a faster machine).
+void expect_setup_signal_stops(const std::string& name, const std::string& command, double fraction,
+                               const std::string& phase, double max_wait) {
+  const std::string tail = " && " + command + " --out o.h5 > log.txt 2>&1";
+  const fs::path timing = case_dir(name + "_timing");
   const double built =
-      seconds_until_logged(calib, "cd " + calib.string() + cmd_tail, "particles, effects:");
-  fs::remove_all(calib);
+      seconds_until_logged(timing, "cd " + timing.string() + tail, "particles, effects:");
+  fs::remove_all(timing);
+  const fs::path d = case_dir(name);
   write_bytes(d / "o.h5", "previous output\n");
   const auto before = snapshot(d);
   const SignalledRun r =
-      sigterm_after(d, "cd " + d.string() + cmd_tail, static_cast<int>(1000.0 * built / 3.0));
-  const int status = r.status;
-  const double waited = r.waited;
-  const std::string& log = r.log;
-  ASSERT_TRUE(WIFEXITED(status)) << log;
-  EXPECT_EQ(WEXITSTATUS(status), 3) << log;
-  EXPECT_NE(log.find("SIGTERM received during random placement"), std::string::npos) << log;
-  EXPECT_LT(waited, 5.0) << log;
-  EXPECT_EQ(snapshot(d), before) << log;
+      sigterm_after(d, "cd " + d.string() + tail, static_cast<int>(1000.0 * fraction * built));
+  EXPECT_TRUE(WIFEXITED(r.status)) << r.log;
+  if (WIFEXITED(r.status)) {
+    EXPECT_EQ(WEXITSTATUS(r.status), 3) << r.log;
+  }
+  EXPECT_NE(r.log.find("SIGTERM received during " + phase), std::string::npos) << r.log;
+  EXPECT_NE(r.log.find("nothing written"), std::string::npos) << r.log;
+  EXPECT_LT(r.waited, max_wait) << r.log;
+  EXPECT_EQ(snapshot(d), before) << r.log;
   fs::remove_all(d);
+}
+}  // namespace
+
+// 400,000 grains in a large box: placement alone takes about two seconds, nearly all the time to
+// the scene's construction; the signal falls at a third of it.
+TEST(FuzzSignals, SigtermDuringRandomPlacement_ExitsThreeAtOnceWithNothingWritten) {
+  expect_setup_signal_stops("setup_signal",
+                            "exec " + exe("granbeam-run") + " --config " + kScene +
+                                " --set particles.0.random.count=400000"
+                                " --set particles.0.random.box_min=[-1,-1,-1]"
+                                " --set particles.0.random.box_max=[1,1,1]"
+                                " --set membrane.lo=[-1.1,-1.1,-1.1]"
+                                " --set membrane.hi=[1.1,1.1,1.1] --set membrane.edge_length=0.2",
+                            1.0 / 3.0, "random placement", 5.0);
 }
 
 // A membrane of ~6e5 vertices: its mesh and its springs (mesh_edges sorts ~2e6 edges) take about
 // half a second, the first neighbour lists and forces a little more. A signal in any of them stops
 // with exit 3 and nothing written; before, one after the mesh loop went unnoticed until the first
-// step, which wrote <out>.interrupted.h5. The signal falls a quarter of the way to the log line
-// that ends the scene's construction (any phase of the set-up will do), timed by a first run of the
-// same command on this machine: a fixed delay fell after the set-up on a faster machine.
+// step, which wrote <out>.interrupted.h5. The signal falls at a quarter of the time to the
+// scene's construction (any phase of the set-up will do).
 TEST(FuzzSignals, SigtermDuringMembraneSetUp_ExitsThreeWithNothingWritten) {
-  const fs::path d = case_dir("setup_signal_membrane");
-  const std::string cmd_tail = " && GRANBEAM_MEMORY_LIMIT=8G exec " + exe("granbeam-run") +
-                               " --config " + kScene +
-                               " --set membrane.edge_length=8e-5 --set run.duration=1e-9"
-                               " --out o.h5 > log.txt 2>&1";
-  const fs::path calib = case_dir("setup_signal_membrane_timing");
-  const double built =
-      seconds_until_logged(calib, "cd " + calib.string() + cmd_tail, "particles, effects:");
-  fs::remove_all(calib);
-  write_bytes(d / "o.h5", "previous output\n");
-  const auto before = snapshot(d);
-  const SignalledRun r =
-      sigterm_after(d, "cd " + d.string() + cmd_tail, static_cast<int>(250.0 * built));
-  const int status = r.status;
-  const double waited = r.waited;
-  const std::string& log = r.log;
-  ASSERT_TRUE(WIFEXITED(status)) << log;
-  EXPECT_EQ(WEXITSTATUS(status), 3) << log;
-  EXPECT_NE(log.find("SIGTERM received during"), std::string::npos) << log;
-  EXPECT_NE(log.find("nothing written"), std::string::npos) << log;
-  EXPECT_LT(waited, 3.0) << log;
-  EXPECT_EQ(snapshot(d), before) << log;
-  fs::remove_all(d);
+  expect_setup_signal_stops("setup_signal_membrane",
+                            "GRANBEAM_MEMORY_LIMIT=8G exec " + exe("granbeam-run") + " --config " +
+                                kScene + " --set membrane.edge_length=8e-5 --set run.duration=1e-9",
+                            0.25, "", 3.0);
 }
 
 TEST(FuzzSignals, DiskFullWhileWritingFrames_ExitsOneNamingTheFileAndLeavesNothing) {
