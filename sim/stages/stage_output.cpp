@@ -1,9 +1,11 @@
 #include "sim/stages/stage_output.hpp"
 
 #include <cmath>
+#include <cstdint>
 #include <filesystem>
 #include <limits>
 #include <stdexcept>
+#include <vector>
 
 #include <fmt/format.h>
 
@@ -82,6 +84,56 @@ void frame_io(const Frames& f, hsize_t index, void* buf, bool write) {
   const herr_t e = write ? H5Dwrite(f.ds, f.type, mspace, fspace, H5P_DEFAULT, buf)
                          : H5Dread(f.ds, f.type, mspace, fspace, H5P_DEFAULT, buf);
   h5::check(e, write ? "write frame" : "read frame (corrupt?)");
+}
+
+// Whether f stores one frame per chunk (chunk {1, dims[1], ...}): its frames can move as stored
+// bytes.
+bool chunk_per_frame(const Frames& f) {
+  h5::Id dcpl(H5Dget_create_plist(f.ds));
+  if (H5Pget_layout(dcpl) != H5D_CHUNKED) return false;
+  const int rank = static_cast<int>(f.dims.size());
+  std::vector<hsize_t> chunk(f.dims.size());
+  if (H5Pget_chunk(dcpl, rank, chunk.data()) != rank || chunk[0] != 1) return false;
+  for (std::size_t i = 1; i < chunk.size(); ++i)
+    if (chunk[i] != f.dims[i]) return false;
+  return true;
+}
+
+// Whether a and b apply the same filters with the same parameters, in the same order.
+bool same_filters(const Frames& a, const Frames& b) {
+  h5::Id pa(H5Dget_create_plist(a.ds)), pb(H5Dget_create_plist(b.ds));
+  const int n = H5Pget_nfilters(pa);
+  if (n < 0 || n != H5Pget_nfilters(pb)) return false;
+  for (int k = 0; k < n; ++k) {
+    unsigned fa = 0, fb = 0, ca[8] = {}, cb[8] = {};
+    std::size_t na = 8, nb = 8;
+    const H5Z_filter_t ia =
+        H5Pget_filter2(pa, static_cast<unsigned>(k), &fa, &na, ca, 0, nullptr, nullptr);
+    const H5Z_filter_t ib =
+        H5Pget_filter2(pb, static_cast<unsigned>(k), &fb, &nb, cb, 0, nullptr, nullptr);
+    if (ia < 0 || ia != ib || fa != fb || na != nb || na > 8) return false;
+    for (std::size_t j = 0; j < na; ++j)
+      if (ca[j] != cb[j]) return false;
+  }
+  return true;
+}
+
+// Frame `from` of src to frame `to` of dst as stored (compressed, checksummed: H5Dread_chunk and
+// H5Dwrite_chunk, nothing decoded or encoded again); false when src holds no chunk there.
+bool copy_frame_chunk(const Frames& src, hsize_t from, const Frames& dst, hsize_t to,
+                      std::vector<char>& buf) {
+  std::vector<hsize_t> a(src.dims.size(), 0), b(dst.dims.size(), 0);
+  a[0] = from, b[0] = to;
+  hsize_t bytes = 0;
+  if (H5Dget_chunk_storage_size(src.ds, a.data(), &bytes) < 0 || bytes == 0) return false;
+  buf.resize(static_cast<std::size_t>(bytes));
+  std::uint32_t mask = 0;
+  h5::check(H5Dread_chunk(src.ds, H5P_DEFAULT, a.data(), &mask, buf.data()),
+            "read frame (corrupt?)");
+  h5::check(H5Dwrite_chunk(dst.ds, H5P_DEFAULT, mask, b.data(), static_cast<std::size_t>(bytes),
+                           buf.data()),
+            "write frame");
+  return true;
 }
 
 template <class T>
@@ -234,7 +286,7 @@ void prepend_frames(hid_t file, hid_t previous, long long keep) {
   std::vector<std::string> series;
   for (const char* root : {schema::kParticles, schema::kObservables})
     find_series(file, root, series);
-  std::vector<char> buf;
+  std::vector<char> buf, chunk;
   for (const std::string& path : series)
     for (const char* name : kSeries) {
       const std::string p = path + "/" + name;
@@ -253,15 +305,19 @@ void prepend_frames(hid_t file, hid_t previous, long long keep) {
       h5::check(H5Dset_extent(now.ds, dims.data()), "extend " + p);
       now.dims = dims;
       buf.resize(now.frame_bytes);
+      // Frames of a chunk each (grains, membrane) move as stored bytes, the chunks the output's
+      // cache still holds written out first; scalar series (256 frames a chunk) are decoded.
+      // Each frame is read once and written once, to a frame not read after it.
+      const bool stored = chunk_per_frame(now) && chunk_per_frame(old) && same_filters(now, old);
+      if (stored) h5::check(H5Dflush(now.ds), "flush " + p);
+      auto move = [&](const Frames& src, hsize_t from, hsize_t to) {
+        if (stored && copy_frame_chunk(src, from, now, to, chunk)) return;
+        frame_io(src, from, buf.data(), false);
+        frame_io(now, to, buf.data(), true);
+      };
       if (keep > 1)
-        for (hsize_t f = frames - 1; f >= 1; --f) {
-          frame_io(now, f, buf.data(), false);
-          frame_io(now, f + static_cast<hsize_t>(keep) - 1, buf.data(), true);
-        }
-      for (hsize_t f = 0; f < static_cast<hsize_t>(keep); ++f) {
-        frame_io(old, f, buf.data(), false);
-        frame_io(now, f, buf.data(), true);
-      }
+        for (hsize_t f = frames - 1; f >= 1; --f) move(now, f, f + static_cast<hsize_t>(keep) - 1);
+      for (hsize_t f = 0; f < static_cast<hsize_t>(keep); ++f) move(old, f, f);
     }
 }
 
