@@ -25,6 +25,14 @@ root=$(cd "$(dirname "$0")/../.." && pwd)
 out="$root/results/bench"; mkdir -p "$out"
 work=$(mktemp -d); trap 'rm -rf "$work"' EXIT
 . "$root/pipeline/bench/round_trip.sh"
+# json_number JSON KEY: the first "KEY": value of granbeam-inspect --json output ("" if none).
+json_number() { printf '%s' "$1" | { grep -o "\"$2\":[^,]*" || true; } | head -1 | cut -d: -f2; }
+# set_output_interval TOML SECONDS: [run] output_interval = SECONDS, in place of any other.
+set_output_interval() {
+  sed -i '/^output_interval *=/d' "$1"
+  grep -q '^\[run\]' "$1" || printf '\n[run]\n' >> "$1"
+  sed -i "/^\[run\]/a output_interval = $2" "$1"
+}
 cd "$root"
 ref=$(make -s --no-print-directory print-ROLE_reference PROFILE="$profile" | tail -1)
 [ -n "$ref" ] || { echo "beam_bench: profile $profile has no reference case" >&2; exit 2; }
@@ -49,12 +57,11 @@ if [ ! -f "$hold" ] || [ "$jam_cfg" -nt "$hold" ] || [ "$packing" -nt "$hold" ];
   ramp=$(h5dump -d /parameters/config_effective "$jammed" |
     { grep -o 'membrane\.pressure\.ramp_time = [0-9.eE+-]*' || true; } | head -1 | awk '{print $3}')
   [ -n "$ramp" ] || { echo "beam_bench: $jammed: no membrane.pressure.ramp_time in its config" >&2; exit 2; }
-  tp=$("$bin/granbeam-inspect" --json "$packing" | { grep -o '"time":[^,]*' || true; } | head -1 | cut -d: -f2)
+  tp=$(json_number "$("$bin/granbeam-inspect" --json "$packing")" time)
   [ -n "$tp" ] || { echo "beam_bench: $packing: no time in its summary" >&2; exit 2; }
   t_hold=$(awk -v t="$tp" -v r="$ramp" 'BEGIN {printf "%.17g", t + 1.05 * r}')
-  sed '/^output_interval *=/d' "$jam_cfg" > "$work/jam.toml"
-  grep -q '^\[run\]' "$work/jam.toml" || printf '\n[run]\n' >> "$work/jam.toml"
-  sed -i "/^\[run\]/a output_interval = 1.0" "$work/jam.toml"
+  cp "$jam_cfg" "$work/jam.toml"
+  set_output_interval "$work/jam.toml" 1.0
   echo "beam_bench: making the jam hold's start $hold (the jam to t = $t_hold s, 1.05 ramp times)"
   mkdir -p "runs/$profile/bench"
   rc=0
@@ -69,12 +76,12 @@ if [ ! -f "$hold" ] || [ "$jam_cfg" -nt "$hold" ] || [ "$packing" -nt "$hold" ];
   mv "$hold.tmp.$$" "$hold"
 fi
 hold_info=$("$bin/granbeam-inspect" --json "$hold")
-hold_t=$(printf '%s' "$hold_info" | grep -o '"time":[^,]*' | head -1 | cut -d: -f2)
-hold_dt=$(printf '%s' "$hold_info" | grep -o '"dt":[^,]*' | head -1 | cut -d: -f2)
+hold_t=$(json_number "$hold_info" time)
+hold_dt=$(json_number "$hold_info" dt)
 hold_until=$(awk -v t="$hold_t" -v n="$steps" -v dt="$hold_dt" 'BEGIN {printf "%.17g", t + (n - 0.5) * dt}')
 info=$("$bin/granbeam-inspect" --json "$jammed")
-t0=$(printf '%s' "$info" | grep -o '"time":[^,]*' | head -1 | cut -d: -f2)
-dt=$(printf '%s' "$info" | grep -o '"dt":[^,]*' | head -1 | cut -d: -f2)
+t0=$(json_number "$info" time)
+dt=$(json_number "$info" dt)
 relax=$(awk -v n="$steps" -v dt="$dt" 'BEGIN {printf "%.6g", n * dt}')
 until=$(awk -v t="$t0" -v n="$steps" -v dt="$dt" 'BEGIN {printf "%.17g", t + 2.0 * n * dt}')
 sed -e 's/^\(loading_ramp_time *=\).*/\1 0.0/' -e '/^max_relax_time *=/d' \
@@ -84,9 +91,7 @@ grep -q "^loading_ramp_time = 0.0" "$work/beam.toml" ||
   sed -i "/^\[bend\]/a loading_ramp_time = 0.0" "$work/beam.toml"
 # One output frame per phase (the relaxation writes a frame every 1/100 of its duration, which in
 # a 2000-step relaxation would be timed instead of the steps).
-sed -i '/^output_interval *=/d' "$work/beam.toml"
-grep -q '^\[run\]' "$work/beam.toml" || printf '\n[run]\n' >> "$work/beam.toml"
-sed -i "/^\[run\]/a output_interval = $relax" "$work/beam.toml"
+set_output_interval "$work/beam.toml" "$relax"
 
 # "<phase> <grains> <vertices> <steps> <wall s>" for every phase a stage log reports.
 phases() {
@@ -96,21 +101,22 @@ phases() {
          match($0, /[0-9]+ steps, [0-9.e+]+ s wall/); split(substr($0, RSTART, RLENGTH), a, " ")
          print cur, g, v, a[1], a[3] }' "$1"
 }
-run_bend() {  # bin dir, threads, log[, output stem]
-  local rc=0 o=${4:-b}
-  "$1/granbeam-bend" --config "$work/beam.toml" --in "$root/$jammed" --out "$work/$o.h5" \
-    --threads "$2" --until "$until" --checkpoint-minutes 0 --log-level info > "$3" 2>&1 || rc=$?
+# run_timed STAGE BIN_DIR THREADS LOG STEM ARGS...: one run of granbeam-STAGE, output under
+# $work/STEM (removed after), stopped by the --until in ARGS (exit 0 or 3, as asked); any build
+# may resume the cached jam hold.
+run_timed() {
+  local stage=$1 d=$2 t=$3 log=$4 o=$5 rc=0
+  shift 5
+  GRANBEAM_RESUME_ANY_BUILD=1 "$d/granbeam-$stage" "$@" --out "$work/$o.h5" --threads "$t" \
+    --checkpoint-minutes 0 --log-level info > "$log" 2>&1 || rc=$?
   rm -f "$work/$o".h5 "$work/$o".interrupted.h5 "$work/$o".*.xdmf "$work/$o".h5.*
-  # 3: stopped by --until, as asked.
-  [ $rc = 0 ] || [ $rc = 3 ] || { echo "beam_bench: $1/granbeam-bend failed:" >&2; tail -5 "$3" >&2; exit 1; }
+  [ $rc = 0 ] || [ $rc = 3 ] || { echo "beam_bench: $d/granbeam-$stage failed:" >&2; tail -5 "$log" >&2; exit 1; }
 }
-
-run_jam() {  # bin dir, threads, log: STEPS steps of the jam hold (any build may resume it)
-  local rc=0
-  GRANBEAM_RESUME_ANY_BUILD=1 "$1/granbeam-jam" --resume "$root/$hold" --out "$work/j.h5" \
-    --threads "$2" --until "$hold_until" --checkpoint-minutes 0 --log-level info > "$3" 2>&1 || rc=$?
-  rm -f "$work"/j.h5 "$work"/j.interrupted.h5 "$work"/j.*.xdmf "$work"/j.h5.*
-  [ $rc = 0 ] || [ $rc = 3 ] || { echo "beam_bench: $1/granbeam-jam failed:" >&2; tail -5 "$3" >&2; exit 1; }
+run_bend() {  # bin dir, threads, log[, output stem]
+  run_timed bend "$1" "$2" "$3" "${4:-b}" --config "$work/beam.toml" --in "$root/$jammed" --until "$until"
+}
+run_jam() {  # bin dir, threads, log: STEPS steps of the jam hold
+  run_timed jam "$1" "$2" "$3" j --resume "$root/$hold" --until "$hold_until"
 }
 
 builds="this"; [ -n "$base" ] && builds="this base"
