@@ -22,14 +22,20 @@ struct SignalledRun {
   std::string log;
 };
 
-SignalledRun sigterm_after(const fs::path& d, const std::string& cmd, int delay_ms) {
-  SignalledRun r;
+// `sh -c cmd` as a child process; its pid.
+pid_t spawn_shell(const std::string& cmd) {
   const pid_t pid = ::fork();
   if (pid < 0) throw std::runtime_error("fork failed");
   if (pid == 0) {
     ::execl("/bin/sh", "sh", "-c", cmd.c_str(), nullptr);
     ::_exit(127);
   }
+  return pid;
+}
+
+SignalledRun sigterm_after(const fs::path& d, const std::string& cmd, int delay_ms) {
+  SignalledRun r;
+  const pid_t pid = spawn_shell(cmd);
   std::this_thread::sleep_for(std::chrono::milliseconds(delay_ms));
   const auto t0 = std::chrono::steady_clock::now();
   ::kill(pid, SIGTERM);
@@ -46,28 +52,20 @@ SignalledRun sigterm_after(const fs::path& d, const std::string& cmd, int delay_
 // whatever the machine's speed.
 double seconds_until_logged(const fs::path& d, const std::string& cmd, const std::string& marker) {
   const auto t0 = std::chrono::steady_clock::now();
-  const pid_t pid = ::fork();
-  if (pid < 0) throw std::runtime_error("fork failed");
-  if (pid == 0) {
-    ::execl("/bin/sh", "sh", "-c", cmd.c_str(), nullptr);
-    ::_exit(127);
-  }
+  const pid_t pid = spawn_shell(cmd);
   const auto logged = [&] { return read_bytes(d / "log.txt").find(marker) != std::string::npos; };
   int status = 0;
-  bool ended = false;
+  bool ended = false;  // once set, the log is read one more time before giving up
   while (!logged()) {
-    const double waited =
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    // An ended run is reaped once: its log is read again, then it is an error.
-    if (ended || waited > 120.0) {
-      if (!ended) ::kill(pid, SIGKILL), ::waitpid(pid, &status, 0);
-      if (logged()) break;
-      throw std::runtime_error("the timing run " + std::string(ended ? "ended" : "ran 120 s") +
-                               " without logging '" + marker + "': " + read_bytes(d / "log.txt"));
+    if (ended)
+      throw std::runtime_error("the timing run ended without logging '" + marker +
+                               "': " + read_bytes(d / "log.txt"));
+    if (std::chrono::steady_clock::now() - t0 > std::chrono::seconds(120)) {
+      ::kill(pid, SIGKILL), ::waitpid(pid, &status, 0);
+      throw std::runtime_error("the timing run ran 120 s without logging '" + marker + "'");
     }
     std::this_thread::sleep_for(std::chrono::milliseconds(2));
-    const pid_t w = ::waitpid(pid, &status, WNOHANG);
-    ended = w == pid || w < 0;
+    ended = ::waitpid(pid, &status, WNOHANG) != 0;  // its pid, or -1: nothing left to wait for
   }
   const double seen = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   if (!ended) ::kill(pid, SIGKILL), ::waitpid(pid, &status, 0);
