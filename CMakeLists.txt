@@ -262,9 +262,9 @@ else()
 endif()
 set_tests_properties(PythonPlotBending PROPERTIES LABELS python TIMEOUT 300 SKIP_RETURN_CODE 77)
 # The published galleries in a browser (label "browser", make test-browser): headless Chromium
-# opens every docs/gallery/*/index.html; every image must load and every link resolve
-# (tests/browser/check_gallery.py). Needs chromium (make deps-viz); without it the test reports
-# itself skipped.
+# opens every docs/gallery/*/index.html and */*/index.html (a profile's archive/ page); every
+# image must load and every link resolve (tests/browser/check_gallery.py). Needs chromium (make
+# deps-viz); without it the test reports itself skipped.
 find_program(GRANBEAM_CHROMIUM NAMES chromium chromium-browser)
 if(GRANBEAM_CHROMIUM AND EXISTS ${GRANBEAM_PYTHON})
   add_test(NAME BrowserGallery

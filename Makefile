@@ -216,16 +216,21 @@ check-dag:
 
 # The README shows the quick profile's gallery and the accuracy study from committed copies
 # (figures/out/ is generated): make publish-gallery, make PROFILE=accuracy publish-gallery.
-GALLERY_COPY := docs/gallery/$(PROFILE)
+# make FROM_ARCHIVE=1 publish-gallery: the archived cases' own page, docs/gallery/<p>/archive/,
+# with what they alone rebuild (docs/pipeline.md, "Archived cases"); it needs no run file, so it
+# can be published on a machine that has none of them.
+GALLERY_COPY := docs/gallery/$(PROFILE)$(if $(filter 1,$(FROM_ARCHIVE)),/archive)
+# The tables folder as the index's links name it (gallery.sh: relative to the figures).
+GALLERY_TABLES_REL := $(shell realpath -m --relative-to=$(FIGS) $(TABLES))
 # The gallery holds the profile's own outputs only: not what a complete make left beside a
 # partial sweep's, nor a `make render` image in the same folder; the archived cases (make
-# archive-cases) stay.
+# archive-cases) and the archive's page stay.
 publish-gallery: $(EXPECTED_OUTPUTS)
 	rm -rf $(GALLERY_COPY).tmp && mkdir -p $(GALLERY_COPY).tmp/tables
 	cp $(filter $(FIGS)/%,$(EXPECTED_OUTPUTS)) $(GALLERY_COPY).tmp/
 	cp $(filter $(TABLES)/%,$(EXPECTED_OUTPUTS)) $(GALLERY_COPY).tmp/tables/
-	$(if $(GALLERY),sed -i 's|\.\./\.\./\.\./tables/$(PROFILE)/|tables/|g' $(GALLERY_COPY).tmp/index.html)
-	if [ -d $(GALLERY_COPY)/cases ]; then cp -a $(GALLERY_COPY)/cases $(GALLERY_COPY).tmp/cases; fi
+	$(if $(GALLERY),sed -i 's|href="$(GALLERY_TABLES_REL)/|href="tables/|g' $(GALLERY_COPY).tmp/index.html)
+	for d in cases archive; do if [ -d $(GALLERY_COPY)/$$d ]; then cp -a $(GALLERY_COPY)/$$d $(GALLERY_COPY).tmp/$$d; fi; done
 	rm -rf $(GALLERY_COPY) && mv $(GALLERY_COPY).tmp $(GALLERY_COPY)
 
 # The small results of every finished bend of the profile (pipeline/archive_case.sh) under

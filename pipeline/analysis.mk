@@ -49,6 +49,16 @@ FIGURE_NAMES := packing_coordination pair_correlation stress_strain_example heat
   d2min_snapshots d2min_autocorrelation d2min_vs_local_volume_fraction d2min_vs_height_stress \
   d2min_vs_height_friction d2min_and_phi_vs_stress
 TABLE_NAMES := strength_fit_parameters table_I_comparison strength_per_run_vs_paper beam_properties
+# What the archived cases alone rebuild (make FROM_ARCHIVE=1 archive-tables, and its gallery page
+# make FROM_ARCHIVE=1 publish-gallery): the strength and comparison tables, the heatmaps,
+# stiffness and strength versus friction, the stress-strain example (without the cyclic inset);
+# of them, those that hold an archived case. The other outputs need the run files' frames.
+ARCHIVE_FIGURES := heatmap_protocol_A heatmap_protocol_B stiffness_strength_vs_friction stress_strain_example
+ARCHIVE_TABLES := strength_fit_parameters table_I_comparison strength_per_run_vs_paper
+ifeq ($(FROM_ARCHIVE),1)
+FIGURE_NAMES := $(filter $(ARCHIVE_FIGURES),$(FIGURE_NAMES))
+TABLE_NAMES := $(filter $(ARCHIVE_TABLES),$(TABLE_NAMES))
+endif
 GALLERY = $(FIGS)/index.html
 
 # The cases each figure and table holds: the captions of a partial sweep (make ONLY=<filter>,
@@ -163,8 +173,15 @@ $(RESULTS)/coordination_$(1)_$(2).dat: $(foreach c,$(SWEEP_$(1)_$(2)),$(RUNS)/$(
 endef
 $(foreach s,$(PREP_SWEEPS),$(foreach g,$(GROUPS_$(s)),$(eval $(call coordination_rule,$(s),$(g)))))
 
+ifeq ($(FROM_ARCHIVE),1)
+# The archived cases' provenance, each shared run file once (pipeline/archive_provenance.sh).
+ARCHIVE_PROVENANCE = $(foreach c,$(filter $(ARCHIVED),$(CASES_BEND)),$(ARCHIVE_DIR)/$(c)/provenance.dat)
+$(RESULTS)/provenance.dat: $(ARCHIVE_PROVENANCE) pipeline/archive_provenance.sh $(ONLY_DEP)
+	mkdir -p $(@D) && sh pipeline/archive_provenance.sh $@ $(ARCHIVE_PROVENANCE)
+else
 $(RESULTS)/provenance.dat: $(ALL_RUN_FILES) $(ANALYSIS_DEPS) $(ONLY_DEP) | $(ANALYZE_BIN)
 	$(ANALYZE) provenance --in $(ALL_RUN_FILES) --out $@
+endif
 
 # --- figures: the tables each reads ------------------------------------------------------------
 FIG_INPUTS_packing_coordination = $(foreach s,$(PREP_SWEEPS),$(foreach g,$(GROUPS_$(s)),$(RESULTS)/coordination_$(s)_$(g).dat))
@@ -247,16 +264,12 @@ TABLE_FILES = $(foreach t,$(TABLE_NAMES),$(TABLES)/$(t).md $(TABLES)/$(t).tex)
 $(GALLERY): pipeline/gallery/gallery.sh $(FIGURE_FILES) $(TABLE_FILES) $(RESULTS)/provenance.dat $(ONLY_DEP)
 	sh pipeline/gallery/gallery.sh --profile '$(PROFILE)' --figs $(FIGS) --tables $(TABLES) \
 	  --provenance $(RESULTS)/provenance.dat --cases '$(CASES)' --figures '$(FIGURE_NAMES)' \
-	  --table-names '$(TABLE_NAMES)' $(if $(ONLY_ON),--held $(ONLY_STAMP) )--out $@
+	  --table-names '$(TABLE_NAMES)' $(if $(ONLY_ON),--held $(ONLY_STAMP) )$(if $(filter 1,$(FROM_ARCHIVE)),--archive $(ARCHIVE_DIR) )--out $@
 
 FINDINGS_INPUTS = $(foreach p,$(PROTOCOLS),$(RESULTS)/beam_properties_$(p).dat) \
   $(if $(filter 1,$(FROM_ARCHIVE)),,$(FIG_INPUTS_packing_coordination)) $(STRENGTH_FITS) \
   $(if $(filter 1,$(FROM_ARCHIVE)),,$(FIG_INPUTS_displacement_field))
-# What the archived cases alone rebuild (make FROM_ARCHIVE=1 archive-tables): the strength and
-# comparison tables, the heatmaps, stiffness and strength versus friction, the stress-strain
-# example (without the cyclic inset); of them, those that hold an archived case.
-ARCHIVE_FIGURES := heatmap_protocol_A heatmap_protocol_B stiffness_strength_vs_friction stress_strain_example
-ARCHIVE_TABLES := strength_fit_parameters table_I_comparison strength_per_run_vs_paper
+# The archive's outputs (ARCHIVE_FIGURES, ARCHIVE_TABLES above).
 .PHONY: archive-tables
 archive-tables: $(if $(filter 1,$(FROM_ARCHIVE)),,archive-tables-needs-FROM_ARCHIVE) \
   $(foreach f,$(filter $(ARCHIVE_FIGURES),$(FIGURE_NAMES)),$(FIGS)/$(f).pdf $(FIGS)/$(f).png) \

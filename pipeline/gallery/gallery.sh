@@ -5,15 +5,17 @@
 # from granbeam-analyze provenance). POSIX sh + awk; written to a temporary file and renamed.
 # A partial sweep (make ONLY=..., --held: pipeline/only.mk's results/<p>/only_cases.txt) adds its
 # summary and the outputs it did not make to the header, and to every caption the cases it holds.
+# The page of the archived cases (make FROM_ARCHIVE=1, --archive: their folder) says so, and
+# counts the cost of the run files those cases list (pipeline/archive_provenance.sh).
 # Usage: gallery.sh --profile P --figs DIR --tables DIR --provenance FILE --cases "..."
-#                   --figures "names" --table-names "names" [--held FILE] --out FILE
+#                   --figures "names" --table-names "names" [--held FILE] [--archive DIR] --out FILE
 set -eu
-profile= figs= tables= prov= cases= figures= table_names= out= held=
+profile= figs= tables= prov= cases= figures= table_names= out= held= archive=
 while [ $# -gt 0 ]; do
   case "$1" in
     --profile) profile=$2 ;; --figs) figs=$2 ;; --tables) tables=$2 ;; --provenance) prov=$2 ;;
     --cases) cases=$2 ;; --figures) figures=$2 ;; --table-names) table_names=$2 ;; --out) out=$2 ;;
-    --held) held=$2 ;;
+    --held) held=$2 ;; --archive) archive=$2 ;;
     *) echo "gallery.sh: unknown option $1" >&2; exit 2 ;;
   esac
   shift 2
@@ -21,6 +23,9 @@ done
 [ -n "$out" ] && [ -n "$figs" ] && [ -f "$prov" ] || { echo "gallery.sh: need --out, --figs and an existing --provenance" >&2; exit 2; }
 
 caption() {
+  case "$1" in
+    stress_strain_example) if [ -n "$archive" ]; then echo "Stress-strain curve of the reference case with the E_b fit and Y_b, from its archived curve (the cyclic inset needs the cyclic run's file) (paper: fig:stressStrainExample)."; return; fi ;;
+  esac
   case "$1" in
     packing_coordination) echo "Coordination number z of the jammed packings versus phi_init (a) and confining pressure dp (b), one curve per mu_init (paper: fig:packing:packingPressureContact)." ;;
     pair_correlation) echo "Pair correlation g(r) of jammed packings in the paper's definition: one curve per phi_init and per dp of one mu_init group, or, where the profile holds no packing studies, the reference case's jammed packing with the boundary-corrected centre-shell g(r) beside it (paper: fig:packing:pairCorrelation)." ;;
@@ -61,8 +66,13 @@ figure{display:inline-block;width:31%;vertical-align:top;margin:0.5em}img{width:
 figcaption{font-size:0.85em}table{border-collapse:collapse;font-size:0.85em;margin:0.5em 0}
 td,th{border:1px solid #ccc;padding:0.2em 0.5em}code{font-size:0.85em}</style></head><body>
 <h1>granbeam reproduction: profile <code>$profile</code></h1>
-<p>$ncases cases; total cost of the runs: $wall s wall, $cpu s CPU (sum over the run files' /parameters/provenance).</p>
 HEAD
+  if [ -n "$archive" ]; then
+    echo "<p>$ncases cases; total cost of the runs: $wall s wall, $cpu s CPU (sum over the archived cases' provenance, each run file once).</p>"
+    echo "<p><b>Rebuilt from the archived cases alone</b> (<code>$(echo "$archive" | esc)</code>: each case's beam-properties row, stress-strain curve and provenance; no run file): the tables, heatmaps, fits and stress-strain example. The D2min, displacement, force, pair-correlation and coordination figures need the run files' frames: the profile's gallery, made from run files, holds them for the cases it names.</p>"
+  else
+    echo "<p>$ncases cases; total cost of the runs: $wall s wall, $cpu s CPU (sum over the run files' /parameters/provenance).</p>"
+  fi
   if [ -n "$held" ]; then
     summary=$(awk '$1 == "summary" { sub(/^summary /, ""); print }' "$held")
     skipped=$(awk '$1 == "skipped" { n = $2; sub(/^skipped [^ ]* /, ""); printf "%s%s (%s)", (k++ ? "; " : ""), n, $0 }' "$held")

@@ -3,7 +3,8 @@ and every link resolves (ctest label "browser"; make check-gallery for a profile
 
     python3 tests/browser/check_gallery.py [--chromium PATH] INDEX.html|FOLDER ...
 
-A FOLDER stands for every <folder>/*/index.html (docs/gallery: each published gallery). For each
+A FOLDER stands for every <folder>/*/index.html and <folder>/*/*/index.html (docs/gallery: each
+published gallery and the pages inside one, such as a profile's archive/ page). For each
 gallery, a copy of its index.html with a checking script appended is written next to it (so that
 relative addresses resolve as in the original; removed afterwards) and loaded by Chromium from
 file:// with --dump-dom. After the page's load event the script records every <img> (complete,
@@ -15,6 +16,7 @@ signature of its type (%PDF for .pdf; text for .md and .tex). Links with a schem
 not fetched (no network) and are listed. Exits 77 (skipped) when there is no Chromium.
 """
 import argparse
+import glob
 import html
 import html.parser
 import json
@@ -195,8 +197,9 @@ def galleries(paths):
     out = []
     for p in paths:
         if os.path.isdir(p):
-            found = sorted(os.path.join(p, d, "index.html") for d in os.listdir(p)
-                           if os.path.isfile(os.path.join(p, d, "index.html")))
+            # Each gallery, and the pages inside one (<p>/<profile>/archive/index.html).
+            found = sorted(q for pattern in ("*/index.html", "*/*/index.html")
+                           for q in glob.glob(os.path.join(glob.escape(p), pattern)))
             if not found:
                 sys.exit(f"check_gallery: {p}: no */index.html")
             out += found

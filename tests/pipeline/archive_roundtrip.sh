@@ -5,7 +5,8 @@
 # the protocol tables must equal the ones made from the run files byte for byte (but for the
 # version line), the friction
 # fits agree to 1e-6 (their inputs are the archived rows' 10 significant digits), and the
-# per-run comparison with the paper is the same table.
+# per-run comparison with the paper is the same table; the archive's gallery page names every
+# archived case and counts each run file's cost once.
 # Usage: tests/pipeline/archive_roundtrip.sh <profile> [scratch folder] (from the repository root)
 set -eu
 profile=${1:?usage: archive_roundtrip.sh PROFILE [SCRATCH]}
@@ -45,5 +46,31 @@ body() { grep -v '^<!--\|^ *input \|^ *partial sweep\|^-->\|^Provenance\|^Partia
 body tables/$profile/strength_per_run_vs_paper.md > "$tmp/a"
 body "$tmp/tables/strength_per_run_vs_paper.md" > "$tmp/b"
 cmp -s "$tmp/a" "$tmp/b" || { fail "strength_per_run_vs_paper.md from the archive differs:"; diff "$tmp/a" "$tmp/b" | head; }
+# The archive's own gallery page (make FROM_ARCHIVE=1 publish-gallery), into a scratch folder: it
+# names every archived case, and its cost counts each run file once, as granbeam-analyze
+# provenance does over the same cases' run files (shared stages are links to one file).
+make -s PROFILE=$profile FROM_ARCHIVE=1 ARCHIVE_DIR="$tmp/cases" RESULTS="$tmp/results" \
+  FIGS="$tmp/figs" TABLES="$tmp/tables" GALLERY_COPY="$tmp/gallery" publish-gallery > "$tmp/gallery.log" 2>&1 ||
+  { fail "make FROM_ARCHIVE=1 publish-gallery:"; tail -20 "$tmp/gallery.log"; }
+page="$tmp/gallery/index.html"
+named=" $(sed -n 's|.*Cases: <code>\([^<]*\)</code>.*|\1|p' "$page" 2>/dev/null) "
+for c in "$tmp"/cases/*/; do
+  c=$(basename "$c")
+  case "$named" in *" $c "*) ;; *) fail "the archive's gallery page does not name case $c" ;; esac
+done
+files=$(for c in "$tmp"/cases/*/; do for s in packing jammed bending; do
+  f=runs/$profile/$(basename "$c")/$s.h5; [ -e "$f" ] && echo "$f"; done; done)
+build/bin/granbeam-analyze provenance --in $files --out "$tmp/run_provenance.dat" > /dev/null
+for k in total_wall_time total_cpu_time; do
+  a=$(awk -v k=$k '$2 == k {print $4}' "$tmp/results/provenance.dat")
+  b=$(awk -v k=$k '$2 == k {print $4}' "$tmp/run_provenance.dat")
+  awk -v a="$a" -v b="$b" 'BEGIN { d = a - b; exit !(a != "" && (d < 0 ? -d : d) <= 1e-9 * b) }' ||
+    fail "archive provenance $k = $a s, the run files' $b s"
+done
+[ "$(grep -c '^# input = ' "$tmp/results/provenance.dat")" = "$(grep -c '^# input = ' "$tmp/run_provenance.dat")" ] ||
+  fail "the archive's provenance lists another number of run files than the run files' own"
+rc=0; python3 tests/browser/check_gallery.py "$page" > "$tmp/browser.log" 2>&1 || rc=$?
+case $rc in 0) ;; 77) echo "skip the archive's gallery page in Chromium (no chromium: make deps-viz)" ;;
+  *) fail "the archive's gallery page in Chromium:"; tail -5 "$tmp/browser.log" ;; esac
 [ $status -eq 0 ] && echo "ok   archive round trip ($n cases)"
 exit $status
