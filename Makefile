@@ -221,7 +221,7 @@ check-dag:
 # can be published on a machine that has none of them.
 GALLERY_COPY := docs/gallery/$(PROFILE)$(if $(filter 1,$(FROM_ARCHIVE)),/archive)
 # The tables folder as the index's links name it (gallery.sh: relative to the figures).
-GALLERY_TABLES_REL := $(shell realpath -m --relative-to=$(FIGS) $(TABLES))
+GALLERY_TABLES_REL = $(shell realpath -m --relative-to=$(FIGS) $(TABLES))
 # The gallery holds the profile's own outputs only: not what a complete make left beside a
 # partial sweep's, nor a `make render` image in the same folder; the archived cases (make
 # archive-cases) and the archive's page stay.

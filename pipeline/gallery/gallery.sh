@@ -67,11 +67,11 @@ figcaption{font-size:0.85em}table{border-collapse:collapse;font-size:0.85em;marg
 td,th{border:1px solid #ccc;padding:0.2em 0.5em}code{font-size:0.85em}</style></head><body>
 <h1>granbeam reproduction: profile <code>$profile</code></h1>
 HEAD
+  source="the run files' /parameters/provenance"
+  [ -z "$archive" ] || source="the archived cases' provenance, each run file once"
+  echo "<p>$ncases cases; total cost of the runs: $wall s wall, $cpu s CPU (sum over $source).</p>"
   if [ -n "$archive" ]; then
-    echo "<p>$ncases cases; total cost of the runs: $wall s wall, $cpu s CPU (sum over the archived cases' provenance, each run file once).</p>"
     echo "<p><b>Rebuilt from the archived cases alone</b> (<code>$(echo "$archive" | esc)</code>: each case's beam-properties row, stress-strain curve and provenance; no run file): the tables, heatmaps, fits and stress-strain example. The D2min, displacement, force, pair-correlation and coordination figures need the run files' frames: the profile's gallery, made from run files, holds them for the cases it names.</p>"
-  else
-    echo "<p>$ncases cases; total cost of the runs: $wall s wall, $cpu s CPU (sum over the run files' /parameters/provenance).</p>"
   fi
   if [ -n "$held" ]; then
     summary=$(awk '$1 == "summary" { sub(/^summary /, ""); print }' "$held")
