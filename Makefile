@@ -243,11 +243,15 @@ archive-cases: | $(ANALYZE_BIN)
 	  pipeline/archive_case.sh "$(ANALYZE)" $(RUNS) $$c $(ARCHIVE_DIR) || exit $$?; done
 
 # The archives as targets of the DAG: make -j2 PROFILE=paper ONLY=E100 archives runs the row's
-# stages and archives each case the moment its bend completes (commit them as they appear). Not
-# under FROM_ARCHIVE=1, where an archive must never be remade from run files (that would run
-# the stages).
+# stages and archives each case the moment its bend completes (commit them as they appear). A
+# case already archived whose bending.h5 is gone (a replaced machine) is left as it is: its
+# archive is the result, and remaking it would rerun all its stages (ONLY always keeps the
+# reference case). Not under FROM_ARCHIVE=1, where an archive must never be remade from run
+# files (that would run the stages).
 ifneq ($(FROM_ARCHIVE),1)
-archives: $(foreach c,$(CASES_BEND),$(ARCHIVE_DIR)/$(c)/beam_properties.dat)
+archive_kept = $(and $(wildcard $(ARCHIVE_DIR)/$(1)/beam_properties.dat),$(if $(wildcard $(RUNS)/$(1)/bending.h5),,1))
+archives: $(foreach c,$(CASES_BEND),$(if $(call archive_kept,$(c)),,$(ARCHIVE_DIR)/$(c)/beam_properties.dat))
+	@$(foreach c,$(CASES_BEND),$(if $(call archive_kept,$(c)),echo 'archives: $(c) kept as archived (its run files are gone)';))true
 $(ARCHIVE_DIR)/%/beam_properties.dat: $(RUNS)/%/bending.h5 | $(ANALYZE_BIN)
 	pipeline/archive_case.sh "$(ANALYZE)" $(RUNS) $* $(ARCHIVE_DIR)
 endif

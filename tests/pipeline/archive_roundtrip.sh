@@ -72,5 +72,15 @@ done
 rc=0; python3 tests/browser/check_gallery.py "$page" > "$tmp/browser.log" 2>&1 || rc=$?
 case $rc in 0) ;; 77) echo "skip the archive's gallery page in Chromium (no chromium: make deps-viz)" ;;
   *) fail "the archive's gallery page in Chromium:"; tail -5 "$tmp/browser.log" ;; esac
+# `make archives` on a machine whose run files are gone (an empty runs folder) plans no stage:
+# every archived case is kept as archived and named, none is rerun from its packing.
+make -n PROFILE=$profile RUNS_ROOT="$tmp/runs" ARCHIVE_DIR="$tmp/cases" archives > "$tmp/archives.log" 2>&1 ||
+  { fail "make -n archives without run files:"; tail -5 "$tmp/archives.log"; }
+grep -q 'run_stage.sh\|archive_case.sh' "$tmp/archives.log" &&
+  fail "make archives without run files would rerun archived cases: $(grep -m1 'run_stage.sh\|archive_case.sh' "$tmp/archives.log")"
+for c in "$tmp"/cases/*/; do
+  c=$(basename "$c")
+  grep -q "archives: $c kept as archived" "$tmp/archives.log" || fail "make archives without run files does not name $c as kept"
+done
 [ $status -eq 0 ] && echo "ok   archive round trip ($n cases)"
 exit $status
