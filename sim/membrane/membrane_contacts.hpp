@@ -21,6 +21,7 @@
 // candidates were rebuilt, nor on s_m: only what a step costs does.
 #include <algorithm>
 #include <cmath>
+#include <cstddef>
 #include <cstdint>
 #include <limits>
 #include <numbers>
@@ -70,6 +71,7 @@ class MembraneContacts final : public Effect, public ContactReport {
 
   void add_forces(State& s, Workspace&) override {
     if (stale(s)) rebuild(s);
+    if (batches_.size() < static_cast<std::size_t>(omp_get_max_threads())) size_batches();
     ParticleArrays& p = s.particles;
     MembraneState& m = s.membrane;
     const double dt = s.dt;
@@ -130,6 +132,12 @@ class MembraneContacts final : public Effect, public ContactReport {
   }
 
  private:
+  // One batch per thread of the team, each with batch_capacity_ entries.
+  void size_batches() {
+    batches_.resize(std::max<std::size_t>(batches_.size(), omp_get_max_threads()));
+    for (LaneBatch& b : batches_) b.k.resize(batch_capacity_), b.i.resize(batch_capacity_);
+  }
+
   // Whether a triangle that was no candidate may now be within reach of a grain.
   bool stale(const State& s) const {
     const MembraneState& m = s.membrane;
@@ -272,10 +280,35 @@ class MembraneContacts final : public Effect, public ContactReport {
     tv_.resize(3 * triangle_.size());
     for (std::size_t k = 0; k < triangle_.size(); ++k)
       for (int j = 0; j < 3; ++j) tv_[3 * k + j] = m.triangles[3 * triangle_[k] + j];
+    // Per candidate and vertex of its triangle: the grain's other candidates with that vertex,
+    // as bits of their place among the grain's candidates (grains with at most kMaskBits).
+    vertex_mask_.assign(3 * triangle_.size(), 0);
+    for (const std::uint32_t i : grains_) {
+      const std::uint32_t k0 = offset_[i], k1 = offset_[i + 1];
+      if (k1 - k0 > kMaskBits) continue;
+      for (std::uint32_t k = k0; k < k1; ++k)
+        for (int j = 0; j < 3; ++j) {
+          std::uint64_t bits = 0;
+          for (std::uint32_t l = k0; l < k1; ++l)
+            if (l != k && has_vertex(l, tv_[3 * std::size_t{k} + j]))
+              bits |= std::uint64_t{1} << (l - k0);
+          vertex_mask_[3 * std::size_t{k} + j] = bits;
+        }
+    }
     slot_.assign(triangle_.size(), Slot{});
     flags_.assign(triangle_.size(), 0);
     hit_.assign(triangle_.size(), 0);
     hit_end_.assign(grains_.size(), 0);
+    // Each thread's batch: a chunk's live contacts are at most its candidates, and a chunk is
+    // any kChunk consecutive grains of grains_ (a thread's chunks start at its first grain).
+    batch_capacity_ = 0;
+    for (std::size_t g = 0; g < grains_.size(); ++g) {
+      const std::size_t e = std::min(grains_.size(), g + kChunk);
+      batch_capacity_ =
+          std::max<std::size_t>(batch_capacity_, offset_[grains_[e - 1] + 1] - offset_[grains_[g]]);
+    }
+    batch_capacity_ += kLanes;
+    size_batches();
   }
 
  public:
@@ -321,7 +354,7 @@ class MembraneContacts final : public Effect, public ContactReport {
     const MembraneState& m = s.membrane;
     return offset_.capacity() * 4 + triangle_.capacity() * 4 + slot_.capacity() * sizeof(Slot) +
            flags_.capacity() + grains_.capacity() * 4 +
-           (tv_.capacity() + candidate_grain_.capacity()) * 4 +
+           (tv_.capacity() + candidate_grain_.capacity()) * 4 + vertex_mask_.capacity() * 8 +
            (hit_.capacity() + hit_end_.capacity()) * 4 +
            (reference_.capacity() + grain_reference_.capacity()) * sizeof(Vec3) +
            radius_reference_.capacity() * sizeof(double) + history_begin_.capacity() * 4 +
@@ -332,7 +365,13 @@ class MembraneContacts final : public Effect, public ContactReport {
            (grid_start_.capacity() + grid_members_.capacity() + grid_fill_.capacity()) * 4 +
            grid_cell_tri_.capacity() * 8 + sphere_centre_.capacity() * sizeof(Vec3) +
            sphere_radius_.capacity() * sizeof(double) +
-           (tested_by_.capacity() + near_triangles_.capacity()) * 4;
+           (tested_by_.capacity() + near_triangles_.capacity()) * 4 + batch_bytes();
+  }
+
+  std::size_t batch_bytes() const {
+    std::size_t b = batches_.capacity() * sizeof(LaneBatch);
+    for (const LaneBatch& l : batches_) b += (l.k.capacity() + l.i.capacity()) * 4;
+    return b;
   }
 
   // The live contacts of the last force evaluation; for tests.
@@ -351,6 +390,12 @@ class MembraneContacts final : public Effect, public ContactReport {
                                       slot_[k].xi);
     }
     return e;
+  }
+
+  // Grains with more candidates than this take the local-minimum tests by scanning their hits
+  // (at most kMaskBits, the default; 0: every grain); for tests of the two ways.
+  void set_mask_limit(std::uint32_t candidates) {
+    mask_limit_ = std::min(candidates, kMaskBits);
   }
 
   // The candidate triangles of grain i since the last rebuild, ascending; for tests.
@@ -380,6 +425,19 @@ class MembraneContacts final : public Effect, public ContactReport {
     double distance = 0.0, xi = 0.0, sqrt_reff = 0.0;
   };
   static constexpr std::uint8_t kHit = 1, kActive = 2;
+  // A slot as 3-vectors (contact_lanes stores f, torque and spring through them): f, torque,
+  // point, spring, w, then distance, xi and sqrt_reff.
+  static constexpr int kForce = 0, kTorque = 1, kSpring = 3, kSlotVec3 = 6;
+  static_assert(sizeof(Slot) == kSlotVec3 * sizeof(Vec3) && offsetof(Slot, f) == 0 &&
+                offsetof(Slot, torque) == kTorque * sizeof(Vec3) &&
+                offsetof(Slot, spring) == kSpring * sizeof(Vec3) && sizeof(Vec3) == 24);
+
+  // One thread's live contacts of a chunk (their candidate and grain), room for a chunk's
+  // candidates and a group of padding (sized at each rebuild: no allocation in a step).
+  struct LaneBatch {
+    std::vector<std::uint32_t> k, i;
+    std::size_t n = 0;
+  };
 
   // Whether candidate l's triangle has vertex v.
   bool has_vertex(std::uint32_t l, std::uint32_t v) const {
@@ -389,19 +447,29 @@ class MembraneContacts final : public Effect, public ContactReport {
 
   using V = simd::Vd;
   static constexpr int kLanes = V::kWidth;
+  // Grains with at most this many candidates take the local-minimum tests through bit masks.
+  static constexpr std::uint32_t kMaskBits = 64;
 
   // Grains grains_[g0 .. g1): closest points, contacts and the forces on the grains, a chunk of
   // kChunk grains at a time (the closest points of a chunk's candidates, then its grains: their
   // slots are still in cache); with total and count, each grain's reactions follow its contacts.
+  // A chunk's live contacts are evaluated kLanes at a time (contact_lanes): each grain's
+  // contacts and their springs first (grain_contacts), then the laws of the whole chunk, then
+  // each grain's forces and reactions, in the order of the scalar loop.
   static constexpr std::size_t kChunk = 32;
   void contacts_of(std::size_t g0, std::size_t g1, ParticleArrays& p, MembraneState& m, double dt,
                    Vec3* total, std::size_t* count) {
+    LaneBatch& batch = batches_[static_cast<std::size_t>(omp_get_thread_num())];
     for (std::size_t c0 = g0; c0 < g1; c0 += kChunk) {
       const std::size_t c1 = std::min(g1, c0 + kChunk);
       const std::size_t k0 = offset_[grains_[c0]], k1 = offset_[grains_[c1 - 1] + 1];
       for (std::size_t k = k0; k < k1; k += kLanes) closest_points(k, k1, p, m);
+      batch.n = 0;
+      for (std::size_t g = c0; g < c1; ++g)
+        grain_contacts(static_cast<std::uint32_t>(g), p, m, batch);
+      contact_lanes(batch, p, m, dt);
       for (std::size_t g = c0; g < c1; ++g) {
-        grain_contacts(static_cast<std::uint32_t>(g), p, m, dt);
+        grain_forces(static_cast<std::uint32_t>(g), p);
         if (total) reactions(g, p, m, *total, *count);
       }
     }
@@ -474,10 +542,11 @@ class MembraneContacts final : public Effect, public ContactReport {
   }
 
   // Grain grains_[g]: its hits (candidates closer than its radius) go to hit_[offset_[i]..) in
-  // candidate order, hit_end_[g] marks their end; the live contacts among them get kActive.
-  void grain_contacts(std::uint32_t g, ParticleArrays& p, const MembraneState& m, double dt) {
+  // candidate order, hit_end_[g] marks their end; the live contacts among them get kActive, the
+  // spring they continue in their slot, and their place in the batch (in hit order).
+  void grain_contacts(std::uint32_t g, const ParticleArrays& p, const MembraneState& m,
+                      LaneBatch& batch) {
     const std::uint32_t i = grains_[g];
-    const Vec3 x = p.position[i];
     const double r = p.radius[i];
     const std::uint32_t k0 = offset_[i], k1 = offset_[i + 1];
     Slot* const slot = slot_.data();
@@ -491,9 +560,47 @@ class MembraneContacts final : public Effect, public ContactReport {
     // 2. Local minima only, each once. Coincidence tolerance: far above round-off of the closest
     // point, far below any distance between two distinct contacts of one grain.
     const double tol = 1e-9 * r, tol2 = tol * tol;
+    if (k1 - k0 <= mask_limit_) {
+      local_minima_by_masks(k0, nh, tol2);
+    } else {
+      local_minima_by_scan(k0, nh, tol2);
+    }
+    // 3. The live contacts into the batch; each takes the previous spring of this grain nearest
+    // to its point, if close enough (a spring is taken once).
+    [[maybe_unused]] std::uint64_t used = 0;  // previous springs already taken (bit per entry)
     for (std::uint32_t a = 0; a < nh; ++a) {
       const std::uint32_t k = hits[a];
-      Slot& c = slot[k];
+      if (!(flags[k] & kActive)) continue;
+      [[maybe_unused]] Slot& c = slot[k];
+      if constexpr (Tangential::kHasHistory) {
+        const std::uint32_t h0 = history_begin_[i], h1 = history_begin_[i + 1];
+        double best = 0.25 * r * r;
+        std::uint32_t pick = h1;
+        for (std::uint32_t h = h0; h < h1 && h - h0 < 64; ++h) {
+          const double d2 = norm2(m.contact_point[h] - c.point);
+          if (!(used >> (h - h0) & 1u) && d2 < best) best = d2, pick = h;
+        }
+        c.spring = Vec3{};
+        if (pick < h1) {
+          c.spring = m.contact_spring[pick];
+          used |= std::uint64_t{1} << (pick - h0);
+        }
+      }
+      batch.k[batch.n] = k;
+      batch.i[batch.n] = i;
+      ++batch.n;
+    }
+  }
+
+  // Step 2 of grain_contacts for a grain whose hits are hit_[k0 .. k0 + nh): each hit's test
+  // against the other hits, by scanning them (any number of candidates).
+  void local_minima_by_scan(std::uint32_t k0, std::uint32_t nh, double tol2) {
+    const Slot* const slot = slot_.data();
+    std::uint8_t* const flags = flags_.data();
+    const std::uint32_t* const hits = hit_.data() + k0;
+    for (std::uint32_t a = 0; a < nh; ++a) {
+      const std::uint32_t k = hits[a];
+      const Slot& c = slot[k];
       const std::uint32_t* tk = &tv_[3 * static_cast<std::size_t>(k)];
       const int zeros = (c.w[0] == 0.0) + (c.w[1] == 0.0) + (c.w[2] == 0.0);
       bool valid = true;
@@ -522,64 +629,178 @@ class MembraneContacts final : public Effect, public ContactReport {
       }
       if (valid) flags[k] = kActive;
     }
-    // 3. Forces of the live contacts.
-    [[maybe_unused]] std::uint64_t used = 0;  // previous springs already taken (bit per entry)
-    const double sqrt_reff = std::sqrt(r);    // R_eff = R against the membrane
+  }
+
+  // The same tests through the grain's vertex masks (at most kMaskBits candidates): the hits
+  // sharing an edge or vertex with a hit, and the live contacts before it, as bits; in a mask
+  // the lowest bit is the first of them in hit order, so the result is the scan's.
+  void local_minima_by_masks(std::uint32_t k0, std::uint32_t nh, double tol2) {
+    const Slot* const slot = slot_.data();
+    std::uint8_t* const flags = flags_.data();
+    const std::uint32_t* const hits = hit_.data() + k0;
+    std::uint64_t hit_bits = 0, live_bits = 0;
+    for (std::uint32_t a = 0; a < nh; ++a) hit_bits |= std::uint64_t{1} << (hits[a] - k0);
     for (std::uint32_t a = 0; a < nh; ++a) {
       const std::uint32_t k = hits[a];
-      if (!(flags[k] & kActive)) continue;
-      Slot& c = slot[k];
-      const std::uint32_t* v = &tv_[3 * static_cast<std::size_t>(k)];
-      Vec3 nrm;
-      if (c.distance > 0.0) {
-        nrm = (x - c.point) * (1.0 / c.distance);
-      } else {  // centre on the surface: push inwards
-        nrm = normalized(area_vector(m.position[v[0]], m.position[v[1]], m.position[v[2]])) * -1.0;
+      const Slot& c = slot[k];
+      const std::uint64_t* vm = &vertex_mask_[3 * static_cast<std::size_t>(k)];
+      const int zeros = (c.w[0] == 0.0) + (c.w[1] == 0.0) + (c.w[2] == 0.0);
+      bool valid = true;
+      if (zeros == 1) {  // on the edge opposite the vertex of zero weight
+        const int j = c.w[0] == 0.0 ? 1 : (c.w[1] == 0.0 ? 2 : 0);  // edge (j, j+1)
+        // The triangle across the edge (one, on a manifold mesh), if it is a hit.
+        if (const std::uint64_t across = vm[j] & vm[(j + 1) % 3] & hit_bits; across != 0)
+          valid = norm2(slot[k0 + static_cast<std::uint32_t>(__builtin_ctzll(across))].point -
+                        c.point) <= tol2;
+      } else if (zeros == 2) {  // on a vertex: every triangle of its fan that is hit must agree
+        const int j = c.w[0] != 0.0 ? 0 : (c.w[1] != 0.0 ? 1 : 2);
+        for (std::uint64_t fan = vm[j] & hit_bits; fan != 0 && valid; fan &= fan - 1)
+          valid = norm2(slot[k0 + static_cast<std::uint32_t>(__builtin_ctzll(fan))].point -
+                        c.point) <= tol2;
       }
-      ContactPoint pt;
-      pt.n = nrm;
-      pt.xi = r - c.distance;
-      pt.sqrt_xi = std::sqrt(pt.xi), pt.sqrt_reff = sqrt_reff;
-      Vec3 v_q;
-      double inv_mc = 0.0;
-      for (int j = 0; j < 3; ++j) {
-        v_q += m.velocity[v[j]] * c.w[j];
-        inv_mc += c.w[j] * c.w[j] * m.inv_mass[v[j]];
-      }
-      pt.v_rel = p.velocity[i] - v_q;
-      const ContactParameters& cp = table_.pair(p.material[i], material_);
-      // The lever arm to the middle of the overlap.
-      [[maybe_unused]] const double l = r - 0.5 * pt.xi;
-      if constexpr (Tangential::kHasHistory) {
-        // The previous spring of this grain nearest to the contact point, if close enough.
-        const MembraneState& ms = m;
-        const std::uint32_t h0 = history_begin_[i], h1 = history_begin_[i + 1];
-        double best = 0.25 * r * r;
-        std::uint32_t pick = h1;
-        for (std::uint32_t h = h0; h < h1 && h - h0 < 64; ++h) {
-          const double d2 = norm2(ms.contact_point[h] - c.point);
-          if (!(used >> (h - h0) & 1u) && d2 < best) best = d2, pick = h;
-        }
-        c.spring = Vec3{};
-        if (pick < h1) {
-          c.spring = ms.contact_spring[pick];
-          used |= std::uint64_t{1} << (pick - h0);
-        }
-        pt.spin = p.angular_velocity[i] * l;
-        pt.m_eff = 1.0 / (p.inv_mass[i] + inv_mc);
-      }
-      const ContactForce cf =
-          contact_force<Normal, Tangential, PlainArithmetic>(cp, pt, dt, c.spring);
-      c.f = cf.f;
-      c.xi = pt.xi, c.sqrt_reff = sqrt_reff;
-      if constexpr (Tangential::kHasHistory) c.torque = cf.n_x_ft * (-l);
+      for (std::uint64_t live = live_bits; live != 0 && valid; live &= live - 1)
+        if (norm2(slot[k0 + static_cast<std::uint32_t>(__builtin_ctzll(live))].point - c.point) <=
+            tol2)
+          valid = false;
+      if (valid) flags[k] = kActive, live_bits |= std::uint64_t{1} << (k - k0);
     }
-    // 4. The forces on the grain, in candidate order (only this grain's thread writes them).
-    for (std::uint32_t a = 0; a < nh; ++a) {
-      const std::uint32_t k = hits[a];
-      if (!(flags[k] & kActive)) continue;
-      p.force[i] += slot[k].f;
-      if constexpr (Tangential::kHasHistory) p.torque[i] += slot[k].torque;
+  }
+
+  // The forces of the batch's contacts into their slots: kLanes at a time with
+  // contact_force_lanes (whose lanes have contact_force's bits), a group whose grains differ in
+  // material or that holds a contact with its grain's centre on the surface one contact at a time
+  // (scalar_contact). The last group repeats its last contact in the unused lanes, which store
+  // the same results twice.
+  void contact_lanes(LaneBatch& batch, const ParticleArrays& p, const MembraneState& m, double dt) {
+    constexpr int W = kLanes;
+    const std::size_t n = batch.n;
+    if (n == 0) return;
+    for (std::size_t e = n; e % W != 0; ++e)
+      batch.k[e] = batch.k[n - 1], batch.i[e] = batch.i[n - 1];
+    Slot* const slot = slot_.data();
+    // Slot fields as 3-vectors of the slot array: a slot is kSlotVec3 of them.
+    double* const base = &slot->f.x;
+    for (std::size_t s = 0; s < n; s += W) {
+      const std::uint32_t* const ks = &batch.k[s];
+      const std::uint32_t* const is = &batch.i[s];
+      const int material = p.material[is[0]];
+      bool plain = true;
+      alignas(64) double qx[W], qy[W], qz[W], d[W], w0[W], w1[W], w2[W];
+      alignas(64) std::uint32_t ia[W], ib[W], ic[W], kv[W];
+      for (int l = 0; l < W; ++l) {
+        const Slot& c = slot[ks[l]];
+        plain = plain && p.material[is[l]] == material && c.distance > 0.0;
+        qx[l] = c.point.x, qy[l] = c.point.y, qz[l] = c.point.z, d[l] = c.distance;
+        w0[l] = c.w[0], w1[l] = c.w[1], w2[l] = c.w[2];
+        const std::uint32_t* v = &tv_[3 * static_cast<std::size_t>(ks[l])];
+        ia[l] = v[0], ib[l] = v[1], ic[l] = v[2];
+        kv[l] = static_cast<std::uint32_t>(kSlotVec3) * ks[l];
+      }
+      if (!plain) {
+        const std::size_t end = std::min<std::size_t>(n, s + W);
+        for (std::size_t e = s; e < end; ++e) scalar_contact(batch.k[e], batch.i[e], p, m, dt);
+        continue;
+      }
+      const ContactParameters& cp = table_.pair(material, material_);
+      V x, y, z;
+      simd::load_vec3s(&p.position.data()->x, is, x, y, z);
+      const V r = V::gather(p.radius.data(), is);
+      const V dist = V::load(d);
+      const V inv = V(1.0) / dist;
+      ContactLanes<V> pt;
+      pt.n = {(x - V::load(qx)) * inv, (y - V::load(qy)) * inv, (z - V::load(qz)) * inv};
+      pt.xi = r - dist;
+      pt.sqrt_xi = simd::sqrt(pt.xi), pt.sqrt_reff = simd::sqrt(r);
+      // The contact point's velocity and 1 / its mass, summed over the vertices from zero (the
+      // scalar loop's order and its +0 start).
+      const V a0 = V::load(w0), a1 = V::load(w1), a2 = V::load(w2);
+      const V zero(0.0);
+      V u0x, u0y, u0z, u1x, u1y, u1z, u2x, u2y, u2z;
+      simd::load_vec3s(&m.velocity.data()->x, ia, u0x, u0y, u0z);
+      simd::load_vec3s(&m.velocity.data()->x, ib, u1x, u1y, u1z);
+      simd::load_vec3s(&m.velocity.data()->x, ic, u2x, u2y, u2z);
+      const V vqx = ((zero + u0x * a0) + u1x * a1) + u2x * a2;
+      const V vqy = ((zero + u0y * a0) + u1y * a1) + u2y * a2;
+      const V vqz = ((zero + u0z * a0) + u1z * a1) + u2z * a2;
+      V vx, vy, vz;
+      simd::load_vec3s(&p.velocity.data()->x, is, vx, vy, vz);
+      pt.v_rel = {vx - vqx, vy - vqy, vz - vqz};
+      Lanes3<V> spr;
+      [[maybe_unused]] V lever;
+      if constexpr (Tangential::kHasHistory) {
+        const V inv_mc = ((zero + a0 * a0 * V::gather(m.inv_mass.data(), ia)) +
+                          a1 * a1 * V::gather(m.inv_mass.data(), ib)) +
+                         a2 * a2 * V::gather(m.inv_mass.data(), ic);
+        // The lever arm to the middle of the overlap.
+        lever = r - V(0.5) * pt.xi;
+        V ox, oy, oz;
+        simd::load_vec3s(&p.angular_velocity.data()->x, is, ox, oy, oz);
+        pt.spin = {ox * lever, oy * lever, oz * lever};
+        pt.m_eff = V(1.0) / (V::gather(p.inv_mass.data(), is) + inv_mc);
+        simd::load_vec3s(base + 3 * kSpring, kv, spr.x, spr.y, spr.z);
+      }
+      const ContactForceLanes<V> cf =
+          contact_force_lanes<Normal, Tangential, PlainArithmetic>(cp, pt, V(dt), spr);
+      simd::store_vec3s(base + 3 * kForce, kv, cf.f.x, cf.f.y, cf.f.z);
+      if constexpr (Tangential::kHasHistory) {
+        simd::store_vec3s(base + 3 * kSpring, kv, spr.x, spr.y, spr.z);
+        const V ml = -lever;
+        simd::store_vec3s(base + 3 * kTorque, kv, cf.n_x_ft.x * ml, cf.n_x_ft.y * ml,
+                          cf.n_x_ft.z * ml);
+      }
+      alignas(64) double xi[W], sr[W];
+      pt.xi.store(xi), pt.sqrt_reff.store(sr);
+      for (int l = 0; l < W; ++l) slot[ks[l]].xi = xi[l], slot[ks[l]].sqrt_reff = sr[l];
+    }
+  }
+
+  // One live contact's force into its slot (its spring already there), contact_force itself.
+  void scalar_contact(std::uint32_t k, std::uint32_t i, const ParticleArrays& p,
+                      const MembraneState& m, double dt) {
+    Slot& c = slot_[k];
+    const Vec3 x = p.position[i];
+    const double r = p.radius[i];
+    const double sqrt_reff = std::sqrt(r);  // R_eff = R against the membrane
+    const std::uint32_t* v = &tv_[3 * static_cast<std::size_t>(k)];
+    Vec3 nrm;
+    if (c.distance > 0.0) {
+      nrm = (x - c.point) * (1.0 / c.distance);
+    } else {  // centre on the surface: push inwards
+      nrm = normalized(area_vector(m.position[v[0]], m.position[v[1]], m.position[v[2]])) * -1.0;
+    }
+    ContactPoint pt;
+    pt.n = nrm;
+    pt.xi = r - c.distance;
+    pt.sqrt_xi = std::sqrt(pt.xi), pt.sqrt_reff = sqrt_reff;
+    Vec3 v_q;
+    double inv_mc = 0.0;
+    for (int j = 0; j < 3; ++j) {
+      v_q += m.velocity[v[j]] * c.w[j];
+      inv_mc += c.w[j] * c.w[j] * m.inv_mass[v[j]];
+    }
+    pt.v_rel = p.velocity[i] - v_q;
+    const ContactParameters& cp = table_.pair(p.material[i], material_);
+    // The lever arm to the middle of the overlap.
+    [[maybe_unused]] const double l = r - 0.5 * pt.xi;
+    if constexpr (Tangential::kHasHistory) {
+      pt.spin = p.angular_velocity[i] * l;
+      pt.m_eff = 1.0 / (p.inv_mass[i] + inv_mc);
+    }
+    const ContactForce cf =
+        contact_force<Normal, Tangential, PlainArithmetic>(cp, pt, dt, c.spring);
+    c.f = cf.f;
+    c.xi = pt.xi, c.sqrt_reff = sqrt_reff;
+    if constexpr (Tangential::kHasHistory) c.torque = cf.n_x_ft * (-l);
+  }
+
+  // The forces on grain grains_[g], in candidate order (only this grain's thread writes them).
+  void grain_forces(std::uint32_t g, ParticleArrays& p) const {
+    const std::uint32_t i = grains_[g];
+    for (std::uint32_t a = offset_[i]; a < hit_end_[g]; ++a) {
+      const std::uint32_t k = hit_[a];
+      if (!(flags_[k] & kActive)) continue;
+      p.force[i] += slot_[k].f;
+      if constexpr (Tangential::kHasHistory) p.torque[i] += slot_[k].torque;
     }
   }
 
@@ -602,7 +823,11 @@ class MembraneContacts final : public Effect, public ContactReport {
   std::vector<std::uint32_t> near_triangles_;  // rebuild: one grain's triangles near enough
   std::vector<std::uint32_t> tv_;  // per candidate: its triangle's 3 vertices (fixed mesh)
   std::vector<std::uint32_t> candidate_grain_;  // per candidate: its grain
+  std::uint32_t mask_limit_ = kMaskBits;        // grains with more candidates scan their hits
+  std::vector<std::uint64_t> vertex_mask_;      // per candidate, vertex: candidates sharing it
   std::vector<Slot> slot_;                      // per candidate, valid while it is a hit
+  std::vector<LaneBatch> batches_;              // per thread: a chunk's live contacts
+  std::size_t batch_capacity_ = 0;              // entries each batch holds
   std::vector<std::uint8_t> flags_;     // per candidate, each evaluation: 0, kHit or kActive
   std::vector<std::uint32_t> hit_;      // per grain (CSR like the candidates): its hits, in order
   std::vector<std::uint32_t> hit_end_;  // per entry of grains_: where its hits end in hit_

@@ -263,3 +263,106 @@ TEST(MembraneContacts, CandidateRebuild_ListsExactlyTheTrianglesWithinReach_AsTe
   EXPECT_GT(grains_with, 100u);
   EXPECT_GT(listed, 4 * grains_with);
 }
+
+// The local-minimum tests of a grain with at most 64 candidates go through bit masks of its
+// candidates sharing each vertex (set at the rebuild); a grain with more scans its hits. Both
+// ways give the same contacts: on a jittered closed cuboid with 400 grains of mixed radii pressed
+// into it from both sides (face, edge and vertex hits on triangles of every shape), the masks
+// and a scan for every grain give the same bits of every grain's force and torque, every
+// vertex's reaction and the number of live contacts, over steps that move grains and vertices.
+TEST(MembraneContacts, LocalMinimumMasks_GiveTheBitsOfScanningTheHits) {
+  using Contacts = MembraneContacts<HertzBrilliantovNormal, KruggelEmdenTangential>;
+  std::mt19937_64 rng(20261225);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  TriangleMesh mesh = cuboid_mesh({0, 0, 0}, {0.03, 0.016, 0.012}, kL);
+  for (Vec3& v : mesh.vertices) v += Vec3{u(rng), u(rng), u(rng)} * (0.3 * kL);
+  State a;
+  a.membrane = membrane_from_mesh(mesh, kEm, kThickness, kRhoM);
+  const Vec3 lo{0, 0, 0}, hi{0.03, 0.016, 0.012};
+  for (int i = 0; i < 400; ++i) {
+    // A grain centred within 0.8 R of a random face point, on either side of it.
+    const double r = kR * (1.0 + 0.4 * u(rng));
+    Vec3 x{0.015 + 0.015 * u(rng), 0.008 + 0.008 * u(rng), 0.006 + 0.006 * u(rng)};
+    const int axis = i % 3;
+    const double side = (u(rng) < 0.0 ? lo[axis] : hi[axis]) + 0.8 * r * u(rng);
+    (axis == 0 ? x.x : axis == 1 ? x.y : x.z) = side;
+    a.particles.add(x, Vec3{u(rng), u(rng), u(rng)} * 0.01, Vec3{u(rng), u(rng), u(rng)}, r, 2000.0,
+                    0);
+  }
+  for (std::size_t v = 0; v < a.membrane.size(); ++v)
+    a.membrane.velocity[v] = Vec3{u(rng), u(rng), u(rng)} * 0.01;
+  a.dt = 1.0e-6;
+  State b = a;
+  Contacts masks(materials(0.5), 1, 0.2 * kR, ContactTimeStepPolicy{});
+  Contacts scan(materials(0.5), 1, 0.2 * kR, ContactTimeStepPolicy{});
+  scan.set_mask_limit(0);
+  Workspace ws;
+  std::size_t live = 0, edge_or_vertex = 0;
+  for (int step = 0; step < 20; ++step) {
+    for (State* s : {&a, &b}) {
+      std::fill(s->particles.force.begin(), s->particles.force.end(), Vec3{});
+      std::fill(s->particles.torque.begin(), s->particles.torque.end(), Vec3{});
+      std::fill(s->membrane.force.begin(), s->membrane.force.end(), Vec3{});
+    }
+    if (step == 0) masks.on_rebuild(a, ws), scan.on_rebuild(b, ws);
+    masks.add_forces(a, ws);
+    scan.add_forces(b, ws);
+    ASSERT_EQ(masks.active_contacts(), scan.active_contacts()) << step;
+    for (std::size_t i = 0; i < a.particles.size(); ++i) {
+      ASSERT_EQ(bits(a.particles.force[i]), bits(b.particles.force[i])) << step << " grain " << i;
+      ASSERT_EQ(bits(a.particles.torque[i]), bits(b.particles.torque[i])) << step << " grain " << i;
+    }
+    for (std::size_t v = 0; v < a.membrane.size(); ++v)
+      ASSERT_EQ(bits(a.membrane.force[v]), bits(b.membrane.force[v])) << step << " vertex " << v;
+    live += masks.active_contacts();
+    // Live contacts on an edge or vertex of their triangle: the closest point to the grain's
+    // centre has a barycentric weight of exactly 0.
+    const MembraneState& m = a.membrane;
+    std::vector<std::size_t> index_of(a.particles.size());
+    for (std::size_t i = 0; i < a.particles.size(); ++i) index_of[a.particles.id[i]] = i;
+    for (std::size_t c = 0; c < m.contact_point.size(); ++c) {
+      const std::uint32_t t = m.contact_triangle[c];
+      const TrianglePoint q = closest_point_on_triangle(
+          a.particles.position[index_of[m.contact_particle[c]]], m.position[m.triangles[3 * t]],
+          m.position[m.triangles[3 * t + 1]], m.position[m.triangles[3 * t + 2]]);
+      edge_or_vertex += q.w[0] == 0.0 || q.w[1] == 0.0 || q.w[2] == 0.0;
+    }
+    // Move grains and vertices by their velocities (the candidates follow: own rebuilds).
+    for (State* s : {&a, &b}) {
+      for (std::size_t i = 0; i < s->particles.size(); ++i)
+        s->particles.position[i] += s->particles.velocity[i] * (20.0 * s->dt);
+      for (std::size_t v = 0; v < s->membrane.size(); ++v)
+        s->membrane.position[v] += s->membrane.velocity[v] * (20.0 * s->dt);
+    }
+  }
+  // The scene tests what it claims: many live contacts, some of them on edges or vertices.
+  EXPECT_GT(live, 20u * 200u);
+  EXPECT_GT(edge_or_vertex, 0u);
+}
+
+// A grain with more candidates than the masks hold (here ~120: a 12 mm grain on a patch of 1 mm
+// triangles) takes the scan: pressed anywhere on the patch, one contact with the exact Hertz
+// force of its overlap.
+TEST(MembraneContacts, GrainWithMoreCandidatesThanTheMasksHold_FeelsItsHertzForceExactlyOnce) {
+  const double l = 1.0e-3, r = 0.012, xi = 1.0e-4;
+  const MaterialTable mats = materials(0.0);
+  State s;
+  s.membrane = membrane_from_mesh(flat_patch(32, 32, l), kEm, kThickness, kRhoM);
+  fix_vertices_in_box(s.membrane, {-1, -1, -1}, {1, 1, 1});
+  s.particles.add({16 * l, 14 * l, r - xi}, {}, {}, r, 2000.0, 0);
+  s.dt = 1.0e-6;
+  MembraneContacts<HertzBrilliantovNormal, NoTangential> c(mats, 1, 0.2 * r, {});
+  Workspace ws;
+  const double f_hertz = mats.pair(0, 1).hertz_factor * std::sqrt(r) * std::pow(xi, 1.5);
+  std::mt19937_64 gen(12);
+  std::uniform_real_distribution<double> ux(12 * l, 20 * l), uy(10 * l, 18 * l);
+  for (int k = 0; k < 200; ++k) {
+    s.particles.position[0] = {ux(gen), uy(gen), r - xi};
+    s.particles.force[0] = Vec3{};
+    c.on_rebuild(s, ws);
+    c.add_forces(s, ws);
+    ASSERT_GT(c.candidates(0).size(), 64u) << k;
+    ASSERT_EQ(c.active_contacts(), 1u) << k;
+    ASSERT_NEAR(s.particles.force[0].z, f_hertz, 1e-12 * f_hertz) << k;
+  }
+}
