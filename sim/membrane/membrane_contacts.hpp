@@ -468,9 +468,31 @@ class MembraneContacts final : public Effect, public ContactReport {
       for (std::size_t g = c0; g < c1; ++g)
         grain_contacts(static_cast<std::uint32_t>(g), p, m, batch);
       contact_lanes(batch, p, m, dt);
-      for (std::size_t g = c0; g < c1; ++g) {
-        grain_forces(static_cast<std::uint32_t>(g), p);
-        if (total) reactions(g, p, m, *total, *count);
+      batch_sums(batch, p, m, total, count);
+    }
+  }
+
+  // The batch's contacts in its order (grains in order, each grain's live contacts in hit
+  // order): their forces and torques summed on the grains and, with total and count, their
+  // reactions as reactions() gives them (the grains' and the vertices' sums are disjoint, so
+  // each keeps the order of a grain-by-grain pass).
+  void batch_sums(const LaneBatch& batch, ParticleArrays& p, MembraneState& m, Vec3* total,
+                  std::size_t* count) {
+    const Slot* const slot = slot_.data();
+    for (std::size_t e = 0; e < batch.n; ++e) {
+      const std::uint32_t k = batch.k[e], i = batch.i[e];
+      const Slot& c = slot[k];
+      p.force[i] += c.f;
+      if constexpr (Tangential::kHasHistory) p.torque[i] += c.torque;
+      if (!total) continue;
+      for (int j = 0; j < 3; ++j) m.force[tv_[3 * std::size_t{k} + j]] -= c.f * c.w[j];
+      *total -= c.f;
+      ++*count;
+      if constexpr (Tangential::kHasHistory) {
+        next_particle_.push_back(p.id[i]);
+        next_triangle_.push_back(triangle_[k]);
+        next_point_.push_back(c.point);
+        next_spring_.push_back(c.spring);
       }
     }
   }
@@ -791,17 +813,6 @@ class MembraneContacts final : public Effect, public ContactReport {
     c.f = cf.f;
     c.xi = pt.xi, c.sqrt_reff = sqrt_reff;
     if constexpr (Tangential::kHasHistory) c.torque = cf.n_x_ft * (-l);
-  }
-
-  // The forces on grain grains_[g], in candidate order (only this grain's thread writes them).
-  void grain_forces(std::uint32_t g, ParticleArrays& p) const {
-    const std::uint32_t i = grains_[g];
-    for (std::uint32_t a = offset_[i]; a < hit_end_[g]; ++a) {
-      const std::uint32_t k = hit_[a];
-      if (!(flags_[k] & kActive)) continue;
-      p.force[i] += slot_[k].f;
-      if constexpr (Tangential::kHasHistory) p.torque[i] += slot_[k].torque;
-    }
   }
 
   MaterialTable table_;
