@@ -425,6 +425,10 @@ class MembraneContacts final : public Effect, public ContactReport {
     double distance = 0.0, xi = 0.0, sqrt_reff = 0.0;
   };
   static constexpr std::uint8_t kHit = 1, kActive = 2;
+  // A hit's flags also hold its point's place on the triangle, from the pattern of weights that
+  // are exactly zero (bit j: w_j == 0): 0 the face; 1 + j the edge (j, j + 1) (one zero, opposite
+  // vertex j + 2); 4 + j vertex j (two zeros). Three zeros cannot occur (the weights sum to 1).
+  static constexpr std::uint8_t kPlace[8] = {0, 2, 3, 6, 1, 5, 4, 0};
   // A slot as 3-vectors (contact_lanes stores f, torque and spring through them): f, torque,
   // point, spring, w, then distance, xi and sqrt_reff.
   static constexpr int kForce = 0, kTorque = 1, kSpring = 3, kSlotVec3 = 6;
@@ -555,7 +559,10 @@ class MembraneContacts final : public Effect, public ContactReport {
       const int l = __builtin_ctz(near);
       const double distance = std::sqrt(d2[l]);
       if (!(distance < rr[l])) continue;
-      flags[l] = kHit;
+      // Where on its triangle the point lies (the weights that are exactly zero), for the
+      // local-minimum tests.
+      flags[l] = static_cast<std::uint8_t>(
+          kHit | kPlace[(w0[l] == 0.0) | (w1[l] == 0.0) << 1 | (w2[l] == 0.0) << 2] << 2);
       Slot& c = slot_[k + static_cast<std::size_t>(l)];
       c.point = {qx[l], qy[l], qz[l]};
       c.w[0] = w0[l], c.w[1] = w1[l], c.w[2] = w2[l];
@@ -575,16 +582,26 @@ class MembraneContacts final : public Effect, public ContactReport {
     std::uint8_t* const flags = flags_.data();
     std::uint32_t* const hits = hit_.data() + k0;
     std::uint32_t nh = 0;
-    // 1. The hits (candidates closer than the radius, closest_points), in candidate order.
-    for (std::uint32_t k = k0; k < k1; ++k)
-      if (flags[k] & kHit) hits[nh++] = k;
-    hit_end_[g] = k0 + nh;
-    // 2. Local minima only, each once. Coincidence tolerance: far above round-off of the closest
-    // point, far below any distance between two distinct contacts of one grain.
+    // 1. The hits (candidates closer than the radius, closest_points), in candidate order,
+    // without a branch per candidate; and, for the masks, as bits.
     const double tol = 1e-9 * r, tol2 = tol * tol;
     if (k1 - k0 <= mask_limit_) {
-      local_minima_by_masks(k0, nh, tol2);
+      std::uint64_t hit_bits = 0;
+      for (std::uint32_t k = k0; k < k1; ++k) {
+        const std::uint32_t h = flags[k] & kHit;
+        hits[nh] = k, nh += h;
+        hit_bits |= std::uint64_t{h} << (k - k0);
+      }
+      hit_end_[g] = k0 + nh;
+      // 2. Local minima only, each once. Coincidence tolerance: far above round-off of the
+      // closest point, far below any distance between two distinct contacts of one grain.
+      local_minima_by_masks(k0, nh, hit_bits, tol2);
     } else {
+      for (std::uint32_t k = k0; k < k1; ++k) {
+        hits[nh] = k;
+        nh += flags[k] & kHit;
+      }
+      hit_end_[g] = k0 + nh;
       local_minima_by_scan(k0, nh, tol2);
     }
     // 3. The live contacts into the batch; each takes the previous spring of this grain nearest
@@ -656,26 +673,26 @@ class MembraneContacts final : public Effect, public ContactReport {
   // The same tests through the grain's vertex masks (at most kMaskBits candidates): the hits
   // sharing an edge or vertex with a hit, and the live contacts before it, as bits; in a mask
   // the lowest bit is the first of them in hit order, so the result is the scan's.
-  void local_minima_by_masks(std::uint32_t k0, std::uint32_t nh, double tol2) {
+  void local_minima_by_masks(std::uint32_t k0, std::uint32_t nh, std::uint64_t hit_bits,
+                             double tol2) {
     const Slot* const slot = slot_.data();
     std::uint8_t* const flags = flags_.data();
     const std::uint32_t* const hits = hit_.data() + k0;
-    std::uint64_t hit_bits = 0, live_bits = 0;
-    for (std::uint32_t a = 0; a < nh; ++a) hit_bits |= std::uint64_t{1} << (hits[a] - k0);
+    std::uint64_t live_bits = 0;
     for (std::uint32_t a = 0; a < nh; ++a) {
       const std::uint32_t k = hits[a];
       const Slot& c = slot[k];
       const std::uint64_t* vm = &vertex_mask_[3 * static_cast<std::size_t>(k)];
-      const int zeros = (c.w[0] == 0.0) + (c.w[1] == 0.0) + (c.w[2] == 0.0);
+      const int place = flags[k] >> 2;  // kPlace: the face, an edge or a vertex
       bool valid = true;
-      if (zeros == 1) {  // on the edge opposite the vertex of zero weight
-        const int j = c.w[0] == 0.0 ? 1 : (c.w[1] == 0.0 ? 2 : 0);  // edge (j, j+1)
+      if (place >= 1 && place <= 3) {  // on the edge opposite the vertex of zero weight
+        const int j = place - 1;       // edge (j, j+1)
         // The triangle across the edge (one, on a manifold mesh), if it is a hit.
         if (const std::uint64_t across = vm[j] & vm[(j + 1) % 3] & hit_bits; across != 0)
           valid = norm2(slot[k0 + static_cast<std::uint32_t>(__builtin_ctzll(across))].point -
                         c.point) <= tol2;
-      } else if (zeros == 2) {  // on a vertex: every triangle of its fan that is hit must agree
-        const int j = c.w[0] != 0.0 ? 0 : (c.w[1] != 0.0 ? 1 : 2);
+      } else if (place >= 4) {  // on a vertex: every triangle of its fan that is hit must agree
+        const int j = place - 4;
         for (std::uint64_t fan = vm[j] & hit_bits; fan != 0 && valid; fan &= fan - 1)
           valid = norm2(slot[k0 + static_cast<std::uint32_t>(__builtin_ctzll(fan))].point -
                         c.point) <= tol2;
