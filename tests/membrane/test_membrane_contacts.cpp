@@ -64,6 +64,16 @@ struct PatchSetup {
   }
 };
 
+// A closed cuboid from the origin to kCuboidHi, its vertices moved by up to 0.3 kL along each
+// axis: triangles of every orientation and size.
+constexpr Vec3 kCuboidHi{0.03, 0.016, 0.012};
+MembraneState jittered_cuboid(std::mt19937_64& rng) {
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  TriangleMesh mesh = cuboid_mesh({0, 0, 0}, kCuboidHi, kL);
+  for (Vec3& v : mesh.vertices) v += Vec3{u(rng), u(rng), u(rng)} * (0.3 * kL);
+  return membrane_from_mesh(mesh, kEm, kThickness, kRhoM);
+}
+
 double hertz(const MaterialTable& mats, double xi) {
   return mats.pair(0, 1).hertz_factor * std::sqrt(kR) * std::pow(xi, 1.5);
 }
@@ -228,10 +238,8 @@ TEST(MembraneContacts, CandidateRebuild_ListsExactlyTheTrianglesWithinReach_AsTe
   using Contacts = MembraneContacts<HertzBrilliantovNormal, KruggelEmdenTangential>;
   std::mt19937_64 rng(20261224);
   std::uniform_real_distribution<double> u(-1.0, 1.0);
-  TriangleMesh mesh = cuboid_mesh({0, 0, 0}, {0.03, 0.016, 0.012}, kL);
-  for (Vec3& v : mesh.vertices) v += Vec3{u(rng), u(rng), u(rng)} * (0.3 * kL);
   State state;
-  state.membrane = membrane_from_mesh(mesh, kEm, kThickness, kRhoM);
+  state.membrane = jittered_cuboid(rng);
   for (int i = 0; i < 400; ++i) {
     const Vec3 x{0.015 + 0.018 * u(rng), 0.008 + 0.011 * u(rng), 0.006 + 0.009 * u(rng)};
     state.particles.add(x, {}, {}, kR * (1.0 + 0.4 * u(rng)), 2000.0, 0);
@@ -274,11 +282,9 @@ TEST(MembraneContacts, LocalMinimumMasks_GiveTheBitsOfScanningTheHits) {
   using Contacts = MembraneContacts<HertzBrilliantovNormal, KruggelEmdenTangential>;
   std::mt19937_64 rng(20261225);
   std::uniform_real_distribution<double> u(-1.0, 1.0);
-  TriangleMesh mesh = cuboid_mesh({0, 0, 0}, {0.03, 0.016, 0.012}, kL);
-  for (Vec3& v : mesh.vertices) v += Vec3{u(rng), u(rng), u(rng)} * (0.3 * kL);
   State a;
-  a.membrane = membrane_from_mesh(mesh, kEm, kThickness, kRhoM);
-  const Vec3 lo{0, 0, 0}, hi{0.03, 0.016, 0.012};
+  a.membrane = jittered_cuboid(rng);
+  const Vec3 lo{0, 0, 0}, hi = kCuboidHi;
   for (int i = 0; i < 400; ++i) {
     // A grain centred within 0.8 R of a random face point, on either side of it.
     const double r = kR * (1.0 + 0.4 * u(rng));
