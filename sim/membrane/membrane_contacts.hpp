@@ -437,8 +437,9 @@ class MembraneContacts final : public Effect, public ContactReport {
                 offsetof(Slot, spring) == kSpring * sizeof(Vec3) && sizeof(Vec3) == 24);
 
   // One thread's live contacts of a chunk (their candidate and grain), room for a chunk's
-  // candidates and a group of padding (sized at each rebuild: no allocation in a step).
-  struct LaneBatch {
+  // candidates and a group of padding (sized at each rebuild: no allocation in a step). A cache
+  // line each: the threads write their own counts.
+  struct alignas(64) LaneBatch {
     std::vector<std::uint32_t> k, i;
     std::size_t n = 0;
   };
