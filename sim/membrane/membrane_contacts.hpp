@@ -642,10 +642,10 @@ class MembraneContacts final : public Effect, public ContactReport {
       const std::uint32_t k = hits[a];
       const Slot& c = slot[k];
       const std::uint32_t* tk = &tv_[3 * static_cast<std::size_t>(k)];
-      const int zeros = (c.w[0] == 0.0) + (c.w[1] == 0.0) + (c.w[2] == 0.0);
+      const int place = flags[k] >> 2;  // kPlace: the face, an edge or a vertex
       bool valid = true;
-      if (zeros == 1) {  // on the edge opposite the vertex of zero weight
-        const int j = c.w[0] == 0.0 ? 1 : (c.w[1] == 0.0 ? 2 : 0);  // edge (j, j+1)
+      if (place >= 1 && place <= 3) {  // on the edge opposite the vertex of zero weight
+        const int j = place - 1;       // edge (j, j+1)
         const std::uint32_t ea = tk[j], eb = tk[(j + 1) % 3];
         // The triangle across the edge (one, on a manifold mesh), if it is a hit.
         for (std::uint32_t b = 0; b < nh; ++b) {
@@ -655,9 +655,8 @@ class MembraneContacts final : public Effect, public ContactReport {
             break;
           }
         }
-      } else if (zeros == 2) {  // on a vertex: every triangle of its fan that is hit must agree
-        const int j = c.w[0] != 0.0 ? 0 : (c.w[1] != 0.0 ? 1 : 2);
-        const std::uint32_t v = tk[j];
+      } else if (place >= 4) {  // on a vertex: every triangle of its fan that is hit must agree
+        const std::uint32_t v = tk[place - 4];
         for (std::uint32_t b = 0; b < nh && valid; ++b) {
           const std::uint32_t l = hits[b];
           if (l != k && has_vertex(l, v)) valid = norm2(slot[l].point - c.point) <= tol2;
