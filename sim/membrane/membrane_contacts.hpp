@@ -13,12 +13,14 @@
 // contact takes the spring of the grain's previous contact nearest to it (within half the
 // grain radius), so the spring survives as the contact slides from one triangle to the next.
 //
-// Candidates: the triangles within R_i + s_m of grain i, s_m = a quarter of the neighbour skin.
-// The effect rebuilds them itself when the largest grain displacement plus radius growth plus
-// the largest vertex displacement since its last build reaches s_m (the distance from a grain
-// centre to a triangle changes by at most the two displacements), and on every global rebuild.
-// A candidate that is not hit contributes nothing, so the results do not depend on when the
-// candidates were rebuilt, nor on s_m: only what a step costs does.
+// Candidates: the triangles within R_i + s_m of grain i. The effect rebuilds them itself when the
+// largest grain displacement plus radius growth plus the largest vertex displacement since its
+// last build reaches s_m (the distance from a grain centre to a triangle changes by at most the
+// two displacements), and on every global rebuild. A candidate that is not hit contributes
+// nothing, so the results do not depend on when the candidates were rebuilt, nor on s_m: only
+// what a step costs does. So s_m follows the motion: it grows by kSkinStep at a rebuild that comes
+// fewer than kShortInterval evaluations after the last, shrinks by it after more than
+// kLongInterval, and stays within kMinSkinFraction and kMaxSkinFraction of the neighbour skin.
 #include <algorithm>
 #include <cmath>
 #include <cstddef>
@@ -49,28 +51,43 @@ class MembraneContacts final : public Effect, public ContactReport {
                    ContactTimeStepPolicy policy)
       : table_(std::move(table)),
         material_(membrane_material),
+        neighbor_skin_(neighbor_skin),
         skin_(kSkinFraction * neighbor_skin),
         policy_(policy) {}
 
-  // The candidate skin s_m as a fraction of the neighbour skin: the quasi-static stages move
-  // grains and vertices by ~1e-8 m per step, so a small s_m rebuilds rarely (a rebuild costs
-  // about two steps) and halves the candidates a step has to test (paper beam: 67,000 with
-  // s_m = the neighbour skin, for 13,600 live contacts).
-  static constexpr double kSkinFraction = 0.25;
+  // The candidate skin s_m as a fraction of the neighbour skin: the first (kSkinFraction) and the
+  // bounds of the adapted ones; the rebuild intervals (evaluations) it adapts to. The candidates
+  // that are no hits lie about evenly over the gaps up to s_m (paper bend at E_p = 5 MPa, s_m =
+  // a quarter of the neighbour skin: 60,000 candidates, 43,000 hits) and each costs its closest
+  // point every step, while a rebuild costs about two steps: a step costs least near the s_m
+  // whose rebuilds come every ~150 steps (docs/performance.md). The motion is not steady (the
+  // largest vertex displacement jumps within tens of steps of a rebuild, then creeps), so s_m
+  // moves by a factor per rebuild rather than to a rate's estimate.
+  static constexpr double kSkinFraction = 0.05;
+  static constexpr double kMinSkinFraction = 0.01, kMaxSkinFraction = 0.5;
+  static constexpr std::size_t kShortInterval = 100, kLongInterval = 300;
+  static constexpr double kSkinStep = 1.25;
 
   std::string name() const override { return "membrane_contacts"; }
 
-  // The candidate lists follow the motion themselves (stale()), so they ask nothing of the
-  // global rebuild criterion.
+  // The candidate lists follow the motion themselves (motion_since_rebuild), so they ask nothing of
+  // the global rebuild criterion.
   double boundary_travel(const State&) const override { return 0.0; }
 
-  void on_rebuild(State& s, const Workspace&) override { rebuild(s); }
+  void on_rebuild(State& s, const Workspace&) override {
+    adapt_skin();
+    rebuild(s);
+  }
+
+  // The candidate skin s_m now; for tests.
+  double candidate_skin() const { return skin_; }
 
   // The number of candidate rebuilds so far (global and own); for tests.
   std::size_t rebuild_count() const { return rebuilds_; }
 
   void add_forces(State& s, Workspace&) override {
-    if (stale(s)) rebuild(s);
+    ++evaluations_;
+    if (!(motion_since_rebuild(s) < skin_)) adapt_skin(), rebuild(s);
     if (batches_.size() < static_cast<std::size_t>(omp_get_max_threads())) size_batches();
     ParticleArrays& p = s.particles;
     MembraneState& m = s.membrane;
@@ -138,17 +155,29 @@ class MembraneContacts final : public Effect, public ContactReport {
     for (LaneBatch& b : batches_) b.k.resize(batch_capacity_), b.i.resize(batch_capacity_);
   }
 
-  // Whether a triangle that was no candidate may now be within reach of a grain.
-  bool stale(const State& s) const {
-    const MembraneState& m = s.membrane;
+  // How far the distance from any grain to any triangle may have shrunk since the last rebuild:
+  // the largest grain displacement plus radius growth plus the largest vertex displacement. At s_m
+  // a triangle that was no candidate may be within reach of a grain.
+  double motion_since_rebuild(const State& s) const {
     const double grains = max_motion_since(s.particles, grain_reference_, radius_reference_);
-    return !(grains + max_displacement_since(m.position, reference_) < skin_);
+    return grains + max_displacement_since(s.membrane.position, reference_);
+  }
+
+  // s_m for the next candidates, from the evaluations since the last rebuild (a first build, or
+  // a rebuild without an evaluation since the last, keeps it).
+  void adapt_skin() {
+    if (evaluations_ == 0 || rebuilds_ == 0) return;
+    if (evaluations_ < kShortInterval)
+      skin_ = std::min(skin_ * kSkinStep, kMaxSkinFraction * neighbor_skin_);
+    else if (evaluations_ > kLongInterval)
+      skin_ = std::max(skin_ / kSkinStep, kMinSkinFraction * neighbor_skin_);
   }
 
   void rebuild(const State& s) {
     const MembraneState& m = s.membrane;
     const ParticleArrays& p = s.particles;
     ++rebuilds_;
+    evaluations_ = 0;
     if (evaluated_) energy_ = contact_energy(p), evaluated_ = false;
     reference_ = m.position;
     grain_reference_ = p.position;
@@ -834,7 +863,9 @@ class MembraneContacts final : public Effect, public ContactReport {
 
   MaterialTable table_;
   int material_;
-  double skin_;
+  double neighbor_skin_;
+  double skin_;                  // s_m of the current candidates
+  std::size_t evaluations_ = 0;  // force evaluations since the last rebuild
   ContactTimeStepPolicy policy_;
   // Derived data, rebuilt from the state (never checkpointed).
   std::vector<Vec3> reference_;        // vertex positions at the last rebuild

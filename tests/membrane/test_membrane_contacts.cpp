@@ -74,6 +74,54 @@ MembraneState jittered_cuboid(std::mt19937_64& rng) {
   return membrane_from_mesh(mesh, kEm, kThickness, kRhoM);
 }
 
+// The jittered cuboid with 400 grains of mixed radii centred within 0.8 R of random face points
+// on either side (face, edge and vertex hits on triangles of every shape); grains and vertices
+// move at random velocities of up to speed (m/s) along each axis.
+State pressed_cuboid(std::uint64_t seed, double speed) {
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  State a;
+  a.membrane = jittered_cuboid(rng);
+  const Vec3 lo{0, 0, 0}, hi = kCuboidHi;
+  for (int i = 0; i < 400; ++i) {
+    const double r = kR * (1.0 + 0.4 * u(rng));
+    Vec3 x{0.015 + 0.015 * u(rng), 0.008 + 0.008 * u(rng), 0.006 + 0.006 * u(rng)};
+    const int axis = i % 3;
+    const double side = (u(rng) < 0.0 ? lo[axis] : hi[axis]) + 0.8 * r * u(rng);
+    (axis == 0 ? x.x : axis == 1 ? x.y : x.z) = side;
+    a.particles.add(x, Vec3{u(rng), u(rng), u(rng)} * speed, Vec3{u(rng), u(rng), u(rng)}, r,
+                    2000.0, 0);
+  }
+  for (std::size_t v = 0; v < a.membrane.size(); ++v)
+    a.membrane.velocity[v] = Vec3{u(rng), u(rng), u(rng)} * speed;
+  a.dt = 1.0e-6;
+  return a;
+}
+
+void clear_forces(State& s) {
+  std::fill(s.particles.force.begin(), s.particles.force.end(), Vec3{});
+  std::fill(s.particles.torque.begin(), s.particles.torque.end(), Vec3{});
+  std::fill(s.membrane.force.begin(), s.membrane.force.end(), Vec3{});
+}
+
+// Grains and vertices moved by their velocities over 20 dt (the candidates follow: own rebuilds).
+void advance(State& s) {
+  for (std::size_t i = 0; i < s.particles.size(); ++i)
+    s.particles.position[i] += s.particles.velocity[i] * (20.0 * s.dt);
+  for (std::size_t v = 0; v < s.membrane.size(); ++v)
+    s.membrane.position[v] += s.membrane.velocity[v] * (20.0 * s.dt);
+}
+
+// The same bits of every grain's force and torque and every vertex's reaction.
+void expect_same_forces(const State& a, const State& b, int step) {
+  for (std::size_t i = 0; i < a.particles.size(); ++i) {
+    ASSERT_EQ(bits(a.particles.force[i]), bits(b.particles.force[i])) << step << " grain " << i;
+    ASSERT_EQ(bits(a.particles.torque[i]), bits(b.particles.torque[i])) << step << " grain " << i;
+  }
+  for (std::size_t v = 0; v < a.membrane.size(); ++v)
+    ASSERT_EQ(bits(a.membrane.force[v]), bits(b.membrane.force[v])) << step << " vertex " << v;
+}
+
 double hertz(const MaterialTable& mats, double xi) {
   return mats.pair(0, 1).hertz_factor * std::sqrt(kR) * std::pow(xi, 1.5);
 }
@@ -192,11 +240,11 @@ TEST(MembraneContacts, SlidingAcrossTriangles_KeepsForceAndSpringHistoryContinuo
   slide(6.5 * row, "through odd-row vertices");
 }
 
-// The effect rebuilds its candidate triangles itself (skin s_m = a quarter of the neighbour
-// skin) when grain plus vertex motion reaches s_m. A grain that approaches the patch from beyond
-// R + s_m and slides across many triangles, evaluated without any global rebuild, gets the same
-// bits of force, torque and vertex reactions as one whose candidates are rebuilt at every
-// evaluation; and the own criterion fired, but not at every evaluation.
+// The effect rebuilds its candidate triangles itself when grain plus vertex motion reaches its
+// skin s_m, which follows the motion. A grain that approaches the patch from beyond R + s_m and
+// slides across many triangles, evaluated without any global rebuild, gets the same bits of
+// force, torque and vertex reactions as one whose candidates are rebuilt at every evaluation;
+// the own criterion fired, but not at every evaluation; and s_m grew to its bound.
 TEST(MembraneContacts, OwnCandidateRebuilds_GiveTheBitsOfRebuildingEveryStep) {
   using Contacts = MembraneContacts<HertzBrilliantovNormal, KruggelEmdenTangential>;
   PatchSetup own(0.5, true), every(0.5, true);
@@ -223,10 +271,12 @@ TEST(MembraneContacts, OwnCandidateRebuilds_GiveTheBitsOfRebuildingEveryStep) {
     touching += own.live() > 0;
   }
   EXPECT_GT(touching, n / 8);  // pressed into the patch over the last fifth of the path
-  const std::size_t rebuilds = dynamic_cast<const Contacts&>(*own.contacts).rebuild_count();
-  // Motion per evaluation 2.7e-5 m against s_m = 1.2e-4 m: one own rebuild per ~4-5 steps.
-  EXPECT_GT(rebuilds, static_cast<std::size_t>(n / 10));
-  EXPECT_LT(rebuilds, static_cast<std::size_t>(n / 2));
+  const Contacts& c = dynamic_cast<const Contacts&>(*own.contacts);
+  // Motion per evaluation 2.7e-5 m: every rebuild comes within kShortInterval evaluations, so s_m
+  // grows to its bound of half the neighbour skin, 2.35e-4 m: then one own rebuild per ~9 steps.
+  EXPECT_EQ(c.candidate_skin(), Contacts::kMaxSkinFraction * 0.2 * kR);
+  EXPECT_GT(c.rebuild_count(), static_cast<std::size_t>(n / 20));
+  EXPECT_LT(c.rebuild_count(), static_cast<std::size_t>(n / 5));
 }
 
 // The candidate rebuild (a grid of triangles, each in the cells its bounding box covers, searched
@@ -250,7 +300,8 @@ TEST(MembraneContacts, CandidateRebuild_ListsExactlyTheTrianglesWithinReach_AsTe
   Workspace ws;
   contacts.on_rebuild(state, ws);
   const MembraneState& m = state.membrane;
-  const double s_m = Contacts::kSkinFraction * neighbor_skin;
+  const double s_m = contacts.candidate_skin();
+  EXPECT_EQ(s_m, Contacts::kSkinFraction * neighbor_skin);  // the first build's
   std::size_t listed = 0, grains_with = 0;
   for (std::size_t i = 0; i < state.particles.size(); ++i) {
     const Vec3& x = state.particles.position[i];
@@ -280,24 +331,7 @@ TEST(MembraneContacts, CandidateRebuild_ListsExactlyTheTrianglesWithinReach_AsTe
 // vertex's reaction and the number of live contacts, over steps that move grains and vertices.
 TEST(MembraneContacts, LocalMinimumMasks_GiveTheBitsOfScanningTheHits) {
   using Contacts = MembraneContacts<HertzBrilliantovNormal, KruggelEmdenTangential>;
-  std::mt19937_64 rng(20261225);
-  std::uniform_real_distribution<double> u(-1.0, 1.0);
-  State a;
-  a.membrane = jittered_cuboid(rng);
-  const Vec3 lo{0, 0, 0}, hi = kCuboidHi;
-  for (int i = 0; i < 400; ++i) {
-    // A grain centred within 0.8 R of a random face point, on either side of it.
-    const double r = kR * (1.0 + 0.4 * u(rng));
-    Vec3 x{0.015 + 0.015 * u(rng), 0.008 + 0.008 * u(rng), 0.006 + 0.006 * u(rng)};
-    const int axis = i % 3;
-    const double side = (u(rng) < 0.0 ? lo[axis] : hi[axis]) + 0.8 * r * u(rng);
-    (axis == 0 ? x.x : axis == 1 ? x.y : x.z) = side;
-    a.particles.add(x, Vec3{u(rng), u(rng), u(rng)} * 0.01, Vec3{u(rng), u(rng), u(rng)}, r, 2000.0,
-                    0);
-  }
-  for (std::size_t v = 0; v < a.membrane.size(); ++v)
-    a.membrane.velocity[v] = Vec3{u(rng), u(rng), u(rng)} * 0.01;
-  a.dt = 1.0e-6;
+  State a = pressed_cuboid(20261225, 0.01);
   State b = a;
   Contacts masks(materials(0.5), 1, 0.2 * kR, ContactTimeStepPolicy{});
   Contacts scan(materials(0.5), 1, 0.2 * kR, ContactTimeStepPolicy{});
@@ -305,21 +339,12 @@ TEST(MembraneContacts, LocalMinimumMasks_GiveTheBitsOfScanningTheHits) {
   Workspace ws;
   std::size_t live = 0, edge_or_vertex = 0;
   for (int step = 0; step < 20; ++step) {
-    for (State* s : {&a, &b}) {
-      std::fill(s->particles.force.begin(), s->particles.force.end(), Vec3{});
-      std::fill(s->particles.torque.begin(), s->particles.torque.end(), Vec3{});
-      std::fill(s->membrane.force.begin(), s->membrane.force.end(), Vec3{});
-    }
+    clear_forces(a), clear_forces(b);
     if (step == 0) masks.on_rebuild(a, ws), scan.on_rebuild(b, ws);
     masks.add_forces(a, ws);
     scan.add_forces(b, ws);
     ASSERT_EQ(masks.active_contacts(), scan.active_contacts()) << step;
-    for (std::size_t i = 0; i < a.particles.size(); ++i) {
-      ASSERT_EQ(bits(a.particles.force[i]), bits(b.particles.force[i])) << step << " grain " << i;
-      ASSERT_EQ(bits(a.particles.torque[i]), bits(b.particles.torque[i])) << step << " grain " << i;
-    }
-    for (std::size_t v = 0; v < a.membrane.size(); ++v)
-      ASSERT_EQ(bits(a.membrane.force[v]), bits(b.membrane.force[v])) << step << " vertex " << v;
+    expect_same_forces(a, b, step);
     live += masks.active_contacts();
     // Live contacts on an edge or vertex of their triangle: the closest point to the grain's
     // centre has a barycentric weight of exactly 0.
@@ -333,24 +358,62 @@ TEST(MembraneContacts, LocalMinimumMasks_GiveTheBitsOfScanningTheHits) {
           m.position[m.triangles[3 * t + 1]], m.position[m.triangles[3 * t + 2]]);
       edge_or_vertex += q.w[0] == 0.0 || q.w[1] == 0.0 || q.w[2] == 0.0;
     }
-    // Move grains and vertices by their velocities (the candidates follow: own rebuilds).
-    for (State* s : {&a, &b}) {
-      for (std::size_t i = 0; i < s->particles.size(); ++i)
-        s->particles.position[i] += s->particles.velocity[i] * (20.0 * s->dt);
-      for (std::size_t v = 0; v < s->membrane.size(); ++v)
-        s->membrane.position[v] += s->membrane.velocity[v] * (20.0 * s->dt);
-    }
+    advance(a), advance(b);
   }
   // The scene tests what it claims: many live contacts, some of them on edges or vertices.
   EXPECT_GT(live, 20u * 200u);
   EXPECT_GT(edge_or_vertex, 0u);
 }
 
-// A grain with more candidates than the masks hold (here ~120: a 12 mm grain on a patch of 1 mm
+// The candidate skin s_m follows the motion and the forces do not: on the pressed jittered
+// cuboid, grains and vertices creeping at up to 5e-4 m/s along each axis rebuild their candidates
+// more than 300 evaluations apart, and s_m shrinks by kSkinStep at each of those rebuilds; sped
+// up 200 times they rebuild within 100 evaluations, and s_m grows by kSkinStep per rebuild to its
+// bound, half the neighbour skin. All along, the forces, torques and reactions have the bits of
+// rebuilding the candidates at every evaluation.
+TEST(MembraneContacts, CandidateSkin_FollowsTheMotion_WithTheBitsOfRebuildingEveryStep) {
+  using Contacts = MembraneContacts<HertzBrilliantovNormal, KruggelEmdenTangential>;
+  State a = pressed_cuboid(20261227, 5e-4);
+  State b = a;
+  const double neighbor_skin = 0.2 * kR;
+  Contacts own(materials(0.5), 1, neighbor_skin, ContactTimeStepPolicy{});
+  Contacts every(materials(0.5), 1, neighbor_skin, ContactTimeStepPolicy{});
+  Workspace ws;
+  std::size_t live = 0;
+  const int slow = 1500, fast = 200;
+  for (int step = 0; step < slow + fast; ++step) {
+    if (step == slow) {
+      // The slow phase's own rebuilds (after the first build) all came after long intervals:
+      // the motion of an evaluation is at most 20 dt 2 sqrt(3) 5e-4 m/s = 3.5e-8 m, so s_m took
+      // at least 540 of them.
+      const std::size_t shrinks = own.rebuild_count() - 1;
+      EXPECT_GE(shrinks, 2u);
+      EXPECT_DOUBLE_EQ(own.candidate_skin(), Contacts::kSkinFraction * neighbor_skin /
+                                                 std::pow(Contacts::kSkinStep, shrinks));
+      for (State* s : {&a, &b}) {
+        for (Vec3& v : s->particles.velocity) v = v * 200.0;
+        for (Vec3& v : s->membrane.velocity) v = v * 200.0;
+      }
+    }
+    clear_forces(a), clear_forces(b);
+    own.add_forces(a, ws);
+    every.on_rebuild(b, ws);
+    every.add_forces(b, ws);
+    ASSERT_EQ(own.active_contacts(), every.active_contacts()) << step;
+    expect_same_forces(a, b, step);
+    live += own.active_contacts();
+    advance(a), advance(b);
+  }
+  EXPECT_EQ(own.candidate_skin(), Contacts::kMaxSkinFraction * neighbor_skin);
+  // The scene tests what it claims: live contacts throughout.
+  EXPECT_GT(live, static_cast<std::size_t>(slow + fast) * 100u);
+}
+
+// A grain with more candidates than the masks hold (here 90-320: a 12 mm grain on a patch of 1 mm
 // triangles) takes the scan: pressed anywhere on the patch, one contact with the exact Hertz
 // force of its overlap.
 TEST(MembraneContacts, GrainWithMoreCandidatesThanTheMasksHold_FeelsItsHertzForceExactlyOnce) {
-  const double l = 1.0e-3, r = 0.012, xi = 1.0e-4;
+  const double l = 1.0e-3, r = 0.012, xi = 3.0e-4;
   const MaterialTable mats = materials(0.0);
   State s;
   s.membrane = membrane_from_mesh(flat_patch(32, 32, l), kEm, kThickness, kRhoM);
