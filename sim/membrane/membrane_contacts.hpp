@@ -38,6 +38,7 @@
 #include "sim/contact/materials.hpp"
 #include "sim/contact/particle_contacts.hpp"
 #include "sim/contact/time_scales.hpp"
+#include "sim/core/aligned.hpp"
 #include "sim/engine/effect.hpp"
 #include "sim/membrane/membrane_geometry.hpp"
 #include "sim/neighbors/neighbor_list.hpp"
@@ -89,6 +90,7 @@ class MembraneContacts final : public Effect, public ContactReport {
     ++evaluations_;
     if (!(motion_since_rebuild(s) < skin_)) adapt_skin(), rebuild(s);
     if (batches_.size() < static_cast<std::size_t>(omp_get_max_threads())) size_batches();
+    for (LaneBatch& b : batches_) b.n = 0;
     ParticleArrays& p = s.particles;
     MembraneState& m = s.membrane;
     const double dt = s.dt;
@@ -105,8 +107,9 @@ class MembraneContacts final : public Effect, public ContactReport {
     // the grain itself, in candidate order; and, in grain order, the reactions on the vertices
     // and the compaction of the spring history over the live contacts. The new history goes to
     // buffers that are swapped with the state's (no allocation once their capacity suffices). On
-    // one thread each grain's reactions follow its contacts at once (its slots still in cache); on
-    // several they follow in a serial pass in the same order: the same bits.
+    // one thread each chunk's reactions follow its contacts at once (still in cache); on several
+    // they follow in a serial pass over the threads' contacts in thread order, which is grain
+    // order: the same bits.
     std::vector<std::uint32_t>& h_particle = next_particle_;
     std::vector<std::uint32_t>& h_triangle = next_triangle_;
     std::vector<Vec3>& h_point = next_point_;
@@ -118,7 +121,7 @@ class MembraneContacts final : public Effect, public ContactReport {
       contacts_of(0, grains_.size(), p, m, dt, &total, &count);
     } else {
       // Each thread takes a contiguous run of grains with about its share of the candidates,
-      // and computes their closest points and contacts itself: a grain's slots never move
+      // and computes their closest points and contacts itself: a grain's contacts never move
       // between cores (on the AMD VM a cache line took up to ~210 ns to move).
 #pragma omp parallel
       {
@@ -135,7 +138,7 @@ class MembraneContacts final : public Effect, public ContactReport {
         const std::size_t g0 = first_grain(kc * t / nt), g1 = first_grain(kc * (t + 1) / nt);
         if (g0 < g1) contacts_of(g0, g1, p, m, dt, nullptr, nullptr);
       }
-      for (std::size_t g = 0; g < grains_.size(); ++g) reactions(g, p, m, total, count);
+      for (const LaneBatch& b : batches_) reactions(b, p, m, total, count);
     }
     if constexpr (Tangential::kHasHistory) {
       m.contact_particle.swap(h_particle);
@@ -149,10 +152,11 @@ class MembraneContacts final : public Effect, public ContactReport {
   }
 
  private:
-  // One batch per thread of the team, each with batch_capacity_ entries.
+  // One batch per thread of the team, with room for a chunk's closest points (its contacts grow
+  // in contacts_of).
   void size_batches() {
     batches_.resize(std::max<std::size_t>(batches_.size(), omp_get_max_threads()));
-    for (LaneBatch& b : batches_) b.k.resize(batch_capacity_), b.i.resize(batch_capacity_);
+    for (LaneBatch& b : batches_) b.geo.resize(batch_capacity_);
   }
 
   // How far the distance from any grain to any triangle may have shrunk since the last rebuild:
@@ -324,12 +328,11 @@ class MembraneContacts final : public Effect, public ContactReport {
           vertex_mask_[3 * std::size_t{k} + j] = bits;
         }
     }
-    slot_.assign(triangle_.size(), Slot{});
     flags_.assign(triangle_.size(), 0);
     hit_.assign(triangle_.size(), 0);
     hit_end_.assign(grains_.size(), 0);
-    // Each thread's batch: a chunk's live contacts are at most its candidates, and a chunk is
-    // any kChunk consecutive grains of grains_ (a thread's chunks start at its first grain).
+    // Each thread's closest points of a chunk: a chunk is any kChunk consecutive grains of
+    // grains_ (a thread's chunks start at its first grain).
     batch_capacity_ = 0;
     for (std::size_t g = 0; g < grains_.size(); ++g) {
       const std::size_t e = std::min(grains_.size(), g + kChunk);
@@ -381,10 +384,9 @@ class MembraneContacts final : public Effect, public ContactReport {
 
   std::size_t allocated_bytes(const State& s) const override {
     const MembraneState& m = s.membrane;
-    return offset_.capacity() * 4 + triangle_.capacity() * 4 + slot_.capacity() * sizeof(Slot) +
-           flags_.capacity() + grains_.capacity() * 4 +
-           (tv_.capacity() + candidate_grain_.capacity()) * 4 + vertex_mask_.capacity() * 8 +
-           (hit_.capacity() + hit_end_.capacity()) * 4 +
+    return offset_.capacity() * 4 + triangle_.capacity() * 4 + flags_.capacity() +
+           grains_.capacity() * 4 + (tv_.capacity() + candidate_grain_.capacity()) * 4 +
+           vertex_mask_.capacity() * 8 + (hit_.capacity() + hit_end_.capacity()) * 4 +
            (reference_.capacity() + grain_reference_.capacity()) * sizeof(Vec3) +
            radius_reference_.capacity() * sizeof(double) + history_begin_.capacity() * 4 +
            (next_particle_.capacity() + next_triangle_.capacity()) * 4 +
@@ -399,7 +401,9 @@ class MembraneContacts final : public Effect, public ContactReport {
 
   std::size_t batch_bytes() const {
     std::size_t b = batches_.capacity() * sizeof(LaneBatch);
-    for (const LaneBatch& l : batches_) b += (l.k.capacity() + l.i.capacity()) * 4;
+    for (const LaneBatch& l : batches_)
+      b += (l.k.capacity() + l.i.capacity()) * 4 + l.live.capacity() * sizeof(Slot) +
+           l.geo.capacity() * sizeof(Geo);
     return b;
   }
 
@@ -408,16 +412,13 @@ class MembraneContacts final : public Effect, public ContactReport {
     return count_;
   }
 
-  // Sum of the elastic energies of the live contacts in the slots, in grain and hit order.
+  // Sum of the elastic energies of the live contacts, in grain and hit order.
   double contact_energy(const ParticleArrays& p) const {
     double e = 0.0;
-    for (std::size_t g = 0; g < grains_.size(); ++g) {
-      const std::uint32_t i = grains_[g];
-      for (std::uint32_t a = offset_[i]; a < hit_end_[g]; ++a)
-        if (const std::uint32_t k = hit_[a]; flags_[k] & kActive)
-          e += Normal::elastic_energy(table_.pair(p.material[i], material_), slot_[k].sqrt_reff,
-                                      slot_[k].xi);
-    }
+    for (const LaneBatch& b : batches_)
+      for (std::size_t a = 0; a < b.n; ++a)
+        e += Normal::elastic_energy(table_.pair(p.material[b.i[a]], material_), b.live[a].sqrt_reff,
+                                    b.live[a].xi);
     return e;
   }
 
@@ -436,18 +437,14 @@ class MembraneContacts final : public Effect, public ContactReport {
   double love_weber_trace(const State& s) const override {
     const ParticleArrays& p = s.particles;
     double t = 0.0;
-    if (offset_.size() != p.size() + 1 || hit_end_.size() != grains_.size()) return 0.0;
-    for (std::size_t g = 0; g < grains_.size(); ++g) {
-      const std::uint32_t i = grains_[g];
-      for (std::uint32_t a = offset_[i]; a < hit_end_[g]; ++a)
-        if (const std::uint32_t k = hit_[a]; flags_[k] & kActive)
-          t += dot(slot_[k].f, slot_[k].point - p.position[i]);
-    }
+    for (const LaneBatch& b : batches_)
+      for (std::size_t a = 0; a < b.n; ++a)
+        t += dot(b.live[a].f, b.live[a].point - p.position[b.i[a]]);
     return t;
   }
 
  private:
-  // A candidate's closest point (written when it is hit) and force (when it is live).
+  // A live contact: its closest point, force, torque and spring.
   struct Slot {
     Vec3 f, torque, point, spring;
     double w[3] = {0.0, 0.0, 0.0};
@@ -465,11 +462,21 @@ class MembraneContacts final : public Effect, public ContactReport {
                 offsetof(Slot, torque) == kTorque * sizeof(Vec3) &&
                 offsetof(Slot, spring) == kSpring * sizeof(Vec3) && sizeof(Vec3) == 24);
 
-  // One thread's live contacts of a chunk (their candidate and grain), room for a chunk's
-  // candidates and a group of padding (sized at each rebuild: no allocation in a step). A cache
-  // line each: the threads write their own counts.
+  // A hit's closest point (a cache line).
+  struct alignas(64) Geo {
+    Vec3 point;
+    double w[3];
+    double distance;
+  };
+
+  // One thread's live contacts of the evaluation (their candidate k, grain i and slot), in grain
+  // and hit order, with a group of padding; and the closest points of its chunk's candidates
+  // (sized at each rebuild: no allocation in a step). A cache line each: the threads write their
+  // own counts.
   struct alignas(64) LaneBatch {
     std::vector<std::uint32_t> k, i;
+    std::vector<Slot> live;
+    std::vector<Geo, AlignedAllocator<Geo>> geo;  // per candidate of the chunk, valid for hits
     std::size_t n = 0;
   };
 
@@ -493,29 +500,35 @@ class MembraneContacts final : public Effect, public ContactReport {
   static constexpr std::size_t kChunk = 32;
   void contacts_of(std::size_t g0, std::size_t g1, ParticleArrays& p, MembraneState& m, double dt,
                    Vec3* total, std::size_t* count) {
+    if (g0 >= g1) return;
     LaneBatch& batch = batches_[static_cast<std::size_t>(omp_get_thread_num())];
+    // Room for a contact per candidate of the grains and a group of padding (allocated only while
+    // the thread's share of the candidates grows).
+    if (const std::size_t need = offset_[grains_[g1 - 1] + 1] - offset_[grains_[g0]] + kLanes;
+        batch.live.size() < need)
+      batch.k.resize(need), batch.i.resize(need), batch.live.resize(need);
     for (std::size_t c0 = g0; c0 < g1; c0 += kChunk) {
       const std::size_t c1 = std::min(g1, c0 + kChunk);
       const std::size_t k0 = offset_[grains_[c0]], k1 = offset_[grains_[c1 - 1] + 1];
-      for (std::size_t k = k0; k < k1; k += kLanes) closest_points(k, k1, p, m);
-      batch.n = 0;
+      Geo* const geo = batch.geo.data();
+      for (std::size_t k = k0; k < k1; k += kLanes) closest_points(k, k1, p, m, geo + (k - k0));
+      const std::size_t first = batch.n;
       for (std::size_t g = c0; g < c1; ++g)
-        grain_contacts(static_cast<std::uint32_t>(g), p, m, batch);
-      contact_lanes(batch, p, m, dt);
-      batch_sums(batch, p, m, total, count);
+        grain_contacts(static_cast<std::uint32_t>(g), p, m, batch, static_cast<std::uint32_t>(k0));
+      contact_lanes(batch, first, p, m, dt);
+      batch_sums(batch, first, p, m, total, count);
     }
   }
 
-  // The batch's contacts in its order (grains in order, each grain's live contacts in hit
-  // order): their forces and torques summed on the grains and, with total and count, their
+  // The batch's contacts from first on in its order (grains in order, each grain's live contacts
+  // in hit order): their forces and torques summed on the grains and, with total and count, their
   // reactions as reactions() gives them (the grains' and the vertices' sums are disjoint, so
   // each keeps the order of a grain-by-grain pass).
-  void batch_sums(const LaneBatch& batch, ParticleArrays& p, MembraneState& m, Vec3* total,
-                  std::size_t* count) {
-    const Slot* const slot = slot_.data();
-    for (std::size_t e = 0; e < batch.n; ++e) {
+  void batch_sums(const LaneBatch& batch, std::size_t first, ParticleArrays& p, MembraneState& m,
+                  Vec3* total, std::size_t* count) {
+    for (std::size_t e = first; e < batch.n; ++e) {
       const std::uint32_t k = batch.k[e], i = batch.i[e];
-      const Slot& c = slot[k];
+      const Slot& c = batch.live[e];
       p.force[i] += c.f;
       if constexpr (Tangential::kHasHistory) p.torque[i] += c.torque;
       if (!total) continue;
@@ -531,16 +544,14 @@ class MembraneContacts final : public Effect, public ContactReport {
     }
   }
 
-  // The live contacts of grain grains_[g]: their reactions on the triangles' vertices (minus
-  // the force times each barycentric weight), their sum and count, and their springs appended to
-  // the new history.
-  void reactions(std::size_t g, const ParticleArrays& p, MembraneState& m, Vec3& total,
+  // The live contacts of one thread: their reactions on the triangles' vertices (minus the force
+  // times each barycentric weight), their sum and count, and their springs appended to the new
+  // history.
+  void reactions(const LaneBatch& b, const ParticleArrays& p, MembraneState& m, Vec3& total,
                  std::size_t& count) {
-    const std::uint32_t i = grains_[g];
-    for (std::uint32_t a = offset_[i]; a < hit_end_[g]; ++a) {
-      const std::uint32_t k = hit_[a];
-      if (!(flags_[k] & kActive)) continue;
-      const Slot& c = slot_[k];
+    for (std::size_t e = 0; e < b.n; ++e) {
+      const std::uint32_t k = b.k[e], i = b.i[e];
+      const Slot& c = b.live[e];
       for (int j = 0; j < 3; ++j) m.force[tv_[3 * std::size_t{k} + j]] -= c.f * c.w[j];
       total -= c.f;
       ++count;
@@ -555,10 +566,10 @@ class MembraneContacts final : public Effect, public ContactReport {
 
   // Candidates k .. min(k + kLanes, end) - 1 (any grains; a short group repeats its last
   // candidate in the unused lanes): the closest point of each to its grain's centre; a hit (closer
-  // than the grain's radius) gets kHit and its point, weights and distance in its slot, any other
+  // than the grain's radius) gets kHit and its point, weights and distance in geo[0 ..), any other
   // candidate flag 0.
   void closest_points(std::size_t k, std::size_t end, const ParticleArrays& p,
-                      const MembraneState& m) {
+                      const MembraneState& m, Geo* geo) {
     constexpr int W = kLanes;
     const int valid = static_cast<int>(std::min<std::size_t>(W, end - k));
     alignas(64) std::uint32_t ia[W], ib[W], ic[W], ig[W];
@@ -593,7 +604,7 @@ class MembraneContacts final : public Effect, public ContactReport {
       // local-minimum tests.
       flags[l] = static_cast<std::uint8_t>(
           kHit | kPlace[(w0[l] == 0.0) | (w1[l] == 0.0) << 1 | (w2[l] == 0.0) << 2] << 2);
-      Slot& c = slot_[k + static_cast<std::size_t>(l)];
+      Geo& c = geo[l];
       c.point = {qx[l], qy[l], qz[l]};
       c.w[0] = w0[l], c.w[1] = w1[l], c.w[2] = w2[l];
       c.distance = distance;
@@ -604,11 +615,11 @@ class MembraneContacts final : public Effect, public ContactReport {
   // candidate order, hit_end_[g] marks their end; the live contacts among them get kActive, the
   // spring they continue in their slot, and their place in the batch (in hit order).
   void grain_contacts(std::uint32_t g, const ParticleArrays& p, const MembraneState& m,
-                      LaneBatch& batch) {
+                      LaneBatch& batch, std::uint32_t kc) {
     const std::uint32_t i = grains_[g];
     const double r = p.radius[i];
     const std::uint32_t k0 = offset_[i], k1 = offset_[i + 1];
-    Slot* const slot = slot_.data();
+    const Geo* const geo = batch.geo.data();
     std::uint8_t* const flags = flags_.data();
     std::uint32_t* const hits = hit_.data() + k0;
     std::uint32_t nh = 0;
@@ -625,22 +636,26 @@ class MembraneContacts final : public Effect, public ContactReport {
       hit_end_[g] = k0 + nh;
       // 2. Local minima only, each once. Coincidence tolerance: far above round-off of the
       // closest point, far below any distance between two distinct contacts of one grain.
-      local_minima_by_masks(k0, nh, hit_bits, tol2);
+      local_minima_by_masks(k0, nh, hit_bits, tol2, geo, kc);
     } else {
       for (std::uint32_t k = k0; k < k1; ++k) {
         hits[nh] = k;
         nh += flags[k] & kHit;
       }
       hit_end_[g] = k0 + nh;
-      local_minima_by_scan(k0, nh, tol2);
+      local_minima_by_scan(k0, nh, tol2, geo, kc);
     }
-    // 3. The live contacts into the batch; each takes the previous spring of this grain nearest
-    // to its point, if close enough (a spring is taken once).
+    // 3. The live contacts into the batch, with their closest points; each takes the previous
+    // spring of this grain nearest to its point, if close enough (a spring is taken once).
     [[maybe_unused]] std::uint64_t used = 0;  // previous springs already taken (bit per entry)
     for (std::uint32_t a = 0; a < nh; ++a) {
       const std::uint32_t k = hits[a];
       if (!(flags[k] & kActive)) continue;
-      [[maybe_unused]] Slot& c = slot[k];
+      const Geo& q = geo[k - kc];
+      Slot& c = batch.live[batch.n];
+      c.point = q.point;
+      c.w[0] = q.w[0], c.w[1] = q.w[1], c.w[2] = q.w[2];
+      c.distance = q.distance;
       if constexpr (Tangential::kHasHistory) {
         const std::uint32_t h0 = history_begin_[i], h1 = history_begin_[i + 1];
         double best = 0.25 * r * r;
@@ -661,15 +676,17 @@ class MembraneContacts final : public Effect, public ContactReport {
     }
   }
 
-  // Step 2 of grain_contacts for a grain whose hits are hit_[k0 .. k0 + nh): each hit's test
-  // against the other hits, by scanning them (any number of candidates).
-  void local_minima_by_scan(std::uint32_t k0, std::uint32_t nh, double tol2) {
-    const Slot* const slot = slot_.data();
+  // Step 2 of grain_contacts for a grain whose hits are hit_[k0 .. k0 + nh), their closest
+  // points in geo (candidate kc first): each hit's test against the other hits, by scanning them
+  // (any number of candidates).
+  void local_minima_by_scan(std::uint32_t k0, std::uint32_t nh, double tol2, const Geo* geo,
+                            std::uint32_t kc) {
+    auto point = [&](std::uint32_t l) -> const Vec3& { return geo[l - kc].point; };
     std::uint8_t* const flags = flags_.data();
     const std::uint32_t* const hits = hit_.data() + k0;
     for (std::uint32_t a = 0; a < nh; ++a) {
       const std::uint32_t k = hits[a];
-      const Slot& c = slot[k];
+      const Geo& c = geo[k - kc];
       const std::uint32_t* tk = &tv_[3 * static_cast<std::size_t>(k)];
       const int place = flags[k] >> 2;  // kPlace: the face, an edge or a vertex
       bool valid = true;
@@ -680,7 +697,7 @@ class MembraneContacts final : public Effect, public ContactReport {
         for (std::uint32_t b = 0; b < nh; ++b) {
           const std::uint32_t l = hits[b];
           if (l != k && has_vertex(l, ea) && has_vertex(l, eb)) {
-            valid = norm2(slot[l].point - c.point) <= tol2;
+            valid = norm2(point(l) - c.point) <= tol2;
             break;
           }
         }
@@ -688,12 +705,12 @@ class MembraneContacts final : public Effect, public ContactReport {
         const std::uint32_t v = tk[place - 4];
         for (std::uint32_t b = 0; b < nh && valid; ++b) {
           const std::uint32_t l = hits[b];
-          if (l != k && has_vertex(l, v)) valid = norm2(slot[l].point - c.point) <= tol2;
+          if (l != k && has_vertex(l, v)) valid = norm2(point(l) - c.point) <= tol2;
         }
       }
       for (std::uint32_t b = 0; b < a && valid; ++b) {
         const std::uint32_t l = hits[b];
-        if ((flags[l] & kActive) && norm2(slot[l].point - c.point) <= tol2) valid = false;
+        if ((flags[l] & kActive) && norm2(point(l) - c.point) <= tol2) valid = false;
       }
       if (valid) flags[k] = kActive;
     }
@@ -703,14 +720,14 @@ class MembraneContacts final : public Effect, public ContactReport {
   // sharing an edge or vertex with a hit, and the live contacts before it, as bits; in a mask
   // the lowest bit is the first of them in hit order, so the result is the scan's.
   void local_minima_by_masks(std::uint32_t k0, std::uint32_t nh, std::uint64_t hit_bits,
-                             double tol2) {
-    const Slot* const slot = slot_.data();
+                             double tol2, const Geo* geo, std::uint32_t kc) {
+    auto point = [&](std::uint32_t l) -> const Vec3& { return geo[l - kc].point; };
     std::uint8_t* const flags = flags_.data();
     const std::uint32_t* const hits = hit_.data() + k0;
     std::uint64_t live_bits = 0;
     for (std::uint32_t a = 0; a < nh; ++a) {
       const std::uint32_t k = hits[a];
-      const Slot& c = slot[k];
+      const Geo& c = geo[k - kc];
       const std::uint64_t* vm = &vertex_mask_[3 * static_cast<std::size_t>(k)];
       const int place = flags[k] >> 2;  // kPlace: the face, an edge or a vertex
       bool valid = true;
@@ -718,37 +735,37 @@ class MembraneContacts final : public Effect, public ContactReport {
         const int j = place - 1;       // edge (j, j+1)
         // The triangle across the edge (one, on a manifold mesh), if it is a hit.
         if (const std::uint64_t across = vm[j] & vm[(j + 1) % 3] & hit_bits; across != 0)
-          valid = norm2(slot[k0 + static_cast<std::uint32_t>(__builtin_ctzll(across))].point -
+          valid = norm2(point(k0 + static_cast<std::uint32_t>(__builtin_ctzll(across))) -
                         c.point) <= tol2;
       } else if (place >= 4) {  // on a vertex: every triangle of its fan that is hit must agree
         const int j = place - 4;
         for (std::uint64_t fan = vm[j] & hit_bits; fan != 0 && valid; fan &= fan - 1)
-          valid = norm2(slot[k0 + static_cast<std::uint32_t>(__builtin_ctzll(fan))].point -
-                        c.point) <= tol2;
+          valid =
+              norm2(point(k0 + static_cast<std::uint32_t>(__builtin_ctzll(fan))) - c.point) <= tol2;
       }
       for (std::uint64_t live = live_bits; live != 0 && valid; live &= live - 1)
-        if (norm2(slot[k0 + static_cast<std::uint32_t>(__builtin_ctzll(live))].point - c.point) <=
-            tol2)
+        if (norm2(point(k0 + static_cast<std::uint32_t>(__builtin_ctzll(live))) - c.point) <= tol2)
           valid = false;
       if (valid) flags[k] = kActive, live_bits |= std::uint64_t{1} << (k - k0);
     }
   }
 
-  // The forces of the batch's contacts into their slots: kLanes at a time with
+  // The forces of the batch's contacts from first on into their slots: kLanes at a time with
   // contact_force_lanes (whose lanes have contact_force's bits), a group whose grains differ in
   // material or that holds a contact with its grain's centre on the surface one contact at a time
   // (scalar_contact). The last group repeats its last contact in the unused lanes, which store
   // the same results twice.
-  void contact_lanes(LaneBatch& batch, const ParticleArrays& p, const MembraneState& m, double dt) {
+  void contact_lanes(LaneBatch& batch, std::size_t first, const ParticleArrays& p,
+                     const MembraneState& m, double dt) {
     constexpr int W = kLanes;
     const std::size_t n = batch.n;
-    if (n == 0) return;
-    for (std::size_t e = n; e % W != 0; ++e)
+    if (n == first) return;
+    for (std::size_t e = n; (e - first) % W != 0; ++e)
       batch.k[e] = batch.k[n - 1], batch.i[e] = batch.i[n - 1];
-    Slot* const slot = slot_.data();
+    Slot* const slot = batch.live.data();
     // Slot fields as 3-vectors of the slot array: a slot is kSlotVec3 of them.
     double* const base = &slot->f.x;
-    for (std::size_t s = 0; s < n; s += W) {
+    for (std::size_t s = first; s < n; s += W) {
       const std::uint32_t* const ks = &batch.k[s];
       const std::uint32_t* const is = &batch.i[s];
       const int material = p.material[is[0]];
@@ -756,17 +773,19 @@ class MembraneContacts final : public Effect, public ContactReport {
       alignas(64) double qx[W], qy[W], qz[W], d[W], w0[W], w1[W], w2[W];
       alignas(64) std::uint32_t ia[W], ib[W], ic[W], kv[W];
       for (int l = 0; l < W; ++l) {
-        const Slot& c = slot[ks[l]];
+        const std::size_t e = std::min(s + static_cast<std::size_t>(l), n - 1);
+        const Slot& c = slot[e];
         plain = plain && p.material[is[l]] == material && c.distance > 0.0;
         qx[l] = c.point.x, qy[l] = c.point.y, qz[l] = c.point.z, d[l] = c.distance;
         w0[l] = c.w[0], w1[l] = c.w[1], w2[l] = c.w[2];
         const std::uint32_t* v = &tv_[3 * static_cast<std::size_t>(ks[l])];
         ia[l] = v[0], ib[l] = v[1], ic[l] = v[2];
-        kv[l] = static_cast<std::uint32_t>(kSlotVec3) * ks[l];
+        kv[l] = static_cast<std::uint32_t>(kSlotVec3 * e);
       }
       if (!plain) {
         const std::size_t end = std::min<std::size_t>(n, s + W);
-        for (std::size_t e = s; e < end; ++e) scalar_contact(batch.k[e], batch.i[e], p, m, dt);
+        for (std::size_t e = s; e < end; ++e)
+          scalar_contact(slot[e], batch.k[e], batch.i[e], p, m, dt);
         continue;
       }
       const ContactParameters& cp = table_.pair(material, material_);
@@ -818,14 +837,16 @@ class MembraneContacts final : public Effect, public ContactReport {
       }
       alignas(64) double xi[W], sr[W];
       pt.xi.store(xi), pt.sqrt_reff.store(sr);
-      for (int l = 0; l < W; ++l) slot[ks[l]].xi = xi[l], slot[ks[l]].sqrt_reff = sr[l];
+      for (int l = 0; l < W; ++l) {
+        Slot& c = slot[std::min(s + static_cast<std::size_t>(l), n - 1)];
+        c.xi = xi[l], c.sqrt_reff = sr[l];
+      }
     }
   }
 
   // One live contact's force into its slot (its spring already there), contact_force itself.
-  void scalar_contact(std::uint32_t k, std::uint32_t i, const ParticleArrays& p,
+  void scalar_contact(Slot& c, std::uint32_t k, std::uint32_t i, const ParticleArrays& p,
                       const MembraneState& m, double dt) {
-    Slot& c = slot_[k];
     const Vec3 x = p.position[i];
     const double r = p.radius[i];
     const double sqrt_reff = std::sqrt(r);  // R_eff = R against the membrane
@@ -884,9 +905,8 @@ class MembraneContacts final : public Effect, public ContactReport {
   std::vector<std::uint32_t> candidate_grain_;  // per candidate: its grain
   std::uint32_t mask_limit_ = kMaskBits;        // grains with more candidates scan their hits
   std::vector<std::uint64_t> vertex_mask_;      // per candidate, vertex: candidates sharing it
-  std::vector<Slot> slot_;                      // per candidate, valid while it is a hit
   std::vector<LaneBatch> batches_;              // per thread: a chunk's live contacts
-  std::size_t batch_capacity_ = 0;              // entries each batch holds
+  std::size_t batch_capacity_ = 0;              // closest points of a chunk each batch holds
   std::vector<std::uint8_t> flags_;     // per candidate, each evaluation: 0, kHit or kActive
   std::vector<std::uint32_t> hit_;      // per grain (CSR like the candidates): its hits, in order
   std::vector<std::uint32_t> hit_end_;  // per entry of grains_: where its hits end in hit_
