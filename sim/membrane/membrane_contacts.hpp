@@ -183,6 +183,8 @@ class MembraneContacts final : public Effect, public ContactReport {
     ++rebuilds_;
     evaluations_ = 0;
     if (evaluated_) energy_ = contact_energy(p), evaluated_ = false;
+    // No live contacts until the next evaluation (their grain indices may be stale).
+    for (LaneBatch& b : batches_) b.n = 0;
     reference_ = m.position;
     grain_reference_ = p.position;
     radius_reference_ = p.radius;
