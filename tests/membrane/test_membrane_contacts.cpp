@@ -264,10 +264,7 @@ TEST(MembraneContacts, OwnCandidateRebuilds_GiveTheBitsOfRebuildingEveryStep) {
     every.state.particles.position[0] = x;
     own.forces(false);
     every.forces(true);
-    ASSERT_EQ(bits(own.state.particles.force[0]), bits(every.state.particles.force[0])) << k;
-    ASSERT_EQ(bits(own.state.particles.torque[0]), bits(every.state.particles.torque[0])) << k;
-    for (std::size_t v = 0; v < own.state.membrane.size(); ++v)
-      ASSERT_EQ(bits(own.state.membrane.force[v]), bits(every.state.membrane.force[v])) << k;
+    ASSERT_NO_FATAL_FAILURE(expect_same_forces(own.state, every.state, k));
     touching += own.live() > 0;
   }
   EXPECT_GT(touching, n / 8);  // pressed into the patch over the last fifth of the path
@@ -344,7 +341,7 @@ TEST(MembraneContacts, LocalMinimumMasks_GiveTheBitsOfScanningTheHits) {
     masks.add_forces(a, ws);
     scan.add_forces(b, ws);
     ASSERT_EQ(masks.active_contacts(), scan.active_contacts()) << step;
-    expect_same_forces(a, b, step);
+    ASSERT_NO_FATAL_FAILURE(expect_same_forces(a, b, step));
     live += masks.active_contacts();
     // Live contacts on an edge or vertex of their triangle: the closest point to the grain's
     // centre has a barycentric weight of exactly 0.
@@ -400,7 +397,7 @@ TEST(MembraneContacts, CandidateSkin_FollowsTheMotion_WithTheBitsOfRebuildingEve
     every.on_rebuild(b, ws);
     every.add_forces(b, ws);
     ASSERT_EQ(own.active_contacts(), every.active_contacts()) << step;
-    expect_same_forces(a, b, step);
+    ASSERT_NO_FATAL_FAILURE(expect_same_forces(a, b, step));
     live += own.active_contacts();
     advance(a), advance(b);
   }
