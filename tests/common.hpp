@@ -1,22 +1,65 @@
 #pragma once
 // Shared helpers for the test suites: build scenes from the validation files or inline TOML.
 #include <fmt/format.h>
+#include <gtest/gtest.h>
 
 #include <unistd.h>
 
+#include <cstdlib>
 #include <filesystem>
 #include <string>
+#include <system_error>
 #include <vector>
 
 #include "sim/scene/scene.hpp"
 
 namespace granbeam::test_support {
 
+// The scratch paths this test process has handed out. When the process ends with every test
+// passed, each is removed together with what the programs under test wrote beside it under its
+// stem (a.h5: a.h5.xdmf, a.h5.tmp.<pid>, a.interrupted.h5, ...); after a failure they stay for
+// inspection, and GRANBEAM_KEEP_SCRATCH=1 keeps them always. Without this each `make test` left
+// ~30 files and folders (~17 MB) in the temporary directory.
+class ScratchRegistry {
+ public:
+  void add(const std::filesystem::path& p) {
+    for (const std::filesystem::path& q : paths_)
+      if (q == p) return;
+    paths_.push_back(p);
+  }
+  ~ScratchRegistry() {
+    if (std::getenv("GRANBEAM_KEEP_SCRATCH") != nullptr) return;
+    if (!::testing::UnitTest::GetInstance()->Passed()) return;
+    namespace fs = std::filesystem;
+    std::error_code ec;
+    for (const fs::path& p : paths_) {
+      // The name itself, or the stem and a dot: never another process's name that merely
+      // starts with this one's (granbeam_analyze_12 is not granbeam_analyze_123's).
+      const std::string name = p.filename().string(), dotted = p.stem().string() + ".";
+      for (fs::directory_iterator it(p.parent_path(), ec), end; !ec && it != end;
+           it.increment(ec)) {
+        const std::string f = it->path().filename().string();
+        if (f == name || f.rfind(dotted, 0) == 0) fs::remove_all(it->path(), ec);
+      }
+    }
+  }
+
+ private:
+  std::vector<std::filesystem::path> paths_;
+};
+
+// Registers p for removal at the end of the process (ScratchRegistry) and returns it.
+inline std::filesystem::path registered_scratch(const std::filesystem::path& p) {
+  static ScratchRegistry registry;
+  registry.add(p);
+  return p;
+}
+
 // A scratch path private to this test process: test binaries may run side by side (ctest -j,
-// two checkouts), so fixed names in /tmp would collide.
+// two checkouts), so fixed names in /tmp would collide. Removed at the end of a passing process.
 inline std::filesystem::path scratch(const std::string& name) {
-  return std::filesystem::temp_directory_path() /
-         ("granbeam_" + std::to_string(::getpid()) + "_" + name);
+  return registered_scratch(std::filesystem::temp_directory_path() /
+                            ("granbeam_" + std::to_string(::getpid()) + "_" + name));
 }
 
 // After `kept` (a per-build cache of stage outputs, <prefix><stamp>) has been made: removes the

@@ -18,13 +18,15 @@
 #include "sim/core/vec3.hpp"
 #include "sim/io/hdf5_util.hpp"
 #include "tests/cli.hpp"
+#include "tests/common.hpp"
 
 namespace granbeam::test_support {
 
 namespace fs = std::filesystem;
 
 inline fs::path scratch() {
-  const fs::path d = fs::temp_directory_path() / ("granbeam_analyze_" + std::to_string(::getpid()));
+  const fs::path d = registered_scratch(fs::temp_directory_path() /
+                                        ("granbeam_analyze_" + std::to_string(::getpid())));
   fs::create_directories(d);
   return d;
 }
