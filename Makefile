@@ -163,8 +163,12 @@ NON_PIPELINE_GOALS := deps build test test-unit test-validation test-slurm deps-
   check-gallery render
 PIPELINE_GOALS := $(filter-out $(NON_PIPELINE_GOALS),$(or $(MAKECMDGOALS),all))
 CASES_MK := $(RUNS)/cases.mk
-# make status and make cost read the DAG and the run files only: no build for them.
-DAG_READ_ONLY ?= $(if $(filter-out status cost,$(PIPELINE_GOALS)),,1)
+# make status and make cost read the DAG and the run files only: no build for them. Nor for a dry
+# run (make -n): make remakes an included makefile even then, so cases.mk's dependence on a
+# sweep binary older than its sources would build every pipeline executable; a dry run plans from
+# the existing sweep binary instead (a missing one is still built).
+DRY_RUN := $(findstring n,$(firstword -$(MAKEFLAGS)))
+DAG_READ_ONLY ?= $(if $(DRY_RUN),1,$(if $(filter-out status cost,$(PIPELINE_GOALS)),,1))
 # What cases.mk is remade from: the profile, and the sweep binary unless a read-only make has one
 # (see the rule below; pipeline/only.mk judges a partial sweep's staleness by the same list).
 CASES_MK_SOURCES = $(wildcard $(PROFILE_DIR)/*.toml) $(if $(and $(DAG_READ_ONLY),$(wildcard $(BIN)/granbeam-sweep)),,$(BIN)/granbeam-sweep)

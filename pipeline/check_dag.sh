@@ -4,9 +4,10 @@
 #   1. every expected figure (PDF and PNG), table (Markdown and LaTeX) and the gallery exist;
 #   2. a second make has nothing to do (make -q);
 #   3. touching the profile's TOML files (timestamps only) leaves nothing to do;
-#   4. editing one value of one sweep (smoke: protocol B's mu_p = 0.9 -> 0.8, on a hard-linked
+#   4. a dry run (make -n) builds nothing, even with the sweep binary older than its sources;
+#   5. editing one value of one sweep (smoke: protocol B's mu_p = 0.9 -> 0.8, on a hard-linked
 #      copy of the runs) plans exactly the bending runs of the two new cases and no other stage.
-# Under make ONLY=<filter> (a partial sweep, passed in ONLY) checks 1-3 hold for its outputs; 4
+# Under make ONLY=<filter> (a partial sweep, passed in ONLY) checks 1-4 hold for its outputs; 5
 # is a check of the complete sweep and is left out.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -28,6 +29,22 @@ echo "check-dag: ok: a second make has nothing to do"
 touch "experiments/$profile"/*.toml
 mk -q all || fail "touching the profile's TOML files made work: $(mk -n all | head -5)"
 echo "check-dag: ok: touching the profile's files reruns nothing"
+
+# 4. A dry run builds nothing: with the sweep binary older than every source (cases.mk depends
+# on it in a real make), make -n leaves the pipeline's executables as they were.
+sweep=build/bin/granbeam-sweep
+if [ -x "$sweep" ]; then
+  stamp=$(mktemp /tmp/granbeam-dag-stamp.XXXXXX)
+  touch -r "$sweep" "$stamp"
+  trap 'touch -r "$stamp" "$sweep"; rm -f "$stamp"' EXIT
+  touch -d '2000-01-01' "$sweep"
+  before=$(ls -l --time-style=full-iso build/bin/ | sha256sum)
+  mk -n all > /dev/null
+  after=$(ls -l --time-style=full-iso build/bin/ | sha256sum)
+  touch -r "$stamp" "$sweep"; rm -f "$stamp"; trap - EXIT
+  [ "$before" = "$after" ] || fail "make -n with an old sweep binary changed build/bin"
+  echo "check-dag: ok: a dry run builds nothing"
+fi
 
 [ "$profile" = smoke ] || exit 0
 if [ -n "${ONLY:-}" ]; then echo "check-dag: ONLY=$ONLY: the sweep-edit check is one of the complete sweep, left out"; exit 0; fi
