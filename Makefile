@@ -302,14 +302,16 @@ bench: build
 bench-effects: build
 	pipeline/bench/effects_bench.sh $(BIN) 2000
 
-# The beam stage of PROFILE's reference case (its jammed state from the pipeline, made once):
+# The beam stage of PROFILE's reference case, or of BENCH_CASE=<case> (its jammed state from the
+# pipeline, made once):
 # BENCH_BEAM_STEPS steps each of the hold on the supports and the loading, at 1 and 2 threads;
 # with BASE=<commit>, that commit too (built in build-base/), alternately, and the ratios.
-# Writes results/bench/beam_$(PROFILE).md and .json.
+# Writes results/bench/beam_$(PROFILE).md and .json (beam_$(PROFILE)_<case> for a BENCH_CASE).
 BASE ?=
+BENCH_CASE ?=
 bench-beam: build
 	$(if $(BASE),base_bin=$$(pipeline/bench/build_base.sh $(BASE) $(BUILD_TYPE) $(ARCH) $(JOBS)) &&) \
-	BENCH_BASE=$(BASE) pipeline/bench/beam_bench.sh $(BIN) $(BENCH_REPEATS) $(PROFILE) \
+	BENCH_BASE=$(BASE) BENCH_CASE=$(BENCH_CASE) pipeline/bench/beam_bench.sh $(BIN) $(BENCH_REPEATS) $(PROFILE) \
 	  $(if $(BASE),"$$base_bin")
 
 bench-deps:

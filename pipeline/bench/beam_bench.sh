@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
-# Beam-stage benchmark: the jam hold and the bend stage of a profile's reference case (its jammed
-# state, made once by the pipeline itself: `make PROFILE=<profile> runs/<profile>/<reference>/jammed.h5`,
+# Beam-stage benchmark: the jam hold and the bend stage of a profile's reference case, or of the
+# case BENCH_CASE names (a label of the profile's sweep, e.g. A_E5_mu0.3: another E_p or mu_p)
+# (its jammed state, made once by the pipeline itself: `make PROFILE=<profile> runs/<profile>/<case>/jammed.h5`,
 # cached there with its own provenance), STEPS steps of each phase: jam (the hold: the mold and
 # the membrane at dp after the pressure ramp; resumed from a jam checkpoint stopped by --until at
 # 1.05 ramp times after the packing, made once from the case's packing and jam config with one
@@ -16,7 +17,9 @@
 # as the stage logs it, output frames included), medians over the repeats; where the time goes
 # (perf, when installed and allowed, one 1-thread run of this build: the top functions).
 # Writes results/bench/beam_<profile>.md and .json.
-# Usage: beam_bench.sh BIN_DIR REPEATS PROFILE [BASE_BIN_DIR]   (env BENCH_BEAM_STEPS, default 2000)
+# Writes results/bench/beam_<profile>.{md,json}, beam_<profile>_<case>.{md,json} for a BENCH_CASE.
+# Usage: beam_bench.sh BIN_DIR REPEATS PROFILE [BASE_BIN_DIR]
+#   (env BENCH_BEAM_STEPS, default 2000; BENCH_CASE, default the reference case)
 set -euo pipefail
 bin=$(cd "${1:?bin dir}" && pwd); repeats=${2:-3}; profile=${3:-quick}
 base=${4:+$(cd "$4" && pwd)}
@@ -34,8 +37,17 @@ set_output_interval() {
   sed -i "/^\[run\]/a output_interval = $2" "$1"
 }
 cd "$root"
-ref=$(make -s --no-print-directory print-ROLE_reference PROFILE="$profile" | tail -1)
-[ -n "$ref" ] || { echo "beam_bench: profile $profile has no reference case" >&2; exit 2; }
+if [ -n "${BENCH_CASE:-}" ]; then
+  ref=$BENCH_CASE
+  make -s --no-print-directory PROFILE="$profile" "runs/$profile/cases.mk" > /dev/null
+  grep -q "^runs/$profile/$ref/bending.h5:" "runs/$profile/cases.mk" ||
+    { echo "beam_bench: BENCH_CASE=$ref is no bending case of profile $profile (runs/$profile/cases.mk)" >&2; exit 2; }
+  name="beam_${profile}_$ref"
+else
+  ref=$(make -s --no-print-directory print-ROLE_reference PROFILE="$profile" | tail -1)
+  [ -n "$ref" ] || { echo "beam_bench: profile $profile has no reference case" >&2; exit 2; }
+  name="beam_$profile"
+fi
 jammed="runs/$profile/$ref/jammed.h5"
 if [ ! -f "$jammed" ]; then
   echo "beam_bench: making the reference jammed state $jammed (once; the pipeline keeps it)"
@@ -121,7 +133,7 @@ run_jam() {  # bin dir, threads, log: STEPS steps of the jam hold
 
 builds="this"; [ -n "$base" ] && builds="this base"
 : > "$work/rates"
-echo "beam_bench: $profile reference case $ref, $steps steps per phase (dt = $dt s), $repeats repeats"
+echo "beam_bench: $profile case $ref, $steps steps per phase (dt = $dt s), $repeats repeats"
 for rep in $(seq "$repeats"); do
   for th in 1 2; do
     for b in $builds; do
@@ -148,7 +160,7 @@ this_desc=${BENCH_THIS:-$(git -C "$root" describe --always --dirty 2>/dev/null |
 base_desc=""; [ -n "$base" ] && base_desc=${BENCH_BASE:-$base}
 cpu=$(lscpu | awk -F: '/Model name/ {gsub(/^ +/, "", $2); print $2; exit}')
 date=$(date -u +%Y-%m-%dT%H:%M:%SZ)
-md="$out/beam_$profile.md.tmp"
+md="$out/$name.md.tmp"
 {
   echo "| build | phase | threads | grains | membrane vertices | steps | wall s (median) | ms per step | grain-steps/s | membrane-vertex-steps/s |"
   echo "|---|---|---|---|---|---|---|---|---|---|"
@@ -217,6 +229,6 @@ if command -v perf > /dev/null && perf record -q -o "$work/perf.data" -F 499 -- 
   } >> "$md"
 fi
 rm -f "$work"/p.h5 "$work"/p.interrupted.h5
-echo "$json], \"parallel_capacity\": \"$capacity\", \"core_round_trip_ns\": \"$(range "$work/round_trips")\"}" > "$out/beam_$profile.json"
-mv "$md" "$out/beam_$profile.md"
-cat "$out/beam_$profile.md"
+echo "$json], \"parallel_capacity\": \"$capacity\", \"core_round_trip_ns\": \"$(range "$work/round_trips")\"}" > "$out/$name.json"
+mv "$md" "$out/$name.md"
+cat "$out/$name.md"
