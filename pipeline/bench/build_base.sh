@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Builds a base commit's granbeam-bend and granbeam-inspect for `make bench-beam BASE=<commit>`:
+# Builds a base commit's granbeam-jam, granbeam-bend and granbeam-inspect (what the bench runs) for `make bench-beam BASE=<commit>`:
 # a detached git worktree of the commit in build-base/<sha>/src and its own CMake build in
 # build-base/<sha>/build (made once, reused; the working tree's build is not touched). Progress
 # goes to stderr; the last line of stdout is the bin folder.
@@ -15,5 +15,5 @@ if [ ! -d "$dir/src" ]; then
   git -C "$root" worktree add --detach "$dir/src" "$sha" >&2
 fi
 cmake -S "$dir/src" -B "$dir/build" -DCMAKE_BUILD_TYPE="$build_type" -DGRANBEAM_ARCH="$arch" >&2
-cmake --build "$dir/build" -j "$jobs" --target granbeam-bend granbeam-inspect >&2
+cmake --build "$dir/build" -j "$jobs" --target granbeam-jam granbeam-bend granbeam-inspect >&2
 echo "$dir/build/bin"
