@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
-# Builds a base commit's granbeam-jam, granbeam-bend and granbeam-inspect (what the bench runs) for `make bench-beam BASE=<commit>`:
+# Builds a base commit's granbeam-jam, granbeam-bend and granbeam-inspect (what the bench runs)
+# for `make bench-beam BASE=<commit>`:
 # a detached git worktree of the commit in build-base/<sha>/src and its own CMake build in
 # build-base/<sha>/build (made once, reused; the working tree's build is not touched). Progress
 # goes to stderr; the last line of stdout is the bin folder.
