@@ -33,8 +33,8 @@ class ScratchRegistry {
     namespace fs = std::filesystem;
     std::error_code ec;
     for (const fs::path& p : paths_) {
-      // The name itself, or the stem and a dot: never another process's name that merely
-      // starts with this one's (granbeam_analyze_12 is not granbeam_analyze_123's).
+      // The name itself, or the stem and a dot: never another name that merely
+      // starts with this one's (granbeam_12_run is not granbeam_12_run2's).
       const std::string name = p.filename().string(), dotted = p.stem().string() + ".";
       for (fs::directory_iterator it(p.parent_path(), ec), end; !ec && it != end;
            it.increment(ec)) {
@@ -48,18 +48,15 @@ class ScratchRegistry {
   std::vector<std::filesystem::path> paths_;
 };
 
-// Registers p for removal at the end of the process (ScratchRegistry) and returns it.
-inline std::filesystem::path registered_scratch(const std::filesystem::path& p) {
+// A scratch path private to this test process: test binaries may run side by side (ctest -j,
+// two checkouts), so fixed names in /tmp would collide. Removed at the end of a passing process
+// (ScratchRegistry).
+inline std::filesystem::path scratch(const std::string& name) {
   static ScratchRegistry registry;
+  const std::filesystem::path p = std::filesystem::temp_directory_path() /
+                                  ("granbeam_" + std::to_string(::getpid()) + "_" + name);
   registry.add(p);
   return p;
-}
-
-// A scratch path private to this test process: test binaries may run side by side (ctest -j,
-// two checkouts), so fixed names in /tmp would collide. Removed at the end of a passing process.
-inline std::filesystem::path scratch(const std::string& name) {
-  return registered_scratch(std::filesystem::temp_directory_path() /
-                            ("granbeam_" + std::to_string(::getpid()) + "_" + name));
 }
 
 // After `kept` (a per-build cache of stage outputs, <prefix><stamp>) has been made: removes the

@@ -16,7 +16,6 @@
 # Reports per phase ms per step, grain-steps/s and membrane-vertex-steps/s (wall time of the phase
 # as the stage logs it, output frames included), medians over the repeats; where the time goes
 # (perf, when installed and allowed, one 1-thread run of this build: the top functions).
-# Writes results/bench/beam_<profile>.md and .json.
 # Writes results/bench/beam_<profile>.{md,json}, beam_<profile>_<case>.{md,json} for a BENCH_CASE.
 # Usage: beam_bench.sh BIN_DIR REPEATS PROFILE [BASE_BIN_DIR]
 #   (env BENCH_BEAM_STEPS, default 2000; BENCH_CASE, default the reference case)
@@ -50,7 +49,7 @@ else
 fi
 jammed="runs/$profile/$ref/jammed.h5"
 if [ ! -f "$jammed" ]; then
-  echo "beam_bench: making the reference jammed state $jammed (once; the pipeline keeps it)"
+  echo "beam_bench: making the case's jammed state $jammed (once; the pipeline keeps it)"
   make --no-print-directory PROFILE="$profile" "$jammed"
 fi
 # The case's own bend config, as the pipeline runs it (cases.mk: its first prerequisite), shortened.

@@ -3,7 +3,6 @@
 // reader of the .dat tables it writes.
 #include <fmt/format.h>
 #include <gtest/gtest.h>
-#include <unistd.h>
 
 #include <array>
 #include <cmath>
@@ -25,8 +24,7 @@ namespace granbeam::test_support {
 namespace fs = std::filesystem;
 
 inline fs::path scratch() {
-  const fs::path d = registered_scratch(fs::temp_directory_path() /
-                                        ("granbeam_analyze_" + std::to_string(::getpid())));
+  const fs::path d = scratch("analyze");
   fs::create_directories(d);
   return d;
 }
